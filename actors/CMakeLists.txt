@@ -1,0 +1,1 @@
+# The CAF actor runtime arrives with the actor-runtime issue; nothing is built here yet.

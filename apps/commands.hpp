@@ -1,0 +1,41 @@
+#pragma once
+/// Sub-commands of the `meander` executable. Each returns the process exit code:
+/// 0 success (route found), 2 bad input (reason on stderr), 3 no route, 1 an I/O failure.
+
+#include <string>
+#include <vector>
+
+namespace meander::app {
+
+constexpr int kExitOk = 0;
+constexpr int kExitIo = 1;
+constexpr int kExitBadInput = 2;
+constexpr int kExitNoRoute = 3;
+
+struct PlanOptions {
+  std::string config_path;  ///< empty: the embedded default mission
+  std::string out_dir = "meander-out";
+  std::string algorithm;    ///< empty: the config's
+  bool example_config = false;
+};
+int run_plan(const PlanOptions& o);
+
+struct ScanOptions {
+  std::string config_path;
+  std::string algorithm;
+  std::vector<double> window;  ///< {t0, t1}, empty: the config's scan.window
+  int steps = 0;               ///< 0: the config's scan.steps
+  std::string out_dir;         ///< empty: print only
+};
+int run_scan(const ScanOptions& o);
+
+struct BenchOptions {
+  std::string which;  ///< paper | throughput | accuracy
+  bool quick = false; ///< fewer repetitions (for smoke tests)
+};
+int run_bench(const BenchOptions& o);
+
+/// "model, cores, compiler, build type" of this machine and binary, for benchmark headers.
+std::string machine_description();
+
+}  // namespace meander::app

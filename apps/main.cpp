@@ -1,0 +1,54 @@
+// meander: the command-line front end. Thin: parses arguments and calls a sub-command.
+#include "commands.hpp"
+
+#include <CLI/CLI.hpp>
+
+#include <exception>
+#include <iostream>
+
+int main(int argc, char** argv) {
+  using namespace meander::app;
+  CLI::App app{"meander: robust time-optimal route planning for underwater gliders "
+               "through time-varying, uncertain ocean currents"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "meander 0.1.0");
+
+  PlanOptions plan;
+  auto* p = app.add_subcommand("plan", "plan one route and write route.json, route.csv, plot.svg");
+  p->add_option("--config", plan.config_path, "mission YAML (default: the embedded default mission)");
+  p->add_option("--out", plan.out_dir, "output directory")->capture_default_str();
+  p->add_option("--algorithm", plan.algorithm,
+                "override search.algorithm: TVE, A*TVE, ZTVE, ZA*TVE, RTVE, RA*TVE, RZTVE, RZA*TVE");
+  p->add_flag("--example-config", plan.example_config, "print a commented example config and exit");
+
+  ScanOptions scan;
+  auto* s = app.add_subcommand("scan", "scan departure times: travel-time curve and optimum");
+  s->add_option("--config", scan.config_path, "mission YAML (default: the embedded default mission)");
+  s->add_option("--window", scan.window, "departure window T0 T1 (time units)")->expected(2);
+  s->add_option("--steps", scan.steps, "departures over the window (default: scan.steps)");
+  s->add_option("--algorithm", scan.algorithm, "override search.algorithm");
+  s->add_option("--out", scan.out_dir, "also write scan.csv into this directory");
+
+  BenchOptions bench;
+  auto* b = app.add_subcommand("bench", "print benchmark figures");
+  b->add_option("which", bench.which, "paper | throughput | accuracy")
+      ->required()
+      ->check(CLI::IsMember({"paper", "throughput", "accuracy"}));
+  b->add_flag("--quick", bench.quick, "fewer repetitions (smoke test; figures less stable)");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int rc = app.exit(e);
+    return rc == 0 ? kExitOk : kExitBadInput;
+  }
+  try {
+    if (p->parsed()) return run_plan(plan);
+    if (s->parsed()) return run_scan(scan);
+    if (b->parsed()) return run_bench(bench);
+  } catch (const std::exception& e) {
+    std::cerr << "meander: " << e.what() << "\n";
+    return kExitIo;
+  }
+  return kExitBadInput;
+}

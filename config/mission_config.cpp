@@ -1,0 +1,720 @@
+#include "config/mission_config.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cerrno>
+#include <climits>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <optional>
+#include <sstream>
+#include <utility>
+
+namespace meander {
+
+ConfigError::ConfigError(std::string file, std::string key, const std::string& reason)
+    : std::runtime_error(key.empty() ? file + ": " + reason : file + ": " + key + ": " + reason),
+      file_(std::move(file)),
+      key_(std::move(key)) {}
+
+namespace {
+
+// ---------------------------------------------------------------------------------------------
+// Text helpers
+
+std::string format_number(double v) {
+  std::ostringstream os;
+  os.precision(12);
+  os << v;
+  return os.str();
+}
+
+std::string join(const std::vector<std::string>& items, const char* separator = ", ") {
+  std::string out;
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    if (i > 0) out += separator;
+    out += items[i];
+  }
+  return out;
+}
+
+/// Levenshtein distance, for "did you mean" hints on misspelt keys.
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diagonal = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t above = row[j];
+      const bool same = std::tolower(static_cast<unsigned char>(a[i - 1])) ==
+                        std::tolower(static_cast<unsigned char>(b[j - 1]));
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (same ? 0 : 1)});
+      diagonal = above;
+    }
+  }
+  return row[b.size()];
+}
+
+std::optional<std::string> closest(const std::string& key, const std::vector<std::string>& valid) {
+  std::optional<std::string> best;
+  std::size_t best_distance = 3;  // suggest only near misses...
+  for (const auto& v : valid) {
+    const std::size_t d = edit_distance(key, v);
+    // ...and never a rewrite of most of a short name ("B0" is not a misspelt "u").
+    if (d < best_distance && d < key.size() && d < v.size()) {
+      best_distance = d;
+      best = v;
+    }
+  }
+  return best;
+}
+
+/// What a node is, for "(got ...)" in messages.
+std::string describe(const YAML::Node& n) {
+  if (!n.IsDefined() || n.IsNull()) return "nothing";
+  if (n.IsSequence())
+    return "a list of " + std::to_string(n.size()) + (n.size() == 1 ? " element" : " elements");
+  if (n.IsMap()) return "a map";
+  return "'" + n.Scalar() + "'";
+}
+
+std::string index_key(const std::string& key, std::size_t i) {
+  return key + "[" + std::to_string(i) + "]";
+}
+
+std::string child_key(const std::string& prefix, const std::string& key) {
+  return prefix.empty() ? key : prefix + "." + key;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Reading values. Every failure goes through Reader::fail so that each message names the file,
+// the full dotted key and, when the node is known, its line.
+
+class Reader {
+ public:
+  explicit Reader(std::string file) : file_(std::move(file)) {}
+
+  const std::string& file() const noexcept { return file_; }
+
+  [[noreturn]] void fail(const std::string& key, std::string reason,
+                         const YAML::Node* at = nullptr) const {
+    if (at != nullptr && at->IsDefined()) {
+      const YAML::Mark mark = at->Mark();
+      if (!mark.is_null() && mark.line >= 0) reason += " (line " + std::to_string(mark.line + 1) + ")";
+    }
+    throw ConfigError(file_, key, reason);
+  }
+
+  /// A finite number. Quoted strings, booleans and other text are rejected even when they would
+  /// convert, so that `speed: "0.5"` is caught as the mistake it probably is.
+  double number(const YAML::Node& n, const std::string& key) const {
+    if (!n.IsScalar()) fail(key, "must be a number (got " + describe(n) + ")", &n);
+    if (n.Tag() == "!") fail(key, "must be a number, not the quoted text " + describe(n), &n);
+    double v = 0.0;
+    try {
+      v = n.as<double>();
+    } catch (const YAML::Exception&) {
+      fail(key, "must be a number (got " + describe(n) + ")", &n);
+    }
+    if (!std::isfinite(v)) fail(key, "must be a finite number (got " + describe(n) + ")", &n);
+    return v;
+  }
+
+  /// A whole number in [lo, hi].
+  int integer(const YAML::Node& n, const std::string& key, long long lo, long long hi) const {
+    const double v = number(n, key);
+    if (v != std::floor(v)) fail(key, "must be a whole number (got " + describe(n) + ")", &n);
+    if (v < static_cast<double>(lo) || v > static_cast<double>(hi))
+      fail(key, "must be " + range_text(lo, hi) + " (got " + describe(n) + ")", &n);
+    return static_cast<int>(v);
+  }
+
+  bool boolean(const YAML::Node& n, const std::string& key) const {
+    const std::string got = "(got " + describe(n) + ")";
+    if (!n.IsScalar() || n.Tag() == "!") fail(key, "must be true or false " + got, &n);
+    try {
+      return n.as<bool>();
+    } catch (const YAML::Exception&) {
+      fail(key, "must be true or false " + got, &n);
+    }
+  }
+
+  std::string text(const YAML::Node& n, const std::string& key) const {
+    if (!n.IsScalar() || n.Scalar().empty())
+      fail(key, "must be a name (got " + describe(n) + ")", &n);
+    return n.Scalar();
+  }
+
+  /// A list of exactly `count` finite numbers, written like `shape` in messages ("[x, y]").
+  std::vector<double> numbers(const YAML::Node& n, const std::string& key, std::size_t count,
+                              const std::string& shape) const {
+    if (!n.IsSequence())
+      fail(key, "must be a list " + shape + " (got " + describe(n) + ")", &n);
+    if (n.size() != count)
+      fail(key, "must be a list " + shape + " of " + std::to_string(count) + " numbers (got " +
+                    std::to_string(n.size()) + " elements)",
+           &n);
+    std::vector<double> out;
+    for (std::size_t i = 0; i < count; ++i) out.push_back(number(n[i], index_key(key, i)));
+    return out;
+  }
+
+  /// Checks that `n` is a map whose keys are distinct names from `allowed`. `unknown` starts the
+  /// message for any other key ("unknown key", "not a key of field kind uniform").
+  void check_keys(const YAML::Node& n, const std::string& prefix,
+                  const std::vector<std::string>& allowed, const std::string& unknown,
+                  const std::string& noun = "keys") const {
+    const std::string self = prefix.empty() ? std::string("the top level") : prefix;
+    if (!n.IsMap())
+      fail(prefix,
+           std::string(prefix.empty() ? "the top level " : "") + "must be a map of " + noun + " (" +
+               join(allowed) + "), got " + describe(n),
+           &n);
+    std::vector<std::string> seen;
+    for (const auto& entry : n) {
+      const YAML::Node& k = entry.first;
+      if (!k.IsScalar())
+        fail(child_key(prefix, "?"), "keys must be plain names (got " + describe(k) + ")", &k);
+      const std::string name = k.Scalar();
+      const std::string full = child_key(prefix, name);
+      if (std::find(seen.begin(), seen.end(), name) != seen.end())
+        fail(full, "appears more than once in " + self, &k);
+      seen.push_back(name);
+      if (std::find(allowed.begin(), allowed.end(), name) == allowed.end()) {
+        std::string reason = unknown + " (valid " + noun + ": " + join(allowed) + ")";
+        if (const auto hint = closest(name, allowed)) reason += "; did you mean '" + *hint + "'?";
+        fail(full, reason, &k);
+      }
+    }
+  }
+
+ private:
+  static std::string range_text(long long lo, long long hi) {
+    if (hi >= INT_MAX) return ">= " + std::to_string(lo);
+    return "between " + std::to_string(lo) + " and " + std::to_string(hi);
+  }
+
+  std::string file_;
+};
+
+/// A map section being read. A null section (a key with nothing after it) reads as empty.
+class Section {
+ public:
+  Section(const Reader& r, YAML::Node node, std::string prefix)
+      : r_(r), node_(std::move(node)), prefix_(std::move(prefix)) {}
+
+  std::string key(const std::string& k) const { return child_key(prefix_, k); }
+  const YAML::Node& node() const noexcept { return node_; }
+
+  /// The value of `k`, undefined when absent.
+  YAML::Node find(const std::string& k) const {
+    if (!node_.IsMap()) return YAML::Node(YAML::NodeType::Undefined);
+    const YAML::Node& self = node_;  // const access never inserts
+    return self[k];
+  }
+  bool has(const std::string& k) const { return find(k).IsDefined(); }
+
+  YAML::Node require(const std::string& k, const std::string& what) const {
+    YAML::Node n = find(k);
+    if (!n.IsDefined()) r_.fail(key(k), "required key is missing (" + what + ")", &node_);
+    return n;
+  }
+
+  double number(const std::string& k, double fallback) const {
+    const YAML::Node n = find(k);
+    return n.IsDefined() ? r_.number(n, key(k)) : fallback;
+  }
+  double required_number(const std::string& k, const std::string& what) const {
+    return r_.number(require(k, what), key(k));
+  }
+  int integer(const std::string& k, int fallback, long long lo, long long hi = INT_MAX) const {
+    const YAML::Node n = find(k);
+    return n.IsDefined() ? r_.integer(n, key(k), lo, hi) : fallback;
+  }
+
+  /// Fails for `k` unless `ok`, pointing at the value's line.
+  void check(bool ok, const std::string& k, const std::string& reason) const {
+    if (ok) return;
+    const YAML::Node n = find(k);
+    r_.fail(key(k), reason, n.IsDefined() ? &n : &node_);
+  }
+
+ private:
+  const Reader& r_;
+  YAML::Node node_;
+  std::string prefix_;
+};
+
+// ---------------------------------------------------------------------------------------------
+// Sections
+
+const std::vector<std::string> kSections{"field",  "vehicle", "uncertainty", "domain", "graph",
+                                         "search", "cost",    "robust",      "mission", "scan"};
+const std::vector<std::string> kJetKeys{"kind", "B0", "epsilon", "omega", "theta", "k", "c"};
+const std::vector<std::string> kUniformKeys{"kind", "u", "v"};
+const std::vector<std::string> kLinearKeys{"kind",  "u0",    "v0",    "du_dx",
+                                           "du_dy", "dv_dx", "dv_dy", "origin"};
+
+std::string got(double v) { return " (got " + format_number(v) + ")"; }
+
+/// The section `name` of the root: required sections must be non-empty maps, optional ones may
+/// be absent or empty (every key takes its default).
+Section section(const Reader& r, const YAML::Node& root, const std::string& name,
+                const std::vector<std::string>& keys, bool required) {
+  const YAML::Node n = root[name];
+  if (!n.IsDefined() || n.IsNull()) {
+    if (required)
+      r.fail(name, std::string(n.IsDefined() ? "required section is empty" : "required section is missing") +
+                       " (keys: " + join(keys) + ")",
+             n.IsDefined() ? &n : nullptr);
+    return Section(r, YAML::Node(YAML::NodeType::Undefined), name);
+  }
+  r.check_keys(n, name, keys, "unknown key");
+  return Section(r, n, name);
+}
+
+void read_field(const Reader& r, const YAML::Node& root, MissionConfig& m) {
+  const YAML::Node n = root["field"];
+  if (!n.IsDefined() || n.IsNull())
+    r.fail("field", std::string("required section is ") + (n.IsDefined() ? "empty" : "missing") +
+                        " (keys: kind, then the keys of that kind)",
+           n.IsDefined() ? &n : nullptr);
+  if (!n.IsMap())
+    r.fail("field", "must be a map of keys (kind, ...), got " + describe(n), &n);
+  Section s(r, n, "field");
+  const YAML::Node kind_node = s.require("kind", "one of meandering_jet, uniform, linear");
+  const std::string kind = r.text(kind_node, "field.kind");
+  FieldConfig& f = m.field;
+  if (kind == "meandering_jet") {
+    r.check_keys(n, "field", kJetKeys, "not a key of field kind meandering_jet");
+    f.kind = FieldConfig::Kind::meandering_jet;
+    MeanderingJetParams& p = f.jet;
+    p.B0 = s.number("B0", p.B0);
+    p.epsilon = s.number("epsilon", p.epsilon);
+    p.omega = s.number("omega", p.omega);
+    p.theta = s.number("theta", p.theta);
+    p.k = s.number("k", p.k);
+    p.c = s.number("c", p.c);
+  } else if (kind == "uniform") {
+    r.check_keys(n, "field", kUniformKeys, "not a key of field kind uniform");
+    f.kind = FieldConfig::Kind::uniform;
+    f.velocity = Vec2(s.required_number("u", "eastward current, velocity units"),
+                      s.required_number("v", "northward current, velocity units"));
+  } else if (kind == "linear") {
+    r.check_keys(n, "field", kLinearKeys, "not a key of field kind linear");
+    f.kind = FieldConfig::Kind::linear;
+    f.velocity = Vec2(s.number("u0", 0.0), s.number("v0", 0.0));
+    f.gradient << s.number("du_dx", 0.0), s.number("du_dy", 0.0), s.number("dv_dx", 0.0),
+        s.number("dv_dy", 0.0);
+    if (s.has("origin")) {
+      const auto o = r.numbers(s.find("origin"), "field.origin", 2, "[x, y]");
+      f.origin = Vec2(o[0], o[1]);
+    } else {
+      f.origin = Vec2(0.0, 0.0);
+    }
+  } else {
+    r.fail("field.kind", "unknown field kind '" + kind + "' (valid kinds: meandering_jet, uniform, linear)",
+           &kind_node);
+  }
+}
+
+void read_vehicle(const Reader& r, const YAML::Node& root, MissionConfig& m) {
+  const Section s = section(r, root, "vehicle", {"speed"}, true);
+  m.vehicle_speed = s.required_number("speed", "speed through water, velocity units, > 0");
+  s.check(m.vehicle_speed > 0.0, "speed", "must be > 0" + got(m.vehicle_speed));
+}
+
+ErrorMode read_mode(const Reader& r, const Section& s, const std::string& k) {
+  if (!s.has(k)) return ErrorMode::relative;
+  const YAML::Node n = s.find(k);
+  const std::string v = r.text(n, s.key(k));
+  if (v == "relative") return ErrorMode::relative;
+  if (v == "absolute") return ErrorMode::absolute;
+  r.fail(s.key(k), "must be relative or absolute (got '" + v + "')", &n);
+}
+
+void read_uncertainty(const Reader& r, const YAML::Node& root, MissionConfig& m) {
+  const Section s = section(r, root, "uncertainty",
+                            {"current", "current_u", "current_v", "speed", "current_mode",
+                             "speed_mode", "interior_points"},
+                            false);
+  ErrorBounds& e = m.errors;
+  e = ErrorBounds{};
+  const auto bound = [&](const std::string& k, double fallback) {
+    const double v = s.number(k, fallback);
+    s.check(v >= 0.0, k, "must be >= 0" + got(v));
+    return v;
+  };
+  const double current = bound("current", 0.0);
+  e.current_u = bound("current_u", current);
+  e.current_v = bound("current_v", current);
+  e.speed = bound("speed", 0.0);
+  e.current_mode = read_mode(r, s, "current_mode");
+  e.speed_mode = read_mode(r, s, "speed_mode");
+  if (e.speed_mode == ErrorMode::relative)
+    s.check(e.speed < 1.0, "speed",
+            "a relative speed bound must be < 1, or the vehicle could stop" + got(e.speed));
+  else
+    s.check(e.speed < m.vehicle_speed, "speed",
+            "an absolute speed bound must be less than vehicle.speed (" +
+                format_number(m.vehicle_speed) + "), or the vehicle could stop" + got(e.speed));
+
+  m.interior_points.clear();
+  if (s.has("interior_points")) {
+    const YAML::Node list = s.find("interior_points");
+    const std::string key = s.key("interior_points");
+    if (!list.IsSequence() && !list.IsNull())
+      r.fail(key, "must be a list of [s_u, s_v, s_speed] points (got " + describe(list) + ")",
+             &list);
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      const std::string item_key = index_key(key, i);
+      const auto q = r.numbers(list[i], item_key, 3, "[s_u, s_v, s_speed]");
+      for (std::size_t c = 0; c < 3; ++c)
+        if (!(q[c] >= -1.0 && q[c] <= 1.0)) {
+          const YAML::Node component = list[i][c];
+          r.fail(index_key(item_key, c), "must lie in [-1, 1]" + got(q[c]), &component);
+        }
+      m.interior_points.push_back({q[0], q[1], q[2]});
+    }
+  }
+}
+
+/// A [min, max] pair with max > min (or >= when `allow_equal`).
+std::pair<double, double> read_range(const Reader& r, const YAML::Node& n, const std::string& key,
+                                     bool allow_equal = false) {
+  const auto v = r.numbers(n, key, 2, "[min, max]");
+  if (!(allow_equal ? v[1] >= v[0] : v[1] > v[0]))
+    r.fail(key,
+           std::string("must be [min, max] with max ") + (allow_equal ? ">=" : ">") + " min (got [" +
+               format_number(v[0]) + ", " + format_number(v[1]) + "])",
+           &n);
+  return {v[0], v[1]};
+}
+
+Rect read_rect(const Reader& r, const Section& s) {
+  const auto x = read_range(r, s.require("x", "[x_min, x_max]"), s.key("x"));
+  const auto y = read_range(r, s.require("y", "[y_min, y_max]"), s.key("y"));
+  return Rect{x.first, x.second, y.first, y.second};
+}
+
+std::string rect_text(const Rect& b) {
+  return "x [" + format_number(b.x_min) + ", " + format_number(b.x_max) + "], y [" +
+         format_number(b.y_min) + ", " + format_number(b.y_max) + "]";
+}
+
+void read_domain(const Reader& r, const YAML::Node& root, MissionConfig& m) {
+  const Section s = section(r, root, "domain", {"x", "y"}, true);
+  m.domain = read_rect(r, s);
+}
+
+/// Vertices per axis exactly as GridGraph computes them.
+double grid_count(double extent, double spacing) { return std::floor(extent / spacing + 1e-9) + 1.0; }
+
+void read_graph(const Reader& r, const YAML::Node& root, MissionConfig& m) {
+  const Section s = section(r, root, "graph", {"spacing", "connectivity", "forbidden"}, true);
+  m.spacing = s.required_number("spacing", "distance between grid vertices, length units, > 0");
+  s.check(m.spacing > 0.0, "spacing", "must be > 0" + got(m.spacing));
+  const double nx = grid_count(m.domain.x_max - m.domain.x_min, m.spacing);
+  const double ny = grid_count(m.domain.y_max - m.domain.y_min, m.spacing);
+  const std::string grid = "a grid of " + format_number(nx) + " x " + format_number(ny) + " vertices";
+  s.check(nx >= 2.0 && ny >= 2.0, "spacing",
+          format_number(m.spacing) + " is too large for the domain: it gives " + grid +
+              ", and at least 2 per axis are needed");
+  s.check(nx * ny <= 2147483648.0, "spacing",
+          format_number(m.spacing) + " is too small for the domain: it gives " + grid +
+              ", more than the 2^31 supported");
+
+  const double connectivity = s.number("connectivity", 16.0);
+  s.check(connectivity == 8.0 || connectivity == 16.0 || connectivity == 32.0, "connectivity",
+          "must be 8, 16 or 32" + got(connectivity));
+  m.connectivity = static_cast<int>(connectivity);
+
+  m.forbidden.clear();
+  if (s.has("forbidden")) {
+    const YAML::Node list = s.find("forbidden");
+    const std::string key = s.key("forbidden");
+    if (!list.IsSequence() && !list.IsNull())
+      r.fail(key, "must be a list of rectangles {x: [min, max], y: [min, max]} (got " +
+                      describe(list) + ")",
+             &list);
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      const std::string item_key = index_key(key, i);
+      const YAML::Node item = list[i];
+      r.check_keys(item, item_key, {"x", "y"}, "unknown key");
+      m.forbidden.push_back(read_rect(r, Section(r, item, item_key)));
+    }
+  }
+}
+
+void read_search(const Reader& r, const YAML::Node& root, MissionConfig& m) {
+  const Section s =
+      section(r, root, "search", {"algorithm", "dphi_max_deg", "zermelo_steps", "stop_at_goal"}, false);
+  m.search = SearchSettings{};
+  if (s.has("algorithm")) {
+    const YAML::Node n = s.find("algorithm");
+    const std::string text = r.text(n, s.key("algorithm"));
+    const auto a = parse_algorithm(text);
+    if (!a) {
+      std::vector<std::string> names;
+      for (Algorithm x : all_algorithms()) names.emplace_back(name(x));
+      r.fail(s.key("algorithm"), "unknown algorithm '" + text + "' (valid: " + join(names) + ")", &n);
+    }
+    m.search.algorithm = *a;
+  }
+  const double dphi_deg = s.number("dphi_max_deg", 30.0);
+  s.check(dphi_deg > 0.0 && dphi_deg <= 180.0, "dphi_max_deg",
+          "must be > 0 and <= 180 degrees" + got(dphi_deg));
+  m.search.dphi_max_rad = dphi_deg * kPi / 180.0;
+  m.search.zermelo_steps = s.integer("zermelo_steps", m.search.zermelo_steps, 1);
+  if (s.has("stop_at_goal")) m.search.stop_at_goal = r.boolean(s.find("stop_at_goal"), s.key("stop_at_goal"));
+}
+
+void read_cost(const Reader& r, const YAML::Node& root, MissionConfig& m) {
+  const Section s =
+      section(r, root, "cost", {"max_substep_length", "min_substeps", "min_ground_speed"}, false);
+  m.cost = CostSettings{};
+  m.cost.max_substep_length = s.number("max_substep_length", m.cost.max_substep_length);
+  s.check(m.cost.max_substep_length >= 0.0, "max_substep_length",
+          "must be >= 0 (0 means min_substeps per edge)" + got(m.cost.max_substep_length));
+  m.cost.min_substeps = s.integer("min_substeps", m.cost.min_substeps, 1);
+  m.cost.min_ground_speed = s.number("min_ground_speed", m.cost.min_ground_speed);
+  s.check(m.cost.min_ground_speed > 0.0, "min_ground_speed",
+          "must be > 0" + got(m.cost.min_ground_speed));
+}
+
+void read_robust(const Reader& r, const YAML::Node& root, MissionConfig& m) {
+  const Section s =
+      section(r, root, "robust", {"start_time_spacing_fraction", "max_extra_start_times"}, false);
+  m.robust = RobustSettings{};
+  m.robust.start_time_spacing_fraction =
+      s.number("start_time_spacing_fraction", m.robust.start_time_spacing_fraction);
+  s.check(m.robust.start_time_spacing_fraction >= 0.0, "start_time_spacing_fraction",
+          "must be >= 0 (0 disables additional start times)" +
+              got(m.robust.start_time_spacing_fraction));
+  m.robust.max_extra_start_times = s.integer("max_extra_start_times", m.robust.max_extra_start_times, 0);
+}
+
+Vec2 read_point(const Reader& r, const Section& s, const std::string& k, const MissionConfig& m) {
+  const YAML::Node n = s.require(k, "[x, y] in length units");
+  const auto p = r.numbers(n, s.key(k), 2, "[x, y]");
+  const Vec2 v(p[0], p[1]);
+  const std::string at = "[" + format_number(p[0]) + ", " + format_number(p[1]) + "]";
+  if (!m.domain.contains(v))
+    r.fail(s.key(k), at + " lies outside the domain (" + rect_text(m.domain) + ")", &n);
+  for (std::size_t i = 0; i < m.forbidden.size(); ++i)
+    if (m.forbidden[i].contains(v))
+      r.fail(s.key(k), at + " lies in the land rectangle graph.forbidden[" + std::to_string(i) + "] (" +
+                           rect_text(m.forbidden[i]) + ")",
+             &n);
+  return v;
+}
+
+void read_mission(const Reader& r, const YAML::Node& root, MissionConfig& m) {
+  const Section s = section(r, root, "mission", {"start", "goal", "departure_time"}, true);
+  m.start = read_point(r, s, "start", m);
+  m.goal = read_point(r, s, "goal", m);
+  m.departure_time = s.number("departure_time", 0.0);
+}
+
+void read_scan(const Reader& r, const YAML::Node& root, MissionConfig& m) {
+  const Section s = section(r, root, "scan", {"window", "steps", "refine_levels", "refine_steps"}, false);
+  m.scan = ScanSettings{};
+  if (s.has("window")) {
+    const auto w = read_range(r, s.find("window"), s.key("window"), true);
+    m.scan.window_begin = w.first;
+    m.scan.window_end = w.second;
+  }
+  m.scan.steps = s.integer("steps", m.scan.steps, 1);
+  s.check(m.scan.steps >= 2 || m.scan.window_end == m.scan.window_begin, "steps",
+          "must be >= 2 when scan.window has a positive width (got " + std::to_string(m.scan.steps) + ")");
+  m.scan.refine_levels = s.integer("refine_levels", m.scan.refine_levels, 0);
+  m.scan.refine_steps = s.integer("refine_steps", m.scan.refine_steps, 1);
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------------
+
+MissionConfig parse_mission_config(const std::string& yaml_text, const std::string& source_name) {
+  const Reader r(source_name);
+  std::vector<YAML::Node> documents;
+  try {
+    documents = YAML::LoadAll(yaml_text);
+  } catch (const YAML::Exception& e) {
+    std::string where;
+    if (!e.mark.is_null() && e.mark.line >= 0)
+      where = " at line " + std::to_string(e.mark.line + 1) + ", column " +
+              std::to_string(e.mark.column + 1);
+    throw ConfigError(source_name, "", "YAML syntax error" + where + ": " + e.msg);
+  }
+  if (documents.size() > 1)
+    throw ConfigError(source_name, "",
+                      "holds " + std::to_string(documents.size()) +
+                          " YAML documents (separated by ---); a mission is one document");
+  if (documents.empty() || documents[0].IsNull())
+    throw ConfigError(source_name, "",
+                      "is empty: a mission needs the sections field, vehicle, domain, graph and "
+                      "mission (`meander plan --example-config` prints an example)");
+  const YAML::Node& root = documents[0];
+  r.check_keys(root, "", kSections, "unknown section", "sections");
+
+  MissionConfig m;
+  m.source = source_name;
+  // Order matters: the uncertainty bounds are checked against the vehicle speed, the graph
+  // against the domain, and start and goal against the domain and the land.
+  read_field(r, root, m);
+  read_vehicle(r, root, m);
+  read_uncertainty(r, root, m);
+  read_domain(r, root, m);
+  m.field.bounds = m.domain;
+  read_graph(r, root, m);
+  read_search(r, root, m);
+  read_cost(r, root, m);
+  read_robust(r, root, m);
+  read_mission(r, root, m);
+  read_scan(r, root, m);
+  return m;
+}
+
+MissionConfig load_mission_config(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    throw ConfigError(path, "", "cannot read the configuration: it is a directory, not a file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    const int err = errno;
+    throw ConfigError(path, "",
+                      std::string("cannot read the configuration: ") +
+                          (err != 0 ? std::strerror(err) : "open failed"));
+  }
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) throw ConfigError(path, "", "cannot read the configuration: read error");
+  return parse_mission_config(text.str(), path);
+}
+
+const std::string& default_mission_yaml() {
+  static const std::string text =
+      "field:       { kind: meandering_jet, B0: 1.2, epsilon: 0.3, omega: 0.4, theta: 1.5707963, k: 0.84, c: 0.12 }\n"
+      "vehicle:     { speed: 0.5 }\n"
+      "uncertainty: { current: 0.05, speed: 0.05 }   # relative error variances; 0 means nominal\n"
+      "domain:      { x: [0, 10], y: [-4, 4] }\n"
+      "graph:       { spacing: 0.1, connectivity: 16 }\n"
+      "search:      { algorithm: RZA*TVE, dphi_max_deg: 30 }\n"
+      "mission:     { start: [1, -3], goal: [9, 3], departure_time: 0 }\n";
+  return text;
+}
+
+const std::string& example_config_yaml() {
+  static const std::string text = R"(# Meander mission configuration: `meander plan --config FILE`.
+# Every key is listed with its default; "required" keys have none (the values shown are the
+# embedded default mission's, on a coarser grid so that this example plans in well under a second).
+# Units are the planning frame's: dimensionless for the analytic fields. Unknown keys are errors.
+# docs/config.md is the full reference.
+
+field:                    # required: the ocean current
+  kind: meandering_jet    # required: meandering_jet | uniform | linear
+  B0: 1.2                 # mean meander amplitude (length units)
+  epsilon: 0.3            # amplitude of the oscillation of B (length units)
+  omega: 0.4              # angular frequency of the oscillation of B (rad per time unit)
+  theta: 1.5707963267948966  # phase of the oscillation of B (rad)
+  k: 0.84                 # wave number of the meander (rad per length unit)
+  c: 0.12                 # eastward phase speed of the meander (velocity units)
+  # kind: uniform takes   u, v (required, velocity units): c = (u, v) everywhere
+  # kind: linear takes    u0, v0, du_dx, du_dy, dv_dx, dv_dy (default 0) and origin: [x, y]
+  #                       (default [0, 0]): c(p) = (u0, v0) + A (p - origin) inside the domain
+
+vehicle:                  # required
+  speed: 0.5              # required: speed through water (velocity units), > 0
+
+uncertainty:              # optional: the robust algorithms' error bounds; all 0 = nominal
+  current: 0.0            # bound on both current components u and v, >= 0
+  current_u: 0.0          # bound on u (default: current), >= 0
+  current_v: 0.0          # bound on v (default: current), >= 0
+  speed: 0.0              # bound on the vehicle speed, >= 0 (relative: < 1)
+  current_mode: relative  # relative (fraction of |u|, |v|) | absolute (velocity units)
+  speed_mode: relative    # relative (fraction of speed) | absolute (velocity units, < speed)
+  interior_points: []     # extra parameter sets [s_u, s_v, s_speed], each in [-1, 1],
+                          # e.g. [[0, 0, 0]]; the 8 corners (+-1) are always used
+
+domain:                   # required: the planning rectangle (length units)
+  x: [0, 10]              # required: [x_min, x_max], x_max > x_min
+  y: [-4, 4]              # required: [y_min, y_max], y_max > y_min
+
+graph:                    # required: the search grid
+  spacing: 0.25           # required: vertex spacing (length units), > 0 (default mission: 0.1)
+  connectivity: 16        # neighbours per vertex: 8 | 16 | 32
+  forbidden: []           # land rectangles, e.g. [{x: [4, 5], y: [-1, 1]}]; grid cells whose
+                          # centre lies inside one are never crossed
+
+search:                   # optional
+  algorithm: RZA*TVE      # TVE A*TVE ZTVE ZA*TVE RTVE RA*TVE RZTVE RZA*TVE (any case)
+  dphi_max_deg: 30        # Zermelo cone half-width (degrees), 0 < d <= 180
+  zermelo_steps: 2        # RK2 steps of Zermelo's heading equation per edge, >= 1
+  # stop_at_goal: true    # absent: the algorithm's own rule (TVE/RTVE search the whole graph)
+
+cost:                     # optional: how each edge's travel time is integrated
+  max_substep_length: 0   # longest RK4 sub-step (length units), >= 0; 0: min_substeps per edge
+  min_substeps: 1         # fewest RK4 sub-steps per edge, >= 1
+  min_ground_speed: 1e-9  # ground speeds at or below this (velocity units, > 0) block an edge
+
+robust:                   # optional: extra start times inside a departure interval (eq. (5))
+  start_time_spacing_fraction: 0.25  # spacing as a fraction of the field's time scale, >= 0; 0: none
+  max_extra_start_times: 8           # cap on extra start times per robust edge, >= 0
+
+mission:                  # required
+  start: [1, -3]          # required: [x, y] inside the domain, not on land
+  goal: [9, 3]            # required: [x, y] inside the domain, not on land
+  departure_time: 0       # departure time (time units), finite
+
+scan:                     # optional: departure-time scan (`meander scan`)
+  window: [0, 0]          # [earliest, latest] departure (time units), latest >= earliest
+  steps: 9                # departures spread over the window, >= 1 (>= 2 for a wide window)
+  refine_levels: 2        # refinement rounds around the best departure, >= 0
+  refine_steps: 4         # new departures per refinement round, >= 1
+)";
+  return text;
+}
+
+// ---------------------------------------------------------------------------------------------
+
+std::shared_ptr<const CurrentField> make_field(const FieldConfig& f) {
+  switch (f.kind) {
+    case FieldConfig::Kind::meandering_jet:
+      return std::make_shared<MeanderingJet>(f.jet);
+    case FieldConfig::Kind::uniform:
+      return std::make_shared<UniformField>(f.velocity);
+    case FieldConfig::Kind::linear:
+      return std::make_shared<LinearField>(f.velocity, f.gradient, f.origin, f.bounds);
+  }
+  throw std::invalid_argument("make_field: unknown field kind");
+}
+
+PlanningProblem make_problem(const MissionConfig& m) {
+  PlanningProblem p;
+  p.field = make_field(m.field);
+  auto graph = std::make_shared<GridGraph>(m.domain, m.spacing, m.connectivity);
+  if (!m.forbidden.empty())
+    graph->mark_land([&](const Vec2& centre) {
+      return std::any_of(m.forbidden.begin(), m.forbidden.end(),
+                         [&](const Rect& land) { return land.contains(centre); });
+    });
+  p.graph = std::move(graph);
+  p.uncertainty = UncertaintyModel(m.errors, m.interior_points);
+  p.vehicle_speed = m.vehicle_speed;
+  p.cost = m.cost;
+  p.robust = m.robust;
+  p.search = m.search;
+  p.start = m.start;
+  p.goal = m.goal;
+  p.depart_time = m.departure_time;
+  return p;
+}
+
+}  // namespace meander

@@ -1,0 +1,12 @@
+# Pure planning core: C++17 and Eigen only. No CAF, netCDF, YAML, clocks or threads.
+add_library(meander_domain STATIC
+  fields.cpp
+  current_field.cpp
+  uncertainty.cpp
+  edge_cost.cpp
+  grid_graph.cpp
+  search.cpp
+  departure_scan.cpp
+)
+target_include_directories(meander_domain PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(meander_domain PUBLIC Eigen3::Eigen PRIVATE meander_options)

@@ -1,0 +1,63 @@
+#pragma once
+/// The interface every ocean-current model implements: analytic test functions, gridded forecasts.
+
+#include "geometry.hpp"
+
+#include <string>
+
+namespace meander {
+
+/// Outcome of one current-model evaluation. Anything but `ok` makes an edge through the point
+/// infeasible: a planner never extrapolates silently.
+enum class FieldStatus : unsigned char {
+  ok,             ///< velocity is valid
+  outside_space,  ///< the point lies outside the field's spatial coverage
+  outside_time,   ///< the time lies outside the field's temporal coverage
+  land,           ///< the point is land or missing data
+};
+
+/// Spatial velocity gradient in planning-frame units (1/time): du/dx, du/dy, dv/dx, dv/dy.
+struct FlowGradient {
+  double u_x = 0.0;
+  double u_y = 0.0;
+  double v_x = 0.0;
+  double v_y = 0.0;
+};
+
+/// A time-varying 2-D current field c(x, y, t) = (u, v).
+///
+/// Contract:
+/// - Units are the planning frame's: position in length units, time in time units, velocity in
+///   length per time (dimensionless for the benchmark, m and s for real missions).
+/// - Implementations are immutable after construction and every const member is safe to call
+///   from many threads at once.
+/// - `velocity` never throws; anything it cannot answer is a status.
+class CurrentField {
+ public:
+  virtual ~CurrentField() = default;
+
+  /// Velocity at (x, y) and time t, written to `out` only when the result is `ok`.
+  virtual FieldStatus velocity(double x, double y, double t, Vec2& out) const noexcept = 0;
+
+  /// Velocity and its spatial gradient. The default uses central differences with step
+  /// `gradient_step()` (five velocity evaluations); analytic fields override it.
+  /// `evaluations` is incremented by the number of current-model evaluations made.
+  virtual FieldStatus velocity_gradient(double x, double y, double t, Vec2& vel, FlowGradient& grad,
+                                        unsigned long long& evaluations) const noexcept;
+
+  /// An upper bound of |c| over the field's whole coverage (length per time). Used by the
+  /// admissible A* heuristic, so it must never be an underestimate.
+  virtual double max_speed() const noexcept = 0;
+
+  /// The time over which the field changes appreciably (time units; +inf when steady). Robust
+  /// costing spaces additional start times as a fraction of it (equation (5) of the paper).
+  virtual double time_scale() const noexcept = 0;
+
+  /// Finite-difference step used by the default gradient (length units).
+  virtual double gradient_step() const noexcept { return 1e-4; }
+
+  /// One-line human description for logs and reports.
+  virtual std::string describe() const = 0;
+};
+
+}  // namespace meander

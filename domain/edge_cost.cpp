@@ -1,0 +1,134 @@
+#include "edge_cost.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace meander {
+
+EdgeCostModel::EdgeCostModel(const CurrentField& field, double speed, CostSettings cost,
+                             RobustSettings robust)
+    : field_(&field), speed_(speed), cost_(cost), robust_(robust) {
+  if (!(std::isfinite(speed) && speed > 0.0))
+    throw std::invalid_argument("edge cost: vehicle speed must be finite and > 0");
+  if (cost_.min_substeps < 1) throw std::invalid_argument("edge cost: min_substeps must be >= 1");
+  if (!std::isfinite(cost_.max_substep_length))
+    throw std::invalid_argument("edge cost: max_substep_length must be finite");
+  if (!(std::isfinite(cost_.min_ground_speed) && cost_.min_ground_speed > 0.0))
+    throw std::invalid_argument("edge cost: min_ground_speed must be finite and > 0");
+  if (!std::isfinite(robust_.start_time_spacing_fraction))
+    throw std::invalid_argument("edge cost: start_time_spacing_fraction must be finite");
+  if (robust_.max_extra_start_times < 0)
+    throw std::invalid_argument("edge cost: max_extra_start_times must be >= 0");
+  if (!std::isfinite(cost_.max_substep_time_fraction))
+    throw std::invalid_argument("edge cost: max_substep_time_fraction must be finite");
+  const double ts = field.time_scale();
+  max_step_time_ = (cost_.max_substep_time_fraction > 0.0 && std::isfinite(ts) && ts > 0.0)
+                       ? cost_.max_substep_time_fraction * ts
+                       : kInfinity;
+  start_spacing_ = (robust_.start_time_spacing_fraction > 0.0 && std::isfinite(ts) && ts > 0.0)
+                       ? robust_.start_time_spacing_fraction * ts
+                       : kInfinity;
+}
+
+int EdgeCostModel::substeps(double length) const noexcept {
+  if (cost_.max_substep_length <= 0.0) return cost_.min_substeps;
+  const double n = std::ceil(length / cost_.max_substep_length - 1e-12);
+  return std::max(cost_.min_substeps, static_cast<int>(std::min(n, 1e6)));
+}
+
+int EdgeCostModel::extra_start_times(double width) const noexcept {
+  if (!(width > 0.0) || !std::isfinite(start_spacing_)) return 0;
+  const double n = std::ceil(width / start_spacing_) - 1.0;
+  if (n <= 0.0) return 0;
+  return static_cast<int>(std::min<double>(n, robust_.max_extra_start_times));
+}
+
+double EdgeCostModel::travel_time(const Vec2& a, const Vec2& b, double depart,
+                                  const Perturbation& q, CostCounters& counters) const noexcept {
+  ++counters.cfc;
+  const Vec2 d = b - a;
+  const double L = d.norm();
+  if (L == 0.0) return 0.0;
+  const Vec2 e = d / L;
+  const double V = q.speed(speed_);
+  const double V2 = V * V;
+  const double g_min = cost_.min_ground_speed;
+  const CurrentField& field = *field_;
+  std::uint64_t cmc = 0;
+
+  // dt/ds = 1 / g(s, t): slowness along the edge at arc length s and time t. False when the
+  // vehicle cannot hold the track there.
+  auto slowness = [&](double s, double t, double& out) noexcept {
+    ++cmc;
+    Vec2 c;
+    if (field.velocity(a.x() + s * e.x(), a.y() + s * e.y(), t, c) != FieldStatus::ok)
+      return false;
+    c = q.current(c);
+    const double cross_track = cross(e, c);
+    const double disc = V2 - cross_track * cross_track;
+    if (!(disc > 0.0)) return false;
+    const double g = c.dot(e) + std::sqrt(disc);
+    if (!(g > g_min)) return false;
+    out = 1.0 / g;
+    return true;
+  };
+
+  // One RK4 step over [s, s + h] from time t; false when infeasible anywhere in it.
+  auto rk4 = [&](double s, double h, double t, double& t_out) noexcept {
+    double k1, k2, k3, k4;
+    if (!(slowness(s, t, k1) && slowness(s + 0.5 * h, t + 0.5 * h * k1, k2) &&
+          slowness(s + 0.5 * h, t + 0.5 * h * k2, k3) && slowness(s + h, t + h * k3, k4)))
+      return false;
+    t_out = t + h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+    return true;
+  };
+  const double dt_max = max_step_time_;
+  // A step that spans more than dt_max of field time is redone as two halves (depth <= 8).
+  auto advance = [&](auto& self, double s, double h, double& t, int depth) noexcept -> bool {
+    double t1;
+    if (!rk4(s, h, t, t1)) return false;
+    if (t1 - t <= dt_max || depth >= 8) {
+      t = t1;
+      return true;
+    }
+    return self(self, s, 0.5 * h, t, depth + 1) && self(self, s + 0.5 * h, 0.5 * h, t, depth + 1);
+  };
+
+  const int n = substeps(L);
+  const double h = L / n;
+  double t = depart;
+  bool ok = true;
+  for (int i = 0; i < n && ok; ++i) ok = advance(advance, i * h, h, t, 0);
+  counters.cmc += cmc;
+  return ok ? t - depart : kInfinity;
+}
+
+Interval EdgeCostModel::robust_arrival(const Vec2& a, const Vec2& b, const Interval& depart,
+                                       const UncertaintyModel& model,
+                                       CostCounters& counters) const noexcept {
+  ++counters.rcfc;
+  const auto& sets = model.sets();
+  Interval out{kInfinity, -kInfinity};
+  auto run = [&](double t0) noexcept {
+    for (const auto& q : sets) {
+      const double tt = travel_time(a, b, t0, q, counters);
+      if (!(tt < kInfinity)) return false;
+      out.lo = std::min(out.lo, t0 + tt);
+      out.hi = std::max(out.hi, t0 + tt);
+    }
+    return true;
+  };
+  if (!(depart.lo < kInfinity && depart.hi < kInfinity)) return {};
+  const double width = depart.hi - depart.lo;
+  if (!run(depart.lo)) return {};
+  if (width > 0.0) {
+    const int n = extra_start_times(width);
+    for (int i = 1; i <= n; ++i)
+      if (!run(depart.lo + width * i / (n + 1))) return {};
+    if (!run(depart.hi)) return {};
+  }
+  return out;
+}
+
+}  // namespace meander

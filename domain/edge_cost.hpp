@@ -1,0 +1,117 @@
+#pragma once
+/// Edge costs: the weight function wfunc (travel time along one straight edge for one parameter
+/// set) and the robust cost ufunc (arrival interval over all parameter sets and start times,
+/// equations (4) and (5)).
+
+#include "current_field.hpp"
+#include "uncertainty.hpp"
+
+#include <cstdint>
+#include <limits>
+
+namespace meander {
+
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
+
+/// Work counters, named as in the paper's Table III.
+struct CostCounters {
+  std::uint64_t rcfc = 0;      ///< robust cost-function calls (ufunc); one per costed edge
+  std::uint64_t cfc = 0;       ///< cost-function calls (wfunc)
+  std::uint64_t cmc = 0;       ///< current-model calls (velocity or velocity+gradient evaluations)
+  std::uint64_t expanded = 0;  ///< vertices expanded by a search
+
+  CostCounters& operator+=(const CostCounters& o) noexcept {
+    rcfc += o.rcfc;
+    cfc += o.cfc;
+    cmc += o.cmc;
+    expanded += o.expanded;
+    return *this;
+  }
+};
+
+/// Closed time interval [lo, hi] (time units). lo == hi for nominal quantities.
+struct Interval {
+  double lo = kInfinity;
+  double hi = kInfinity;
+  bool finite() const noexcept { return lo < kInfinity && hi < kInfinity; }
+  double width() const noexcept { return hi - lo; }
+};
+
+/// How wfunc integrates an edge.
+struct CostSettings {
+  /// Longest sub-step along the edge (length units). An edge of length L is integrated with
+  /// max(min_substeps, ceil(L / max_substep_length)) classical Runge-Kutta (RK4) steps of
+  /// dt/ds = 1 / g(s, t). <= 0 means "use min_substeps only".
+  double max_substep_length = 0.0;
+  /// Fewest RK4 sub-steps per edge (>= 1). Each sub-step costs 4 current-model calls: every
+  /// stage samples the field at a new (position, time).
+  int min_substeps = 1;
+  /// Longest time one sub-step may span, as a fraction of the field's time_scale(). A sub-step
+  /// whose travel time exceeds it is split in halves (up to 8 times), so slow edges through a
+  /// changing field are integrated as finely as fast ones. <= 0 disables the limit.
+  double max_substep_time_fraction = 0.1;
+  /// An along-track ground speed at or below this (velocity units, > 0) makes the edge
+  /// infeasible: the vehicle could not make way along it.
+  double min_ground_speed = 1e-9;
+};
+
+/// How ufunc adds start times inside a departure interval [d-, d+] (equation (5)).
+struct RobustSettings {
+  /// Spacing of additional start times as a fraction of the field's time_scale(). An interval of
+  /// width W gets n = min(max_extra_start_times, ceil(W / spacing) - 1) evenly spaced interior
+  /// start times besides d- and d+. <= 0 disables additional start times (equation (4)).
+  double start_time_spacing_fraction = 0.25;
+  /// Cap on additional interior start times per robust edge costing.
+  int max_extra_start_times = 8;
+};
+
+/// Costs straight edges through one current field for a vehicle of given nominal speed.
+///
+/// Thread-safety: const members are safe to call concurrently (the field is immutable and the
+/// counters are the caller's).
+class EdgeCostModel {
+ public:
+  /// `field` must outlive the model. Throws std::invalid_argument for a non-positive or
+  /// non-finite speed or invalid settings.
+  EdgeCostModel(const CurrentField& field, double speed, CostSettings cost = {},
+                RobustSettings robust = {});
+  /// A temporary field would dangle.
+  EdgeCostModel(const CurrentField&& field, double speed, CostSettings cost = {},
+                RobustSettings robust = {}) = delete;
+
+  /// wfunc: travel time (time units) along the straight edge a -> b leaving a at `depart`, for
+  /// parameter set `q`, with the heading chosen at every instant so that the ground track stays
+  /// on the edge: ground speed g = c.e + sqrt(V^2 - (c x e)^2). Returns +inf when the edge is
+  /// infeasible anywhere (|c x e| >= V, g <= min_ground_speed, or a field status other than ok).
+  /// Adds 1 to cfc and the current-model evaluations to cmc.
+  double travel_time(const Vec2& a, const Vec2& b, double depart, const Perturbation& q,
+                     CostCounters& counters) const noexcept;
+
+  /// ufunc: the interval of arrival times at b over every parameter set of `model` and every
+  /// start time in {d-, interior start times, d+} of `depart`. An edge infeasible for any set or
+  /// start time returns {+inf, +inf}: a robust route must be passable in every case.
+  /// When depart.lo == depart.hi a single start time is used. Adds 1 to rcfc.
+  Interval robust_arrival(const Vec2& a, const Vec2& b, const Interval& depart,
+                          const UncertaintyModel& model, CostCounters& counters) const noexcept;
+
+  /// Number of interior start times ufunc uses for a departure interval of this width.
+  int extra_start_times(double width) const noexcept;
+
+  /// Number of RK4 sub-steps used for an edge of this length.
+  int substeps(double length) const noexcept;
+
+  const CurrentField& field() const noexcept { return *field_; }
+  double speed() const noexcept { return speed_; }
+  const CostSettings& cost_settings() const noexcept { return cost_; }
+  const RobustSettings& robust_settings() const noexcept { return robust_; }
+
+ private:
+  const CurrentField* field_;
+  double speed_;
+  CostSettings cost_;
+  RobustSettings robust_;
+  double start_spacing_;  // absolute spacing of extra start times (time units), +inf if none
+  double max_step_time_;  // absolute sub-step time limit (time units), +inf if none
+};
+
+}  // namespace meander

@@ -1,0 +1,344 @@
+#include "search.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+namespace meander {
+
+namespace {
+
+struct AlgoInfo {
+  Algorithm a;
+  const char* name;
+  const char* snake;
+  AlgorithmTraits t;
+};
+
+constexpr AlgoInfo kAlgos[] = {
+    {Algorithm::tve, "TVE", "tve", {false, false, false, false}},
+    {Algorithm::astar_tve, "A*TVE", "astar_tve", {false, true, false, true}},
+    {Algorithm::ztve, "ZTVE", "ztve", {false, false, true, true}},
+    {Algorithm::zastar_tve, "ZA*TVE", "zastar_tve", {false, true, true, true}},
+    {Algorithm::rtve, "RTVE", "rtve", {true, false, false, false}},
+    {Algorithm::rastar_tve, "RA*TVE", "rastar_tve", {true, true, false, true}},
+    {Algorithm::rztve, "RZTVE", "rztve", {true, false, true, true}},
+    {Algorithm::rzastar_tve, "RZA*TVE", "rzastar_tve", {true, true, true, true}},
+};
+
+const AlgoInfo& info(Algorithm a) noexcept { return kAlgos[static_cast<int>(a)]; }
+
+std::string lower(std::string_view s) {
+  std::string o(s);
+  for (char& c : o) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return o;
+}
+
+std::string fmt_point(const Vec2& p) {
+  std::ostringstream o;
+  o << "(" << p.x() << ", " << p.y() << ")";
+  return o.str();
+}
+
+}  // namespace
+
+AlgorithmTraits traits(Algorithm a) noexcept { return info(a).t; }
+const char* name(Algorithm a) noexcept { return info(a).name; }
+
+std::optional<Algorithm> parse_algorithm(std::string_view text) noexcept {
+  const std::string t = lower(text);
+  for (const auto& i : kAlgos)
+    if (t == lower(i.name) || t == i.snake) return i.a;
+  return std::nullopt;
+}
+
+const std::array<Algorithm, 8>& all_algorithms() noexcept {
+  static const std::array<Algorithm, 8> all = {
+      Algorithm::tve,  Algorithm::astar_tve,  Algorithm::ztve,  Algorithm::zastar_tve,
+      Algorithm::rtve, Algorithm::rastar_tve, Algorithm::rztve, Algorithm::rzastar_tve};
+  return all;
+}
+
+const char* to_string(SearchStatus s) noexcept {
+  switch (s) {
+    case SearchStatus::running: return "running";
+    case SearchStatus::found: return "found";
+    case SearchStatus::no_route: return "no_route";
+    case SearchStatus::cancelled: return "cancelled";
+    case SearchStatus::invalid_start: return "invalid_start";
+    case SearchStatus::invalid_goal: return "invalid_goal";
+  }
+  return "unknown";
+}
+
+std::optional<double> track_keeping_heading(const Vec2& e, const Vec2& c, double speed) noexcept {
+  const Vec2 n{-e.y(), e.x()};
+  const double s = -c.dot(n) / speed;
+  if (!(std::abs(s) < 1.0)) return std::nullopt;
+  const Vec2 h = std::sqrt(1.0 - s * s) * e + s * n;
+  return std::atan2(h.y(), h.x());
+}
+
+void cost_expansion(const EdgeCostModel& model, const UncertaintyModel& uncertainty,
+                    const Expansion& x, std::size_t begin, std::size_t end, Interval* arrivals,
+                    CostCounters& counters) noexcept {
+  for (std::size_t i = begin; i < end; ++i)
+    arrivals[i] = model.robust_arrival(x.from_position, x.edges[i].to_position, x.depart,
+                                       uncertainty, counters);
+}
+
+namespace {
+
+const CurrentField& checked_field(const PlanningProblem& p) {
+  if (!p.field) throw std::invalid_argument("search: problem has no current field");
+  if (!p.graph) throw std::invalid_argument("search: problem has no graph");
+  return *p.field;
+}
+
+}  // namespace
+
+Search::Search(PlanningProblem problem)
+    : problem_(std::move(problem)),
+      traits_(traits(problem_.search.algorithm)),
+      stop_at_goal_(problem_.search.stop_at_goal.value_or(traits_.stop_at_goal)),
+      uncertainty_(traits_.robust ? problem_.uncertainty : UncertaintyModel()),
+      cost_(checked_field(problem_), problem_.vehicle_speed, problem_.cost, problem_.robust) {
+  const auto& s = problem_.search;
+  if (!(std::isfinite(s.dphi_max_rad) && s.dphi_max_rad > 0.0 && s.dphi_max_rad <= kPi))
+    throw std::invalid_argument("search: dphi_max must lie in (0, 180] degrees");
+  if (s.zermelo_steps < 1) throw std::invalid_argument("search: zermelo_steps must be >= 1");
+  if (!std::isfinite(problem_.depart_time))
+    throw std::invalid_argument("search: departure time must be finite");
+
+  const GridGraph& g = *problem_.graph;
+  const auto start = g.nearest_vertex(problem_.start);
+  const auto goal = g.nearest_vertex(problem_.goal);
+  if (!start) {
+    status_ = SearchStatus::invalid_start;
+    message_ = "start " + fmt_point(problem_.start) + " lies outside the planning domain";
+    return;
+  }
+  if (g.vertex_in_land(*start)) {
+    status_ = SearchStatus::invalid_start;
+    message_ = "start " + fmt_point(problem_.start) + " lies on land";
+    return;
+  }
+  if (!goal) {
+    status_ = SearchStatus::invalid_goal;
+    message_ = "goal " + fmt_point(problem_.goal) + " lies outside the planning domain";
+    return;
+  }
+  if (g.vertex_in_land(*goal)) {
+    status_ = SearchStatus::invalid_goal;
+    message_ = "goal " + fmt_point(problem_.goal) + " lies on land";
+    return;
+  }
+  start_ = *start;
+  goal_ = *goal;
+  if (traits_.astar)
+    h_scale_ = 1.0 / (uncertainty_.max_speed(problem_.vehicle_speed) +
+                      uncertainty_.max_current(problem_.field->max_speed()));
+
+  const std::size_t n = g.vertex_count();
+  d_lo_.assign(n, kInfinity);
+  d_hi_.assign(n, kInfinity);
+  key_.assign(n, kInfinity);
+  parent_.assign(n, kNoVertex);
+  d_lo_[start_] = d_hi_[start_] = problem_.depart_time;
+  key_[start_] = problem_.depart_time + heuristic(start_);
+  queue_.push({key_[start_], start_});
+}
+
+double Search::heuristic(VertexId v) const noexcept {
+  if (h_scale_ == 0.0) return 0.0;
+  const GridGraph& g = *problem_.graph;
+  return (g.position(v) - g.position(goal_)).norm() * h_scale_;
+}
+
+void Search::predicted_directions(VertexId u, std::vector<double>& dirs) {
+  dirs.clear();
+  const VertexId p = parent_[u];
+  if (p == kNoVertex) return;
+  const GridGraph& g = *problem_.graph;
+  const CurrentField& field = *problem_.field;
+  const Vec2 a = g.position(p), b = g.position(u);
+  const Vec2 e = (b - a).normalized();
+  const int n = problem_.search.zermelo_steps;
+  const auto& sets = uncertainty_.sets();
+  const double V = problem_.vehicle_speed;
+
+  // The nominal field is sampled once per node (position moving linearly in time along the
+  // edge) and shared by every parameter set; Heun's method then only needs node values.
+  struct Node {
+    Vec2 c;
+    FlowGradient grad;
+  };
+  Node nodes[64];
+  const int m = std::min(n, 63);
+  unsigned long long evals = 0;
+  auto run_end = [&](double t0, double t1) {
+    for (int k = 0; k <= m; ++k) {
+      const double f = double(k) / m;
+      const Vec2 x = a + f * (b - a);
+      if (field.velocity_gradient(x.x(), x.y(), t0 + f * (t1 - t0), nodes[k].c, nodes[k].grad,
+                                  evals) != FieldStatus::ok)
+        return;
+    }
+    const double dt = (t1 - t0) / m;
+    for (const auto& q : sets) {
+      const double Vq = q.speed(V);
+      const auto theta0 = track_keeping_heading(e, q.current(nodes[0].c), Vq);
+      if (!theta0) continue;
+      auto grad_q = [&](const Node& nd) {
+        const double fu = 1.0 + q.a_u * (nd.c.x() >= 0.0 ? 1.0 : -1.0);
+        const double fv = 1.0 + q.a_v * (nd.c.y() >= 0.0 ? 1.0 : -1.0);
+        return FlowGradient{nd.grad.u_x * fu, nd.grad.u_y * fu, nd.grad.v_x * fv,
+                            nd.grad.v_y * fv};
+      };
+      double th = *theta0;
+      FlowGradient gk = grad_q(nodes[0]);
+      for (int k = 0; k < m; ++k) {
+        const FlowGradient gk1 = grad_q(nodes[k + 1]);
+        const double r0 = zermelo_heading_rate(th, gk);
+        const double pred = th + dt * r0;
+        th += 0.5 * dt * (r0 + zermelo_heading_rate(pred, gk1));
+        gk = gk1;
+      }
+      const Vec2 ground = Vq * Vec2{std::cos(th), std::sin(th)} + q.current(nodes[m].c);
+      dirs.push_back(std::atan2(ground.y(), ground.x()));
+    }
+  };
+  run_end(d_lo_[p], d_lo_[u]);
+  if (d_hi_[p] != d_lo_[p] || d_hi_[u] != d_lo_[u]) run_end(d_hi_[p], d_hi_[u]);
+  counters_.cmc += evals;
+}
+
+bool Search::next_expansion(Expansion& out) {
+  if (status_ != SearchStatus::running) return false;
+  if (expansion_open_) throw std::logic_error("search: next_expansion before complete_expansion");
+  const GridGraph& g = *problem_.graph;
+  while (!queue_.empty()) {
+    const QueueEntry top = queue_.top();
+    queue_.pop();
+    if (top.key != key_[top.v]) continue;  // superseded by a later decrease-key
+    const VertexId u = top.v;
+    key_[u] = kInfinity;  // BLACK
+    if (stop_at_goal_ && u == goal_) {
+      finish(SearchStatus::found);
+      return false;
+    }
+    ++counters_.expanded;
+    const bool prune = traits_.zermelo && u != start_;
+    if (prune) predicted_directions(u, dirs_);
+    out.from = u;
+    out.from_position = g.position(u);
+    out.depart = {d_lo_[u], d_hi_[u]};
+    out.edges.clear();
+    const auto& offs = g.offsets();
+    for (int k = 0; k < static_cast<int>(offs.size()); ++k) {
+      const VertexId v = g.neighbour(u, k);
+      if (v == kNoVertex || !(d_hi_[u] < d_hi_[v])) continue;
+      if (prune && !dirs_.empty()) {
+        const double phi = offs[k].angle_rad;
+        const double lim = problem_.search.dphi_max_rad;
+        if (std::none_of(dirs_.begin(), dirs_.end(), [&](double d) {
+              return std::abs(wrap_angle_rad(d - phi)) < lim;
+            }))
+          continue;
+      }
+      out.edges.push_back({v, g.position(v)});
+    }
+    expansion_open_ = true;
+    return true;
+  }
+  if (d_hi_[goal_] < kInfinity) {
+    finish(SearchStatus::found);
+  } else {
+    finish(SearchStatus::no_route);
+    message_ = "no route from " + fmt_point(problem_.start) + " to " + fmt_point(problem_.goal);
+    message_ += traits_.robust && !uncertainty_.is_nominal()
+                    ? " that is passable for every parameter set of the uncertainty box"
+                    : "";
+    if (traits_.zermelo) message_ += " within the Zermelo direction cone";
+  }
+  return false;
+}
+
+void Search::complete_expansion(const Expansion& x, const Interval* arrivals,
+                                const CostCounters& work) {
+  if (!expansion_open_) throw std::logic_error("search: complete_expansion without expansion");
+  expansion_open_ = false;
+  counters_ += work;
+  for (std::size_t i = 0; i < x.edges.size(); ++i) {
+    const VertexId v = x.edges[i].to;
+    const Interval& a = arrivals[i];
+    if (a.hi < d_hi_[v]) {
+      d_lo_[v] = a.lo;
+      d_hi_[v] = a.hi;
+      parent_[v] = x.from;
+      key_[v] = a.hi + heuristic(v);
+      queue_.push({key_[v], v});  // GRAY: insert, or decrease-key by superseding
+    }
+  }
+}
+
+SearchStatus Search::step(std::size_t max_expansions, const CancelChecker& cancel) {
+  std::size_t done = 0;
+  while (status_ == SearchStatus::running && (max_expansions == 0 || done < max_expansions)) {
+    if (cancel && cancel()) {
+      cancel_search();
+      break;
+    }
+    if (!next_expansion(scratch_)) break;
+    scratch_arrivals_.resize(scratch_.edges.size());
+    CostCounters work;
+    cost_expansion(cost_, uncertainty_, scratch_, 0, scratch_.edges.size(),
+                   scratch_arrivals_.data(), work);
+    complete_expansion(scratch_, scratch_arrivals_.data(), work);
+    ++done;
+  }
+  return status_;
+}
+
+void Search::cancel_search() noexcept {
+  if (status_ == SearchStatus::running) {
+    status_ = SearchStatus::cancelled;
+    message_ = "search cancelled";
+    expansion_open_ = false;
+  }
+}
+
+Interval Search::label(VertexId v) const noexcept {
+  if (v >= d_lo_.size()) return {};
+  return {d_lo_[v], d_hi_[v]};
+}
+
+SearchResult Search::result() const {
+  SearchResult r;
+  r.status = status_;
+  r.algorithm = problem_.search.algorithm;
+  r.depart_time = problem_.depart_time;
+  r.counters = counters_;
+  r.message = message_;
+  if (status_ != SearchStatus::found) return r;
+  const GridGraph& g = *problem_.graph;
+  r.arrival = {d_lo_[goal_], d_hi_[goal_]};
+  for (VertexId v = goal_; v != kNoVertex; v = parent_[v]) {
+    r.path.push_back({g.position(v), v, {d_lo_[v], d_hi_[v]}});
+    if (r.path.size() > g.vertex_count()) throw std::logic_error("search: parent cycle");
+  }
+  std::reverse(r.path.begin(), r.path.end());
+  return r;
+}
+
+SearchResult run_search(const PlanningProblem& problem, const CancelChecker& cancel,
+                        std::size_t slice_expansions) {
+  Search s(problem);
+  while (s.step(slice_expansions, cancel) == SearchStatus::running) {
+  }
+  return s.result();
+}
+
+}  // namespace meander

@@ -1,0 +1,199 @@
+#pragma once
+/// The time-varying graph searches of Eichhorn & Kremer: TVE, A*TVE, ZTVE, ZA*TVE and their
+/// robust forms RTVE, RA*TVE, RZTVE, RZA*TVE (Tables I and II). docs/algorithms.md says exactly
+/// how each step of the paper is read.
+
+#include "current_field.hpp"
+#include "edge_cost.hpp"
+#include "grid_graph.hpp"
+#include "uncertainty.hpp"
+
+#include <array>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <queue>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace meander {
+
+enum class Algorithm : unsigned char {
+  tve, astar_tve, ztve, zastar_tve, rtve, rastar_tve, rztve, rzastar_tve,
+};
+
+struct AlgorithmTraits {
+  bool robust;        ///< vertices carry [d-, d+] from ufunc over all parameter sets
+  bool astar;         ///< priority f = d(+) + h with an admissible heuristic
+  bool zermelo;       ///< successor edges pruned to +-dphi_max of the Zermelo-predicted track
+  bool stop_at_goal;  ///< default: stop when the goal is extracted (Table II); TVE/RTVE of
+                      ///< Table I run until the queue is empty
+};
+
+AlgorithmTraits traits(Algorithm a) noexcept;
+/// The paper's name, e.g. "RZA*TVE".
+const char* name(Algorithm a) noexcept;
+/// Accepts the paper's names in any case ("rza*tve") and "rzastar_tve"-style spellings.
+std::optional<Algorithm> parse_algorithm(std::string_view text) noexcept;
+const std::array<Algorithm, 8>& all_algorithms() noexcept;
+
+/// Outcome of a search. Everything but `running` is final.
+enum class SearchStatus : unsigned char {
+  running, found, no_route, cancelled, invalid_start, invalid_goal,
+};
+const char* to_string(SearchStatus s) noexcept;
+
+struct SearchSettings {
+  Algorithm algorithm = Algorithm::rzastar_tve;
+  /// Half-width of the cone of successor edges kept around a predicted track direction (rad).
+  double dphi_max_rad = 30.0 * kPi / 180.0;
+  /// RK2 steps of Zermelo's heading equation along the incoming edge (>= 1).
+  int zermelo_steps = 2;
+  /// Overrides the algorithm's default goal test when set.
+  std::optional<bool> stop_at_goal;
+};
+
+/// Everything a search needs. Positions are in the planning frame, times in field time units.
+struct PlanningProblem {
+  std::shared_ptr<const CurrentField> field;
+  std::shared_ptr<const GridGraph> graph;
+  double vehicle_speed = 0.0;       ///< nominal speed through water (velocity units, > 0)
+  UncertaintyModel uncertainty;     ///< used by robust algorithms; nominal ones ignore it
+  CostSettings cost;
+  RobustSettings robust;
+  SearchSettings search;
+  Vec2 start{0.0, 0.0};
+  Vec2 goal{0.0, 0.0};
+  double depart_time = 0.0;
+};
+
+struct Waypoint {
+  Vec2 position;
+  VertexId vertex = kNoVertex;
+  Interval arrival;  ///< [t-, t+]; t- == t+ for nominal algorithms
+};
+
+struct SearchResult {
+  SearchStatus status = SearchStatus::running;
+  Algorithm algorithm = Algorithm::tve;
+  double depart_time = 0.0;
+  Interval arrival;              ///< at the goal; infinite unless found
+  std::vector<Waypoint> path;    ///< start vertex first, goal vertex last; empty unless found
+  CostCounters counters;
+  std::string message;           ///< why, for invalid_start / invalid_goal / no_route
+};
+
+/// Polled between expansions; returning true cancels the search (status `cancelled`).
+using CancelChecker = std::function<bool()>;
+
+/// The successor edges of one expansion that need costing: the unit of parallel work.
+struct Expansion {
+  struct Edge {
+    VertexId to;
+    Vec2 to_position;
+  };
+  VertexId from = kNoVertex;
+  Vec2 from_position{0.0, 0.0};
+  Interval depart;  ///< [d-[from], d+[from]]
+  std::vector<Edge> edges;
+};
+
+/// Costs edges [begin, end) of `x` into arrivals[begin..end): a pure function of its arguments,
+/// safe to run for disjoint ranges on several threads at once.
+void cost_expansion(const EdgeCostModel& model, const UncertaintyModel& uncertainty,
+                    const Expansion& x, std::size_t begin, std::size_t end, Interval* arrivals,
+                    CostCounters& counters) noexcept;
+
+/// One search over one problem, resumable in bounded slices.
+///
+/// Synchronous use: `step(n)` until the status is final, then `result()`. Parallel use (the
+/// actor runtime): `next_expansion()` hands out the edges of one expansion, the caller costs
+/// them (for instance with `cost_expansion` on several workers) and passes the arrivals to
+/// `complete_expansion()`. Both ways give the same result, however the work is sliced.
+///
+/// Not thread-safe: one owner drives it. The problem's field and graph are shared immutably.
+class Search {
+ public:
+  /// Throws std::invalid_argument when the problem is malformed (null field or graph,
+  /// non-positive speed, bad settings). A start or goal off the grid or in land is not an
+  /// exception but the status invalid_start / invalid_goal.
+  explicit Search(PlanningProblem problem);
+
+  SearchStatus status() const noexcept { return status_; }
+
+  /// Runs at most `max_expansions` expansions (0: no limit), polling `cancel` before each.
+  SearchStatus step(std::size_t max_expansions, const CancelChecker& cancel = {});
+
+  /// Pops the next vertex to expand and fills `out` with its successor edges (possibly none).
+  /// Returns false when the search has ended instead (status() says how). Must be followed by
+  /// complete_expansion() before the next call.
+  bool next_expansion(Expansion& out);
+  /// Relaxes the edges of `x` with their costed arrivals (same order as x.edges).
+  void complete_expansion(const Expansion& x, const Interval* arrivals, const CostCounters& work);
+
+  /// Ends the search with status `cancelled` (no-op once final).
+  void cancel_search() noexcept;
+
+  /// The result so far; the path is filled once status is `found`.
+  SearchResult result() const;
+
+  /// Arrival label of a vertex ({inf, inf} when unreached). For full searches this is the
+  /// earliest-arrival map from the start.
+  Interval label(VertexId v) const noexcept;
+
+  const PlanningProblem& problem() const noexcept { return problem_; }
+  const EdgeCostModel& cost_model() const noexcept { return cost_; }
+  const UncertaintyModel& uncertainty() const noexcept { return uncertainty_; }
+  const CostCounters& counters() const noexcept { return counters_; }
+
+ private:
+  struct QueueEntry {
+    double key;
+    VertexId v;
+    bool operator>(const QueueEntry& o) const noexcept {
+      return key > o.key || (key == o.key && v > o.v);
+    }
+  };
+  double heuristic(VertexId v) const noexcept;
+  void predicted_directions(VertexId u, std::vector<double>& dirs);
+  void finish(SearchStatus s) noexcept { status_ = s; }
+
+  PlanningProblem problem_;
+  AlgorithmTraits traits_;
+  bool stop_at_goal_;
+  UncertaintyModel uncertainty_;
+  EdgeCostModel cost_;
+  SearchStatus status_ = SearchStatus::running;
+  std::string message_;
+  VertexId start_ = kNoVertex;
+  VertexId goal_ = kNoVertex;
+  double h_scale_ = 0.0;  // 1 / (max vehicle speed + max current), time per length
+
+  std::vector<double> d_lo_, d_hi_;  // [d-, d+] per vertex
+  std::vector<double> key_;          // current queue key per vertex (inf when not queued)
+  std::vector<VertexId> parent_;
+  std::priority_queue<QueueEntry, std::vector<QueueEntry>, std::greater<QueueEntry>> queue_;
+  CostCounters counters_;
+  bool expansion_open_ = false;
+  std::vector<double> dirs_;  // scratch
+  Expansion scratch_;
+  std::vector<Interval> scratch_arrivals_;
+};
+
+/// Runs a search to completion in slices of `slice_expansions` (0: one slice).
+SearchResult run_search(const PlanningProblem& problem, const CancelChecker& cancel = {},
+                        std::size_t slice_expansions = 0);
+
+/// Zermelo's navigation equation for the heading theta (rad) of a vehicle in current gradient g:
+/// dtheta/dt = sin^2 th v_x + sin th cos th (u_x - v_y) - cos^2 th u_y.
+inline double zermelo_heading_rate(double theta, const FlowGradient& g) noexcept {
+  const double s = std::sin(theta), c = std::cos(theta);
+  return s * s * g.v_x + s * c * (g.u_x - g.v_y) - c * c * g.u_y;
+}
+
+/// The heading (rad) that keeps the ground track on unit direction `e` in current `c` at speed
+/// `speed`; nullopt when the cross current is at least the speed.
+std::optional<double> track_keeping_heading(const Vec2& e, const Vec2& c, double speed) noexcept;
+
+}  // namespace meander

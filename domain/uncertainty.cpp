@@ -1,0 +1,106 @@
+#include "uncertainty.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+namespace meander {
+
+namespace {
+
+void check_bound(double v, const char* what) {
+  if (!(std::isfinite(v) && v >= 0.0))
+    throw std::invalid_argument(std::string("uncertainty: ") + what +
+                                " must be a finite number >= 0");
+}
+
+Perturbation to_perturbation(const ErrorBounds& b, const ParameterPoint& q) {
+  Perturbation p;
+  if (b.current_mode == ErrorMode::relative) {
+    p.a_u = q.s_u * b.current_u;
+    p.a_v = q.s_v * b.current_v;
+  } else {
+    p.b_u = q.s_u * b.current_u;
+    p.b_v = q.s_v * b.current_v;
+  }
+  if (b.speed_mode == ErrorMode::relative)
+    p.speed_factor = 1.0 + q.s_speed * b.speed;
+  else
+    p.speed_offset = q.s_speed * b.speed;
+  // Normalise signed zeros so that equal perturbations compare equal.
+  for (double* v : {&p.a_u, &p.b_u, &p.a_v, &p.b_v, &p.speed_offset})
+    if (*v == 0.0) *v = 0.0;
+  return p;
+}
+
+bool same(const Perturbation& a, const Perturbation& b) {
+  return a.a_u == b.a_u && a.b_u == b.b_u && a.a_v == b.a_v && a.b_v == b.b_v &&
+         a.speed_factor == b.speed_factor && a.speed_offset == b.speed_offset;
+}
+
+}  // namespace
+
+UncertaintyModel::UncertaintyModel() : sets_{Perturbation{}} {}
+
+UncertaintyModel::UncertaintyModel(const ErrorBounds& bounds,
+                                   const std::vector<ParameterPoint>& interior_points)
+    : bounds_(bounds) {
+  check_bound(bounds.current_u, "current_u");
+  check_bound(bounds.current_v, "current_v");
+  check_bound(bounds.speed, "speed");
+  if (bounds.speed_mode == ErrorMode::relative && bounds.speed >= 1.0)
+    throw std::invalid_argument("uncertainty: a relative speed bound must be < 1");
+  std::vector<ParameterPoint> points;
+  // Corner order: s_u, s_v, s_speed each -1 then +1 (the paper's q_v[0..7]).
+  for (double su : {-1.0, 1.0})
+    for (double sv : {-1.0, 1.0})
+      for (double ss : {-1.0, 1.0}) points.push_back({su, sv, ss});
+  for (const auto& q : interior_points) {
+    for (double v : {q.s_u, q.s_v, q.s_speed})
+      if (!(std::isfinite(v) && v >= -1.0 && v <= 1.0))
+        throw std::invalid_argument(
+            "uncertainty: interior point components must lie in [-1, 1]");
+    points.push_back(q);
+  }
+  for (const auto& q : points) {
+    const Perturbation p = to_perturbation(bounds, q);
+    if (std::none_of(sets_.begin(), sets_.end(), [&](const Perturbation& o) { return same(o, p); }))
+      sets_.push_back(p);
+  }
+}
+
+double UncertaintyModel::max_speed(double speed) const noexcept {
+  double m = 0.0;
+  for (const auto& p : sets_) m = std::max(m, p.speed(speed));
+  return m;
+}
+
+double UncertaintyModel::min_speed(double speed) const noexcept {
+  double m = std::numeric_limits<double>::infinity();
+  for (const auto& p : sets_) m = std::min(m, p.speed(speed));
+  return m;
+}
+
+double UncertaintyModel::max_current(double current_bound) const noexcept {
+  // |u'| <= |u| (1 + |a_u|) + |b_u|, likewise v; so |c'| <= |c| (1 + max a) + |(b_u, b_v)|.
+  double a = 0.0, b = 0.0;
+  for (const auto& p : sets_) {
+    a = std::max({a, std::abs(p.a_u), std::abs(p.a_v)});
+    b = std::max(b, std::hypot(p.b_u, p.b_v));
+  }
+  return current_bound * (1.0 + a) + b;
+}
+
+std::string UncertaintyModel::describe() const {
+  if (is_nominal()) return "nominal (no uncertainty)";
+  std::ostringstream o;
+  auto mode = [](ErrorMode m) { return m == ErrorMode::relative ? "relative" : "absolute"; };
+  o << "current u +-" << bounds_.current_u << ", v +-" << bounds_.current_v << " ("
+    << mode(bounds_.current_mode) << "), speed +-" << bounds_.speed << " ("
+    << mode(bounds_.speed_mode) << "); " << sets_.size() << " parameter sets";
+  return o.str();
+}
+
+}  // namespace meander

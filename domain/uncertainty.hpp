@@ -1,0 +1,84 @@
+#pragma once
+/// The operating domain Q of the robust planner (equations (1)-(3), section III.D of the paper):
+/// current components u, v and vehicle speed through water, each with an error bound.
+
+#include "geometry.hpp"
+
+#include <string>
+#include <vector>
+
+namespace meander {
+
+/// How an error bound is expressed.
+enum class ErrorMode : unsigned char {
+  relative,  ///< a fraction of the local value: du = sigma * |u|, dV = sigma * V
+  absolute,  ///< in velocity units: du = sigma
+};
+
+/// Error bounds ("error variances" in the paper's words) of the three uncertain parameters.
+/// All values are >= 0; zero means the parameter is known exactly.
+struct ErrorBounds {
+  double current_u = 0.0;  ///< bound on u (fraction or velocity units, per `current_mode`)
+  double current_v = 0.0;  ///< bound on v
+  ErrorMode current_mode = ErrorMode::relative;
+  double speed = 0.0;      ///< bound on vehicle speed through water (fraction or velocity units)
+  ErrorMode speed_mode = ErrorMode::relative;
+};
+
+/// A point of Q in normalised coordinates: each component in [-1, 1], -1/+1 being the lower/upper
+/// bound of that parameter and 0 its nominal value. The corners of Q have all components +-1.
+struct ParameterPoint {
+  double s_u = 0.0;
+  double s_v = 0.0;
+  double s_speed = 0.0;
+};
+
+/// One parameter set turned into the affine perturbation applied to the nominal values:
+/// u' = u + a_u |u| + b_u, v' = v + a_v |v| + b_v, V' = V * speed_factor + speed_offset.
+struct Perturbation {
+  double a_u = 0.0, b_u = 0.0;
+  double a_v = 0.0, b_v = 0.0;
+  double speed_factor = 1.0, speed_offset = 0.0;
+
+  Vec2 current(const Vec2& c) const noexcept {
+    return {c.x() + a_u * std::abs(c.x()) + b_u, c.y() + a_v * std::abs(c.y()) + b_v};
+  }
+  double speed(double nominal) const noexcept { return nominal * speed_factor + speed_offset; }
+  bool is_nominal() const noexcept {
+    return a_u == 0.0 && b_u == 0.0 && a_v == 0.0 && b_v == 0.0 && speed_factor == 1.0 &&
+           speed_offset == 0.0;
+  }
+};
+
+/// The set of parameter combinations every robust edge is costed with: the eight corners of Q
+/// plus optional interior points. Combinations that coincide (a zero bound makes its +- corners
+/// equal) are evaluated once, so zero error everywhere leaves the single nominal set and the
+/// robust searches reduce exactly to their nominal forms.
+class UncertaintyModel {
+ public:
+  /// The nominal model: one parameter set, no perturbation.
+  UncertaintyModel();
+  /// Throws std::invalid_argument for negative or non-finite bounds, relative speed bounds >= 1,
+  /// or interior points outside [-1, 1]^3.
+  UncertaintyModel(const ErrorBounds& bounds, const std::vector<ParameterPoint>& interior_points);
+
+  const ErrorBounds& bounds() const noexcept { return bounds_; }
+  /// Distinct perturbations, corners first (nominal model: exactly one, the identity).
+  const std::vector<Perturbation>& sets() const noexcept { return sets_; }
+  bool is_nominal() const noexcept { return sets_.size() == 1 && sets_[0].is_nominal(); }
+
+  /// The largest vehicle speed any set can give for nominal speed `speed`.
+  double max_speed(double speed) const noexcept;
+  /// The smallest vehicle speed any set can give.
+  double min_speed(double speed) const noexcept;
+  /// An upper bound of |c'| over all sets when |c| <= `current_bound`.
+  double max_current(double current_bound) const noexcept;
+
+  std::string describe() const;
+
+ private:
+  ErrorBounds bounds_;
+  std::vector<Perturbation> sets_;
+};
+
+}  // namespace meander

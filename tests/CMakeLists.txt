@@ -1,0 +1,23 @@
+find_package(Catch2 2.13 REQUIRED)
+
+# One Catch2 binary per library.
+add_executable(domain_tests
+  domain_fields_tests.cpp
+  domain_cost_tests.cpp
+  domain_graph_tests.cpp
+  domain_search_tests.cpp
+  domain_scan_tests.cpp
+)
+target_link_libraries(domain_tests PRIVATE meander_domain Catch2::Catch2WithMain meander_options)
+add_test(NAME domain_tests COMMAND domain_tests)
+
+add_executable(config_tests config_tests.cpp)
+target_link_libraries(config_tests PRIVATE meander_config Catch2::Catch2WithMain meander_options)
+add_test(NAME config_tests COMMAND config_tests)
+
+add_executable(report_tests report_tests.cpp)
+target_link_libraries(report_tests PRIVATE meander_report Catch2::Catch2WithMain nlohmann_json::nlohmann_json meander_options)
+add_test(NAME report_tests COMMAND report_tests)
+
+# Command-line behaviour of build/bin/meander (expected output, WILL_FAIL for bad input).
+include(${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_tests.cmake)

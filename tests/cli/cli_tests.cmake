@@ -1,0 +1,123 @@
+# Command-line tests of the `meander` executable, included from tests/CMakeLists.txt.
+#
+# Bad input: every fixture in bad/ is registered twice, once with WILL_FAIL (CTest's own check:
+# any nonzero exit) and once through expect_exit.cmake, which demands exit code 2 exactly and a
+# stderr naming the file and the key at fault. Good input: the example config round trip, the
+# shipped examples and a mission without a route (exit 3). Every planning case uses a grid small
+# enough that each test takes well under a second.
+
+if(NOT TARGET meander)
+  message(STATUS "tests/cli: no meander target; command-line tests not registered")
+  return()
+endif()
+
+set(MEANDER_CLI_SOURCE_DIR ${CMAKE_CURRENT_LIST_DIR})
+set(MEANDER_CLI_BINARY_DIR ${CMAKE_CURRENT_BINARY_DIR}/cli)
+set(MEANDER_CLI_EXPECT ${MEANDER_CLI_SOURCE_DIR}/expect_exit.cmake)
+file(MAKE_DIRECTORY ${MEANDER_CLI_BINARY_DIR})
+
+# meander_cli_expect(NAME <test> ARGS <arg>... EXIT <code> [STDERR <regex>] [STDOUT <regex>]
+#                    [STDOUT_FILE <path>] [CLEAN_DIR <dir>] [FILES <path>...])
+# Registers a test that runs `meander <args>` through expect_exit.cmake.
+function(meander_cli_expect)
+  cmake_parse_arguments(PARSE_ARGV 0 arg "" "NAME;EXIT;STDERR;STDOUT;STDOUT_FILE;CLEAN_DIR"
+                        "ARGS;FILES")
+  list(JOIN arg_ARGS "|" joined_args)
+  list(JOIN arg_FILES "|" joined_files)
+  set(command ${CMAKE_COMMAND} "-DEXE=$<TARGET_FILE:meander>" "-DARGS=${joined_args}"
+              "-DEXPECT_EXIT=${arg_EXIT}")
+  if(DEFINED arg_STDERR)
+    list(APPEND command "-DSTDERR_REGEX=${arg_STDERR}")
+  endif()
+  if(DEFINED arg_STDOUT)
+    list(APPEND command "-DSTDOUT_REGEX=${arg_STDOUT}")
+  endif()
+  if(DEFINED arg_STDOUT_FILE)
+    list(APPEND command "-DSTDOUT_FILE=${arg_STDOUT_FILE}")
+  endif()
+  if(DEFINED arg_CLEAN_DIR)
+    list(APPEND command "-DCLEAN_DIR=${arg_CLEAN_DIR}")
+  endif()
+  if(joined_files)
+    list(APPEND command "-DEXPECT_FILES=${joined_files}")
+  endif()
+  list(APPEND command -P ${MEANDER_CLI_EXPECT})
+  add_test(NAME ${arg_NAME} COMMAND ${command})
+  set_tests_properties(${arg_NAME} PROPERTIES TIMEOUT 120 LABELS cli)
+endfunction()
+
+# --- bad input: exit 2, "<file>: <key>: <reason>" on stderr ----------------------------------
+# Each entry: fixture name (bad/<name>.yaml), then the regex stderr must match after the file.
+set(meander_cli_bad_fixtures
+  "unknown_key" "vehicle\\.sped: unknown key"
+  "bad_connectivity" "graph\\.connectivity: must be 8, 16 or 32 \\(got 12\\)"
+  "string_for_number" "vehicle\\.speed: must be a number \\(got 'fast'\\)"
+  "start_outside_domain" "mission\\.start: \\[-1, -3\\] lies outside the domain"
+  "syntax_error" "YAML syntax error at line [0-9]+"
+  "wrong_field_kind_key" "field\\.B0: not a key of field kind uniform"
+)
+list(LENGTH meander_cli_bad_fixtures n)
+math(EXPR last "${n} - 1")
+foreach(i RANGE 0 ${last} 2)
+  math(EXPR j "${i} + 1")
+  list(GET meander_cli_bad_fixtures ${i} fixture)
+  list(GET meander_cli_bad_fixtures ${j} regex)
+  set(config ${MEANDER_CLI_SOURCE_DIR}/bad/${fixture}.yaml)
+  set(out ${MEANDER_CLI_BINARY_DIR}/out_${fixture})
+
+  add_test(NAME cli_plan_rejects_${fixture}
+           COMMAND $<TARGET_FILE:meander> plan --config ${config} --out ${out})
+  set_tests_properties(cli_plan_rejects_${fixture} PROPERTIES WILL_FAIL TRUE TIMEOUT 60 LABELS cli)
+
+  meander_cli_expect(NAME cli_plan_exits_2_and_names_the_key_for_${fixture}
+                     ARGS plan --config ${config} --out ${out}
+                     EXIT 2
+                     STDERR "bad/${fixture}\\.yaml: ${regex}")
+endforeach()
+
+meander_cli_expect(NAME cli_plan_exits_2_for_a_missing_config_file
+                   ARGS plan --config ${MEANDER_CLI_SOURCE_DIR}/bad/does_not_exist.yaml
+                        --out ${MEANDER_CLI_BINARY_DIR}/out_missing
+                   EXIT 2
+                   STDERR "does_not_exist\\.yaml: cannot read the configuration")
+
+# --- the example config: printed, then planned ----------------------------------------------
+meander_cli_expect(NAME cli_plan_example_config_prints_a_commented_config
+                   ARGS plan --example-config
+                   EXIT 0
+                   STDOUT "field:.*kind: meandering_jet.*mission:"
+                   STDOUT_FILE ${MEANDER_CLI_BINARY_DIR}/example_config.yaml)
+set_tests_properties(cli_plan_example_config_prints_a_commented_config
+                     PROPERTIES FIXTURES_SETUP meander_example_config)
+
+meander_cli_expect(NAME cli_plan_accepts_the_printed_example_config
+                   ARGS plan --config ${MEANDER_CLI_BINARY_DIR}/example_config.yaml
+                        --out ${MEANDER_CLI_BINARY_DIR}/out_example
+                   EXIT 0
+                   CLEAN_DIR ${MEANDER_CLI_BINARY_DIR}/out_example
+                   FILES ${MEANDER_CLI_BINARY_DIR}/out_example/route.json
+                         ${MEANDER_CLI_BINARY_DIR}/out_example/route.csv
+                         ${MEANDER_CLI_BINARY_DIR}/out_example/plot.svg)
+set_tests_properties(cli_plan_accepts_the_printed_example_config
+                     PROPERTIES FIXTURES_REQUIRED meander_example_config)
+
+# --- good input --------------------------------------------------------------------------------
+meander_cli_expect(NAME cli_plan_routes_around_land_in_the_uniform_example
+                   ARGS plan --config ${PROJECT_SOURCE_DIR}/config/examples/uniform_with_land.yaml
+                        --algorithm ZA*TVE --out ${MEANDER_CLI_BINARY_DIR}/out_uniform_with_land
+                   EXIT 0
+                   CLEAN_DIR ${MEANDER_CLI_BINARY_DIR}/out_uniform_with_land
+                   FILES ${MEANDER_CLI_BINARY_DIR}/out_uniform_with_land/route.json)
+
+meander_cli_expect(NAME cli_plan_finds_a_robust_route_in_the_jet_sp1_example
+                   ARGS plan --config ${PROJECT_SOURCE_DIR}/config/examples/jet_sp1.yaml
+                        --out ${MEANDER_CLI_BINARY_DIR}/out_jet_sp1
+                   EXIT 0
+                   STDOUT "status +found"
+                   CLEAN_DIR ${MEANDER_CLI_BINARY_DIR}/out_jet_sp1
+                   FILES ${MEANDER_CLI_BINARY_DIR}/out_jet_sp1/route.json)
+
+meander_cli_expect(NAME cli_plan_exits_3_when_land_walls_off_the_goal
+                   ARGS plan --config ${MEANDER_CLI_SOURCE_DIR}/no_route.yaml
+                        --out ${MEANDER_CLI_BINARY_DIR}/out_no_route
+                   EXIT 3)

@@ -1,0 +1,859 @@
+// Tests of the YAML mission configuration (config/mission_config.hpp).
+
+#include "config/mission_config.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace {
+
+using meander::ConfigError;
+using meander::MissionConfig;
+using meander::parse_mission_config;
+
+namespace fs = std::filesystem;
+
+const char* const kFile = "test.yaml";
+
+using Changes = std::vector<std::pair<std::string, std::string>>;
+
+/// A small valid mission, one section per line (field on line 1, vehicle 2, domain 3, graph 4,
+/// mission 5). Each change replaces the section of that name (an empty text removes it); other
+/// names are appended as new lines in the order given.
+std::string mission_yaml(const Changes& changes = {}) {
+  Changes sections{
+      {"field", "{ kind: uniform, u: 0.1, v: 0 }"},
+      {"vehicle", "{ speed: 0.5 }"},
+      {"domain", "{ x: [0, 10], y: [-4, 4] }"},
+      {"graph", "{ spacing: 0.5, connectivity: 8 }"},
+      {"mission", "{ start: [1, -3], goal: [9, 3] }"},
+  };
+  for (const auto& c : changes) {
+    bool replaced = false;
+    for (auto& s : sections)
+      if (s.first == c.first) {
+        s.second = c.second;
+        replaced = true;
+      }
+    if (!replaced) sections.push_back(c);
+  }
+  std::string text;
+  for (const auto& s : sections)
+    if (!s.second.empty()) text += s.first + ": " + s.second + "\n";
+  return text;
+}
+
+MissionConfig parse(const std::string& yaml) { return parse_mission_config(yaml, kFile); }
+
+/// The ConfigError that parsing `yaml` throws; fails the test when it parses.
+ConfigError config_error(const std::string& yaml) {
+  try {
+    parse(yaml);
+  } catch (const ConfigError& e) {
+    return e;
+  }
+  FAIL("expected a ConfigError for:\n" << yaml);
+  throw std::logic_error("unreachable");
+}
+
+/// Parsing `yaml` fails for `key`, and the message reads "test.yaml: <key>: ...<reason>...".
+void require_error(const std::string& yaml, const std::string& key, const std::string& reason) {
+  const ConfigError e = config_error(yaml);
+  INFO("yaml:\n" << yaml << "message: " << e.what());
+  CHECK(e.file() == kFile);
+  CHECK(e.key() == key);
+  const std::string what = e.what();
+  const std::string prefix = std::string(kFile) + ": " + (key.empty() ? "" : key + ": ");
+  CHECK(what.rfind(prefix, 0) == 0);
+  CHECK(what.find(reason) != std::string::npos);
+}
+
+/// A scratch directory for file tests, removed afterwards.
+class TempDir {
+ public:
+  TempDir() : path_(fs::temp_directory_path() / ("meander_config_tests_" + std::to_string(::getpid()))) {
+    fs::create_directories(path_);
+  }
+  ~TempDir() {
+    std::error_code ec;
+    fs::permissions(path_, fs::perms::owner_all, fs::perm_options::add, ec);
+    fs::remove_all(path_, ec);
+  }
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+
+  std::string write(const std::string& name, const std::string& text) const {
+    const fs::path p = path_ / name;
+    std::ofstream(p) << text;
+    return p.string();
+  }
+  const fs::path& path() const noexcept { return path_; }
+
+ private:
+  fs::path path_;
+};
+
+/// The repository root, found from this file's path (CMake compiles it by absolute path).
+fs::path source_root() { return fs::path(__FILE__).parent_path().parent_path(); }
+
+std::string read_text(const fs::path& p) {
+  std::ifstream in(p);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+/// Every key of the format, as documented.
+const std::vector<std::string> kAllKeys{
+    "field.kind", "field.B0", "field.epsilon", "field.omega", "field.theta", "field.k", "field.c",
+    "field.u", "field.v", "field.u0", "field.v0", "field.du_dx", "field.du_dy", "field.dv_dx",
+    "field.dv_dy", "field.origin", "vehicle.speed", "uncertainty.current", "uncertainty.current_u",
+    "uncertainty.current_v", "uncertainty.speed", "uncertainty.current_mode",
+    "uncertainty.speed_mode", "uncertainty.interior_points", "domain.x", "domain.y",
+    "graph.spacing", "graph.connectivity", "graph.forbidden", "search.algorithm",
+    "search.dphi_max_deg", "search.zermelo_steps", "search.stop_at_goal",
+    "cost.max_substep_length", "cost.min_substeps", "cost.min_ground_speed",
+    "robust.start_time_spacing_fraction", "robust.max_extra_start_times", "mission.start",
+    "mission.goal", "mission.departure_time", "scan.window", "scan.steps", "scan.refine_levels",
+    "scan.refine_steps"};
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------------
+// Defaults and parsing
+
+TEST_CASE("the embedded default mission is the paper's SP1 jet mission planned with RZA*TVE") {
+  const MissionConfig m = parse_mission_config(meander::default_mission_yaml(),
+                                               "<embedded default mission>");
+  CHECK(m.source == "<embedded default mission>");
+  CHECK(m.field.kind == meander::FieldConfig::Kind::meandering_jet);
+  CHECK(m.field.jet.B0 == 1.2);
+  CHECK(m.field.jet.epsilon == 0.3);
+  CHECK(m.field.jet.omega == 0.4);
+  CHECK(m.field.jet.theta == Approx(meander::kPi / 2).epsilon(1e-7));
+  CHECK(m.field.jet.k == 0.84);
+  CHECK(m.field.jet.c == 0.12);
+  CHECK(m.vehicle_speed == 0.5);
+  CHECK(m.errors.current_u == 0.05);
+  CHECK(m.errors.current_v == 0.05);
+  CHECK(m.errors.speed == 0.05);
+  CHECK(m.errors.current_mode == meander::ErrorMode::relative);
+  CHECK(m.errors.speed_mode == meander::ErrorMode::relative);
+  CHECK(m.domain.x_min == 0.0);
+  CHECK(m.domain.x_max == 10.0);
+  CHECK(m.domain.y_min == -4.0);
+  CHECK(m.domain.y_max == 4.0);
+  CHECK(m.spacing == 0.1);
+  CHECK(m.connectivity == 16);
+  CHECK(m.search.algorithm == meander::Algorithm::rzastar_tve);
+  CHECK(m.search.dphi_max_rad == Approx(30.0 * meander::kPi / 180.0));
+  CHECK(m.start == meander::Vec2(1, -3));
+  CHECK(m.goal == meander::Vec2(9, 3));
+  CHECK(m.departure_time == 0.0);
+}
+
+TEST_CASE("the embedded default mission is exactly seven lines") {
+  const std::string& text = meander::default_mission_yaml();
+  CHECK(std::count(text.begin(), text.end(), '\n') == 7);
+}
+
+TEST_CASE("omitted optional sections and keys take the documented defaults") {
+  const MissionConfig m = parse(mission_yaml());
+  CHECK(m.source == kFile);
+  CHECK(m.errors.current_u == 0.0);
+  CHECK(m.errors.current_v == 0.0);
+  CHECK(m.errors.speed == 0.0);
+  CHECK(m.errors.current_mode == meander::ErrorMode::relative);
+  CHECK(m.errors.speed_mode == meander::ErrorMode::relative);
+  CHECK(m.interior_points.empty());
+  CHECK(m.forbidden.empty());
+  const meander::SearchSettings search;
+  CHECK(m.search.algorithm == meander::Algorithm::rzastar_tve);
+  CHECK(m.search.dphi_max_rad == Approx(search.dphi_max_rad));
+  CHECK(m.search.zermelo_steps == search.zermelo_steps);
+  CHECK_FALSE(m.search.stop_at_goal.has_value());
+  const meander::CostSettings cost;
+  CHECK(m.cost.max_substep_length == cost.max_substep_length);
+  CHECK(m.cost.min_substeps == cost.min_substeps);
+  CHECK(m.cost.min_ground_speed == cost.min_ground_speed);
+  const meander::RobustSettings robust;
+  CHECK(m.robust.start_time_spacing_fraction == robust.start_time_spacing_fraction);
+  CHECK(m.robust.max_extra_start_times == robust.max_extra_start_times);
+  CHECK(m.departure_time == 0.0);
+  const meander::ScanSettings scan;
+  CHECK(m.scan.window_begin == 0.0);
+  CHECK(m.scan.window_end == 0.0);
+  CHECK(m.scan.steps == scan.steps);
+  CHECK(m.scan.refine_levels == scan.refine_levels);
+  CHECK(m.scan.refine_steps == scan.refine_steps);
+}
+
+TEST_CASE("graph connectivity defaults to 16 and the meandering jet parameters to the paper's") {
+  const MissionConfig m = parse(mission_yaml(
+      {{"field", "{ kind: meandering_jet }"}, {"graph", "{ spacing: 0.5 }"}}));
+  CHECK(m.connectivity == 16);
+  const meander::MeanderingJetParams paper;
+  CHECK(m.field.jet.B0 == paper.B0);
+  CHECK(m.field.jet.epsilon == paper.epsilon);
+  CHECK(m.field.jet.omega == paper.omega);
+  CHECK(m.field.jet.theta == paper.theta);
+  CHECK(m.field.jet.k == paper.k);
+  CHECK(m.field.jet.c == paper.c);
+}
+
+TEST_CASE("empty optional sections mean all their defaults") {
+  const MissionConfig m =
+      parse(mission_yaml({{"search", "{}"}, {"cost", ""}, {"robust", "{}"}}) + "scan:\nuncertainty:\n");
+  CHECK(m.search.algorithm == meander::Algorithm::rzastar_tve);
+  CHECK(m.scan.steps == meander::ScanSettings{}.steps);
+  CHECK(m.errors.speed == 0.0);
+}
+
+TEST_CASE("every key of every section is parsed") {
+  const std::string yaml = R"(
+field:
+  kind: meandering_jet
+  B0: 1.1
+  epsilon: 0.2
+  omega: 0.5
+  theta: 1.0
+  k: 0.7
+  c: 0.1
+vehicle: { speed: 0.6 }
+uncertainty:
+  current: 0.02
+  current_v: 0.03
+  speed: 0.04
+  current_mode: absolute
+  speed_mode: absolute
+  interior_points: [[0, 0, 0], [0.5, -0.5, 1]]
+domain: { x: [-1, 9], y: [-5, 5] }
+graph:
+  spacing: 0.25
+  connectivity: 32
+  forbidden:
+    - { x: [3, 4], y: [0, 1] }
+    - { x: [5, 6], y: [-2, -1] }
+search: { algorithm: za*tve, dphi_max_deg: 45, zermelo_steps: 3, stop_at_goal: false }
+cost: { max_substep_length: 0.05, min_substeps: 2, min_ground_speed: 0.001 }
+robust: { start_time_spacing_fraction: 0.5, max_extra_start_times: 3 }
+mission: { start: [0, -4], goal: [8, 4], departure_time: 2.5 }
+scan: { window: [0, 10], steps: 5, refine_levels: 1, refine_steps: 3 }
+)";
+  const MissionConfig m = parse(yaml);
+  CHECK(m.field.kind == meander::FieldConfig::Kind::meandering_jet);
+  CHECK(m.field.jet.B0 == 1.1);
+  CHECK(m.field.jet.epsilon == 0.2);
+  CHECK(m.field.jet.omega == 0.5);
+  CHECK(m.field.jet.theta == 1.0);
+  CHECK(m.field.jet.k == 0.7);
+  CHECK(m.field.jet.c == 0.1);
+  CHECK(m.vehicle_speed == 0.6);
+  CHECK(m.errors.current_u == 0.02);  // from current
+  CHECK(m.errors.current_v == 0.03);  // overridden
+  CHECK(m.errors.speed == 0.04);
+  CHECK(m.errors.current_mode == meander::ErrorMode::absolute);
+  CHECK(m.errors.speed_mode == meander::ErrorMode::absolute);
+  REQUIRE(m.interior_points.size() == 2);
+  CHECK(m.interior_points[1].s_u == 0.5);
+  CHECK(m.interior_points[1].s_v == -0.5);
+  CHECK(m.interior_points[1].s_speed == 1.0);
+  CHECK(m.domain.x_min == -1.0);
+  CHECK(m.domain.x_max == 9.0);
+  CHECK(m.domain.y_min == -5.0);
+  CHECK(m.domain.y_max == 5.0);
+  CHECK(m.field.bounds.x_min == -1.0);
+  CHECK(m.field.bounds.y_max == 5.0);
+  CHECK(m.spacing == 0.25);
+  CHECK(m.connectivity == 32);
+  REQUIRE(m.forbidden.size() == 2);
+  CHECK(m.forbidden[1].x_min == 5.0);
+  CHECK(m.forbidden[1].x_max == 6.0);
+  CHECK(m.forbidden[1].y_min == -2.0);
+  CHECK(m.forbidden[1].y_max == -1.0);
+  CHECK(m.search.algorithm == meander::Algorithm::zastar_tve);
+  CHECK(m.search.dphi_max_rad == Approx(meander::kPi / 4));
+  CHECK(m.search.zermelo_steps == 3);
+  REQUIRE(m.search.stop_at_goal.has_value());
+  CHECK_FALSE(*m.search.stop_at_goal);
+  CHECK(m.cost.max_substep_length == 0.05);
+  CHECK(m.cost.min_substeps == 2);
+  CHECK(m.cost.min_ground_speed == 0.001);
+  CHECK(m.robust.start_time_spacing_fraction == 0.5);
+  CHECK(m.robust.max_extra_start_times == 3);
+  CHECK(m.start == meander::Vec2(0, -4));
+  CHECK(m.goal == meander::Vec2(8, 4));
+  CHECK(m.departure_time == 2.5);
+  CHECK(m.scan.window_begin == 0.0);
+  CHECK(m.scan.window_end == 10.0);
+  CHECK(m.scan.steps == 5);
+  CHECK(m.scan.refine_levels == 1);
+  CHECK(m.scan.refine_steps == 3);
+}
+
+TEST_CASE("the uniform field kind takes u and v") {
+  const MissionConfig m = parse(mission_yaml({{"field", "{ kind: uniform, u: 0.3, v: -0.2 }"}}));
+  CHECK(m.field.kind == meander::FieldConfig::Kind::uniform);
+  CHECK(m.field.velocity == meander::Vec2(0.3, -0.2));
+}
+
+TEST_CASE("the linear field kind takes c0, the gradient and the origin, bounded by the domain") {
+  const MissionConfig m = parse(mission_yaml(
+      {{"field", "{ kind: linear, u0: 0.1, v0: 0.2, du_dx: 0.01, du_dy: 0.02, dv_dx: 0.03, "
+                 "dv_dy: -0.01, origin: [5, 0] }"}}));
+  CHECK(m.field.kind == meander::FieldConfig::Kind::linear);
+  CHECK(m.field.velocity == meander::Vec2(0.1, 0.2));
+  CHECK(m.field.gradient(0, 0) == 0.01);
+  CHECK(m.field.gradient(0, 1) == 0.02);
+  CHECK(m.field.gradient(1, 0) == 0.03);
+  CHECK(m.field.gradient(1, 1) == -0.01);
+  CHECK(m.field.origin == meander::Vec2(5, 0));
+  CHECK(m.field.bounds.x_min == 0.0);
+  CHECK(m.field.bounds.x_max == 10.0);
+  CHECK(m.field.bounds.y_min == -4.0);
+  CHECK(m.field.bounds.y_max == 4.0);
+
+  const MissionConfig shear = parse(mission_yaml({{"field", "{ kind: linear, du_dy: 0.1 }"}}));
+  CHECK(shear.field.velocity == meander::Vec2(0, 0));
+  CHECK(shear.field.origin == meander::Vec2(0, 0));
+  CHECK(shear.field.gradient(0, 1) == 0.1);
+  CHECK(shear.field.gradient(0, 0) == 0.0);
+}
+
+TEST_CASE("every algorithm name of the paper is accepted in any case") {
+  for (meander::Algorithm a : meander::all_algorithms()) {
+    const std::string name = meander::name(a);
+    CHECK(parse(mission_yaml({{"search", "{ algorithm: " + name + " }"}})).search.algorithm == a);
+  }
+  CHECK(parse(mission_yaml({{"search", "{ algorithm: rza*tve }"}})).search.algorithm ==
+        meander::Algorithm::rzastar_tve);
+}
+
+TEST_CASE("an empty interior_points or forbidden list is allowed") {
+  const MissionConfig m = parse(mission_yaml(
+      {{"graph", "{ spacing: 0.5, forbidden: [] }"}, {"uncertainty", "{ interior_points: [] }"}}));
+  CHECK(m.forbidden.empty());
+  CHECK(m.interior_points.empty());
+}
+
+TEST_CASE("a single-departure scan window may have one step") {
+  const MissionConfig m = parse(mission_yaml({{"scan", "{ window: [3, 3], steps: 1 }"}}));
+  CHECK(m.scan.window_begin == 3.0);
+  CHECK(m.scan.window_end == 3.0);
+  CHECK(m.scan.steps == 1);
+}
+
+// ---------------------------------------------------------------------------------------------
+// The example configuration and the shipped examples
+
+TEST_CASE("the example configuration parses") {
+  const MissionConfig m = parse_mission_config(meander::example_config_yaml(), "<example>");
+  CHECK(m.field.kind == meander::FieldConfig::Kind::meandering_jet);
+  CHECK(m.search.algorithm == meander::Algorithm::rzastar_tve);
+  CHECK(m.connectivity == 16);
+  CHECK(m.start == meander::Vec2(1, -3));
+  CHECK(m.goal == meander::Vec2(9, 3));
+}
+
+TEST_CASE("the example configuration shows every key's default value") {
+  // Apart from the keys that are required or commented out, the example's values are the
+  // defaults: parsing it equals parsing its required keys alone.
+  const MissionConfig example = parse_mission_config(meander::example_config_yaml(), "<example>");
+  const MissionConfig required = parse(
+      "field: { kind: meandering_jet }\nvehicle: { speed: 0.5 }\n"
+      "domain: { x: [0, 10], y: [-4, 4] }\ngraph: { spacing: 0.25 }\n"
+      "mission: { start: [1, -3], goal: [9, 3] }\n");
+  CHECK(example.field.jet.theta == required.field.jet.theta);
+  CHECK(example.field.jet.B0 == required.field.jet.B0);
+  CHECK(example.errors.current_u == required.errors.current_u);
+  CHECK(example.errors.speed == required.errors.speed);
+  CHECK(example.connectivity == required.connectivity);
+  CHECK(example.search.dphi_max_rad == required.search.dphi_max_rad);
+  CHECK(example.search.zermelo_steps == required.search.zermelo_steps);
+  CHECK(example.search.stop_at_goal == required.search.stop_at_goal);
+  CHECK(example.cost.max_substep_length == required.cost.max_substep_length);
+  CHECK(example.cost.min_substeps == required.cost.min_substeps);
+  CHECK(example.cost.min_ground_speed == required.cost.min_ground_speed);
+  CHECK(example.robust.start_time_spacing_fraction == required.robust.start_time_spacing_fraction);
+  CHECK(example.robust.max_extra_start_times == required.robust.max_extra_start_times);
+  CHECK(example.departure_time == required.departure_time);
+  CHECK(example.scan.window_begin == required.scan.window_begin);
+  CHECK(example.scan.window_end == required.scan.window_end);
+  CHECK(example.scan.steps == required.scan.steps);
+  CHECK(example.scan.refine_levels == required.scan.refine_levels);
+  CHECK(example.scan.refine_steps == required.scan.refine_steps);
+}
+
+TEST_CASE("the example configuration mentions every key") {
+  const std::string& text = meander::example_config_yaml();
+  for (const auto& key : kAllKeys) {
+    const std::string leaf = key.substr(key.find('.') + 1);
+    INFO(key);
+    CHECK(text.find(leaf) != std::string::npos);
+  }
+}
+
+TEST_CASE("docs/config.md documents every key") {
+  const fs::path doc = source_root() / "docs" / "config.md";
+  REQUIRE(fs::exists(doc));
+  const std::string text = read_text(doc);
+  for (const auto& key : kAllKeys) {
+    INFO(key);
+    CHECK(text.find("`" + key + "`") != std::string::npos);
+  }
+}
+
+TEST_CASE("the shipped example missions load") {
+  const fs::path dir = source_root() / "config" / "examples";
+  const MissionConfig sp1 = meander::load_mission_config((dir / "jet_sp1.yaml").string());
+  CHECK(sp1.source == (dir / "jet_sp1.yaml").string());
+  CHECK(sp1.errors.current_u == 0.05);
+  CHECK(sp1.start == meander::Vec2(1, -3));
+  const MissionConfig land = meander::load_mission_config((dir / "uniform_with_land.yaml").string());
+  CHECK(land.field.kind == meander::FieldConfig::Kind::uniform);
+  CHECK(land.forbidden.size() == 1);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Errors: each names the file, the full dotted key and the reason
+
+TEST_CASE("ConfigError reads file, key and reason") {
+  const ConfigError e("mission.yaml", "graph.connectivity", "must be 8, 16 or 32 (got 12)");
+  CHECK(std::string(e.what()) == "mission.yaml: graph.connectivity: must be 8, 16 or 32 (got 12)");
+  CHECK(e.file() == "mission.yaml");
+  CHECK(e.key() == "graph.connectivity");
+  const ConfigError whole("mission.yaml", "", "is empty");
+  CHECK(std::string(whole.what()) == "mission.yaml: is empty");
+}
+
+TEST_CASE("unknown keys are rejected at every level with their full dotted key") {
+  require_error(mission_yaml({{"vehicle", "{ speed: 0.5, sped: 1 }"}}), "vehicle.sped", "unknown key");
+  require_error(mission_yaml({{"planner", "{ a: 1 }"}}), "planner", "unknown section");
+  require_error(mission_yaml({{"graph", "{ spacing: 0.5, forbidden: [{ x: [1, 2], y: [1, 2], z: 0 }] }"}}),
+                "graph.forbidden[0].z", "unknown key");
+  require_error(mission_yaml({{"cost", "{ min_substep: 2 }"}}), "cost.min_substep", "unknown key");
+  require_error(mission_yaml({{"robust", "{ spacing: 2 }"}}), "robust.spacing", "unknown key");
+  require_error(mission_yaml({{"scan", "{ windows: [0, 1] }"}}), "scan.windows", "unknown key");
+  require_error(mission_yaml({{"search", "{ algo: TVE }"}}), "search.algo", "unknown key");
+  require_error(mission_yaml({{"uncertainty", "{ currents: 0.1 }"}}), "uncertainty.currents",
+                "unknown key");
+  require_error(mission_yaml({{"mission", "{ start: [1, -3], goal: [9, 3], depart: 1 }"}}),
+                "mission.depart", "unknown key");
+  require_error(mission_yaml({{"domain", "{ x: [0, 10], y: [-4, 4], z: [0, 1] }"}}), "domain.z",
+                "unknown key");
+}
+
+TEST_CASE("an unknown key's message lists the valid keys and suggests a near miss") {
+  const ConfigError e = config_error(mission_yaml({{"vehicle", "{ speed: 0.5, sped: 1 }"}}));
+  const std::string what = e.what();
+  CHECK(what.find("valid keys: speed") != std::string::npos);
+  CHECK(what.find("did you mean 'speed'?") != std::string::npos);
+  CHECK(what.find("(line 2)") != std::string::npos);
+}
+
+TEST_CASE("keys of another field kind are rejected") {
+  require_error(mission_yaml({{"field", "{ kind: uniform, u: 0.1, v: 0, B0: 1.2 }"}}), "field.B0",
+                "not a key of field kind uniform");
+  require_error(mission_yaml({{"field", "{ kind: meandering_jet, u: 0.1 }"}}), "field.u",
+                "not a key of field kind meandering_jet");
+  require_error(mission_yaml({{"field", "{ kind: linear, u: 0.1 }"}}), "field.u",
+                "not a key of field kind linear");
+  require_error(mission_yaml({{"field", "{ kind: vortex }"}}), "field.kind", "unknown field kind 'vortex'");
+  const ConfigError e = config_error(mission_yaml({{"field", "{ kind: uniform, u: 0.1, v: 0, B0: 1.2 }"}}));
+  CHECK(std::string(e.what()).find("did you mean") == std::string::npos);  // B0 is no misspelt u
+}
+
+TEST_CASE("missing required sections and keys are named") {
+  require_error(mission_yaml({{"field", ""}}), "field", "required section is missing");
+  require_error(mission_yaml({{"vehicle", ""}}), "vehicle", "required section is missing");
+  require_error(mission_yaml({{"domain", ""}}), "domain", "required section is missing");
+  require_error(mission_yaml({{"graph", ""}}), "graph", "required section is missing");
+  require_error(mission_yaml({{"mission", ""}}), "mission", "required section is missing");
+  require_error(mission_yaml({{"vehicle", "{}"}}), "vehicle.speed", "required key is missing");
+  require_error(mission_yaml({{"field", "{ u: 0.1, v: 0 }"}}), "field.kind", "required key is missing");
+  require_error(mission_yaml({{"field", "{ kind: uniform, u: 0.1 }"}}), "field.v", "required key is missing");
+  require_error(mission_yaml({{"domain", "{ x: [0, 10] }"}}), "domain.y", "required key is missing");
+  require_error(mission_yaml({{"graph", "{ connectivity: 8 }"}}), "graph.spacing", "required key is missing");
+  require_error(mission_yaml({{"mission", "{ goal: [9, 3] }"}}), "mission.start", "required key is missing");
+  require_error(mission_yaml({{"mission", "{ start: [1, -3] }"}}), "mission.goal", "required key is missing");
+  require_error(mission_yaml({{"graph", "{ spacing: 0.5, forbidden: [{ x: [1, 2] }] }"}}),
+                "graph.forbidden[0].y", "required key is missing");
+  require_error(mission_yaml() + "vehicle_:\n", "vehicle_", "unknown section");
+  require_error(mission_yaml({{"vehicle", ""}}) + "vehicle:\n", "vehicle", "required section is empty");
+}
+
+TEST_CASE("a string where a number is expected is rejected") {
+  require_error(mission_yaml({{"vehicle", "{ speed: fast }"}}), "vehicle.speed", "must be a number (got 'fast')");
+  require_error(mission_yaml({{"vehicle", "{ speed: \"0.5\" }"}}), "vehicle.speed", "quoted text");
+  require_error(mission_yaml({{"vehicle", "{ speed: true }"}}), "vehicle.speed", "must be a number");
+  require_error(mission_yaml({{"vehicle", "{ speed: }"}}), "vehicle.speed", "must be a number (got nothing)");
+  require_error(mission_yaml({{"vehicle", "{ speed: [0.5] }"}}), "vehicle.speed", "must be a number");
+  require_error(mission_yaml({{"mission", "{ start: [1, south], goal: [9, 3] }"}}), "mission.start[1]",
+                "must be a number (got 'south')");
+  require_error(mission_yaml({{"graph", "{ spacing: 0.5, connectivity: sixteen }"}}),
+                "graph.connectivity", "must be a number");
+  require_error(mission_yaml({{"cost", "{ min_substeps: 1.5 }"}}), "cost.min_substeps",
+                "must be a whole number");
+  require_error(mission_yaml({{"search", "{ stop_at_goal: 1 }"}}), "search.stop_at_goal",
+                "must be true or false");
+  require_error(mission_yaml({{"search", "{ algorithm: [TVE] }"}}), "search.algorithm", "must be a name");
+}
+
+TEST_CASE("NaN and infinite numbers are rejected") {
+  require_error(mission_yaml({{"mission", "{ start: [1, -3], goal: [9, 3], departure_time: .nan }"}}),
+                "mission.departure_time", "must be a finite number (got '.nan')");
+  require_error(mission_yaml({{"vehicle", "{ speed: .inf }"}}), "vehicle.speed", "must be a finite number");
+  require_error(mission_yaml({{"domain", "{ x: [-.inf, 10], y: [-4, 4] }"}}), "domain.x[0]",
+                "must be a finite number");
+  require_error(mission_yaml({{"field", "{ kind: meandering_jet, k: .NaN }"}}), "field.k",
+                "must be a finite number");
+}
+
+TEST_CASE("lists of the wrong shape are rejected") {
+  require_error(mission_yaml({{"mission", "{ start: 1, goal: [9, 3] }"}}), "mission.start",
+                "must be a list [x, y] (got '1')");
+  require_error(mission_yaml({{"mission", "{ start: [1, -3, 0], goal: [9, 3] }"}}), "mission.start",
+                "of 2 numbers (got 3 elements)");
+  require_error(mission_yaml({{"mission", "{ start: [1, -3], goal: { x: 9, y: 3 } }"}}), "mission.goal",
+                "must be a list [x, y] (got a map)");
+  require_error(mission_yaml({{"domain", "{ x: [0], y: [-4, 4] }"}}), "domain.x", "of 2 numbers");
+  require_error(mission_yaml({{"uncertainty", "{ interior_points: [0, 0, 0] }"}}),
+                "uncertainty.interior_points[0]", "must be a list [s_u, s_v, s_speed]");
+  require_error(mission_yaml({{"uncertainty", "{ interior_points: 0 }"}}), "uncertainty.interior_points",
+                "must be a list");
+  require_error(mission_yaml({{"graph", "{ spacing: 0.5, forbidden: { x: [1, 2], y: [1, 2] } }"}}),
+                "graph.forbidden", "must be a list of rectangles");
+  require_error(mission_yaml({{"graph", "{ spacing: 0.5, forbidden: [[1, 2, 1, 2]] }"}}),
+                "graph.forbidden[0]", "must be a map of keys (x, y)");
+  require_error(mission_yaml({{"vehicle", "0.5"}}), "vehicle", "must be a map of keys (speed)");
+  require_error(mission_yaml({{"field", "meandering_jet"}}), "field", "must be a map");
+  require_error(mission_yaml({{"scan", "{ window: 5 }"}}), "scan.window", "must be a list [min, max]");
+}
+
+TEST_CASE("values out of range are rejected with the range and the value") {
+  require_error(mission_yaml({{"vehicle", "{ speed: 0 }"}}), "vehicle.speed", "must be > 0 (got 0)");
+  require_error(mission_yaml({{"vehicle", "{ speed: -0.5 }"}}), "vehicle.speed", "must be > 0 (got -0.5)");
+  require_error(mission_yaml({{"graph", "{ spacing: 0.5, connectivity: 12 }"}}), "graph.connectivity",
+                "must be 8, 16 or 32 (got 12)");
+  require_error(mission_yaml({{"graph", "{ spacing: 0 }"}}), "graph.spacing", "must be > 0");
+  require_error(mission_yaml({{"graph", "{ spacing: 20 }"}}), "graph.spacing", "20 is too large for the domain");
+  require_error(mission_yaml({{"graph", "{ spacing: 1e-5 }"}}), "graph.spacing", "too small for the domain");
+  require_error(mission_yaml({{"domain", "{ x: [10, 0], y: [-4, 4] }"}}), "domain.x",
+                "max > min (got [10, 0])");
+  require_error(mission_yaml({{"domain", "{ x: [0, 10], y: [4, 4] }"}}), "domain.y", "max > min");
+  require_error(mission_yaml({{"graph", "{ spacing: 0.5, forbidden: [{ x: [2, 1], y: [1, 2] }] }"}}),
+                "graph.forbidden[0].x", "max > min");
+  require_error(mission_yaml({{"uncertainty", "{ current: -0.1 }"}}), "uncertainty.current", "must be >= 0");
+  require_error(mission_yaml({{"uncertainty", "{ current_u: -0.1 }"}}), "uncertainty.current_u",
+                "must be >= 0");
+  require_error(mission_yaml({{"uncertainty", "{ current_v: -0.1 }"}}), "uncertainty.current_v",
+                "must be >= 0");
+  require_error(mission_yaml({{"uncertainty", "{ speed: -0.1 }"}}), "uncertainty.speed", "must be >= 0");
+  require_error(mission_yaml({{"uncertainty", "{ speed: 1 }"}}), "uncertainty.speed",
+                "a relative speed bound must be < 1");
+  require_error(mission_yaml({{"uncertainty", "{ speed: 0.5, speed_mode: absolute }"}}),
+                "uncertainty.speed", "less than vehicle.speed (0.5)");
+  require_error(mission_yaml({{"uncertainty", "{ current_mode: percent }"}}), "uncertainty.current_mode",
+                "must be relative or absolute (got 'percent')");
+  require_error(mission_yaml({{"uncertainty", "{ speed_mode: 1 }"}}), "uncertainty.speed_mode",
+                "must be relative or absolute");
+  require_error(mission_yaml({{"uncertainty", "{ interior_points: [[0, 0, 0], [0, 1.5, 0]] }"}}),
+                "uncertainty.interior_points[1][1]", "must lie in [-1, 1] (got 1.5)");
+  require_error(mission_yaml({{"search", "{ dphi_max_deg: 0 }"}}), "search.dphi_max_deg",
+                "must be > 0 and <= 180");
+  require_error(mission_yaml({{"search", "{ dphi_max_deg: 181 }"}}), "search.dphi_max_deg",
+                "must be > 0 and <= 180");
+  require_error(mission_yaml({{"search", "{ zermelo_steps: 0 }"}}), "search.zermelo_steps", "must be >= 1");
+  require_error(mission_yaml({{"cost", "{ max_substep_length: -1 }"}}), "cost.max_substep_length",
+                "must be >= 0");
+  require_error(mission_yaml({{"cost", "{ min_substeps: 0 }"}}), "cost.min_substeps", "must be >= 1");
+  require_error(mission_yaml({{"cost", "{ min_ground_speed: 0 }"}}), "cost.min_ground_speed", "must be > 0");
+  require_error(mission_yaml({{"robust", "{ start_time_spacing_fraction: -0.1 }"}}),
+                "robust.start_time_spacing_fraction", "must be >= 0");
+  require_error(mission_yaml({{"robust", "{ max_extra_start_times: -1 }"}}), "robust.max_extra_start_times",
+                "must be >= 0");
+  require_error(mission_yaml({{"scan", "{ window: [5, 1] }"}}), "scan.window", "max >= min");
+  require_error(mission_yaml({{"scan", "{ steps: 0 }"}}), "scan.steps", "must be >= 1");
+  require_error(mission_yaml({{"scan", "{ window: [0, 10], steps: 1 }"}}), "scan.steps",
+                "must be >= 2 when scan.window has a positive width");
+  require_error(mission_yaml({{"scan", "{ refine_levels: -1 }"}}), "scan.refine_levels", "must be >= 0");
+  require_error(mission_yaml({{"scan", "{ refine_steps: 0 }"}}), "scan.refine_steps", "must be >= 1");
+}
+
+TEST_CASE("an unknown algorithm's message lists the valid names") {
+  const ConfigError e = config_error(mission_yaml({{"search", "{ algorithm: dijkstra }"}}));
+  CHECK(e.key() == "search.algorithm");
+  const std::string what = e.what();
+  CHECK(what.find("unknown algorithm 'dijkstra'") != std::string::npos);
+  for (meander::Algorithm a : meander::all_algorithms()) CHECK(what.find(meander::name(a)) != std::string::npos);
+}
+
+TEST_CASE("start and goal outside the domain or on land are rejected") {
+  require_error(mission_yaml({{"mission", "{ start: [-1, -3], goal: [9, 3] }"}}), "mission.start",
+                "[-1, -3] lies outside the domain (x [0, 10], y [-4, 4])");
+  require_error(mission_yaml({{"mission", "{ start: [1, -3], goal: [9, 4.5] }"}}), "mission.goal",
+                "lies outside the domain");
+  require_error(mission_yaml({{"graph", "{ spacing: 0.5, forbidden: [{ x: [0, 2], y: [-4, -2] }] }"}}),
+                "mission.start", "lies in the land rectangle graph.forbidden[0]");
+}
+
+TEST_CASE("a point on the domain boundary is inside it") {
+  const MissionConfig m = parse(mission_yaml({{"mission", "{ start: [0, -4], goal: [10, 4] }"}}));
+  CHECK(m.start == meander::Vec2(0, -4));
+  CHECK(m.goal == meander::Vec2(10, 4));
+}
+
+TEST_CASE("duplicate keys are rejected") {
+  require_error(mission_yaml({{"vehicle", "{ speed: 0.5, speed: 0.6 }"}}), "vehicle.speed",
+                "appears more than once in vehicle");
+  require_error(mission_yaml() + "vehicle: { speed: 0.6 }\n", "vehicle", "appears more than once");
+}
+
+TEST_CASE("YAML syntax errors are reported with their line number") {
+  const ConfigError e = config_error(mission_yaml({{"graph", "{ spacing: 0.5, connectivity: [8 }"}}));
+  CHECK(e.key().empty());
+  const std::string what = e.what();
+  INFO(what);
+  CHECK(what.rfind("test.yaml: YAML syntax error at line 4", 0) == 0);
+
+  const ConfigError tab = config_error("vehicle:\n\tspeed: 0.5\n");
+  CHECK(std::string(tab.what()).find("at line 2") != std::string::npos);
+}
+
+TEST_CASE("an empty document is rejected") {
+  for (const char* text : {"", "\n", "# only a comment\n", "~\n"}) {
+    const ConfigError e = config_error(text);
+    CHECK(e.key().empty());
+    CHECK(std::string(e.what()).rfind("test.yaml: is empty", 0) == 0);
+  }
+}
+
+TEST_CASE("a top level that is not a map is rejected") {
+  require_error("- field\n- vehicle\n", "", "the top level must be a map of sections");
+  require_error("just some text\n", "", "the top level must be a map of sections");
+}
+
+TEST_CASE("a file of several YAML documents is rejected") {
+  const ConfigError e = config_error(mission_yaml() + "---\n" + mission_yaml());
+  CHECK(std::string(e.what()).find("holds 2 YAML documents") != std::string::npos);
+}
+
+TEST_CASE("any truncation of a valid file parses or throws ConfigError, never anything else") {
+  const std::string& text = meander::example_config_yaml();
+  for (std::size_t n = 0; n < text.size(); n += 7) {
+    try {
+      parse(text.substr(0, n));
+    } catch (const ConfigError&) {
+    } catch (const std::exception& e) {
+      FAIL("truncated at " << n << ": " << e.what());
+    }
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Files
+
+TEST_CASE("a mission file loads with its path as the source") {
+  const TempDir dir;
+  const std::string path = dir.write("mission.yaml", mission_yaml());
+  const MissionConfig m = meander::load_mission_config(path);
+  CHECK(m.source == path);
+  CHECK(m.vehicle_speed == 0.5);
+}
+
+TEST_CASE("errors in a mission file name that file") {
+  const TempDir dir;
+  const std::string path = dir.write("bad.yaml", mission_yaml({{"graph", "{ spacing: 0.5, connectivity: 12 }"}}));
+  try {
+    meander::load_mission_config(path);
+    FAIL("expected a ConfigError");
+  } catch (const ConfigError& e) {
+    CHECK(e.file() == path);
+    CHECK(std::string(e.what()) == path + ": graph.connectivity: must be 8, 16 or 32 (got 12) (line 4)");
+  }
+}
+
+TEST_CASE("a file that does not exist is reported with its name") {
+  const std::string path = "/nonexistent-meander-dir/mission.yaml";
+  try {
+    meander::load_mission_config(path);
+    FAIL("expected a ConfigError");
+  } catch (const ConfigError& e) {
+    CHECK(e.file() == path);
+    CHECK(e.key().empty());
+    CHECK(std::string(e.what()).find(path + ": cannot read the configuration: No such file") == 0);
+  }
+}
+
+TEST_CASE("a directory given as the configuration is rejected") {
+  const TempDir dir;
+  CHECK_THROWS_WITH(meander::load_mission_config(dir.path().string()),
+                    Catch::Contains("is a directory, not a file"));
+}
+
+TEST_CASE("an unreadable file is reported") {
+  const TempDir dir;
+  const std::string path = dir.write("secret.yaml", mission_yaml());
+  fs::permissions(path, fs::perms::none);
+  if (std::ifstream(path).good()) {
+    WARN("running with privileges that ignore file permissions; unreadable-file check skipped");
+    return;
+  }
+  CHECK_THROWS_WITH(meander::load_mission_config(path),
+                    Catch::Contains(path + ": cannot read the configuration: Permission denied"));
+}
+
+TEST_CASE("an empty file is rejected") {
+  const TempDir dir;
+  const std::string path = dir.write("empty.yaml", "");
+  CHECK_THROWS_WITH(meander::load_mission_config(path), path + ": is empty: a mission needs the sections "
+                                                               "field, vehicle, domain, graph and mission "
+                                                               "(`meander plan --example-config` prints "
+                                                               "an example)");
+}
+
+// ---------------------------------------------------------------------------------------------
+// Domain objects
+
+TEST_CASE("make_field builds the meandering jet with the configured parameters") {
+  meander::FieldConfig f;
+  f.kind = meander::FieldConfig::Kind::meandering_jet;
+  f.jet.B0 = 1.0;
+  f.jet.c = 0.2;
+  const auto field = meander::make_field(f);
+  const auto* jet = dynamic_cast<const meander::MeanderingJet*>(field.get());
+  REQUIRE(jet != nullptr);
+  CHECK(jet->params().B0 == 1.0);
+  CHECK(jet->params().c == 0.2);
+  const meander::MeanderingJet reference(f.jet);
+  meander::Vec2 a, b;
+  REQUIRE(field->velocity(3.0, 0.5, 2.0, a) == meander::FieldStatus::ok);
+  REQUIRE(reference.velocity(3.0, 0.5, 2.0, b) == meander::FieldStatus::ok);
+  CHECK(a == b);
+}
+
+TEST_CASE("make_field builds a uniform field") {
+  const MissionConfig m = parse(mission_yaml({{"field", "{ kind: uniform, u: 0.3, v: -0.2 }"}}));
+  const auto field = meander::make_field(m.field);
+  REQUIRE(dynamic_cast<const meander::UniformField*>(field.get()) != nullptr);
+  meander::Vec2 c;
+  REQUIRE(field->velocity(123.0, -45.0, 6.0, c) == meander::FieldStatus::ok);
+  CHECK(c.x() == Approx(0.3));
+  CHECK(c.y() == Approx(-0.2));
+}
+
+TEST_CASE("make_field builds a linear field covering the mission domain") {
+  const MissionConfig m = parse(mission_yaml(
+      {{"field", "{ kind: linear, u0: 0.1, v0: 0.2, du_dy: 0.05, dv_dx: -0.02, origin: [5, 0] }"}}));
+  const auto field = meander::make_field(m.field);
+  REQUIRE(dynamic_cast<const meander::LinearField*>(field.get()) != nullptr);
+  meander::Vec2 c;
+  REQUIRE(field->velocity(7.0, 2.0, 0.0, c) == meander::FieldStatus::ok);
+  CHECK(c.x() == Approx(0.1 + 0.05 * 2.0));
+  CHECK(c.y() == Approx(0.2 - 0.02 * 2.0));
+  CHECK(field->velocity(11.0, 0.0, 0.0, c) == meander::FieldStatus::outside_space);
+  CHECK(field->velocity(5.0, -4.5, 0.0, c) == meander::FieldStatus::outside_space);
+}
+
+TEST_CASE("make_problem builds the grid, settings, start, goal and departure time") {
+  const MissionConfig m = parse(mission_yaml(
+      {{"graph", "{ spacing: 0.5, connectivity: 16 }"},
+       {"search", "{ algorithm: ZA*TVE, dphi_max_deg: 20, zermelo_steps: 4, stop_at_goal: true }"},
+       {"cost", "{ max_substep_length: 0.1, min_substeps: 3, min_ground_speed: 0.01 }"},
+       {"robust", "{ start_time_spacing_fraction: 0.1, max_extra_start_times: 2 }"},
+       {"mission", "{ start: [1, -3], goal: [9, 3], departure_time: 1.5 }"}}));
+  const meander::PlanningProblem p = meander::make_problem(m);
+  REQUIRE(p.field != nullptr);
+  REQUIRE(p.graph != nullptr);
+  CHECK(p.graph->nx() == 21);
+  CHECK(p.graph->ny() == 17);
+  CHECK(p.graph->spacing() == 0.5);
+  CHECK(p.graph->connectivity() == 16);
+  CHECK(p.graph->domain().x_max == 10.0);
+  CHECK_FALSE(p.graph->has_land());
+  CHECK(p.vehicle_speed == 0.5);
+  CHECK(p.search.algorithm == meander::Algorithm::zastar_tve);
+  CHECK(p.search.dphi_max_rad == Approx(20.0 * meander::kPi / 180.0));
+  CHECK(p.search.zermelo_steps == 4);
+  CHECK(p.search.stop_at_goal == std::optional<bool>(true));
+  CHECK(p.cost.max_substep_length == 0.1);
+  CHECK(p.cost.min_substeps == 3);
+  CHECK(p.cost.min_ground_speed == 0.01);
+  CHECK(p.robust.start_time_spacing_fraction == 0.1);
+  CHECK(p.robust.max_extra_start_times == 2);
+  CHECK(p.start == meander::Vec2(1, -3));
+  CHECK(p.goal == meander::Vec2(9, 3));
+  CHECK(p.depart_time == 1.5);
+  CHECK(p.uncertainty.is_nominal());
+}
+
+TEST_CASE("make_problem marks every cell whose centre lies in a forbidden rectangle as land") {
+  const MissionConfig m = parse(
+      "field: { kind: uniform, u: 0, v: 0 }\nvehicle: { speed: 1 }\n"
+      "domain: { x: [0, 10], y: [0, 10] }\n"
+      "graph: { spacing: 1, connectivity: 8, forbidden: [{ x: [2.2, 4.8], y: [2.2, 3.8] }, "
+      "{ x: [7.2, 9.4], y: [8.2, 9.9] }] }\n"
+      "mission: { start: [0, 0], goal: [10, 10] }\n");
+  const meander::PlanningProblem p = meander::make_problem(m);
+  REQUIRE(p.graph->has_land());
+  int land = 0;
+  for (int j = 0; j < 10; ++j)
+    for (int i = 0; i < 10; ++i) {
+      // Cell (i, j) has its centre at (i + 0.5, j + 0.5).
+      const bool first = i >= 2 && i <= 4 && j >= 2 && j <= 3;
+      const bool second = i >= 7 && i <= 8 && j >= 8;
+      INFO("cell " << i << ", " << j);
+      CHECK(p.graph->land_cell(i, j) == (first || second));
+      land += p.graph->land_cell(i, j) ? 1 : 0;
+    }
+  CHECK(land == 10);
+}
+
+TEST_CASE("make_problem builds the uncertainty model from the bounds and interior points") {
+  const MissionConfig robust = parse(mission_yaml(
+      {{"uncertainty", "{ current: 0.05, speed: 0.05, interior_points: [[0, 0, 0]] }"}}));
+  const meander::PlanningProblem p = meander::make_problem(robust);
+  CHECK(p.uncertainty.bounds().current_u == 0.05);
+  CHECK(p.uncertainty.bounds().current_v == 0.05);
+  CHECK(p.uncertainty.bounds().speed == 0.05);
+  CHECK(p.uncertainty.sets().size() == 9);  // 8 corners + the nominal interior point
+
+  const MissionConfig speed_only = parse(mission_yaml({{"uncertainty", "{ speed: 0.1 }"}}));
+  CHECK(meander::make_problem(speed_only).uncertainty.sets().size() == 2);
+
+  const MissionConfig absolute = parse(mission_yaml(
+      {{"uncertainty", "{ current: 0.02, current_mode: absolute, speed: 0.1, speed_mode: absolute }"}}));
+  const meander::PlanningProblem q = meander::make_problem(absolute);
+  CHECK(q.uncertainty.bounds().current_mode == meander::ErrorMode::absolute);
+  CHECK(q.uncertainty.bounds().speed_mode == meander::ErrorMode::absolute);
+  CHECK(q.uncertainty.max_speed(0.5) == Approx(0.6));
+}
+
+TEST_CASE("make_problem rejects invalid hand-built configurations with std::invalid_argument") {
+  MissionConfig m = parse(mission_yaml());
+  m.connectivity = 12;
+  CHECK_THROWS_AS(meander::make_problem(m), std::invalid_argument);
+  m = parse(mission_yaml());
+  m.errors.speed = 2.0;
+  CHECK_THROWS_AS(meander::make_problem(m), std::invalid_argument);
+}
+
+TEST_CASE("the default mission's problem has the paper's eight parameter sets") {
+  const MissionConfig m = parse_mission_config(meander::default_mission_yaml(), "<embedded default mission>");
+  const meander::PlanningProblem p = meander::make_problem(m);
+  CHECK(p.uncertainty.sets().size() == 8);
+  CHECK(p.graph->nx() == 101);
+  CHECK(p.graph->ny() == 81);
+  CHECK(dynamic_cast<const meander::MeanderingJet*>(p.field.get()) != nullptr);
+}
