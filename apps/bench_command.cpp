@@ -271,14 +271,15 @@ int bench_accuracy(bool quick) {
   CostSettings ref_s;
   ref_s.min_substeps = 512;
   const EdgeCostModel ref(jet, 0.5, ref_s);
-  std::printf("| edge length | RK4 sub-steps | CMC per edge | median rel. error | max rel. error |\n");
-  std::printf("|---:|---:|---:|---:|---:|\n");
+  std::printf("| edge length | RK4 sub-steps | CMC per edge | median rel. error | 99th pct | max rel. error | feasibility disagrees |\n");
+  std::printf("|---:|---:|---:|---:|---:|---:|---:|\n");
   for (double len : {0.1, 0.1 * std::sqrt(5.0), 0.2 * std::sqrt(5.0), 0.5})
     for (int n : {1, 2, 4}) {
       CostSettings cs;
       cs.min_substeps = n;
       const EdgeCostModel m(jet, 0.5, cs);
       std::vector<double> errs;
+      int disagree = 0;
       CostCounters c, cr;
       for (int i = 0; i < edges; ++i) {
         const Vec2 a{ux(rng), uy(rng)};
@@ -288,11 +289,15 @@ int bench_accuracy(bool quick) {
         const double r = ref.travel_time(a, b, t, Perturbation{}, cr);
         const double x = m.travel_time(a, b, t, Perturbation{}, c);
         if (r < kInfinity && x < kInfinity) errs.push_back(std::abs(x - r) / r);
+        if ((r < kInfinity) != (x < kInfinity)) ++disagree;
       }
       std::sort(errs.begin(), errs.end());
       const double cmc_per = double(c.cmc) / double(std::max<std::uint64_t>(1, c.cfc));
-      std::printf("| %.3f | %d | %.1f | %.2e | %.2e |\n", len, n, cmc_per,
-                  errs.empty() ? 0.0 : errs[errs.size() / 2], errs.empty() ? 0.0 : errs.back());
+      auto pct = [&](double q) {
+        return errs.empty() ? 0.0 : errs[std::min(errs.size() - 1, std::size_t(q * errs.size()))];
+      };
+      std::printf("| %.3f | %d | %.1f | %.2e | %.2e | %.2e | %d of %d |\n", len, n, cmc_per,
+                  pct(0.5), pct(0.99), errs.empty() ? 0.0 : errs.back(), disagree, edges);
     }
   std::printf("\n## Route level: TVE travel time with 1 sub-step per edge against max sub-step 0.005\n\n");
   std::printf("| start | 1 sub-step | sub-steps <= 0.005 | difference |\n|---|---:|---:|---:|\n");

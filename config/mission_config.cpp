@@ -477,12 +477,18 @@ void read_search(const Reader& r, const YAML::Node& root, MissionConfig& m) {
 
 void read_cost(const Reader& r, const YAML::Node& root, MissionConfig& m) {
   const Section s =
-      section(r, root, "cost", {"max_substep_length", "min_substeps", "min_ground_speed"}, false);
+      section(r, root, "cost",
+              {"max_substep_length", "min_substeps", "max_substep_time_fraction", "min_ground_speed"},
+              false);
   m.cost = CostSettings{};
   m.cost.max_substep_length = s.number("max_substep_length", m.cost.max_substep_length);
   s.check(m.cost.max_substep_length >= 0.0, "max_substep_length",
           "must be >= 0 (0 means min_substeps per edge)" + got(m.cost.max_substep_length));
   m.cost.min_substeps = s.integer("min_substeps", m.cost.min_substeps, 1);
+  m.cost.max_substep_time_fraction =
+      s.number("max_substep_time_fraction", m.cost.max_substep_time_fraction);
+  s.check(m.cost.max_substep_time_fraction >= 0.0, "max_substep_time_fraction",
+          "must be >= 0 (0 disables the time limit)" + got(m.cost.max_substep_time_fraction));
   m.cost.min_ground_speed = s.number("min_ground_speed", m.cost.min_ground_speed);
   s.check(m.cost.min_ground_speed > 0.0, "min_ground_speed",
           "must be > 0" + got(m.cost.min_ground_speed));
@@ -662,6 +668,7 @@ search:                   # optional
 cost:                     # optional: how each edge's travel time is integrated
   max_substep_length: 0   # longest RK4 sub-step (length units), >= 0; 0: min_substeps per edge
   min_substeps: 1         # fewest RK4 sub-steps per edge, >= 1
+  max_substep_time_fraction: 0.4  # a sub-step longer than this x field time scale is halved; 0: off
   min_ground_speed: 1e-9  # ground speeds at or below this (velocity units, > 0) block an edge
 
 robust:                   # optional: extra start times inside a departure interval (eq. (5))

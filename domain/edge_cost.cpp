@@ -6,6 +6,13 @@
 
 namespace meander {
 
+namespace {
+// Sub-step control of wfunc (see CostSettings): a step is halved when its RK4 stage slownesses
+// differ by more than this factor, up to kMaxSplitDepth times.
+constexpr double kMaxStageRatio = 1.25;
+constexpr int kMaxSplitDepth = 8;
+}  // namespace
+
 EdgeCostModel::EdgeCostModel(const CurrentField& field, double speed, CostSettings cost,
                              RobustSettings robust)
     : field_(&field), speed_(speed), cost_(cost), robust_(robust) {
@@ -74,21 +81,25 @@ double EdgeCostModel::travel_time(const Vec2& a, const Vec2& b, double depart,
     return true;
   };
 
-  // One RK4 step over [s, s + h] from time t; false when infeasible anywhere in it.
-  auto rk4 = [&](double s, double h, double t, double& t_out) noexcept {
+  // One RK4 step over [s, s + h] from time t; false when infeasible anywhere in it. `smooth`
+  // says whether the four stage slownesses agree within kMaxStageRatio.
+  auto rk4 = [&](double s, double h, double t, double& t_out, bool& smooth) noexcept {
     double k1, k2, k3, k4;
     if (!(slowness(s, t, k1) && slowness(s + 0.5 * h, t + 0.5 * h * k1, k2) &&
           slowness(s + 0.5 * h, t + 0.5 * h * k2, k3) && slowness(s + h, t + h * k3, k4)))
       return false;
     t_out = t + h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+    smooth = std::max({k1, k2, k3, k4}) <= kMaxStageRatio * std::min({k1, k2, k3, k4});
     return true;
   };
   const double dt_max = max_step_time_;
-  // A step that spans more than dt_max of field time is redone as two halves (depth <= 8).
+  // A step that spans more than dt_max of field time, or over which the ground speed changes by
+  // more than the stage-ratio limit (the vehicle is close to stalling), is redone as two halves.
   auto advance = [&](auto& self, double s, double h, double& t, int depth) noexcept -> bool {
     double t1;
-    if (!rk4(s, h, t, t1)) return false;
-    if (t1 - t <= dt_max || depth >= 8) {
+    bool smooth;
+    if (!rk4(s, h, t, t1, smooth)) return false;
+    if ((t1 - t <= dt_max && smooth) || depth >= kMaxSplitDepth) {
       t = t1;
       return true;
     }

@@ -47,9 +47,10 @@ struct CostSettings {
   /// stage samples the field at a new (position, time).
   int min_substeps = 1;
   /// Longest time one sub-step may span, as a fraction of the field's time_scale(). A sub-step
-  /// whose travel time exceeds it is split in halves (up to 8 times), so slow edges through a
-  /// changing field are integrated as finely as fast ones. <= 0 disables the limit.
-  double max_substep_time_fraction = 0.1;
+  /// whose travel time exceeds it, or whose four RK4 stage slownesses differ by more than 25 %
+  /// (the vehicle close to stalling), is split in halves (up to 8 times), so slow edges through
+  /// a changing field are integrated as finely as fast ones. <= 0 disables the time limit.
+  double max_substep_time_fraction = 0.4;
   /// An along-track ground speed at or below this (velocity units, > 0) makes the edge
   /// infeasible: the vehicle could not make way along it.
   double min_ground_speed = 1e-9;

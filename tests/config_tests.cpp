@@ -123,7 +123,8 @@ const std::vector<std::string> kAllKeys{
     "uncertainty.speed_mode", "uncertainty.interior_points", "domain.x", "domain.y",
     "graph.spacing", "graph.connectivity", "graph.forbidden", "search.algorithm",
     "search.dphi_max_deg", "search.zermelo_steps", "search.stop_at_goal",
-    "cost.max_substep_length", "cost.min_substeps", "cost.min_ground_speed",
+    "cost.max_substep_length", "cost.min_substeps", "cost.max_substep_time_fraction",
+    "cost.min_ground_speed",
     "robust.start_time_spacing_fraction", "robust.max_extra_start_times", "mission.start",
     "mission.goal", "mission.departure_time", "scan.window", "scan.steps", "scan.refine_levels",
     "scan.refine_steps"};
@@ -186,6 +187,7 @@ TEST_CASE("omitted optional sections and keys take the documented defaults") {
   const meander::CostSettings cost;
   CHECK(m.cost.max_substep_length == cost.max_substep_length);
   CHECK(m.cost.min_substeps == cost.min_substeps);
+  CHECK(m.cost.max_substep_time_fraction == cost.max_substep_time_fraction);
   CHECK(m.cost.min_ground_speed == cost.min_ground_speed);
   const meander::RobustSettings robust;
   CHECK(m.robust.start_time_spacing_fraction == robust.start_time_spacing_fraction);
@@ -246,7 +248,7 @@ graph:
     - { x: [3, 4], y: [0, 1] }
     - { x: [5, 6], y: [-2, -1] }
 search: { algorithm: za*tve, dphi_max_deg: 45, zermelo_steps: 3, stop_at_goal: false }
-cost: { max_substep_length: 0.05, min_substeps: 2, min_ground_speed: 0.001 }
+cost: { max_substep_length: 0.05, min_substeps: 2, max_substep_time_fraction: 0.3, min_ground_speed: 0.001 }
 robust: { start_time_spacing_fraction: 0.5, max_extra_start_times: 3 }
 mission: { start: [0, -4], goal: [8, 4], departure_time: 2.5 }
 scan: { window: [0, 10], steps: 5, refine_levels: 1, refine_steps: 3 }
@@ -289,6 +291,7 @@ scan: { window: [0, 10], steps: 5, refine_levels: 1, refine_steps: 3 }
   CHECK_FALSE(*m.search.stop_at_goal);
   CHECK(m.cost.max_substep_length == 0.05);
   CHECK(m.cost.min_substeps == 2);
+  CHECK(m.cost.max_substep_time_fraction == 0.3);
   CHECK(m.cost.min_ground_speed == 0.001);
   CHECK(m.robust.start_time_spacing_fraction == 0.5);
   CHECK(m.robust.max_extra_start_times == 3);
