@@ -4,3 +4,5 @@ add_library(meander_config STATIC
 )
 target_include_directories(meander_config PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(meander_config PUBLIC meander_domain PRIVATE yaml-cpp meander_options)
+
+include(${CMAKE_CURRENT_SOURCE_DIR}/forecast.cmake)

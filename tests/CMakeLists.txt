@@ -19,5 +19,7 @@ add_executable(report_tests report_tests.cpp)
 target_link_libraries(report_tests PRIVATE meander_report Catch2::Catch2WithMain nlohmann_json::nlohmann_json meander_options)
 add_test(NAME report_tests COMMAND report_tests)
 
+include(${CMAKE_CURRENT_SOURCE_DIR}/forecast_tests.cmake)
+
 # Command-line behaviour of build/bin/meander (expected output, WILL_FAIL for bad input).
 include(${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_tests.cmake)

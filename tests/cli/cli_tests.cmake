@@ -55,6 +55,7 @@ set(meander_cli_bad_fixtures
   "start_outside_domain" "mission\\.start: \\[-1, -3\\] lies outside the domain"
   "syntax_error" "YAML syntax error at line [0-9]+"
   "wrong_field_kind_key" "field\\.B0: not a key of field kind uniform"
+  "start_on_land" "mission\\.start: .*land"
 )
 list(LENGTH meander_cli_bad_fixtures n)
 math(EXPR last "${n} - 1")
@@ -121,3 +122,28 @@ meander_cli_expect(NAME cli_plan_exits_3_when_land_walls_off_the_goal
                    ARGS plan --config ${MEANDER_CLI_SOURCE_DIR}/no_route.yaml
                         --out ${MEANDER_CLI_BINARY_DIR}/out_no_route
                    EXIT 3)
+
+# --- the default mission, algorithm override, departure scan -----------------------------------
+meander_cli_expect(NAME cli_plan_default_mission_finds_the_robust_route
+                   ARGS plan --out ${MEANDER_CLI_BINARY_DIR}/out_default
+                   EXIT 0
+                   STDOUT "algorithm +RZA\\*TVE.*status +found.*arrival +\\[11\\.[0-9]+, 12\\.[0-9]+\\]"
+                   CLEAN_DIR ${MEANDER_CLI_BINARY_DIR}/out_default
+                   FILES ${MEANDER_CLI_BINARY_DIR}/out_default/route.json
+                         ${MEANDER_CLI_BINARY_DIR}/out_default/route.csv
+                         ${MEANDER_CLI_BINARY_DIR}/out_default/plot.svg)
+
+meander_cli_expect(NAME cli_plan_rejects_an_unknown_algorithm
+                   ARGS plan --algorithm dijkstra --out ${MEANDER_CLI_BINARY_DIR}/out_bad_algo
+                   EXIT 2
+                   STDERR "--algorithm: unknown algorithm 'dijkstra'")
+
+meander_cli_expect(NAME cli_scan_prints_the_curve_and_the_optimum
+                   ARGS scan --algorithm ZA*TVE --window 0 4 --steps 3
+                   EXIT 0
+                   STDOUT "departure.*<- optimum.*optimum: depart [0-9.]+, worst-case travel time [0-9.]+")
+
+meander_cli_expect(NAME cli_scan_rejects_a_reversed_window
+                   ARGS scan --window 5 1
+                   EXIT 2
+                   STDERR "--window")

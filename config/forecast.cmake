@@ -1,0 +1,1 @@
+# The netCDF forecast reader (meander_netcdf); filled in with the forecasts issue.

@@ -1,0 +1,1 @@
+# Tests of the netCDF forecast reader; filled in with the forecasts issue.
