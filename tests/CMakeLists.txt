@@ -15,11 +15,14 @@ add_executable(config_tests config_tests.cpp)
 target_link_libraries(config_tests PRIVATE meander_config Catch2::Catch2WithMain meander_options)
 add_test(NAME config_tests COMMAND config_tests)
 
-add_executable(report_tests report_tests.cpp)
+add_executable(report_tests report_tests.cpp operator_outputs_tests.cpp)
 target_link_libraries(report_tests PRIVATE meander_report Catch2::Catch2WithMain nlohmann_json::nlohmann_json meander_options)
 add_test(NAME report_tests COMMAND report_tests)
 
 include(${CMAKE_CURRENT_SOURCE_DIR}/forecast_tests.cmake)
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/gridded_field_tests.cmake)
+  include(${CMAKE_CURRENT_SOURCE_DIR}/gridded_field_tests.cmake)
+endif()
 
 # Command-line behaviour of build/bin/meander (expected output, WILL_FAIL for bad input).
 include(${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_tests.cmake)

@@ -1,0 +1,66 @@
+#pragma once
+/// Operator formats for real missions: GeoJSON (RFC 7946), the Slocum `goto_lNN.ma` waypoint
+/// file, and the MOOS-IvP `points=` string. Pure text formatting: coordinates come in already
+/// converted (longitude/latitude in WGS84 degrees, planar metres about the mission origin).
+
+#include "domain/geometry.hpp"
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+namespace meander {
+
+/// One waypoint of a route in geographic coordinates with its arrival interval.
+struct GeoWaypoint {
+  double lon_deg = 0.0;        ///< WGS84 longitude, [-180, 180]
+  double lat_deg = 0.0;        ///< WGS84 latitude, [-90, 90]
+  double t_min_unix_s = 0.0;   ///< earliest arrival, seconds since 1970-01-01T00:00:00Z
+  double t_max_unix_s = 0.0;   ///< latest arrival
+  int dive_profile = -1;       ///< index of the depth band flown on the leg into it, -1: none
+};
+
+/// "2024-06-01T12:00:00Z" (seconds rounded to the nearest whole second).
+std::string iso8601_utc(double unix_s);
+
+/// Route metadata written into GeoJSON properties.
+struct RouteMeta {
+  std::string algorithm;
+  std::string status;
+  double depart_unix_s = 0.0;
+};
+
+/// A FeatureCollection: the route as one LineString (properties: algorithm, status, departure,
+/// arrival interval) followed by one Point per waypoint (properties: index, t_min, t_max in
+/// ISO 8601 UTC, and the dive profile when set). Coordinates are [lon, lat], 7 decimals (~1 cm).
+std::string geojson_route(const std::vector<GeoWaypoint>& route, const RouteMeta& meta);
+
+/// A coordinate in the Slocum format [-]DDDMM.MMMM: degrees x 100 plus decimal minutes, the sign
+/// on the whole number (-74.25 -> "-7415.0000"). Minutes are rounded to 1e-4 with carry.
+std::string slocum_coordinate(double deg);
+
+struct GotoOptions {
+  std::size_t max_waypoints = 8;  ///< cap on num_waypoints (older firmware: 8); >= 2
+  int num_legs_to_run = -2;       ///< -2: traverse the list once, -1: loop, N > 0: N legs
+  int start_when = 0;             ///< 0: BAW_IMMEDIATELY
+  int list_stop_when = 7;         ///< 7: BAW_WHEN_WPT_DIST
+  double list_when_wpt_dist_m = 100.0;  ///< waypoint reached within this distance
+  int initial_wpt = 0;            ///< 0..N-1, -1: one after the last achieved, -2: closest
+};
+
+/// The goto_lNN.ma text for the given waypoints (longitude first), which must already fit the
+/// cap (use thin_route). Throws std::invalid_argument for an empty list or too many waypoints.
+std::string slocum_goto(const std::vector<GeoWaypoint>& waypoints, const GotoOptions& options,
+                        const std::string& comment);
+
+/// Shape-preserving thinning: indices (ascending, first and last always kept) of at most
+/// `max_points` points of the polyline, chosen greedily as in Douglas-Peucker: start from the
+/// end points and repeatedly add the point farthest from the current simplified line until the
+/// cap is reached or every remaining point lies within `tolerance_m` of it. Planar metres.
+std::vector<std::size_t> thin_route(const std::vector<Vec2>& xy_m, std::size_t max_points,
+                                    double tolerance_m = 0.0);
+
+/// The MOOS-IvP waypoint update "points=x1,y1:x2,y2:..." in local metres (one decimal).
+std::string moos_points(const std::vector<Vec2>& xy_m);
+
+}  // namespace meander

@@ -1,0 +1,140 @@
+#pragma once
+/// Ocean-current forecast files (netCDF, CF conventions) turned into `ForecastGrid` values.
+/// docs/forecasts.md documents the supported layouts, the discovery rules and every error.
+///
+/// Thread-safety: netCDF-C is not thread-safe. Every function here takes one process-wide lock
+/// around its netCDF calls, so calls from several threads are serialised (safe, not parallel).
+/// Nothing else in the process may call netCDF-C concurrently with them.
+
+#include "domain/forecast_grid.hpp"
+
+#include <functional>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace meander {
+
+/// A forecast file that cannot be used. what() reads "<file>: <item>: <reason>", where the item is
+/// a variable ("water_u"), an attribute ("water_u:units"), a dimension ("dimension xi_u") or a
+/// global attribute (":bulletin_date"), for example
+/// "gom.nc: water_u:units: unsupported velocity unit 'knots' (expected m/s or cm/s)".
+/// Errors about the file as a whole (not netCDF, truncated) have an empty item and read
+/// "<file>: <reason>".
+class ForecastError : public std::runtime_error {
+ public:
+  ForecastError(std::string file, std::string item, const std::string& reason);
+  const std::string& file() const noexcept { return file_; }
+  const std::string& item() const noexcept { return item_; }
+
+ private:
+  std::string file_;
+  std::string item_;
+};
+
+/// What to read from a forecast file. Every field is optional.
+struct ForecastReadOptions {
+  /// Velocity variable names; empty = discover (standard_name, then usual names).
+  std::string u_var;
+  std::string v_var;
+  /// Error standard-deviation variables (same dimensions and units rules as the velocities);
+  /// empty = none, and the grid's `u_err_mps`/`v_err_mps` stay empty. Set both or neither.
+  std::string u_err_var;
+  std::string v_err_var;
+
+  /// Bounding box, degrees. Longitudes in either convention (-180..180 or 0..360); the box runs
+  /// east from `lon_min_deg` to `lon_max_deg` (so 350..10 or -10..10 both cross Greenwich). Set
+  /// both longitudes or neither, and both latitudes or neither. The reader keeps the grid points
+  /// inside the box plus one more on each side (so interpolation covers the whole box). A box
+  /// that does not overlap the file is a ForecastError.
+  std::optional<double> lon_min_deg;
+  std::optional<double> lon_max_deg;
+  std::optional<double> lat_min_deg;
+  std::optional<double> lat_max_deg;
+  /// Keep the depth levels <= depth_max_m (metres, positive down) and the first level below.
+  std::optional<double> depth_max_m;
+  /// Time window, seconds since 1970-01-01T00:00:00Z. Keeps the slices inside the window plus
+  /// one more on each side. A window entirely outside the file keeps the nearest slice, so the
+  /// planner reports "forecast does not cover t" as a status instead of failing to load.
+  std::optional<double> time_min_s;
+  std::optional<double> time_max_s;
+};
+
+/// Reads one forecast file into a grid normalised to the `ForecastGrid` conventions.
+///
+/// Discovers the velocity variables and their coordinates whatever their names and dimension
+/// order, unpacks (scale_factor, add_offset), turns _FillValue/missing_value/valid_* and NaN into
+/// NaN, converts units to m/s and times to unix seconds, flips descending axes, and reads only
+/// the hyperslab the options ask for, one time slice at a time.
+/// Throws ForecastError for anything it cannot read or does not support (see docs/forecasts.md)
+/// and std::invalid_argument for inconsistent options (a NaN bound, min > max, half a box).
+ForecastGrid read_forecast(const std::string& path, const ForecastReadOptions& options = {});
+
+/// Reads files of one series and joins them in time.
+///
+/// Order: every file's forecast run time is taken from, first found, a variable with
+/// standard_name `forecast_reference_time` (its latest value), the `time_origin` attribute of a
+/// HYCOM `tau` variable, or the global attributes `forecast_reference_time`, `bulletin_date`
+/// (Copernicus) or `time_origin`. When every file has a run time the files are ordered by it
+/// (ties keep list order); otherwise by list order (later in the list = newer run).
+/// Joining: a newer run replaces every older slice whose time lies within the newer file's first
+/// and last time; older slices outside that span are kept. `sources` lists the files that
+/// contribute a slice, oldest run first.
+/// Throws ForecastError when the grids differ in longitude, latitude, depth or error variables
+/// (naming both files), and std::invalid_argument for an empty list.
+ForecastGrid read_forecast_series(const std::vector<std::string>& paths,
+                                  const ForecastReadOptions& options = {});
+
+/// Parses CF time units "<unit> since <reference>".
+///
+/// Units: seconds (s, sec, secs, second), minutes (min, mins, minute), hours (h, hr, hrs, hour),
+/// days (d, day), weeks and milliseconds; months and years are rejected (no fixed length).
+/// Reference: "YYYY-MM-DD", optionally followed by " " or "T" and "hh[:mm[:ss[.fff]]]", then an
+/// optional zone "Z", "UTC", "GMT", "+hh", "+hh:mm" or "+hhmm" (east of UTC positive).
+/// Calendar: "standard"/"gregorian" (Julian before 1582-10-15, as CF defines them),
+/// "proleptic_gregorian", or empty; every other calendar (noleap, 365_day, all_leap, 366_day,
+/// 360_day, julian, none) is rejected because its dates cannot be mapped to UTC.
+/// Returns (seconds per unit, reference epoch in seconds since 1970-01-01T00:00:00Z).
+/// Throws std::invalid_argument with the reason.
+std::pair<double, double> parse_cf_time_units(const std::string& units,
+                                              const std::string& calendar = "standard");
+
+/// A deterministic synthetic forecast for examples and tests.
+struct SyntheticForecastSpec {
+  /// hycom: netCDF classic (64-bit offset), dims (time, depth, lat, lon), `water_u`/`water_v`
+  ///   short with scale_factor 0.001f, _FillValue and missing_value -30000, units "m/s".
+  /// copernicus: netCDF-4 (deflated), dims (time, depth, latitude, longitude), `uo`/`vo` float
+  ///   with _FillValue 1e20f, units "m s-1", global attribute `bulletin_date`.
+  enum class Layout { hycom, copernicus };
+  Layout layout = Layout::hycom;
+  /// Regular grid: lon0..lon1 in nlon points and lat0..lat1 in nlat points (either direction;
+  /// descending values are written as given), degrees.
+  double lon0_deg = 0.0;
+  double lon1_deg = 1.0;
+  double lat0_deg = 0.0;
+  double lat1_deg = 1.0;
+  int nlon = 2;
+  int nlat = 2;
+  /// Depth levels, metres positive down; empty = no depth dimension (surface-only variables).
+  std::vector<double> depths_m{0.0};
+  int ntimes = 1;                  ///< >= 1
+  double dt_hours = 1.0;           ///< time step, hours
+  std::string time_units = "hours since 2000-01-01 00:00:00";  ///< CF units of the time axis
+  double start_hours = 0.0;        ///< first time, in `time_units`
+  /// Velocity (u, v) in m/s at (lon_deg, lat_deg, depth_m, unix seconds). Required.
+  std::function<std::pair<double, double>(double, double, double, double)> velocity_mps;
+  /// Land mask (written as fill values); empty = all water.
+  std::function<bool(double, double)> is_land;
+  /// Run time for `bulletin_date` (copernicus) or the `tau:time_origin` attribute (hycom),
+  /// "YYYY-MM-DD hh:mm:ss"; empty = none written.
+  std::string run_time;
+};
+
+/// Writes `spec` to `path` (overwriting it) with netCDF-C. Values outside the packed range of
+/// the hycom layout are clamped. Throws std::invalid_argument for an inconsistent spec and
+/// ForecastError when the file cannot be written.
+void write_synthetic_forecast(const std::string& path, const SyntheticForecastSpec& spec);
+
+}  // namespace meander

@@ -1,0 +1,46 @@
+#!/usr/bin/env bash
+# Regenerates docs/benchmarks.md from `meander bench paper|throughput|accuracy`.
+# Run on a quiet machine: the figures are wall times on one thread.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+exe=${1:-build/bin/meander}
+out=docs/benchmarks.md
+{
+  echo "# Benchmarks"
+  echo
+  echo "Produced by \`scripts/bench_report.sh\` (which runs \`$exe bench paper\`, \`bench throughput\`"
+  echo "and \`bench accuracy\`) on $(date -u +%Y-%m-%d). Machine: $(nproc) cores, $(free -g | awk '/Mem:/{print $2}') GiB;"
+  echo "the benchmarks use one thread. Release build (-O2). Counters are deterministic; wall times"
+  echo "vary by a few per cent between runs."
+  echo
+  echo "Our benchmark, not the paper's (it does not publish its start positions): goal (9, 3), starts"
+  echo "SP1 (1, -3), SP2 (1, 1), SP3 (4, -2), SP4 (5.5, 3), SP5 (8, -1), departure 0, domain"
+  echo "[0, 10] x [-4, 4], spacing 0.1 (101 x 81 vertices), 16 neighbours, V = 0.5, jet defaults."
+  cat <<'NOTES'
+How to read it:
+
+- **Table III.** RCFC counts ufunc calls (robust edge costings), CFC wfunc calls, CMC field
+  evaluations. Our RTVE costs about 7.5 edges per vertex (the paper's about 1.5; its grid and
+  counting are not published), so absolute counts differ from the paper's; the ratios are the
+  comparison that carries over.
+- **Savings.** RZA*TVE needs 8 to 23 times fewer cost-function calls than RTVE here (the paper
+  reports 6 to 200), and all four robust methods return the same route and interval.
+- **Variance study.** The intervals widen with the variance. SP1, which must cross the jet's
+  core, has a robust route up to 10 % and none at 15 % (the paper: none above 5 %); SP2 has one
+  at every variance, as in the paper.
+- **Convergence.** 16 and 32 neighbours differ by 1 to 5 %: the 32-neighbour graph follows the
+  optimal curved tracks more closely. Halving the spacing changes the 16-neighbour answer by
+  0.02 % (SP1) to 2 % (SP5, whose route runs along the jet).
+- **Throughput.** "jet velocity" is the raw current model; "CMC inside wfunc" includes the
+  integrator's work per sample.
+
+NOTES
+  echo
+  "$exe" bench paper | sed 's/^# /    /'
+  echo
+  "$exe" bench throughput | sed 's/^# /    /'
+  echo
+  "$exe" bench accuracy | sed 's/^# /    /'
+} > "$out.tmp"
+mv "$out.tmp" "$out"
+echo "wrote $out"
