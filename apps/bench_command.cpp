@@ -294,7 +294,7 @@ int bench_accuracy(bool quick) {
       std::sort(errs.begin(), errs.end());
       const double cmc_per = double(c.cmc) / double(std::max<std::uint64_t>(1, c.cfc));
       auto pct = [&](double q) {
-        return errs.empty() ? 0.0 : errs[std::min(errs.size() - 1, std::size_t(q * errs.size()))];
+        return errs.empty() ? 0.0 : errs[std::min(errs.size() - 1, static_cast<std::size_t>(q * static_cast<double>(errs.size())))];
       };
       std::printf("| %.3f | %d | %.1f | %.2e | %.2e | %.2e | %d of %d |\n", len, n, cmc_per,
                   pct(0.5), pct(0.99), errs.empty() ? 0.0 : errs.back(), disagree, edges);

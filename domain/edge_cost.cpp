@@ -15,7 +15,21 @@ constexpr int kMaxSplitDepth = 8;
 
 EdgeCostModel::EdgeCostModel(const CurrentField& field, double speed, CostSettings cost,
                              RobustSettings robust)
-    : field_(&field), speed_(speed), cost_(cost), robust_(robust) {
+    : profiles_{&field}, speed_(speed), cost_(cost), robust_(robust) {
+  init();
+}
+
+EdgeCostModel::EdgeCostModel(std::vector<const CurrentField*> profiles, double speed,
+                             CostSettings cost, RobustSettings robust)
+    : profiles_(std::move(profiles)), speed_(speed), cost_(cost), robust_(robust) {
+  if (profiles_.empty()) throw std::invalid_argument("edge cost: no dive profile");
+  for (const auto* f : profiles_)
+    if (f == nullptr) throw std::invalid_argument("edge cost: null dive profile field");
+  init();
+}
+
+void EdgeCostModel::init() {
+  const double speed = speed_;
   if (!(std::isfinite(speed) && speed > 0.0))
     throw std::invalid_argument("edge cost: vehicle speed must be finite and > 0");
   if (cost_.min_substeps < 1) throw std::invalid_argument("edge cost: min_substeps must be >= 1");
@@ -29,7 +43,8 @@ EdgeCostModel::EdgeCostModel(const CurrentField& field, double speed, CostSettin
     throw std::invalid_argument("edge cost: max_extra_start_times must be >= 0");
   if (!std::isfinite(cost_.max_substep_time_fraction))
     throw std::invalid_argument("edge cost: max_substep_time_fraction must be finite");
-  const double ts = field.time_scale();
+  double ts = kInfinity;
+  for (const auto* f : profiles_) ts = std::min(ts, f->time_scale());
   max_step_time_ = (cost_.max_substep_time_fraction > 0.0 && std::isfinite(ts) && ts > 0.0)
                        ? cost_.max_substep_time_fraction * ts
                        : kInfinity;
@@ -52,7 +67,8 @@ int EdgeCostModel::extra_start_times(double width) const noexcept {
 }
 
 double EdgeCostModel::travel_time(const Vec2& a, const Vec2& b, double depart,
-                                  const Perturbation& q, CostCounters& counters) const noexcept {
+                                  const Perturbation& q, CostCounters& counters,
+                                  int profile) const noexcept {
   ++counters.cfc;
   const Vec2 d = b - a;
   const double L = d.norm();
@@ -61,7 +77,7 @@ double EdgeCostModel::travel_time(const Vec2& a, const Vec2& b, double depart,
   const double V = q.speed(speed_);
   const double V2 = V * V;
   const double g_min = cost_.min_ground_speed;
-  const CurrentField& field = *field_;
+  const CurrentField& field = *profiles_[profile];
   std::uint64_t cmc = 0;
 
   // dt/ds = 1 / g(s, t): slowness along the edge at arc length s and time t. False when the
@@ -115,16 +131,15 @@ double EdgeCostModel::travel_time(const Vec2& a, const Vec2& b, double depart,
   return ok ? t - depart : kInfinity;
 }
 
-Interval EdgeCostModel::robust_arrival(const Vec2& a, const Vec2& b, const Interval& depart,
-                                       const UncertaintyModel& model,
-                                       CostCounters& counters) const noexcept {
-  ++counters.rcfc;
+Interval EdgeCostModel::profile_arrival(const Vec2& a, const Vec2& b, const Interval& depart,
+                                        const UncertaintyModel& model, CostCounters& counters,
+                                        int profile, double give_up_after) const noexcept {
   const auto& sets = model.sets();
   Interval out{kInfinity, -kInfinity};
   auto run = [&](double t0) noexcept {
     for (const auto& q : sets) {
-      const double tt = travel_time(a, b, t0, q, counters);
-      if (!(tt < kInfinity)) return false;
+      const double tt = travel_time(a, b, t0, q, counters, profile);
+      if (!(tt < kInfinity) || t0 + tt > give_up_after) return false;
       out.lo = std::min(out.lo, t0 + tt);
       out.hi = std::max(out.hi, t0 + tt);
     }
@@ -140,6 +155,23 @@ Interval EdgeCostModel::robust_arrival(const Vec2& a, const Vec2& b, const Inter
     if (!run(depart.hi)) return {};
   }
   return out;
+}
+
+EdgeCost EdgeCostModel::robust_cost(const Vec2& a, const Vec2& b, const Interval& depart,
+                                    const UncertaintyModel& model,
+                                    CostCounters& counters) const noexcept {
+  ++counters.rcfc;
+  EdgeCost best;
+  for (int p = 0; p < profile_count(); ++p) {
+    // A later profile only matters if it beats the best worst case; ties keep the earlier one.
+    const Interval r = profile_arrival(a, b, depart, model, counters, p, best.arrival.hi);
+    if (!r.finite()) continue;
+    if (r.hi < best.arrival.hi || (r.hi == best.arrival.hi && r.lo < best.arrival.lo)) {
+      best.arrival = r;
+      best.profile = p;
+    }
+  }
+  return best;
 }
 
 }  // namespace meander

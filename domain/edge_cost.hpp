@@ -8,6 +8,7 @@
 
 #include <cstdint>
 #include <limits>
+#include <vector>
 
 namespace meander {
 
@@ -35,6 +36,12 @@ struct Interval {
   double hi = kInfinity;
   bool finite() const noexcept { return lo < kInfinity && hi < kInfinity; }
   double width() const noexcept { return hi - lo; }
+};
+
+/// A robust edge cost together with the dive profile that achieves it.
+struct EdgeCost {
+  Interval arrival;  ///< {+inf, +inf} when infeasible for every profile
+  int profile = 0;   ///< index of the dive profile (depth band) flown along the edge
 };
 
 /// How wfunc integrates an edge.
@@ -66,10 +73,13 @@ struct RobustSettings {
   int max_extra_start_times = 8;
 };
 
-/// Costs straight edges through one current field for a vehicle of given nominal speed.
+/// Costs straight edges for a vehicle of given nominal speed through one current field, or
+/// through several dive profiles: one field per depth band, the current averaged over the band
+/// a glider's saw-tooth dives span. With several profiles every edge is costed in each and the
+/// fastest is flown (the paper's "optimal dive profile").
 ///
-/// Thread-safety: const members are safe to call concurrently (the field is immutable and the
-/// counters are the caller's).
+/// Thread-safety: const members are safe to call concurrently (the fields are immutable and
+/// the counters are the caller's).
 class EdgeCostModel {
  public:
   /// `field` must outlive the model. Throws std::invalid_argument for a non-positive or
@@ -79,6 +89,9 @@ class EdgeCostModel {
   /// A temporary field would dangle.
   EdgeCostModel(const CurrentField&& field, double speed, CostSettings cost = {},
                 RobustSettings robust = {}) = delete;
+  /// One field per dive profile (at least one, none null); they must outlive the model.
+  EdgeCostModel(std::vector<const CurrentField*> profiles, double speed, CostSettings cost = {},
+                RobustSettings robust = {});
 
   /// wfunc: travel time (time units) along the straight edge a -> b leaving a at `depart`, for
   /// parameter set `q`, with the heading chosen at every instant so that the ground track stays
@@ -86,14 +99,22 @@ class EdgeCostModel {
   /// infeasible anywhere (|c x e| >= V, g <= min_ground_speed, or a field status other than ok).
   /// Adds 1 to cfc and the current-model evaluations to cmc.
   double travel_time(const Vec2& a, const Vec2& b, double depart, const Perturbation& q,
-                     CostCounters& counters) const noexcept;
+                     CostCounters& counters, int profile = 0) const noexcept;
 
   /// ufunc: the interval of arrival times at b over every parameter set of `model` and every
   /// start time in {d-, interior start times, d+} of `depart`. An edge infeasible for any set or
   /// start time returns {+inf, +inf}: a robust route must be passable in every case.
   /// When depart.lo == depart.hi a single start time is used. Adds 1 to rcfc.
   Interval robust_arrival(const Vec2& a, const Vec2& b, const Interval& depart,
-                          const UncertaintyModel& model, CostCounters& counters) const noexcept;
+                          const UncertaintyModel& model, CostCounters& counters) const noexcept {
+    return robust_cost(a, b, depart, model, counters).arrival;
+  }
+
+  /// ufunc over every dive profile: the profile with the earliest worst-case arrival (ties: the
+  /// earlier best case, then the lower index) and its interval. A profile is abandoned as soon
+  /// as one of its arrivals exceeds the best worst case found so far. Adds 1 to rcfc.
+  EdgeCost robust_cost(const Vec2& a, const Vec2& b, const Interval& depart,
+                       const UncertaintyModel& model, CostCounters& counters) const noexcept;
 
   /// Number of interior start times ufunc uses for a departure interval of this width.
   int extra_start_times(double width) const noexcept;
@@ -101,13 +122,20 @@ class EdgeCostModel {
   /// Number of RK4 sub-steps used for an edge of this length.
   int substeps(double length) const noexcept;
 
-  const CurrentField& field() const noexcept { return *field_; }
+  /// The first (or only) profile's field.
+  const CurrentField& field() const noexcept { return *profiles_.front(); }
+  const CurrentField& profile_field(int p) const noexcept { return *profiles_[p]; }
+  int profile_count() const noexcept { return static_cast<int>(profiles_.size()); }
   double speed() const noexcept { return speed_; }
   const CostSettings& cost_settings() const noexcept { return cost_; }
   const RobustSettings& robust_settings() const noexcept { return robust_; }
 
  private:
-  const CurrentField* field_;
+  void init();
+  Interval profile_arrival(const Vec2& a, const Vec2& b, const Interval& depart,
+                           const UncertaintyModel& model, CostCounters& counters, int profile,
+                           double give_up_after) const noexcept;
+  std::vector<const CurrentField*> profiles_;
   double speed_;
   CostSettings cost_;
   RobustSettings robust_;

@@ -82,19 +82,28 @@ std::optional<double> track_keeping_heading(const Vec2& e, const Vec2& c, double
 }
 
 void cost_expansion(const EdgeCostModel& model, const UncertaintyModel& uncertainty,
-                    const Expansion& x, std::size_t begin, std::size_t end, Interval* arrivals,
+                    const Expansion& x, std::size_t begin, std::size_t end, EdgeCost* costs,
                     CostCounters& counters) noexcept {
   for (std::size_t i = begin; i < end; ++i)
-    arrivals[i] = model.robust_arrival(x.from_position, x.edges[i].to_position, x.depart,
-                                       uncertainty, counters);
+    costs[i] = model.robust_cost(x.from_position, x.edges[i].to_position, x.depart, uncertainty,
+                                 counters);
 }
 
 namespace {
 
-const CurrentField& checked_field(const PlanningProblem& p) {
-  if (!p.field) throw std::invalid_argument("search: problem has no current field");
+std::vector<const CurrentField*> checked_profiles(const PlanningProblem& p) {
   if (!p.graph) throw std::invalid_argument("search: problem has no graph");
-  return *p.field;
+  if (p.dive_profiles.empty()) {
+    if (!p.field) throw std::invalid_argument("search: problem has no current field");
+    return {p.field.get()};
+  }
+  if (p.dive_profiles.size() > 255) throw std::invalid_argument("search: more than 255 dive profiles");
+  std::vector<const CurrentField*> out;
+  for (const auto& f : p.dive_profiles) {
+    if (!f) throw std::invalid_argument("search: a dive profile has no current field");
+    out.push_back(f.get());
+  }
+  return out;
 }
 
 }  // namespace
@@ -104,7 +113,7 @@ Search::Search(PlanningProblem problem)
       traits_(traits(problem_.search.algorithm)),
       stop_at_goal_(problem_.search.stop_at_goal.value_or(traits_.stop_at_goal)),
       uncertainty_(traits_.robust ? problem_.uncertainty : UncertaintyModel()),
-      cost_(checked_field(problem_), problem_.vehicle_speed, problem_.cost, problem_.robust) {
+      cost_(checked_profiles(problem_), problem_.vehicle_speed, problem_.cost, problem_.robust) {
   const auto& s = problem_.search;
   if (!(std::isfinite(s.dphi_max_rad) && s.dphi_max_rad > 0.0 && s.dphi_max_rad <= kPi))
     throw std::invalid_argument("search: dphi_max must lie in (0, 180] degrees");
@@ -137,15 +146,20 @@ Search::Search(PlanningProblem problem)
   }
   start_ = *start;
   goal_ = *goal;
-  if (traits_.astar)
+  if (traits_.astar) {
+    double c_max = 0.0;
+    for (int p = 0; p < cost_.profile_count(); ++p)
+      c_max = std::max(c_max, cost_.profile_field(p).max_speed());
     h_scale_ = 1.0 / (uncertainty_.max_speed(problem_.vehicle_speed) +
-                      uncertainty_.max_current(problem_.field->max_speed()));
+                      uncertainty_.max_current(c_max));
+  }
 
   const std::size_t n = g.vertex_count();
   d_lo_.assign(n, kInfinity);
   d_hi_.assign(n, kInfinity);
   key_.assign(n, kInfinity);
   parent_.assign(n, kNoVertex);
+  profile_.assign(n, 0);
   d_lo_[start_] = d_hi_[start_] = problem_.depart_time;
   key_[start_] = problem_.depart_time + heuristic(start_);
   queue_.push({key_[start_], start_});
@@ -162,7 +176,7 @@ void Search::predicted_directions(VertexId u, std::vector<double>& dirs) {
   const VertexId p = parent_[u];
   if (p == kNoVertex) return;
   const GridGraph& g = *problem_.graph;
-  const CurrentField& field = *problem_.field;
+  const CurrentField& field = cost_.profile_field(profile_[u]);  // the band flown into u
   const Vec2 a = g.position(p), b = g.position(u);
   const Vec2 e = (b - a).normalized();
   const int n = problem_.search.zermelo_steps;
@@ -266,18 +280,19 @@ bool Search::next_expansion(Expansion& out) {
   return false;
 }
 
-void Search::complete_expansion(const Expansion& x, const Interval* arrivals,
+void Search::complete_expansion(const Expansion& x, const EdgeCost* costs,
                                 const CostCounters& work) {
   if (!expansion_open_) throw std::logic_error("search: complete_expansion without expansion");
   expansion_open_ = false;
   counters_ += work;
   for (std::size_t i = 0; i < x.edges.size(); ++i) {
     const VertexId v = x.edges[i].to;
-    const Interval& a = arrivals[i];
+    const Interval& a = costs[i].arrival;
     if (a.hi < d_hi_[v]) {
       d_lo_[v] = a.lo;
       d_hi_[v] = a.hi;
       parent_[v] = x.from;
+      profile_[v] = static_cast<unsigned char>(costs[i].profile);
       key_[v] = a.hi + heuristic(v);
       queue_.push({key_[v], v});  // GRAY: insert, or decrease-key by superseding
     }
@@ -292,11 +307,11 @@ SearchStatus Search::step(std::size_t max_expansions, const CancelChecker& cance
       break;
     }
     if (!next_expansion(scratch_)) break;
-    scratch_arrivals_.resize(scratch_.edges.size());
+    scratch_costs_.resize(scratch_.edges.size());
     CostCounters work;
-    cost_expansion(cost_, uncertainty_, scratch_, 0, scratch_.edges.size(),
-                   scratch_arrivals_.data(), work);
-    complete_expansion(scratch_, scratch_arrivals_.data(), work);
+    cost_expansion(cost_, uncertainty_, scratch_, 0, scratch_.edges.size(), scratch_costs_.data(),
+                   work);
+    complete_expansion(scratch_, scratch_costs_.data(), work);
     ++done;
   }
   return status_;
@@ -326,7 +341,8 @@ SearchResult Search::result() const {
   const GridGraph& g = *problem_.graph;
   r.arrival = {d_lo_[goal_], d_hi_[goal_]};
   for (VertexId v = goal_; v != kNoVertex; v = parent_[v]) {
-    r.path.push_back({g.position(v), v, {d_lo_[v], d_hi_[v]}});
+    r.path.push_back({g.position(v), v, {d_lo_[v], d_hi_[v]},
+                      parent_[v] == kNoVertex ? -1 : static_cast<int>(profile_[v])});
     if (r.path.size() > g.vertex_count()) throw std::logic_error("search: parent cycle");
   }
   std::reverse(r.path.begin(), r.path.end());

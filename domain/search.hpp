@@ -56,7 +56,11 @@ struct SearchSettings {
 
 /// Everything a search needs. Positions are in the planning frame, times in field time units.
 struct PlanningProblem {
+  /// The current field; with dive profiles, the first profile's (used for plots and summaries).
   std::shared_ptr<const CurrentField> field;
+  /// Optional: one field per dive profile (depth band). When non-empty every edge is costed in
+  /// each and flown with the fastest; `field` is then ignored by the search.
+  std::vector<std::shared_ptr<const CurrentField>> dive_profiles;
   std::shared_ptr<const GridGraph> graph;
   double vehicle_speed = 0.0;       ///< nominal speed through water (velocity units, > 0)
   UncertaintyModel uncertainty;     ///< used by robust algorithms; nominal ones ignore it
@@ -72,6 +76,7 @@ struct Waypoint {
   Vec2 position;
   VertexId vertex = kNoVertex;
   Interval arrival;  ///< [t-, t+]; t- == t+ for nominal algorithms
+  int profile = -1;  ///< dive profile flown on the leg into this waypoint; -1 at the start
 };
 
 struct SearchResult {
@@ -99,10 +104,10 @@ struct Expansion {
   std::vector<Edge> edges;
 };
 
-/// Costs edges [begin, end) of `x` into arrivals[begin..end): a pure function of its arguments,
+/// Costs edges [begin, end) of `x` into costs[begin..end): a pure function of its arguments,
 /// safe to run for disjoint ranges on several threads at once.
 void cost_expansion(const EdgeCostModel& model, const UncertaintyModel& uncertainty,
-                    const Expansion& x, std::size_t begin, std::size_t end, Interval* arrivals,
+                    const Expansion& x, std::size_t begin, std::size_t end, EdgeCost* costs,
                     CostCounters& counters) noexcept;
 
 /// One search over one problem, resumable in bounded slices.
@@ -129,8 +134,8 @@ class Search {
   /// Returns false when the search has ended instead (status() says how). Must be followed by
   /// complete_expansion() before the next call.
   bool next_expansion(Expansion& out);
-  /// Relaxes the edges of `x` with their costed arrivals (same order as x.edges).
-  void complete_expansion(const Expansion& x, const Interval* arrivals, const CostCounters& work);
+  /// Relaxes the edges of `x` with their costs (same order as x.edges).
+  void complete_expansion(const Expansion& x, const EdgeCost* costs, const CostCounters& work);
 
   /// Ends the search with status `cancelled` (no-op once final).
   void cancel_search() noexcept;
@@ -173,12 +178,13 @@ class Search {
   std::vector<double> d_lo_, d_hi_;  // [d-, d+] per vertex
   std::vector<double> key_;          // current queue key per vertex (inf when not queued)
   std::vector<VertexId> parent_;
+  std::vector<unsigned char> profile_;  // dive profile of the edge parent -> vertex
   std::priority_queue<QueueEntry, std::vector<QueueEntry>, std::greater<QueueEntry>> queue_;
   CostCounters counters_;
   bool expansion_open_ = false;
   std::vector<double> dirs_;  // scratch
   Expansion scratch_;
-  std::vector<Interval> scratch_arrivals_;
+  std::vector<EdgeCost> scratch_costs_;
 };
 
 /// Runs a search to completion in slices of `slice_expansions` (0: one slice).

@@ -202,3 +202,41 @@ TEST_CASE("edge cost settings are validated", "[cost]") {
   rbad.max_extra_start_times = -1;
   CHECK_THROWS_AS(EdgeCostModel(f, 0.5, CostSettings{}, rbad), std::invalid_argument);
 }
+
+TEST_CASE("each edge is flown with the fastest dive profile", "[cost][profiles]") {
+  const UniformField head(Vec2{-0.2, 0});   // e.g. the surface layer against the vehicle
+  const UniformField calm(Vec2{0, 0});
+  const UniformField follow(Vec2{0.1, 0});  // a deeper band running with it
+  const EdgeCostModel m({&head, &follow, &calm}, 0.5);
+  CHECK(m.profile_count() == 3);
+  CostCounters c;
+  const EdgeCost east = m.robust_cost({0, 0}, {1, 0}, {0, 0}, UncertaintyModel(), c);
+  CHECK(east.profile == 1);
+  CHECK(east.arrival.hi == Approx(1.0 / 0.6));
+  const EdgeCost west = m.robust_cost({1, 0}, {0, 0}, {0, 0}, UncertaintyModel(), c);
+  CHECK(west.profile == 0);
+  CHECK(west.arrival.hi == Approx(1.0 / 0.7));
+  CHECK(c.rcfc == 2);
+  CHECK(c.cfc <= 6);  // a profile is abandoned once it cannot beat the best so far
+  const EdgeCost north = m.robust_cost({0, 0}, {0, 1}, {0, 0}, UncertaintyModel(), c);
+  CHECK(north.profile == 2);  // calm water beats any cross current
+  CHECK_THROWS_AS(EdgeCostModel(std::vector<const CurrentField*>{}, 0.5), std::invalid_argument);
+  CHECK_THROWS_AS(EdgeCostModel(std::vector<const CurrentField*>{nullptr}, 0.5),
+                  std::invalid_argument);
+}
+
+TEST_CASE("the robust profile choice minimises the worst-case arrival", "[cost][profiles]") {
+  // Profile 0 is faster nominally, but under 5 % errors its cross current nearly stalls the
+  // vehicle, so its worst case is the slower one.
+  const UniformField tight(Vec2{0.35, 0.45});
+  const UniformField slow(Vec2{0.0, 0.0});
+  const EdgeCostModel m({&tight, &slow}, 0.5);
+  ErrorBounds b;
+  b.current_u = b.current_v = b.speed = 0.05;
+  const UncertaintyModel um(b, {});
+  CostCounters c;
+  CHECK(m.robust_cost({0, 0}, {1, 0}, {0, 0}, UncertaintyModel(), c).profile == 0);
+  const EdgeCost r = m.robust_cost({0, 0}, {1, 0}, {0, 0}, um, c);
+  CHECK(r.profile == 1);
+  CHECK(r.arrival.finite());
+}

@@ -266,9 +266,9 @@ TEST_CASE("expansions costed out of order give the same result as step()", "[sea
   const SearchResult reference = run_search(p);
   Search s(p);
   Expansion x;
-  std::vector<Interval> arr;
+  std::vector<EdgeCost> arr;
   while (s.next_expansion(x)) {
-    arr.assign(x.edges.size(), Interval{});
+    arr.assign(x.edges.size(), EdgeCost{});
     CostCounters c1, c2;
     const std::size_t mid = x.edges.size() / 2;
     // second half first, as two workers might finish
@@ -365,4 +365,25 @@ TEST_CASE("the track-keeping heading cancels the cross current", "[search]") {
   CHECK_FALSE(track_keeping_heading({1, 0}, {0, 0.5}, 0.5).has_value());
   // In a steady uniform current the heading does not turn.
   CHECK(zermelo_heading_rate(0.7, FlowGradient{}) == 0.0);
+}
+
+TEST_CASE("a route records the dive profile of every leg", "[search][profiles]") {
+  // Surface layer sets east, deep layer sets west: the route east uses the surface, back west
+  // the deep band.
+  PlanningProblem p = small_jet_problem(Algorithm::astar_tve);
+  p.dive_profiles = {std::make_shared<UniformField>(Vec2{0.2, 0}),
+                     std::make_shared<UniformField>(Vec2{-0.2, 0})};
+  p.start = {1, 0};
+  p.goal = {9, 0};
+  SearchResult r = run_search(p);
+  REQUIRE(r.status == SearchStatus::found);
+  CHECK(r.path.front().profile == -1);
+  for (std::size_t i = 1; i < r.path.size(); ++i) CHECK(r.path[i].profile == 0);
+  CHECK(r.arrival.hi == Approx(8.0 / 0.7));
+  std::swap(p.start, p.goal);
+  r = run_search(p);
+  REQUIRE(r.status == SearchStatus::found);
+  for (std::size_t i = 1; i < r.path.size(); ++i) CHECK(r.path[i].profile == 1);
+  p.dive_profiles.push_back(nullptr);
+  CHECK_THROWS_AS(Search(p), std::invalid_argument);
 }

@@ -1,0 +1,166 @@
+#pragma once
+/// A gridded ocean forecast as a CurrentField in the planning frame: depth-band averaged once at
+/// construction, then bilinear in longitude/latitude and linear in time.
+
+#include "current_field.hpp"
+#include "forecast_grid.hpp"
+#include "geo_mapping.hpp"
+#include "geometry.hpp"
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+namespace meander {
+
+/// The depth band a glider's saw-tooth dives sweep, metres positive down:
+/// 0 <= top_m <= bottom_m (top_m == bottom_m selects a single depth).
+struct DepthBand {
+  double top_m = 0.0;
+  double bottom_m = 0.0;
+};
+
+/// How a GriddedField reads its forecast.
+struct GriddedFieldOptions {
+  /// Planning time 0 is this UTC instant, seconds since 1970-01-01T00:00:00Z; field time t
+  /// (seconds) is the instant epoch_unix_s + t.
+  double epoch_unix_s = 0.0;
+  /// Outside the forecast's times: false -> FieldStatus::outside_time; true -> the first slice
+  /// holds before the forecast and the last one after it.
+  bool hold_last_slice = false;
+  /// Spacing (metres, > 0) of the precomputed planning-frame -> geographic lookup table.
+  double table_spacing_m = 500.0;
+  /// Models put their first level at the centre of the top layer (Copernicus: 0.494 m). When the
+  /// shallowest level is at most this deep (metres, >= 0), it also stands for the water above
+  /// it, so a band may start at the surface; otherwise a band above the shallowest level is
+  /// outside the grid's depth range.
+  double surface_layer_m = 1.0;
+};
+
+/// A ForecastGrid as a time-varying 2-D current field in the planning frame (metres, seconds,
+/// m/s), over a rectangle of the planning frame and a depth band.
+///
+/// Construction (all the work; the grid and the mapping are not referenced afterwards):
+/// - Depth: for every (time, lat, lon) the velocity is averaged over [top_m, bottom_m] of the
+///   piecewise-linear profile between depth levels (trapezoids / (bottom_m - top_m)); a band
+///   inside one level interval interpolates; top_m == bottom_m interpolates linearly at that
+///   depth. Where any level the band needs (the levels inside it and the two bracketing its
+///   ends) is NaN — the seafloor lies above the band's bottom, or data are missing — the
+///   sample is NaN: the glider cannot fly that band there. Only the band averages are kept,
+///   as float (u, v) pairs: nt * ny * nx * 8 bytes, whatever nz is.
+/// - A single-level grid is a surface (or single-depth) current: any valid band is accepted
+///   and that level is used as it is.
+/// - Position: a lookup table of longitude, latitude and the east direction (cos, sin of
+///   GeoMapping::east_to_x_angle_rad) at nodes spaced at most table_spacing_m over the planning
+///   bounds plus one node of margin, one GeoMapping::to_geographic call per node. velocity()
+///   interpolates it bilinearly and never calls the mapping. Measured position error of the
+///   table against LocalCartesianMapping at 500 m spacing over 200 km x 200 km at 40N: below
+///   0.1 mm (tests/gridded_field_tests.cpp); exact for a mapping linear in x, y.
+///
+/// One velocity() evaluation reads 4 table nodes (4 doubles each) and 16 floats of forecast: the
+/// 4 grid corners of the lon/lat cell x the 2 forecast times bracketing t x (u, v). The paper's
+/// "3-5 sampling points" per interpolation (Eichhorn & Kremer, section II) are of the same
+/// order: here the 8 corner samples (4 in space x 2 in time) are one tight loop over contiguous
+/// (u, v) pairs, cheaper than dispatching them in parallel.
+///
+/// Statuses:
+/// - outside_space: (x, y) outside the planning bounds, or its lon/lat outside the grid (a grid
+///   that closes around the globe wraps across its seam);
+/// - outside_time: epoch + t before the first or after the last forecast time (unless
+///   hold_last_slice);
+/// - land: any of the 4 corners at either of the 2 bracketing times is NaN, even with weight 0
+///   (conservative: an edge never crosses land or missing data);
+/// - ok: out = the interpolated (east, north) velocity rotated into planning-frame (x, y).
+///
+/// Longitudes from the mapping are wrapped into the grid's own range [lon_0, lon_0 + 360), so
+/// 0..360 and -180..180 grids both work with either sign of longitude.
+///
+/// Immutable after construction; every const member is safe to call from many threads at once.
+class GriddedField final : public CurrentField {
+ public:
+  /// Throws std::invalid_argument, naming the offending item, when: an axis is empty, not
+  /// finite or not strictly ascending (lon and lat need >= 2 points, lon spans < 360 degrees,
+  /// lat within [-90, 90]); u_mps/v_mps do not have nt * nz * ny * nx values; the band is not
+  /// finite, has top_m < 0 or top_m > bottom_m, or lies outside the grid's depth range;
+  /// planning_bounds_m is not valid(); an option is out of range; the lookup table would exceed
+  /// 50 million nodes; or the mapping gives a non-finite result at a table node.
+  GriddedField(const ForecastGrid& grid, DepthBand band, const GeoMapping& map,
+               Rect planning_bounds_m, GriddedFieldOptions opt);
+
+  /// Velocity in m/s in the planning frame at (x, y) metres and field time t seconds.
+  FieldStatus velocity(double x, double y, double t, Vec2& out) const noexcept override;
+  /// Largest |c| over all stored band-averaged samples (m/s). Interpolation is a convex
+  /// combination and the interpolated rotation cannot lengthen a vector, so this is a true bound.
+  double max_speed() const noexcept override { return max_speed_; }
+  /// Smallest interval between forecast times (s); +inf for a single time.
+  double time_scale() const noexcept override { return time_scale_; }
+  /// 1/20 of the smaller grid spacing, in metres at the grid's centre latitude.
+  double gradient_step() const noexcept override { return gradient_step_m_; }
+  /// E.g. "gridded forecast 400x400 points, 48 times 2024-06-01T00:00Z..2024-06-03T00:00Z,
+  /// band 0-100 m" (lon x lat points).
+  std::string describe() const override;
+
+  /// True when (x_m, y_m) lies in the planning bounds and the grid, and all four corners of its
+  /// lon/lat cell are NaN at the first forecast time: for drawing land and masking graph cells.
+  /// Outside the planning bounds or the grid it is false (velocity() says outside_space there).
+  bool is_land(double x_m, double y_m) const noexcept;
+
+  /// The planning-frame rectangle the field answers for (metres).
+  Rect planning_bounds() const noexcept { return bounds_; }
+  /// First and last forecast time, seconds since 1970-01-01T00:00:00Z.
+  double first_time_unix_s() const noexcept { return time_.values.front(); }
+  double last_time_unix_s() const noexcept { return time_.values.back(); }
+  /// The band this field averages over (metres).
+  DepthBand band() const noexcept { return band_; }
+  /// Bytes held by the field: band-averaged samples, lookup table and axes.
+  std::size_t stored_bytes() const noexcept;
+
+ private:
+  /// A strictly ascending axis with an O(1) path when it is uniform within 1e-9 relative.
+  struct Axis {
+    std::vector<double> values;
+    bool uniform = false;
+    double inv_step = 0.0;
+    /// Wraps past the last value to the first + period (a longitude axis closing the globe).
+    bool periodic = false;
+    double period = 0.0;
+    /// Cell (i0, i1) and weight w in [0, 1] of i1 for q; false when q is outside the axis.
+    bool locate(double q, std::size_t& i0, std::size_t& i1, double& w) const noexcept;
+  };
+  /// One lookup-table node: geographic position (lon unwrapped to be continuous over the
+  /// table) and the direction of east in the planning frame.
+  struct TableNode {
+    double lon_deg;
+    double lat_deg;
+    double cos_a;
+    double sin_a;
+  };
+
+  bool table_lookup(double x, double y, double& lon_deg, double& lat_deg, double& cos_a,
+                    double& sin_a) const noexcept;
+  bool locate_space(double x, double y, std::size_t& i0, std::size_t& i1, double& wi,
+                    std::size_t& j0, std::size_t& j1, double& wj, double& cos_a,
+                    double& sin_a) const noexcept;
+
+  Axis lon_;
+  Axis lat_;
+  Axis time_;
+  DepthBand band_;
+  Rect bounds_;
+  GriddedFieldOptions opt_;
+  /// Band-averaged (u, v) pairs, m/s, laid out [time][lat][lon][component]; NaN = land/missing.
+  std::vector<float> uv_mps_;
+  /// Lookup table, row-major [j][i], node (i, j) at (x0 + i dx, y0 + j dy).
+  std::vector<TableNode> table_;
+  std::size_t table_nx_ = 0;
+  std::size_t table_ny_ = 0;
+  double table_x0_m_ = 0.0;
+  double table_y0_m_ = 0.0;
+  double table_inv_dx_ = 0.0;
+  double table_inv_dy_ = 0.0;
+  double max_speed_ = 0.0;
+  double time_scale_ = 0.0;
+  double gradient_step_m_ = 0.0;
+};
+
+}  // namespace meander
