@@ -39,6 +39,18 @@ class CurrentField {
   /// Velocity at (x, y) and time t, written to `out` only when the result is `ok`.
   virtual FieldStatus velocity(double x, double y, double t, Vec2& out) const noexcept = 0;
 
+  /// Velocity and the forecast's error standard deviation of each component (velocity units),
+  /// for robust planning with `ErrorMode::forecast`. Fields without error information (the
+  /// default) report zero error.
+  virtual FieldStatus velocity_and_error(double x, double y, double t, Vec2& vel,
+                                         Vec2& err) const noexcept {
+    err = Vec2::Zero();
+    return velocity(x, y, t, vel);
+  }
+
+  /// An upper bound of |err| over the coverage (velocity units); 0 without error information.
+  virtual double max_error_speed() const noexcept { return 0.0; }
+
   /// Velocity and its spatial gradient. The default uses central differences with step
   /// `gradient_step()` (five velocity evaluations); analytic fields override it.
   /// `evaluations` is incremented by the number of current-model evaluations made.

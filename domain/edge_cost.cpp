@@ -82,12 +82,21 @@ double EdgeCostModel::travel_time(const Vec2& a, const Vec2& b, double depart,
 
   // dt/ds = 1 / g(s, t): slowness along the edge at arc length s and time t. False when the
   // vehicle cannot hold the track there.
+  const bool with_error = q.uses_forecast_error();
   auto slowness = [&](double s, double t, double& out) noexcept {
     ++cmc;
     Vec2 c;
-    if (field.velocity(a.x() + s * e.x(), a.y() + s * e.y(), t, c) != FieldStatus::ok)
-      return false;
-    c = q.current(c);
+    if (with_error) {
+      Vec2 err;
+      if (field.velocity_and_error(a.x() + s * e.x(), a.y() + s * e.y(), t, c, err) !=
+          FieldStatus::ok)
+        return false;
+      c = q.current(c, err);
+    } else {
+      if (field.velocity(a.x() + s * e.x(), a.y() + s * e.y(), t, c) != FieldStatus::ok)
+        return false;
+      c = q.current(c);
+    }
     const double cross_track = cross(e, c);
     const double disc = V2 - cross_track * cross_track;
     if (!(disc > 0.0)) return false;

@@ -105,6 +105,12 @@ class GriddedField final : public CurrentField {
   /// Outside the planning bounds or the grid it is false (velocity() says outside_space there).
   bool is_land(double x_m, double y_m) const noexcept;
 
+  /// The geographic position velocity() uses for planning point (x_m, y_m): the lookup table's
+  /// interpolated longitude (degrees, in [-180, 180)), latitude (degrees) and direction of east
+  /// (radians from +x). False, outputs untouched, outside the planning bounds.
+  bool table_position(double x_m, double y_m, double& lon_deg, double& lat_deg,
+                      double& east_angle_rad) const noexcept;
+
   /// The planning-frame rectangle the field answers for (metres).
   Rect planning_bounds() const noexcept { return bounds_; }
   /// First and last forecast time, seconds since 1970-01-01T00:00:00Z.

@@ -147,11 +147,13 @@ Search::Search(PlanningProblem problem)
   start_ = *start;
   goal_ = *goal;
   if (traits_.astar) {
-    double c_max = 0.0;
-    for (int p = 0; p < cost_.profile_count(); ++p)
+    double c_max = 0.0, err_max = 0.0;
+    for (int p = 0; p < cost_.profile_count(); ++p) {
       c_max = std::max(c_max, cost_.profile_field(p).max_speed());
+      err_max = std::max(err_max, cost_.profile_field(p).max_error_speed());
+    }
     h_scale_ = 1.0 / (uncertainty_.max_speed(problem_.vehicle_speed) +
-                      uncertainty_.max_current(c_max));
+                      uncertainty_.max_current(c_max, err_max));
   }
 
   const std::size_t n = g.vertex_count();

@@ -21,22 +21,26 @@ Perturbation to_perturbation(const ErrorBounds& b, const ParameterPoint& q) {
   if (b.current_mode == ErrorMode::relative) {
     p.a_u = q.s_u * b.current_u;
     p.a_v = q.s_v * b.current_v;
-  } else {
+  } else if (b.current_mode == ErrorMode::absolute) {
     p.b_u = q.s_u * b.current_u;
     p.b_v = q.s_v * b.current_v;
+  } else {
+    p.e_u = q.s_u * b.current_u;
+    p.e_v = q.s_v * b.current_v;
   }
   if (b.speed_mode == ErrorMode::relative)
     p.speed_factor = 1.0 + q.s_speed * b.speed;
   else
     p.speed_offset = q.s_speed * b.speed;
   // Normalise signed zeros so that equal perturbations compare equal.
-  for (double* v : {&p.a_u, &p.b_u, &p.a_v, &p.b_v, &p.speed_offset})
+  for (double* v : {&p.a_u, &p.b_u, &p.e_u, &p.a_v, &p.b_v, &p.e_v, &p.speed_offset})
     if (*v == 0.0) *v = 0.0;
   return p;
 }
 
 bool same(const Perturbation& a, const Perturbation& b) {
-  return a.a_u == b.a_u && a.b_u == b.b_u && a.a_v == b.a_v && a.b_v == b.b_v &&
+  return a.a_u == b.a_u && a.b_u == b.b_u && a.e_u == b.e_u && a.a_v == b.a_v &&
+         a.b_v == b.b_v && a.e_v == b.e_v &&
          a.speed_factor == b.speed_factor && a.speed_offset == b.speed_offset;
 }
 
@@ -50,6 +54,8 @@ UncertaintyModel::UncertaintyModel(const ErrorBounds& bounds,
   check_bound(bounds.current_u, "current_u");
   check_bound(bounds.current_v, "current_v");
   check_bound(bounds.speed, "speed");
+  if (bounds.speed_mode == ErrorMode::forecast)
+    throw std::invalid_argument("uncertainty: the speed error cannot come from the forecast");
   if (bounds.speed_mode == ErrorMode::relative && bounds.speed >= 1.0)
     throw std::invalid_argument("uncertainty: a relative speed bound must be < 1");
   std::vector<ParameterPoint> points;
@@ -83,20 +89,24 @@ double UncertaintyModel::min_speed(double speed) const noexcept {
   return m;
 }
 
-double UncertaintyModel::max_current(double current_bound) const noexcept {
-  // |u'| <= |u| (1 + |a_u|) + |b_u|, likewise v; so |c'| <= |c| (1 + max a) + |(b_u, b_v)|.
-  double a = 0.0, b = 0.0;
+double UncertaintyModel::max_current(double current_bound, double error_bound) const noexcept {
+  // |u'| <= |u| (1 + |a_u|) + |b_u| + |e_u| |err_u|, likewise v; so
+  // |c'| <= |c| (1 + max a) + |(b_u, b_v)| + max|e| |err|.
+  double a = 0.0, b = 0.0, e = 0.0;
   for (const auto& p : sets_) {
     a = std::max({a, std::abs(p.a_u), std::abs(p.a_v)});
     b = std::max(b, std::hypot(p.b_u, p.b_v));
+    e = std::max({e, std::abs(p.e_u), std::abs(p.e_v)});
   }
-  return current_bound * (1.0 + a) + b;
+  return current_bound * (1.0 + a) + b + e * error_bound;
 }
 
 std::string UncertaintyModel::describe() const {
   if (is_nominal()) return "nominal (no uncertainty)";
   std::ostringstream o;
-  auto mode = [](ErrorMode m) { return m == ErrorMode::relative ? "relative" : "absolute"; };
+  auto mode = [](ErrorMode m) {
+    return m == ErrorMode::relative ? "relative" : m == ErrorMode::absolute ? "absolute" : "x forecast error";
+  };
   o << "current u +-" << bounds_.current_u << ", v +-" << bounds_.current_v << " ("
     << mode(bounds_.current_mode) << "), speed +-" << bounds_.speed << " ("
     << mode(bounds_.speed_mode) << "); " << sets_.size() << " parameter sets";

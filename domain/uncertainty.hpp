@@ -13,6 +13,8 @@ namespace meander {
 enum class ErrorMode : unsigned char {
   relative,  ///< a fraction of the local value: du = sigma * |u|, dV = sigma * V
   absolute,  ///< in velocity units: du = sigma
+  forecast,  ///< currents only: sigma times the forecast's own error standard deviation at the
+             ///< point and time (CurrentField::velocity_and_error), du = sigma * err_u(x, t)
 };
 
 /// Error bounds ("error variances" in the paper's words) of the three uncertain parameters.
@@ -34,19 +36,26 @@ struct ParameterPoint {
 };
 
 /// One parameter set turned into the affine perturbation applied to the nominal values:
-/// u' = u + a_u |u| + b_u, v' = v + a_v |v| + b_v, V' = V * speed_factor + speed_offset.
+/// u' = u + a_u |u| + b_u + e_u err_u, v' = v + a_v |v| + b_v + e_v err_v,
+/// V' = V * speed_factor + speed_offset, where err is the forecast's error standard deviation.
 struct Perturbation {
-  double a_u = 0.0, b_u = 0.0;
-  double a_v = 0.0, b_v = 0.0;
+  double a_u = 0.0, b_u = 0.0, e_u = 0.0;
+  double a_v = 0.0, b_v = 0.0, e_v = 0.0;
   double speed_factor = 1.0, speed_offset = 0.0;
 
   Vec2 current(const Vec2& c) const noexcept {
     return {c.x() + a_u * std::abs(c.x()) + b_u, c.y() + a_v * std::abs(c.y()) + b_v};
   }
+  Vec2 current(const Vec2& c, const Vec2& err) const noexcept {
+    return {c.x() + a_u * std::abs(c.x()) + b_u + e_u * err.x(),
+            c.y() + a_v * std::abs(c.y()) + b_v + e_v * err.y()};
+  }
+  /// True when the perturbation needs the forecast's error at each sample.
+  bool uses_forecast_error() const noexcept { return e_u != 0.0 || e_v != 0.0; }
   double speed(double nominal) const noexcept { return nominal * speed_factor + speed_offset; }
   bool is_nominal() const noexcept {
-    return a_u == 0.0 && b_u == 0.0 && a_v == 0.0 && b_v == 0.0 && speed_factor == 1.0 &&
-           speed_offset == 0.0;
+    return a_u == 0.0 && b_u == 0.0 && e_u == 0.0 && a_v == 0.0 && b_v == 0.0 && e_v == 0.0 &&
+           speed_factor == 1.0 && speed_offset == 0.0;
   }
 };
 
@@ -71,8 +80,9 @@ class UncertaintyModel {
   double max_speed(double speed) const noexcept;
   /// The smallest vehicle speed any set can give.
   double min_speed(double speed) const noexcept;
-  /// An upper bound of |c'| over all sets when |c| <= `current_bound`.
-  double max_current(double current_bound) const noexcept;
+  /// An upper bound of |c'| over all sets when |c| <= `current_bound` and the forecast error
+  /// |err| <= `error_bound`.
+  double max_current(double current_bound, double error_bound = 0.0) const noexcept;
 
   std::string describe() const;
 

@@ -240,3 +240,47 @@ TEST_CASE("the robust profile choice minimises the worst-case arrival", "[cost][
   CHECK(r.profile == 1);
   CHECK(r.arrival.finite());
 }
+
+namespace {
+/// A uniform current whose forecast error grows eastward: err = (0.02 x, 0.01 x).
+class UniformWithError final : public CurrentField {
+ public:
+  FieldStatus velocity(double, double, double, Vec2& out) const noexcept override {
+    out = {0.1, 0.0};
+    return FieldStatus::ok;
+  }
+  FieldStatus velocity_and_error(double x, double y, double t, Vec2& vel,
+                                 Vec2& err) const noexcept override {
+    err = {0.02 * x, 0.01 * x};
+    return velocity(x, y, t, vel);
+  }
+  double max_speed() const noexcept override { return 0.1; }
+  double max_error_speed() const noexcept override { return 0.03; }
+  double time_scale() const noexcept override { return kInfinity; }
+  std::string describe() const override { return "uniform with error"; }
+};
+}  // namespace
+
+TEST_CASE("forecast error variances scale the file's own error at each point", "[cost][robust]") {
+  const UniformWithError f;
+  const EdgeCostModel m(f, 0.5);
+  ErrorBounds b;
+  b.current_u = b.current_v = 2.0;  // two standard deviations
+  b.current_mode = ErrorMode::forecast;
+  const UncertaintyModel um(b, {});
+  REQUIRE(um.sets().size() == 4);
+  CostCounters c;
+  // Along y at x = 1: err = (0.02, 0.01), so u' = 0.1 +- 0.04 across and v' = +-0.02 along.
+  const Interval r = m.robust_arrival({1, 0}, {1, 1}, {0, 0}, um, c);
+  const double slow = 1.0 / (-0.02 + std::sqrt(0.25 - 0.14 * 0.14));
+  const double fast = 1.0 / (0.02 + std::sqrt(0.25 - 0.06 * 0.06));
+  CHECK(r.hi == Approx(slow).epsilon(1e-12));
+  CHECK(r.lo == Approx(fast).epsilon(1e-12));
+  // Where the forecast is certain (x = 0) the box collapses.
+  const Interval z = m.robust_arrival({0, 0}, {0, 1}, {0, 0}, um, c);
+  CHECK(z.hi == Approx(z.lo).epsilon(1e-12));
+  CHECK(um.max_current(0.1, 0.03) == Approx(0.1 + 2.0 * 0.03));
+  ErrorBounds bad;
+  bad.speed_mode = ErrorMode::forecast;
+  CHECK_THROWS_AS(UncertaintyModel(bad, {}), std::invalid_argument);
+}

@@ -1,0 +1,1726 @@
+#include "config/netcdf_forecast.hpp"
+
+#include <netcdf.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <limits>
+#include <mutex>
+#include <numeric>
+#include <sstream>
+#include <utility>
+
+namespace meander {
+
+ForecastError::ForecastError(std::string file, std::string item, const std::string& reason)
+    : std::runtime_error(item.empty() ? file + ": " + reason : file + ": " + item + ": " + reason),
+      file_(std::move(file)),
+      item_(std::move(item)) {}
+
+namespace {
+
+// netCDF-C keeps global state (open-file table, HDF5 error stacks) without locks, so every entry
+// point holds this mutex for as long as it makes nc_* calls.
+std::mutex& netcdf_mutex() {
+  static std::mutex mutex;
+  return mutex;
+}
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr float kNaNf = std::numeric_limits<float>::quiet_NaN();
+
+// No ocean current comes near this; a larger value means an undeclared fill value or wrong units,
+// which must not reach the planner as a real current.
+constexpr double kMaxPlausibleSpeedMps = 20.0;
+
+// ---------------------------------------------------------------------------------------------
+// Text helpers
+// ---------------------------------------------------------------------------------------------
+
+std::string lower(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+std::string trim(const std::string& s) {
+  const auto first = s.find_first_not_of(" \t\r\n");
+  if (first == std::string::npos) return {};
+  const auto last = s.find_last_not_of(" \t\r\n");
+  return s.substr(first, last - first + 1);
+}
+
+std::vector<std::string> split_words(const std::string& s) {
+  std::istringstream in(s);
+  std::vector<std::string> words;
+  for (std::string w; in >> w;) words.push_back(w);
+  return words;
+}
+
+std::string fmt(double x) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.10g", x);
+  return buf;
+}
+
+std::string quoted(const std::string& s) { return "'" + s + "'"; }
+
+std::string join(const std::vector<std::string>& parts, const std::string& sep) {
+  std::string out;
+  for (std::size_t i = 0; i < parts.size(); ++i) out += (i ? sep : "") + parts[i];
+  return out;
+}
+
+bool contains(const std::vector<std::string>& list, const std::string& s) {
+  return std::find(list.begin(), list.end(), s) != list.end();
+}
+
+bool starts_with(const std::string& s, const std::string& prefix) {
+  return s.compare(0, prefix.size(), prefix) == 0;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Calendar arithmetic (no timegm: it depends on the process time zone and on the C library)
+// ---------------------------------------------------------------------------------------------
+
+// Days from 1970-01-01 to y-m-d in the proleptic Gregorian calendar (H. Hinnant's algorithm).
+std::int64_t days_from_civil(std::int64_t y, std::int64_t m, std::int64_t d) {
+  y -= m <= 2 ? 1 : 0;
+  const std::int64_t era = (y >= 0 ? y : y - 399) / 400;
+  const std::int64_t yoe = y - era * 400;
+  const std::int64_t doy = (153 * (m + (m > 2 ? -3 : 9)) + 2) / 5 + d - 1;
+  const std::int64_t doe = yoe * 365 + yoe / 4 - yoe / 100 + doy;
+  return era * 146097 + doe - 719468;
+}
+
+// Days from 1970-01-01 to y-m-d in the Julian calendar (via the Julian day number; y >= 1).
+std::int64_t days_from_julian(std::int64_t y, std::int64_t m, std::int64_t d) {
+  const std::int64_t a = (14 - m) / 12;
+  const std::int64_t yy = y + 4800 - a;
+  const std::int64_t mm = m + 12 * a - 3;
+  const std::int64_t jdn = d + (153 * mm + 2) / 5 + 365 * yy + yy / 4 - 32083;
+  return jdn - 2440588;
+}
+
+int days_in_month(int y, int m, bool julian) {
+  static const int kDays[12] = {31, 28, 31, 30, 31, 30, 31, 31, 30, 31, 30, 31};
+  const bool leap = julian ? (y % 4 == 0) : ((y % 4 == 0 && y % 100 != 0) || y % 400 == 0);
+  return m == 2 && leap ? 29 : kDays[m - 1];
+}
+
+enum class Calendar { mixed_gregorian, proleptic_gregorian };
+
+Calendar parse_calendar(const std::string& calendar) {
+  const std::string c = lower(trim(calendar));
+  if (c.empty() || c == "standard" || c == "gregorian") return Calendar::mixed_gregorian;
+  if (c == "proleptic_gregorian") return Calendar::proleptic_gregorian;
+  if (c == "noleap" || c == "365_day" || c == "all_leap" || c == "366_day" || c == "360_day" ||
+      c == "julian" || c == "none") {
+    throw std::invalid_argument("calendar '" + calendar +
+                                "' cannot be mapped to UTC (supported: standard, gregorian, "
+                                "proleptic_gregorian)");
+  }
+  throw std::invalid_argument("unknown calendar '" + calendar +
+                              "' (supported: standard, gregorian, proleptic_gregorian)");
+}
+
+// Parses "YYYY-MM-DD[( |T)hh[:mm[:ss[.fff]]]][ ][zone]" into seconds since the unix epoch.
+double parse_timestamp(const std::string& text, Calendar calendar) {
+  const std::string s = trim(text);
+  std::size_t i = 0;
+  auto bad = [&](const std::string& why) -> std::invalid_argument {
+    return std::invalid_argument("bad reference time '" + s + "': " + why);
+  };
+  auto read_int = [&](std::size_t max_digits, const char* what) {
+    std::size_t n = 0;
+    long value = 0;
+    while (i < s.size() && n < max_digits && std::isdigit(static_cast<unsigned char>(s[i]))) {
+      value = value * 10 + (s[i] - '0');
+      ++i;
+      ++n;
+    }
+    if (n == 0) throw bad(std::string("expected ") + what);
+    return static_cast<int>(value);
+  };
+  auto expect = [&](char c, const char* what) {
+    if (i >= s.size() || s[i] != c) throw bad(std::string("expected ") + what);
+    ++i;
+  };
+
+  const int year = read_int(4, "a year (YYYY-MM-DD)");
+  expect('-', "'-' after the year");
+  const int month = read_int(2, "a month");
+  expect('-', "'-' after the month");
+  const int day = read_int(2, "a day");
+  int hour = 0;
+  int minute = 0;
+  double second = 0.0;
+  if (i + 1 < s.size() && (s[i] == 'T' || s[i] == 't' || s[i] == ' ') &&
+      std::isdigit(static_cast<unsigned char>(s[i + 1]))) {
+    ++i;
+    hour = read_int(2, "an hour");
+    if (i < s.size() && s[i] == ':') {
+      ++i;
+      minute = read_int(2, "minutes");
+      if (i < s.size() && s[i] == ':') {
+        ++i;
+        second = read_int(2, "seconds");
+        if (i < s.size() && s[i] == '.') {
+          ++i;
+          double scale = 0.1;
+          if (i >= s.size() || !std::isdigit(static_cast<unsigned char>(s[i])))
+            throw bad("expected digits after '.'");
+          while (i < s.size() && std::isdigit(static_cast<unsigned char>(s[i]))) {
+            second += scale * (s[i] - '0');
+            scale *= 0.1;
+            ++i;
+          }
+        }
+      }
+    }
+  }
+  while (i < s.size() && s[i] == ' ') ++i;
+  double offset_s = 0.0;
+  if (i < s.size()) {
+    const std::string rest = lower(s.substr(i));
+    if (rest == "z" || rest == "utc" || rest == "gmt") {
+      i = s.size();
+    } else if (s[i] == '+' || s[i] == '-') {
+      const double sign = s[i] == '-' ? -1.0 : 1.0;
+      ++i;
+      const std::size_t start = i;
+      int zh = read_int(2, "zone hours");
+      int zm = 0;
+      if (i < s.size() && s[i] == ':') {
+        ++i;
+        zm = read_int(2, "zone minutes");
+      } else if (i < s.size() && i - start == 2) {
+        zm = read_int(2, "zone minutes");
+      }
+      if (zh > 23 || zm > 59) throw bad("zone offset out of range");
+      offset_s = sign * (zh * 3600.0 + zm * 60.0);
+    }
+    if (i != s.size()) throw bad("unexpected text '" + s.substr(i) + "'");
+  }
+  if (month < 1 || month > 12) throw bad("month out of range");
+  if (year < 1) throw bad("years before 0001 are not supported");
+  const bool julian = calendar == Calendar::mixed_gregorian &&
+                      (year < 1582 || (year == 1582 && (month < 10 || (month == 10 && day < 15))));
+  if (day < 1 || day > days_in_month(year, month, julian)) throw bad("day out of range");
+  if (calendar == Calendar::mixed_gregorian && year == 1582 && month == 10 && day > 4 && day < 15)
+    throw bad("1582-10-05..14 do not exist in the standard calendar");
+  if (hour > 23 || minute > 59 || second >= 61.0) throw bad("time of day out of range");
+  const std::int64_t days =
+      julian ? days_from_julian(year, month, day) : days_from_civil(year, month, day);
+  return static_cast<double>(days) * 86400.0 + hour * 3600.0 + minute * 60.0 + second - offset_s;
+}
+
+double unit_seconds(const std::string& unit_text) {
+  const std::string u = lower(trim(unit_text));
+  if (u == "s" || u == "sec" || u == "secs" || u == "second" || u == "seconds") return 1.0;
+  if (u == "ms" || u == "msec" || u == "msecs" || u == "millisecond" || u == "milliseconds")
+    return 1e-3;
+  if (u == "min" || u == "mins" || u == "minute" || u == "minutes") return 60.0;
+  if (u == "h" || u == "hr" || u == "hrs" || u == "hour" || u == "hours") return 3600.0;
+  if (u == "d" || u == "day" || u == "days") return 86400.0;
+  if (u == "week" || u == "weeks") return 604800.0;
+  if (u == "month" || u == "months" || u == "year" || u == "years" || u == "yr" || u == "yrs")
+    throw std::invalid_argument("time unit '" + unit_text +
+                                "' has no fixed length in seconds; not supported");
+  throw std::invalid_argument("unknown time unit '" + unit_text +
+                              "' (expected seconds, minutes, hours or days)");
+}
+
+// ---------------------------------------------------------------------------------------------
+// Units of velocity and depth
+// ---------------------------------------------------------------------------------------------
+
+// Factor to m/s, or 0 when the unit is not a velocity unit we know.
+double velocity_unit_scale(const std::string& units) {
+  const std::string u = lower(trim(units));
+  // Spellings differ only in the length word and the separator before the time part.
+  const std::pair<const char*, double> lengths[] = {
+      {"m", 1.0},           {"meter", 1.0},       {"meters", 1.0},  {"metre", 1.0},
+      {"metres", 1.0},      {"cm", 0.01},         {"centimeter", 0.01}, {"centimeters", 0.01},
+      {"centimetre", 0.01}, {"centimetres", 0.01}, {"mm", 0.001},   {"millimeter", 0.001},
+      {"millimeters", 0.001}, {"millimetre", 0.001}, {"millimetres", 0.001}};
+  const char* const times[] = {"/s",      "/sec",       "/second",   " s-1",     ".s-1",
+                               "*s-1",    " s^-1",      " s**-1",    "s-1",      " second-1",
+                               " per second", "/seconds", " sec-1", ".s^-1"};
+  for (const auto& length : lengths) {
+    for (const char* time : times) {
+      if (u == std::string(length.first) + time) return length.second;
+    }
+  }
+  return 0.0;
+}
+
+double length_unit_scale(const std::string& units) {
+  const std::string u = lower(trim(units));
+  if (u == "m" || u == "meter" || u == "meters" || u == "metre" || u == "metres") return 1.0;
+  if (u == "km" || u == "kilometer" || u == "kilometers" || u == "kilometre" ||
+      u == "kilometres")
+    return 1000.0;
+  if (u == "cm" || u == "centimeter" || u == "centimeters") return 0.01;
+  return 0.0;
+}
+
+bool is_lon_unit(const std::string& units) {
+  const std::string u = lower(trim(units));
+  return u == "degrees_east" || u == "degree_east" || u == "degrees_e" || u == "degree_e" ||
+         u == "degreese" || u == "degreee";
+}
+
+bool is_lat_unit(const std::string& units) {
+  const std::string u = lower(trim(units));
+  return u == "degrees_north" || u == "degree_north" || u == "degrees_n" || u == "degree_n" ||
+         u == "degreesn" || u == "degreen";
+}
+
+bool is_plain_degree_unit(const std::string& units) {
+  const std::string u = lower(trim(units));
+  return u == "degrees" || u == "degree" || u == "deg";
+}
+
+// ---------------------------------------------------------------------------------------------
+// netCDF access
+// ---------------------------------------------------------------------------------------------
+
+std::string nc_message(int status) { return nc_strerror(status); }
+
+/// An open netCDF file; every failure becomes a ForecastError naming the file.
+class NcFile {
+ public:
+  explicit NcFile(std::string path) : path_(std::move(path)) {
+    const int status = nc_open(path_.c_str(), NC_NOWRITE, &id_);
+    if (status != NC_NOERR) {
+      id_ = -1;
+      throw ForecastError(path_, "", "cannot open as netCDF: " + nc_message(status));
+    }
+  }
+  NcFile(const NcFile&) = delete;
+  NcFile& operator=(const NcFile&) = delete;
+  ~NcFile() {
+    if (id_ >= 0) nc_close(id_);
+  }
+
+  int id() const noexcept { return id_; }
+  const std::string& path() const noexcept { return path_; }
+
+  [[noreturn]] void fail(const std::string& item, const std::string& reason) const {
+    throw ForecastError(path_, item, reason);
+  }
+  void check(int status, const std::string& item, const std::string& doing) const {
+    if (status != NC_NOERR) fail(item, doing + ": " + nc_message(status));
+  }
+
+ private:
+  std::string path_;
+  int id_ = -1;
+};
+
+struct VarMeta {
+  int id = -1;
+  std::string name;
+  nc_type type = NC_NAT;
+  std::vector<int> dims;
+};
+
+VarMeta var_meta(const NcFile& f, int varid) {
+  char name[NC_MAX_NAME + 1] = {};
+  int ndims = 0;
+  VarMeta v;
+  v.id = varid;
+  f.check(nc_inq_var(f.id(), varid, name, &v.type, &ndims, nullptr, nullptr),
+          "variable #" + std::to_string(varid), "cannot inquire variable");
+  v.name = name;
+  v.dims.resize(static_cast<std::size_t>(ndims));
+  if (ndims > 0) f.check(nc_inq_vardimid(f.id(), varid, v.dims.data()), v.name, "dimensions");
+  return v;
+}
+
+std::optional<VarMeta> find_var(const NcFile& f, const std::string& name) {
+  int varid = -1;
+  if (name.empty() || nc_inq_varid(f.id(), name.c_str(), &varid) != NC_NOERR) return std::nullopt;
+  return var_meta(f, varid);
+}
+
+int var_count(const NcFile& f) {
+  int n = 0;
+  f.check(nc_inq_nvars(f.id(), &n), "", "cannot count variables");
+  return n;
+}
+
+std::string dim_name(const NcFile& f, int dimid) {
+  char name[NC_MAX_NAME + 1] = {};
+  f.check(nc_inq_dimname(f.id(), dimid, name), "dimension #" + std::to_string(dimid), "name");
+  return name;
+}
+
+std::size_t dim_len(const NcFile& f, int dimid) {
+  std::size_t len = 0;
+  f.check(nc_inq_dimlen(f.id(), dimid, &len), "dimension " + dim_name(f, dimid), "length");
+  return len;
+}
+
+std::string att_item(const NcFile& f, int varid, const std::string& att) {
+  if (varid == NC_GLOBAL) return ":" + att;
+  return var_meta(f, varid).name + ":" + att;
+}
+
+bool is_numeric(nc_type t) { return t != NC_CHAR && t != NC_STRING && t > NC_NAT && t <= NC_STRING; }
+
+std::optional<nc_type> att_type(const NcFile& f, int varid, const char* att) {
+  nc_type type = NC_NAT;
+  std::size_t len = 0;
+  const int status = nc_inq_att(f.id(), varid, att, &type, &len);
+  if (status == NC_ENOTATT) return std::nullopt;
+  f.check(status, att_item(f, varid, att), "cannot inquire attribute");
+  return type;
+}
+
+/// A text attribute; nullopt when absent. A numeric attribute where text is expected is an error.
+std::optional<std::string> text_att(const NcFile& f, int varid, const char* att) {
+  nc_type type = NC_NAT;
+  std::size_t len = 0;
+  const int status = nc_inq_att(f.id(), varid, att, &type, &len);
+  if (status == NC_ENOTATT) return std::nullopt;
+  const std::string item = att_item(f, varid, att);
+  f.check(status, item, "cannot inquire attribute");
+  if (type == NC_CHAR) {
+    std::string s(len, '\0');
+    if (len > 0) f.check(nc_get_att_text(f.id(), varid, att, s.data()), item, "cannot read");
+    while (!s.empty() && s.back() == '\0') s.pop_back();
+    return s;
+  }
+  if (type == NC_STRING) {
+    std::vector<char*> strings(len, nullptr);
+    if (len == 0) return std::string();
+    f.check(nc_get_att_string(f.id(), varid, att, strings.data()), item, "cannot read");
+    std::string s = strings[0] ? strings[0] : "";
+    nc_free_string(len, strings.data());
+    return s;
+  }
+  f.fail(item, "must be text");
+}
+
+/// A numeric attribute as doubles; nullopt when absent. Text where numbers are expected is an error.
+std::optional<std::vector<double>> num_att(const NcFile& f, int varid, const char* att) {
+  nc_type type = NC_NAT;
+  std::size_t len = 0;
+  const int status = nc_inq_att(f.id(), varid, att, &type, &len);
+  if (status == NC_ENOTATT) return std::nullopt;
+  const std::string item = att_item(f, varid, att);
+  f.check(status, item, "cannot inquire attribute");
+  if (!is_numeric(type)) f.fail(item, "must be numeric");
+  if (len == 0) f.fail(item, "is empty");
+  std::vector<double> values(len);
+  f.check(nc_get_att_double(f.id(), varid, att, values.data()), item, "cannot read");
+  return values;
+}
+
+std::string text_att_or(const NcFile& f, int varid, const char* att) {
+  return text_att(f, varid, att).value_or("");
+}
+
+// ---------------------------------------------------------------------------------------------
+// Coordinate classification
+// ---------------------------------------------------------------------------------------------
+
+enum class Axis { x, y, z, t, none };
+
+const char* axis_label(Axis a) {
+  switch (a) {
+    case Axis::x: return "longitude";
+    case Axis::y: return "latitude";
+    case Axis::z: return "depth";
+    case Axis::t: return "time";
+    case Axis::none: break;
+  }
+  return "unknown";
+}
+
+Axis axis_from_name(const std::string& name) {
+  const std::string n = lower(name);
+  if (n == "lon" || n == "longitude" || n == "nav_lon") return Axis::x;
+  if (n == "lat" || n == "latitude" || n == "nav_lat") return Axis::y;
+  if (n == "depth" || n == "z" || n == "lev" || n == "deptht") return Axis::z;
+  if (n == "time" || n == "time_counter" || n == "mt") return Axis::t;
+  return Axis::none;
+}
+
+struct AxisGuess {
+  Axis axis = Axis::none;
+  std::string unsupported;  ///< non-empty: the variable marks a layout we refuse
+};
+
+/// Which axis a coordinate variable describes: `axis`, then `standard_name`, `units`,
+/// `positive`, then its name.
+AxisGuess classify(const NcFile& f, const VarMeta& v) {
+  AxisGuess g;
+  const std::string sn = lower(trim(text_att_or(f, v.id, "standard_name")));
+  const std::string units = text_att_or(f, v.id, "units");
+  const std::string axis = lower(trim(text_att_or(f, v.id, "axis")));
+  const std::string positive = lower(trim(text_att_or(f, v.id, "positive")));
+  const bool has_formula = att_type(f, v.id, "formula_terms").has_value();
+
+  if (sn == "grid_longitude" || sn == "grid_latitude") {
+    g.unsupported = "rotated grid: " + quoted(v.name) + " has standard_name " + sn;
+    return g;
+  }
+  if (sn == "projection_x_coordinate" || sn == "projection_y_coordinate") {
+    g.unsupported = "projected grid: " + quoted(v.name) + " has standard_name " + sn;
+    return g;
+  }
+  if (has_formula || sn.find("ocean_s_coordinate") != std::string::npos ||
+      sn.find("ocean_sigma") != std::string::npos ||
+      sn.find("ocean_double_sigma") != std::string::npos) {
+    g.unsupported = "terrain-following or dimensionless vertical coordinate " + quoted(v.name);
+    return g;
+  }
+
+  if (axis == "x") g.axis = Axis::x;
+  else if (axis == "y") g.axis = Axis::y;
+  else if (axis == "z") g.axis = Axis::z;
+  else if (axis == "t") g.axis = Axis::t;
+  else if (sn == "longitude") g.axis = Axis::x;
+  else if (sn == "latitude") g.axis = Axis::y;
+  else if (sn == "depth" || sn == "height" || sn == "altitude" || sn == "depth_below_geoid")
+    g.axis = Axis::z;
+  else if (sn == "time") g.axis = Axis::t;
+  else if (is_lon_unit(units)) g.axis = Axis::x;
+  else if (is_lat_unit(units)) g.axis = Axis::y;
+  else if (lower(units).find(" since ") != std::string::npos) g.axis = Axis::t;
+  else if (positive == "up" || positive == "down") g.axis = Axis::z;
+  else g.axis = axis_from_name(v.name);
+
+  // A horizontal axis in metres is a projection, not a longitude/latitude grid.
+  if ((g.axis == Axis::x || g.axis == Axis::y) && !trim(units).empty() &&
+      !is_lon_unit(units) && !is_lat_unit(units) && !is_plain_degree_unit(units)) {
+    g.unsupported = "projected grid: " + quoted(v.name) + " has units " + quoted(units) +
+                    " (expected degrees_east/degrees_north)";
+  }
+  return g;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Layout of a velocity variable
+// ---------------------------------------------------------------------------------------------
+
+struct DimRole {
+  int dimid = -1;
+  std::string name;
+  std::size_t len = 0;
+  Axis axis = Axis::none;  ///< none: a length-1 dimension without meaning, read at index 0
+  std::optional<VarMeta> coord;
+};
+
+struct VarLayout {
+  VarMeta var;
+  std::vector<DimRole> dims;  ///< in the variable's own dimension order
+
+  const DimRole* role(Axis a) const {
+    for (const auto& d : dims)
+      if (d.axis == a) return &d;
+    return nullptr;
+  }
+  std::string describe() const {
+    std::vector<std::string> parts;
+    for (const auto& d : dims) parts.push_back(d.name + "=" + std::to_string(d.len));
+    return "(" + join(parts, ", ") + ")";
+  }
+};
+
+std::vector<std::string> coordinates_att(const NcFile& f, const VarMeta& v) {
+  return split_words(text_att_or(f, v.id, "coordinates"));
+}
+
+void check_grid_mapping(const NcFile& f, const VarMeta& v) {
+  const auto mapping = text_att(f, v.id, "grid_mapping");
+  if (!mapping || trim(*mapping).empty()) return;
+  // CF 1.7 allows "crs: x y" forms; the first word names the mapping variable either way.
+  std::string name = split_words(*mapping).front();
+  if (!name.empty() && name.back() == ':') name.pop_back();
+  const auto mv = find_var(f, name);
+  if (!mv) f.fail(v.name + ":grid_mapping", "names " + quoted(name) + ", which does not exist");
+  const std::string kind = lower(trim(text_att_or(f, mv->id, "grid_mapping_name")));
+  if (kind == "latitude_longitude") return;
+  f.fail(v.name, "unsupported layout: grid mapping " + quoted(name) + " is " +
+                     (kind.empty() ? std::string("unnamed") : kind) +
+                     " (only regular latitude_longitude grids are supported)");
+}
+
+void check_not_staggered_roms(const NcFile& f, const VarMeta& v) {
+  for (int dimid : v.dims) {
+    const std::string n = lower(dim_name(f, dimid));
+    if (starts_with(n, "xi_") || starts_with(n, "eta_")) {
+      f.fail(v.name, "unsupported layout: staggered ROMS-style grid (dimension " +
+                         quoted(dim_name(f, dimid)) + ")");
+    }
+  }
+}
+
+bool is_horizontal_coordinate(const NcFile& f, const VarMeta& c) {
+  const std::string sn = lower(trim(text_att_or(f, c.id, "standard_name")));
+  const std::string units = text_att_or(f, c.id, "units");
+  const Axis by_name = axis_from_name(c.name);
+  return sn == "longitude" || sn == "latitude" || is_lon_unit(units) || is_lat_unit(units) ||
+         by_name == Axis::x || by_name == Axis::y;
+}
+
+std::string dims_text(const NcFile& f, const VarMeta& v) {
+  std::vector<std::string> names;
+  for (int d : v.dims) names.push_back(dim_name(f, d));
+  return "(" + join(names, ", ") + ")";
+}
+
+void check_not_curvilinear(const NcFile& f, const VarMeta& v) {
+  auto refuse = [&](const VarMeta& c) {
+    f.fail(v.name, "unsupported layout: curvilinear grid: coordinate " + quoted(c.name) +
+                       " is " + std::to_string(c.dims.size()) + "-D " + dims_text(f, c) +
+                       " (only 1-D longitude and latitude are supported)");
+  };
+  for (const auto& name : coordinates_att(f, v)) {
+    const auto c = find_var(f, name);
+    if (c && c->dims.size() >= 2 && is_horizontal_coordinate(f, *c)) refuse(*c);
+  }
+  // Files without a `coordinates` attribute (NEMO nav_lon(y, x), ...): any multi-dimensional
+  // longitude/latitude over the velocity's own dimensions.
+  const int n = var_count(f);
+  for (int id = 0; id < n; ++id) {
+    const VarMeta c = var_meta(f, id);
+    if (c.dims.size() < 2 || c.id == v.id) continue;
+    const bool over_v = std::all_of(c.dims.begin(), c.dims.end(), [&](int d) {
+      return std::find(v.dims.begin(), v.dims.end(), d) != v.dims.end();
+    });
+    if (over_v && is_horizontal_coordinate(f, c)) refuse(c);
+  }
+}
+
+VarLayout analyse_variable(const NcFile& f, const VarMeta& v) {
+  if (!is_numeric(v.type)) f.fail(v.name, "is not numeric");
+  if (v.dims.size() < 2) {
+    f.fail(v.name, "has " + std::to_string(v.dims.size()) +
+                       " dimensions; a velocity needs at least longitude and latitude");
+  }
+  check_grid_mapping(f, v);
+  check_not_staggered_roms(f, v);
+  check_not_curvilinear(f, v);
+
+  const auto coords = coordinates_att(f, v);
+  VarLayout layout;
+  layout.var = v;
+  for (int dimid : v.dims) {
+    DimRole role;
+    role.dimid = dimid;
+    role.name = dim_name(f, dimid);
+    role.len = dim_len(f, dimid);
+    if (role.len == 0) f.fail(v.name, "dimension " + quoted(role.name) + " is empty");
+
+    // The NUG coordinate variable (same name, 1-D over the dimension), else a 1-D auxiliary
+    // coordinate named in the `coordinates` attribute.
+    if (auto c = find_var(f, role.name)) {
+      if (c->dims.size() != 1 || c->dims[0] != dimid) {
+        if (c->dims.size() >= 2 && is_horizontal_coordinate(f, *c)) {
+          f.fail(v.name, "unsupported layout: curvilinear grid: coordinate " + quoted(c->name) +
+                             " is " + std::to_string(c->dims.size()) + "-D " + dims_text(f, *c));
+        }
+        f.fail(c->name, "has the name of dimension " + quoted(role.name) +
+                            " but is not a 1-D variable over it " + dims_text(f, *c));
+      }
+      role.coord = c;
+    } else {
+      for (const auto& name : coords) {
+        auto aux = find_var(f, name);
+        if (aux && aux->dims.size() == 1 && aux->dims[0] == dimid) {
+          role.coord = aux;
+          break;
+        }
+      }
+    }
+
+    if (role.coord) {
+      const AxisGuess g = classify(f, *role.coord);
+      if (!g.unsupported.empty()) f.fail(v.name, "unsupported layout: " + g.unsupported);
+      role.axis = g.axis;
+    }
+    if (role.axis == Axis::none || !role.coord) {
+      if (role.len == 1) {
+        role.axis = Axis::none;
+      } else if (!role.coord && axis_from_name(role.name) != Axis::none) {
+        f.fail(v.name, "dimension " + quoted(role.name) + " (length " + std::to_string(role.len) +
+                           ") has no coordinate variable");
+      } else {
+        f.fail(v.name, "unrecognised dimension " + quoted(role.name) + " (length " +
+                           std::to_string(role.len) +
+                           "): expected longitude, latitude, depth or time");
+      }
+    }
+    for (const auto& other : layout.dims) {
+      if (other.axis != Axis::none && other.axis == role.axis) {
+        f.fail(v.name, "dimensions " + quoted(other.name) + " and " + quoted(role.name) +
+                           " both look like " + axis_label(role.axis));
+      }
+    }
+    layout.dims.push_back(role);
+  }
+  for (Axis a : {Axis::x, Axis::y}) {
+    if (!layout.role(a)) {
+      f.fail(v.name, std::string("no ") + axis_label(a) + " dimension among " + dims_text(f, v));
+    }
+  }
+  return layout;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Velocity variable discovery
+// ---------------------------------------------------------------------------------------------
+
+struct ComponentSearch {
+  const char* what;  ///< "eastward velocity"
+  std::vector<std::string> standard_names;  ///< in priority order
+  std::vector<std::string> names;           ///< in priority order
+};
+
+const ComponentSearch kEast{"eastward velocity",
+                            {"eastward_sea_water_velocity", "surface_eastward_sea_water_velocity",
+                             "sea_water_x_velocity"},
+                            {"water_u", "uo", "u"}};
+const ComponentSearch kNorth{"northward velocity",
+                             {"northward_sea_water_velocity",
+                              "surface_northward_sea_water_velocity", "sea_water_y_velocity"},
+                             {"water_v", "vo", "v"}};
+
+VarMeta find_component(const NcFile& f, const std::string& override_name,
+                       const ComponentSearch& search) {
+  if (!override_name.empty()) {
+    if (auto v = find_var(f, override_name)) return *v;
+    f.fail(override_name, std::string("variable not found (requested as the ") + search.what + ")");
+  }
+  const int n = var_count(f);
+  std::vector<VarMeta> all;
+  for (int id = 0; id < n; ++id) all.push_back(var_meta(f, id));
+  for (const auto& sn : search.standard_names) {
+    std::vector<VarMeta> matches;
+    for (const auto& v : all) {
+      if (v.dims.size() >= 2 && lower(trim(text_att_or(f, v.id, "standard_name"))) == sn)
+        matches.push_back(v);
+    }
+    if (matches.size() == 1) return matches[0];
+    if (matches.size() > 1) {
+      // Several variables share the standard name (e.g. total and tidal): a usual name decides.
+      for (const auto& name : search.names)
+        for (const auto& m : matches)
+          if (m.name == name) return m;
+      std::vector<std::string> names;
+      for (const auto& m : matches) names.push_back(m.name);
+      f.fail(search.what, "ambiguous: " + join(names, ", ") + " all have standard_name " + sn +
+                              "; choose one explicitly");
+    }
+  }
+  for (const auto& name : search.names) {
+    if (auto v = find_var(f, name)) return *v;
+  }
+  f.fail(search.what, "no variable found: searched standard_name " +
+                          join(search.standard_names, ", ") + " and names " +
+                          join(search.names, ", "));
+}
+
+// ---------------------------------------------------------------------------------------------
+// Packing, fill values and units of a data variable
+// ---------------------------------------------------------------------------------------------
+
+double type_default_fill(nc_type t, bool& has) {
+  has = true;
+  switch (t) {
+    case NC_SHORT: return NC_FILL_SHORT;
+    case NC_USHORT: return NC_FILL_USHORT;
+    case NC_INT: return NC_FILL_INT;
+    case NC_UINT: return NC_FILL_UINT;
+    case NC_INT64: return static_cast<double>(NC_FILL_INT64);
+    case NC_UINT64: return static_cast<double>(NC_FILL_UINT64);
+    case NC_FLOAT: return static_cast<double>(NC_FILL_FLOAT);
+    case NC_DOUBLE: return NC_FILL_DOUBLE;
+    default: break;  // bytes: the NUG advises against treating the default as missing
+  }
+  has = false;
+  return 0.0;
+}
+
+// A fill value compares equal to data only in the variable's own type.
+double in_var_type(double x, nc_type t) {
+  return t == NC_FLOAT ? static_cast<double>(static_cast<float>(x)) : x;
+}
+
+struct Packing {
+  double scale = 1.0;
+  double offset = 0.0;
+  double unit_to_si = 1.0;
+  std::vector<double> missing;  ///< packed values meaning "no data"
+  double packed_min = -kInf;
+  double packed_max = kInf;
+  double unpacked_min = -kInf;
+  double unpacked_max = kInf;
+};
+
+Packing packing_for(const NcFile& f, const VarMeta& v) {
+  Packing p;
+  const auto units = text_att(f, v.id, "units");
+  if (!units || trim(*units).empty()) {
+    f.fail(v.name + ":units", "missing; velocity units must be stated (m/s, cm/s, ...)");
+  }
+  p.unit_to_si = velocity_unit_scale(*units);
+  if (p.unit_to_si == 0.0) {
+    f.fail(v.name + ":units", "unsupported velocity unit " + quoted(*units) +
+                                  " (expected m/s, m s-1, cm/s, ...)");
+  }
+  if (const auto u = text_att(f, v.id, "_Unsigned"); u && lower(trim(*u)) == "true") {
+    f.fail(v.name + ":_Unsigned", "unsigned packing is not supported");
+  }
+  std::optional<nc_type> packed_type;
+  if (const auto s = num_att(f, v.id, "scale_factor")) {
+    p.scale = (*s)[0];
+    packed_type = att_type(f, v.id, "scale_factor");
+    if (!std::isfinite(p.scale) || p.scale == 0.0)
+      f.fail(v.name + ":scale_factor", "must be finite and non-zero (got " + fmt(p.scale) + ")");
+  }
+  if (const auto o = num_att(f, v.id, "add_offset")) {
+    p.offset = (*o)[0];
+    if (!packed_type) packed_type = att_type(f, v.id, "add_offset");
+    if (!std::isfinite(p.offset))
+      f.fail(v.name + ":add_offset", "must be finite (got " + fmt(p.offset) + ")");
+  }
+  if (const auto fill = num_att(f, v.id, "_FillValue")) {
+    p.missing.push_back(in_var_type((*fill)[0], v.type));
+  } else {
+    bool has = false;
+    const double d = type_default_fill(v.type, has);
+    if (has) p.missing.push_back(d);
+  }
+  if (const auto mv = num_att(f, v.id, "missing_value")) {
+    for (double m : *mv) p.missing.push_back(in_var_type(m, v.type));
+  }
+  // valid_* are in the packed type per CF; netCDF-Java's rule: an attribute of the scale_factor
+  // type on a packed integer variable was written unpacked.
+  auto apply_valid = [&](const char* att, double* lo, double* hi) {
+    const auto values = num_att(f, v.id, att);
+    if (!values) return;
+    const bool unpacked = packed_type && att_type(f, v.id, att) == packed_type && *packed_type != v.type;
+    double& min_ref = unpacked ? p.unpacked_min : p.packed_min;
+    double& max_ref = unpacked ? p.unpacked_max : p.packed_max;
+    if (lo && hi) {
+      if (values->size() != 2) f.fail(v.name + ":" + att, "must have two values");
+      min_ref = (*values)[0];
+      max_ref = (*values)[1];
+    } else if (lo) {
+      min_ref = (*values)[0];
+    } else {
+      max_ref = (*values)[0];
+    }
+  };
+  double dummy = 0.0;
+  if (att_type(f, v.id, "valid_range")) {
+    apply_valid("valid_range", &dummy, &dummy);
+  } else {
+    apply_valid("valid_min", &dummy, nullptr);
+    apply_valid("valid_max", nullptr, &dummy);
+  }
+  return p;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Coordinates and the selected hyperslab
+// ---------------------------------------------------------------------------------------------
+
+/// A contiguous block of file indices along one axis and where it lands in the output.
+struct Run {
+  std::size_t start = 0;      ///< first file index
+  std::size_t count = 1;
+  bool reversed = false;      ///< the file stores this block descending
+  std::size_t out_offset = 0; ///< output index of the block's first (smallest) value
+};
+
+struct AxisSelection {
+  std::vector<double> values;  ///< ascending output coordinates
+  std::vector<Run> runs;       ///< one run, or two for a longitude box across a global seam
+};
+
+/// Coordinate values in file order, ascending or descending.
+struct FileAxis {
+  std::vector<double> sorted;  ///< ascending
+  bool descending = false;
+  std::size_t n = 0;           ///< points in the file
+
+  Run run_for(std::size_t m0, std::size_t m1, std::size_t out_offset) const {
+    Run r;
+    r.count = m1 - m0 + 1;
+    r.reversed = descending;
+    r.start = descending ? n - 1 - m1 : m0;
+    r.out_offset = out_offset;
+    return r;
+  }
+  AxisSelection select(std::size_t m0, std::size_t m1) const {
+    AxisSelection s;
+    s.values.assign(sorted.begin() + static_cast<std::ptrdiff_t>(m0),
+                    sorted.begin() + static_cast<std::ptrdiff_t>(m1) + 1);
+    s.runs.push_back(run_for(m0, m1, 0));
+    return s;
+  }
+};
+
+std::vector<double> read_coordinate_values(const NcFile& f, const VarMeta& c) {
+  if (!is_numeric(c.type)) f.fail(c.name, "coordinate is not numeric");
+  std::size_t n = 1;
+  for (int d : c.dims) n *= dim_len(f, d);
+  std::vector<double> values(n);
+  if (n > 0) f.check(nc_get_var_double(f.id(), c.id, values.data()), c.name, "cannot read");
+  const auto scale = num_att(f, c.id, "scale_factor");
+  const auto offset = num_att(f, c.id, "add_offset");
+  std::vector<double> missing;
+  if (const auto fill = num_att(f, c.id, "_FillValue")) missing.push_back(in_var_type((*fill)[0], c.type));
+  if (const auto mv = num_att(f, c.id, "missing_value"))
+    for (double m : *mv) missing.push_back(in_var_type(m, c.type));
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!std::isfinite(values[i]))
+      f.fail(c.name, "coordinate value " + std::to_string(i) + " is " + fmt(values[i]));
+    for (double m : missing)
+      if (values[i] == m)
+        f.fail(c.name, "coordinate value " + std::to_string(i) + " is the fill value " + fmt(m));
+    if (scale) values[i] *= (*scale)[0];
+    if (offset) values[i] += (*offset)[0];
+  }
+  return values;
+}
+
+/// Checks strict monotonicity and returns the ascending view.
+FileAxis make_file_axis(const NcFile& f, const std::string& name, std::vector<double> v,
+                        bool is_longitude) {
+  FileAxis a;
+  a.n = v.size();
+  if (v.size() >= 2) {
+    a.descending = v[1] < v[0];
+    for (std::size_t i = 0; i + 1 < v.size(); ++i) {
+      const double step = v[i + 1] - v[i];
+      if (step == 0.0) {
+        f.fail(name, "repeated coordinate value " + fmt(v[i]) + " at indices " +
+                         std::to_string(i) + " and " + std::to_string(i + 1));
+      }
+      if ((step < 0.0) != a.descending) {
+        if (is_longitude && std::abs(step) > 180.0) {
+          f.fail(name, "longitudes jump from " + fmt(v[i]) + " to " + fmt(v[i + 1]) +
+                           " at index " + std::to_string(i) +
+                           ": a grid crossing the dateline (or Greenwich) of its own convention "
+                           "is not supported; longitudes must be strictly monotonic");
+        }
+        f.fail(name, "coordinate is not strictly monotonic: value " + std::to_string(i) + " is " +
+                         fmt(v[i]) + ", value " + std::to_string(i + 1) + " is " +
+                         fmt(v[i + 1]));
+      }
+    }
+  }
+  if (a.descending) std::reverse(v.begin(), v.end());
+  a.sorted = std::move(v);
+  return a;
+}
+
+/// Indices [m0, m1] of the points inside [lo, hi] plus one point of margin each side; when no
+/// point is inside, the two points bracketing the interval (or the nearest end point).
+std::pair<std::size_t, std::size_t> select_with_margin(const std::vector<double>& s, double lo,
+                                                       double hi) {
+  const auto n = static_cast<std::ptrdiff_t>(s.size());
+  const std::ptrdiff_t first_in = std::lower_bound(s.begin(), s.end(), lo) - s.begin();
+  const std::ptrdiff_t last_in = (std::upper_bound(s.begin(), s.end(), hi) - s.begin()) - 1;
+  const std::ptrdiff_t m0 = std::clamp<std::ptrdiff_t>(first_in - 1, 0, n - 1);
+  const std::ptrdiff_t m1 = std::clamp<std::ptrdiff_t>(last_in + 1, m0, n - 1);
+  return {static_cast<std::size_t>(m0), static_cast<std::size_t>(m1)};
+}
+
+struct Selections {
+  AxisSelection x, y, z, t;
+};
+
+AxisSelection select_longitude(const NcFile& f, const std::string& name, std::vector<double> raw,
+                               const ForecastReadOptions& o) {
+  FileAxis a = make_file_axis(f, name, std::move(raw), true);
+  std::vector<double>& s = a.sorted;
+  // A repeated seam column (-180 and 180, or 0 and 360) would make the grid span 360 degrees.
+  std::size_t n = s.size();
+  if (n >= 2 && std::abs(s[n - 1] - s[0] - 360.0) < 1e-6) --n;
+  if (s[n - 1] - s[0] >= 360.0) {
+    f.fail(name, "longitudes span " + fmt(s[n - 1] - s[0]) + " degrees (more than 360)");
+  }
+  // Bring the file's range into [-180, 360) without changing its convention when it already is.
+  double shift = 0.0;
+  while (s[0] + shift < -180.0) shift += 360.0;
+  while (s[n - 1] + shift >= 360.0) shift -= 360.0;
+  if (s[0] + shift < -180.0) {
+    f.fail(name, "longitudes " + fmt(s[0]) + ".." + fmt(s[n - 1]) +
+                     " cannot be expressed within [-180, 360)");
+  }
+  for (double& x : s) x += shift;
+
+  // Which sorted indices to keep: the whole axis unless a box is asked for.
+  auto whole = [&]() {
+    AxisSelection sel = a.select(0, n - 1);
+    if (a.descending && n < a.n) {
+      // The dropped seam column is the first in file order for a descending axis.
+      sel.runs[0].start = a.n - n;
+    }
+    return sel;
+  };
+  if (!o.lon_min_deg) return whole();
+
+  const double west = *o.lon_min_deg;
+  double width = *o.lon_max_deg - west;
+  while (width < 0.0) width += 360.0;
+  if (width >= 360.0) return whole();
+
+  const double mean_step = n >= 2 ? (s[n - 1] - s[0]) / static_cast<double>(n - 1) : 360.0;
+  const bool global = n >= 3 && (s[0] + 360.0 - s[n - 1]) <= 1.5 * mean_step;
+  std::vector<double> kept(s.begin(), s.begin() + static_cast<std::ptrdiff_t>(n));
+
+  if (!global) {
+    // Shift the box by whole turns to where it overlaps the file most.
+    double best_overlap = -kInf;
+    double best_west = west;
+    for (int k = -2; k <= 2; ++k) {
+      const double w = west + 360.0 * k;
+      const double overlap = std::min(w + width, kept.back()) - std::max(w, kept.front());
+      if (overlap > best_overlap) {
+        best_overlap = overlap;
+        best_west = w;
+      }
+    }
+    if (best_overlap < 0.0) {
+      f.fail(name, "longitude box " + fmt(west) + ".." + fmt(*o.lon_max_deg) +
+                       " does not overlap the file's longitudes " + fmt(kept.front()) + ".." +
+                       fmt(kept.back()));
+    }
+    const auto [m0, m1] = select_with_margin(kept, best_west, best_west + width);
+    AxisSelection sel = a.select(m0, m1);
+    if (a.descending && n < a.n) sel.runs[0].start += a.n - n;
+    return sel;
+  }
+
+  // Global axis: index the longitudes periodically, k -> kept[k mod n] + 360 floor(k / n).
+  const auto nn = static_cast<std::ptrdiff_t>(n);
+  auto ext = [&](std::ptrdiff_t k) {
+    const std::ptrdiff_t q = k >= 0 ? k / nn : -((-k + nn - 1) / nn);
+    return kept[static_cast<std::size_t>(k - q * nn)] + 360.0 * static_cast<double>(q);
+  };
+  double w = kept.front() + std::fmod(west - kept.front(), 360.0);
+  if (w < kept.front()) w += 360.0;
+  const double e = w + width;
+  std::ptrdiff_t lo = 0;
+  while (ext(lo) < w) ++lo;
+  std::ptrdiff_t hi = lo - 1;
+  while (hi + 1 < 2 * nn && ext(hi + 1) <= e) ++hi;
+  lo -= 1;
+  hi += 1;
+  if (hi - lo + 1 >= nn) return whole();
+
+  AxisSelection sel;
+  for (std::ptrdiff_t k = lo; k <= hi; ++k) sel.values.push_back(ext(k));
+  double out_shift = 0.0;
+  if (sel.values.back() >= 360.0) out_shift = -360.0;
+  if (sel.values.front() + out_shift < -180.0) out_shift += 360.0;
+  for (double& x : sel.values) x += out_shift;
+  // Split the periodic range at the seam into runs of file indices.
+  std::ptrdiff_t k = lo;
+  while (k <= hi) {
+    const std::ptrdiff_t q = k >= 0 ? k / nn : -((-k + nn - 1) / nn);
+    const std::ptrdiff_t block_end = std::min(hi, (q + 1) * nn - 1);
+    const auto m0 = static_cast<std::size_t>(k - q * nn);
+    const auto m1 = static_cast<std::size_t>(block_end - q * nn);
+    Run r = a.run_for(m0, m1, static_cast<std::size_t>(k - lo));
+    if (a.descending && n < a.n) r.start += a.n - n;
+    sel.runs.push_back(r);
+    k = block_end + 1;
+  }
+  return sel;
+}
+
+AxisSelection select_latitude(const NcFile& f, const std::string& name, std::vector<double> raw,
+                              const ForecastReadOptions& o) {
+  for (double y : raw) {
+    if (y < -90.0 || y > 90.0) f.fail(name, "latitude " + fmt(y) + " outside [-90, 90]");
+  }
+  const FileAxis a = make_file_axis(f, name, std::move(raw), false);
+  if (!o.lat_min_deg) return a.select(0, a.n - 1);
+  if (*o.lat_max_deg < a.sorted.front() || *o.lat_min_deg > a.sorted.back()) {
+    f.fail(name, "latitude box " + fmt(*o.lat_min_deg) + ".." + fmt(*o.lat_max_deg) +
+                     " does not overlap the file's latitudes " + fmt(a.sorted.front()) + ".." +
+                     fmt(a.sorted.back()));
+  }
+  const auto [m0, m1] = select_with_margin(a.sorted, *o.lat_min_deg, *o.lat_max_deg);
+  return a.select(m0, m1);
+}
+
+/// Depth in metres positive down from a vertical coordinate, whatever its sign convention.
+std::vector<double> depth_values(const NcFile& f, const VarMeta& c, std::vector<double> raw) {
+  const auto units = text_att(f, c.id, "units");
+  if (!units || trim(*units).empty())
+    f.fail(c.name + ":units", "missing; depth units must be stated (m)");
+  const double to_m = length_unit_scale(*units);
+  if (to_m == 0.0)
+    f.fail(c.name + ":units", "unsupported depth unit " + quoted(*units) + " (expected m)");
+  const std::string positive = lower(trim(text_att_or(f, c.id, "positive")));
+  const std::string sn = lower(trim(text_att_or(f, c.id, "standard_name")));
+  bool up = false;
+  if (positive == "up") up = true;
+  else if (positive == "down") up = false;
+  else if (!positive.empty())
+    f.fail(c.name + ":positive", "must be 'up' or 'down' (got " + quoted(positive) + ")");
+  else if (sn == "height" || sn == "altitude") up = true;
+  else if (sn != "depth" && std::all_of(raw.begin(), raw.end(), [](double z) { return z <= 0.0; }) &&
+           std::any_of(raw.begin(), raw.end(), [](double z) { return z < 0.0; }))
+    f.fail(c.name, "negative vertical coordinates without a 'positive' attribute: direction "
+                   "is ambiguous");
+  for (double& z : raw) z = (up ? -z : z) * to_m;
+  return raw;
+}
+
+AxisSelection select_depth(const NcFile& f, const VarMeta& c, std::vector<double> raw,
+                           const ForecastReadOptions& o) {
+  const FileAxis a = make_file_axis(f, c.name, depth_values(f, c, std::move(raw)), false);
+  if (!o.depth_max_m) return a.select(0, a.n - 1);
+  const auto& s = a.sorted;
+  const std::ptrdiff_t last_in =
+      (std::upper_bound(s.begin(), s.end(), *o.depth_max_m) - s.begin()) - 1;
+  const auto m1 = static_cast<std::size_t>(
+      std::clamp<std::ptrdiff_t>(last_in + 1, 0, static_cast<std::ptrdiff_t>(a.n) - 1));
+  return a.select(0, m1);
+}
+
+std::vector<double> time_values(const NcFile& f, const VarMeta& c, std::vector<double> raw) {
+  const auto units = text_att(f, c.id, "units");
+  if (!units || trim(*units).empty())
+    f.fail(c.name + ":units", "missing; time units must be '<unit> since <reference>'");
+  const std::string calendar = text_att_or(f, c.id, "calendar");
+  std::pair<double, double> parsed;
+  try {
+    parse_calendar(calendar);
+  } catch (const std::invalid_argument& e) {
+    f.fail(c.name + ":calendar", e.what());
+  }
+  try {
+    parsed = parse_cf_time_units(*units, calendar);
+  } catch (const std::invalid_argument& e) {
+    f.fail(c.name + ":units", e.what());
+  }
+  for (double& t : raw) t = parsed.second + t * parsed.first;
+  return raw;
+}
+
+AxisSelection select_time(const NcFile& f, const VarMeta& c, std::vector<double> raw,
+                          const ForecastReadOptions& o) {
+  const FileAxis a = make_file_axis(f, c.name, time_values(f, c, std::move(raw)), false);
+  if (!o.time_min_s && !o.time_max_s) return a.select(0, a.n - 1);
+  const auto [m0, m1] = select_with_margin(a.sorted, o.time_min_s.value_or(-kInf),
+                                           o.time_max_s.value_or(kInf));
+  return a.select(m0, m1);
+}
+
+/// A scalar coordinate (0-D variable) for an axis the velocity has no dimension for.
+std::optional<VarMeta> scalar_coordinate(const NcFile& f, const VarMeta& v, Axis axis) {
+  std::vector<VarMeta> candidates;
+  for (const auto& name : coordinates_att(f, v))
+    if (auto c = find_var(f, name); c && c->dims.empty()) candidates.push_back(*c);
+  const int n = var_count(f);
+  for (int id = 0; id < n; ++id) {
+    VarMeta c = var_meta(f, id);
+    if (c.dims.empty()) candidates.push_back(c);
+  }
+  for (const auto& c : candidates) {
+    const AxisGuess g = classify(f, c);
+    if (g.unsupported.empty() && g.axis == axis && is_numeric(c.type)) return c;
+  }
+  return std::nullopt;
+}
+
+AxisSelection single(double value) {
+  AxisSelection s;
+  s.values = {value};
+  s.runs = {Run{}};
+  return s;
+}
+
+Selections build_selections(const NcFile& f, const VarLayout& u, const ForecastReadOptions& o) {
+  Selections sel;
+  const DimRole* x = u.role(Axis::x);
+  const DimRole* y = u.role(Axis::y);
+  sel.x = select_longitude(f, x->coord->name, read_coordinate_values(f, *x->coord), o);
+  sel.y = select_latitude(f, y->coord->name, read_coordinate_values(f, *y->coord), o);
+  if (const DimRole* z = u.role(Axis::z)) {
+    sel.z = select_depth(f, *z->coord, read_coordinate_values(f, *z->coord), o);
+  } else if (auto c = scalar_coordinate(f, u.var, Axis::z)) {
+    sel.z = single(depth_values(f, *c, read_coordinate_values(f, *c)).at(0));
+  } else {
+    sel.z = single(0.0);
+  }
+  if (const DimRole* t = u.role(Axis::t)) {
+    sel.t = select_time(f, *t->coord, read_coordinate_values(f, *t->coord), o);
+  } else if (auto c = scalar_coordinate(f, u.var, Axis::t)) {
+    sel.t = single(time_values(f, *c, read_coordinate_values(f, *c)).at(0));
+  } else {
+    sel.t = single(0.0);  // steady field; documented: the time is nominal
+  }
+  return sel;
+}
+
+/// u and v (or a velocity and its error) must lie on the same grid.
+void check_same_grid(const NcFile& f, const VarLayout& a, const VarLayout& b, bool error_var) {
+  bool same_axes = true;
+  for (Axis axis : {Axis::x, Axis::y, Axis::z, Axis::t}) {
+    const DimRole* ra = a.role(axis);
+    const DimRole* rb = b.role(axis);
+    if ((ra == nullptr) != (rb == nullptr) || (ra && rb && ra->len != rb->len &&
+                                               ra->dimid == rb->dimid))
+      same_axes = false;
+  }
+  if (!same_axes) {
+    f.fail(b.var.name, "shape mismatch: " + quoted(a.var.name) + " has dimensions " +
+                           a.describe() + " but " + quoted(b.var.name) + " has " + b.describe());
+  }
+  for (Axis axis : {Axis::x, Axis::y, Axis::z, Axis::t}) {
+    const DimRole* ra = a.role(axis);
+    const DimRole* rb = b.role(axis);
+    if (!ra || ra->dimid == rb->dimid) continue;
+    const bool same_values =
+        ra->len == rb->len &&
+        read_coordinate_values(f, *ra->coord) == read_coordinate_values(f, *rb->coord);
+    if (same_values) continue;
+    if (error_var) {
+      f.fail(b.var.name, "is not on the grid of " + quoted(a.var.name) + ": " +
+                             axis_label(axis) + " dimension " + quoted(rb->name) + " vs " +
+                             quoted(ra->name));
+    }
+    f.fail(b.var.name, std::string("unsupported layout: staggered grid: ") + quoted(a.var.name) +
+                           " uses " + axis_label(axis) + " dimension " + quoted(ra->name) +
+                           " (length " + std::to_string(ra->len) + ") and " + quoted(b.var.name) +
+                           " uses " + quoted(rb->name) + " (length " + std::to_string(rb->len) +
+                           ")");
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Reading data, one time slice at a time
+// ---------------------------------------------------------------------------------------------
+
+void read_variable(const NcFile& f, const VarLayout& lay, const Selections& sel, bool is_error,
+                   std::vector<float>& out) {
+  const Packing p = packing_for(f, lay.var);
+  const std::size_t nx = sel.x.values.size();
+  const std::size_t ny = sel.y.values.size();
+  const std::size_t nz = sel.z.values.size();
+  const std::size_t nt = sel.t.values.size();
+  out.assign(nt * nz * ny * nx, kNaNf);
+
+  const std::size_t ndims = lay.dims.size();
+  std::vector<std::size_t> start(ndims, 0);
+  std::vector<std::size_t> count(ndims, 1);
+  std::vector<double> buffer;
+  const Run& zrun = sel.z.runs.front();
+  const Run& yrun = sel.y.runs.front();
+  const Run& trun = sel.t.runs.front();
+
+  for (std::size_t ot = 0; ot < nt; ++ot) {
+    const std::size_t ft = trun.start + (trun.reversed ? trun.count - 1 - ot : ot);
+    for (const Run& xrun : sel.x.runs) {
+      std::size_t sx = 0, sy = 0, sz = 0;
+      for (std::size_t d = 0; d < ndims; ++d) {
+        switch (lay.dims[d].axis) {
+          case Axis::x: start[d] = xrun.start; count[d] = xrun.count; break;
+          case Axis::y: start[d] = yrun.start; count[d] = yrun.count; break;
+          case Axis::z: start[d] = zrun.start; count[d] = zrun.count; break;
+          case Axis::t: start[d] = ft; count[d] = 1; break;
+          case Axis::none: start[d] = 0; count[d] = 1; break;
+        }
+      }
+      std::size_t stride = 1;
+      for (std::size_t d = ndims; d-- > 0;) {
+        switch (lay.dims[d].axis) {
+          case Axis::x: sx = stride; break;
+          case Axis::y: sy = stride; break;
+          case Axis::z: sz = stride; break;
+          default: break;
+        }
+        stride *= count[d];
+      }
+      buffer.resize(stride);
+      f.check(nc_get_vara_double(f.id(), lay.var.id, start.data(), count.data(), buffer.data()),
+              lay.var.name, "cannot read data (time index " + std::to_string(ft) + ")");
+
+      for (std::size_t oz = 0; oz < nz; ++oz) {
+        const std::size_t bz = zrun.reversed ? nz - 1 - oz : oz;
+        for (std::size_t oy = 0; oy < ny; ++oy) {
+          const std::size_t by = yrun.reversed ? ny - 1 - oy : oy;
+          const std::size_t base = bz * sz + by * sy;
+          float* row = &out[((ot * nz + oz) * ny + oy) * nx + xrun.out_offset];
+          for (std::size_t ox = 0; ox < xrun.count; ++ox) {
+            const std::size_t bx = xrun.reversed ? xrun.count - 1 - ox : ox;
+            const double raw = buffer[base + bx * sx];
+            if (std::isnan(raw) || raw < p.packed_min || raw > p.packed_max) continue;
+            if (std::find(p.missing.begin(), p.missing.end(), raw) != p.missing.end()) continue;
+            const double unpacked = raw * p.scale + p.offset;
+            if (unpacked < p.unpacked_min || unpacked > p.unpacked_max) continue;
+            const double value = unpacked * p.unit_to_si;
+            if (!(std::abs(value) <= kMaxPlausibleSpeedMps) || (is_error && value < 0.0)) {
+              f.fail(lay.var.name,
+                     std::string(is_error && value < 0.0 ? "negative error standard deviation "
+                                                         : "implausible velocity ") +
+                         fmt(value) + " m/s at lon " + fmt(sel.x.values[xrun.out_offset + ox]) +
+                         ", lat " + fmt(sel.y.values[oy]) + ", depth " +
+                         fmt(sel.z.values[oz]) + " m, time " + fmt(sel.t.values[ot]) +
+                         " s (an undeclared fill value or wrong units?)");
+            }
+            row[ox] = static_cast<float>(value);
+          }
+        }
+      }
+    }
+  }
+}
+
+void validate_options(const ForecastReadOptions& o) {
+  auto finite = [](const std::optional<double>& x, const char* name) {
+    if (x && !std::isfinite(*x))
+      throw std::invalid_argument(std::string("ForecastReadOptions::") + name + " is not finite");
+  };
+  finite(o.lon_min_deg, "lon_min_deg");
+  finite(o.lon_max_deg, "lon_max_deg");
+  finite(o.lat_min_deg, "lat_min_deg");
+  finite(o.lat_max_deg, "lat_max_deg");
+  finite(o.depth_max_m, "depth_max_m");
+  finite(o.time_min_s, "time_min_s");
+  finite(o.time_max_s, "time_max_s");
+  if (o.lon_min_deg.has_value() != o.lon_max_deg.has_value())
+    throw std::invalid_argument("ForecastReadOptions: set both lon_min_deg and lon_max_deg or neither");
+  if (o.lat_min_deg.has_value() != o.lat_max_deg.has_value())
+    throw std::invalid_argument("ForecastReadOptions: set both lat_min_deg and lat_max_deg or neither");
+  if (o.lat_min_deg && *o.lat_min_deg > *o.lat_max_deg)
+    throw std::invalid_argument("ForecastReadOptions: lat_min_deg > lat_max_deg");
+  if (o.time_min_s && o.time_max_s && *o.time_min_s > *o.time_max_s)
+    throw std::invalid_argument("ForecastReadOptions: time_min_s > time_max_s");
+  if (o.u_err_var.empty() != o.v_err_var.empty())
+    throw std::invalid_argument("ForecastReadOptions: set both u_err_var and v_err_var or neither");
+}
+
+double parse_run_timestamp(const NcFile& f, const std::string& item, const std::string& text) {
+  try {
+    return parse_timestamp(text, Calendar::mixed_gregorian);
+  } catch (const std::invalid_argument& e) {
+    f.fail(item, std::string("cannot parse forecast run time: ") + e.what());
+  }
+}
+
+std::optional<double> find_run_time(const NcFile& f) {
+  const int n = var_count(f);
+  for (int id = 0; id < n; ++id) {
+    const VarMeta v = var_meta(f, id);
+    if (lower(trim(text_att_or(f, v.id, "standard_name"))) != "forecast_reference_time") continue;
+    const std::vector<double> t = time_values(f, v, read_coordinate_values(f, v));
+    if (t.empty()) continue;
+    return *std::max_element(t.begin(), t.end());
+  }
+  if (const auto tau = find_var(f, "tau")) {
+    if (const auto origin = text_att(f, tau->id, "time_origin"))
+      return parse_run_timestamp(f, tau->name + ":time_origin", *origin);
+  }
+  for (const char* att : {"forecast_reference_time", "bulletin_date", "time_origin"}) {
+    if (const auto text = text_att(f, NC_GLOBAL, att))
+      return parse_run_timestamp(f, std::string(":") + att, *text);
+  }
+  return std::nullopt;
+}
+
+struct ReadResult {
+  ForecastGrid grid;
+  std::optional<double> run_time_s;
+};
+
+ReadResult read_one(const std::string& path, const ForecastReadOptions& o) {
+  validate_options(o);
+  const std::lock_guard<std::mutex> lock(netcdf_mutex());
+  const NcFile f(path);
+
+  const VarMeta u = find_component(f, o.u_var, kEast);
+  const VarMeta v = find_component(f, o.v_var, kNorth);
+  if (u.id == v.id) f.fail(u.name, "found as both the eastward and the northward velocity");
+  const VarLayout lu = analyse_variable(f, u);
+  const VarLayout lv = analyse_variable(f, v);
+  check_same_grid(f, lu, lv, false);
+  std::optional<VarLayout> lue, lve;
+  if (!o.u_err_var.empty()) {
+    for (const std::string* name : {&o.u_err_var, &o.v_err_var}) {
+      const auto e = find_var(f, *name);
+      if (!e) f.fail(*name, "variable not found (requested as an error standard deviation)");
+      VarLayout le = analyse_variable(f, *e);
+      check_same_grid(f, lu, le, true);
+      (name == &o.u_err_var ? lue : lve) = std::move(le);
+    }
+  }
+
+  const Selections sel = build_selections(f, lu, o);
+  ReadResult r;
+  ForecastGrid& g = r.grid;
+  g.lon_deg = sel.x.values;
+  g.lat_deg = sel.y.values;
+  g.depth_m = sel.z.values;
+  g.time_s = sel.t.values;
+  read_variable(f, lu, sel, false, g.u_mps);
+  read_variable(f, lv, sel, false, g.v_mps);
+  if (lue) {
+    read_variable(f, *lue, sel, true, g.u_err_mps);
+    read_variable(f, *lve, sel, true, g.v_err_mps);
+  }
+  // Land is land for both components: a point with one component missing has no current.
+  std::size_t valid = 0;
+  for (std::size_t i = 0; i < g.u_mps.size(); ++i) {
+    if (std::isnan(g.u_mps[i]) || std::isnan(g.v_mps[i])) {
+      g.u_mps[i] = kNaNf;
+      g.v_mps[i] = kNaNf;
+    } else {
+      ++valid;
+    }
+  }
+  if (valid == 0) {
+    const bool u_empty = std::all_of(g.u_mps.begin(), g.u_mps.end(), [](float x) { return std::isnan(x); });
+    f.fail(u_empty ? u.name : v.name,
+           "contains no valid data in the selected region (every value is fill, missing or NaN)");
+  }
+  g.sources = {path};
+  r.run_time_s = find_run_time(f);
+  return r;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Writing
+// ---------------------------------------------------------------------------------------------
+
+class NcWriter {
+ public:
+  NcWriter(std::string path, int mode) : path_(std::move(path)) {
+    check(nc_create(path_.c_str(), mode, &id_), "", "cannot create");
+  }
+  NcWriter(const NcWriter&) = delete;
+  NcWriter& operator=(const NcWriter&) = delete;
+  ~NcWriter() {
+    if (id_ >= 0) nc_close(id_);
+  }
+  void close() {
+    const int id = id_;
+    id_ = -1;
+    check(nc_close(id), "", "cannot close");
+  }
+  int id() const noexcept { return id_; }
+  void check(int status, const std::string& item, const std::string& doing) {
+    if (status != NC_NOERR) throw ForecastError(path_, item, doing + ": " + nc_message(status));
+  }
+  int dim(const char* name, std::size_t len) {
+    int d = -1;
+    check(nc_def_dim(id_, name, len, &d), std::string("dimension ") + name, "cannot define");
+    return d;
+  }
+  int var(const char* name, nc_type type, const std::vector<int>& dims) {
+    int v = -1;
+    check(nc_def_var(id_, name, type, static_cast<int>(dims.size()), dims.data(), &v), name,
+          "cannot define");
+    return v;
+  }
+  void text(int varid, const char* att, const std::string& value) {
+    check(nc_put_att_text(id_, varid, att, value.size(), value.c_str()), att, "cannot write");
+  }
+
+ private:
+  std::string path_;
+  int id_ = -1;
+};
+
+std::vector<double> linspace(double a, double b, int n) {
+  std::vector<double> v(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i)
+    v[static_cast<std::size_t>(i)] = n == 1 ? a : a + (b - a) * i / (n - 1);
+  return v;
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------------
+// Public API
+// ---------------------------------------------------------------------------------------------
+
+std::pair<double, double> parse_cf_time_units(const std::string& units, const std::string& calendar) {
+  const Calendar cal = parse_calendar(calendar);
+  const std::string u = trim(units);
+  const std::string lu = lower(u);
+  const auto pos = lu.find(" since ");
+  if (pos == std::string::npos)
+    throw std::invalid_argument("time units '" + units + "' are not '<unit> since <reference>'");
+  const double per_unit = unit_seconds(u.substr(0, pos));
+  const double reference = parse_timestamp(u.substr(pos + 7), cal);
+  return {per_unit, reference};
+}
+
+ForecastGrid read_forecast(const std::string& path, const ForecastReadOptions& options) {
+  return read_one(path, options).grid;
+}
+
+ForecastGrid read_forecast_series(const std::vector<std::string>& paths,
+                                  const ForecastReadOptions& options) {
+  if (paths.empty()) throw std::invalid_argument("read_forecast_series: no files");
+  std::vector<ReadResult> parts;
+  parts.reserve(paths.size());
+  for (const auto& p : paths) parts.push_back(read_one(p, options));
+
+  auto same = [](const std::vector<double>& a, const std::vector<double>& b, double tol) {
+    if (a.size() != b.size()) return false;
+    for (std::size_t i = 0; i < a.size(); ++i)
+      if (!(std::abs(a[i] - b[i]) <= tol)) return false;
+    return true;
+  };
+  const ForecastGrid& first = parts.front().grid;
+  for (std::size_t i = 1; i < parts.size(); ++i) {
+    const ForecastGrid& g = parts[i].grid;
+    const char* what = nullptr;
+    if (!same(g.lon_deg, first.lon_deg, 1e-6)) what = "longitude";
+    else if (!same(g.lat_deg, first.lat_deg, 1e-6)) what = "latitude";
+    else if (!same(g.depth_m, first.depth_m, 1e-3)) what = "depth";
+    else if (g.u_err_mps.empty() != first.u_err_mps.empty()) what = "error variables";
+    if (what) {
+      throw ForecastError(paths[i], what,
+                          "grid differs from " + paths[0] + " (" + std::to_string(g.nx()) + "x" +
+                              std::to_string(g.ny()) + "x" + std::to_string(g.nz()) + " vs " +
+                              std::to_string(first.nx()) + "x" + std::to_string(first.ny()) +
+                              "x" + std::to_string(first.nz()) +
+                              "); files of one series must share one grid");
+    }
+  }
+
+  // Oldest run first: by run time when every file has one, else by list order.
+  std::vector<std::size_t> order(parts.size());
+  std::iota(order.begin(), order.end(), 0);
+  const bool all_timed = std::all_of(parts.begin(), parts.end(),
+                                     [](const ReadResult& r) { return r.run_time_s.has_value(); });
+  if (all_timed) {
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+      return *parts[a].run_time_s < *parts[b].run_time_s;
+    });
+  }
+
+  struct Slice {
+    double time_s;
+    std::size_t part;
+    std::size_t index;
+  };
+  constexpr double kSameTimeS = 1.0;
+  std::vector<Slice> slices;
+  for (std::size_t p : order) {
+    const ForecastGrid& g = parts[p].grid;
+    const double t0 = g.time_s.front() - kSameTimeS;
+    const double t1 = g.time_s.back() + kSameTimeS;
+    slices.erase(std::remove_if(slices.begin(), slices.end(),
+                                [&](const Slice& s) { return s.time_s >= t0 && s.time_s <= t1; }),
+                 slices.end());
+    for (std::size_t k = 0; k < g.nt(); ++k) slices.push_back({g.time_s[k], p, k});
+    std::stable_sort(slices.begin(), slices.end(),
+                     [](const Slice& a, const Slice& b) { return a.time_s < b.time_s; });
+  }
+
+  ForecastGrid out;
+  out.lon_deg = first.lon_deg;
+  out.lat_deg = first.lat_deg;
+  out.depth_m = first.depth_m;
+  const std::size_t slab = first.nx() * first.ny() * first.nz();
+  const bool errors = !first.u_err_mps.empty();
+  auto append = [&](std::vector<float>& dst, const std::vector<float>& src, std::size_t k) {
+    dst.insert(dst.end(), src.begin() + static_cast<std::ptrdiff_t>(k * slab),
+               src.begin() + static_cast<std::ptrdiff_t>((k + 1) * slab));
+  };
+  std::vector<bool> used(parts.size(), false);
+  for (const Slice& s : slices) {
+    const ForecastGrid& g = parts[s.part].grid;
+    out.time_s.push_back(s.time_s);
+    append(out.u_mps, g.u_mps, s.index);
+    append(out.v_mps, g.v_mps, s.index);
+    if (errors) {
+      append(out.u_err_mps, g.u_err_mps, s.index);
+      append(out.v_err_mps, g.v_err_mps, s.index);
+    }
+    used[s.part] = true;
+  }
+  for (std::size_t p : order)
+    if (used[p]) out.sources.push_back(paths[p]);
+  return out;
+}
+
+void write_synthetic_forecast(const std::string& path, const SyntheticForecastSpec& spec) {
+  if (spec.nlon < 1 || spec.nlat < 1 || spec.ntimes < 1)
+    throw std::invalid_argument("write_synthetic_forecast: nlon, nlat and ntimes must be >= 1");
+  if (!spec.velocity_mps) throw std::invalid_argument("write_synthetic_forecast: no velocity_mps");
+  for (double x : {spec.lon0_deg, spec.lon1_deg, spec.lat0_deg, spec.lat1_deg, spec.dt_hours,
+                   spec.start_hours})
+    if (!std::isfinite(x)) throw std::invalid_argument("write_synthetic_forecast: non-finite value");
+  if (spec.ntimes > 1 && !(spec.dt_hours > 0.0))
+    throw std::invalid_argument("write_synthetic_forecast: dt_hours must be > 0");
+  const auto [unit_s, epoch_s] = parse_cf_time_units(spec.time_units);
+
+  const bool hycom = spec.layout == SyntheticForecastSpec::Layout::hycom;
+  const std::vector<double> lon = linspace(spec.lon0_deg, spec.lon1_deg, spec.nlon);
+  const std::vector<double> lat = linspace(spec.lat0_deg, spec.lat1_deg, spec.nlat);
+  std::vector<double> time(static_cast<std::size_t>(spec.ntimes));
+  for (std::size_t k = 0; k < time.size(); ++k)
+    time[k] = spec.start_hours + static_cast<double>(k) * spec.dt_hours * 3600.0 / unit_s;
+  const bool has_depth = !spec.depths_m.empty();
+  const std::size_t nz = has_depth ? spec.depths_m.size() : 1;
+
+  const std::lock_guard<std::mutex> lock(netcdf_mutex());
+  NcWriter w(path, hycom ? (NC_CLOBBER | NC_64BIT_OFFSET) : (NC_CLOBBER | NC_NETCDF4));
+  const int id = w.id();
+  const int dt = w.dim("time", hycom ? NC_UNLIMITED : time.size());
+  const int dz = has_depth ? w.dim("depth", nz) : -1;
+  const int dy = w.dim(hycom ? "lat" : "latitude", lat.size());
+  const int dx = w.dim(hycom ? "lon" : "longitude", lon.size());
+
+  const int vt = w.var("time", NC_DOUBLE, {dt});
+  w.text(vt, "long_name", hycom ? "Valid Time" : "Time");
+  w.text(vt, "standard_name", "time");
+  w.text(vt, "units", spec.time_units);
+  w.text(vt, "calendar", hycom ? "gregorian" : "standard");
+  w.text(vt, "axis", "T");
+  int vz = -1;
+  if (has_depth) {
+    vz = w.var("depth", hycom ? NC_DOUBLE : NC_FLOAT, {dz});
+    w.text(vz, "long_name", "Depth");
+    w.text(vz, "standard_name", "depth");
+    w.text(vz, "units", "m");
+    w.text(vz, "positive", "down");
+    w.text(vz, "axis", "Z");
+  }
+  const int vy = w.var(hycom ? "lat" : "latitude", hycom ? NC_DOUBLE : NC_FLOAT, {dy});
+  w.text(vy, "long_name", "Latitude");
+  w.text(vy, "standard_name", "latitude");
+  w.text(vy, "units", "degrees_north");
+  w.text(vy, "axis", "Y");
+  const int vx = w.var(hycom ? "lon" : "longitude", hycom ? NC_DOUBLE : NC_FLOAT, {dx});
+  w.text(vx, "long_name", "Longitude");
+  w.text(vx, "standard_name", "longitude");
+  w.text(vx, "units", "degrees_east");
+  w.text(vx, "axis", "X");
+
+  std::vector<int> data_dims{dt};
+  if (has_depth) data_dims.push_back(dz);
+  data_dims.push_back(dy);
+  data_dims.push_back(dx);
+  const char* const names[2] = {hycom ? "water_u" : "uo", hycom ? "water_v" : "vo"};
+  const char* const long_names[2] = {"Eastward Water Velocity", "Northward Water Velocity"};
+  const char* const standard_names[2] = {"eastward_sea_water_velocity",
+                                         "northward_sea_water_velocity"};
+  const short kHycomFill = -30000;
+  const float kHycomScale = 0.001f;
+  const float kHycomOffset = 0.0f;
+  const float kCopernicusFill = 1e20f;
+  int vars[2] = {-1, -1};
+  for (int c = 0; c < 2; ++c) {
+    const int var = w.var(names[c], hycom ? NC_SHORT : NC_FLOAT, data_dims);
+    vars[c] = var;
+    w.text(var, "long_name", long_names[c]);
+    w.text(var, "standard_name", standard_names[c]);
+    if (hycom) {
+      w.text(var, "units", "m/s");
+      w.check(nc_put_att_short(id, var, "_FillValue", NC_SHORT, 1, &kHycomFill), names[c], "fill");
+      w.check(nc_put_att_short(id, var, "missing_value", NC_SHORT, 1, &kHycomFill), names[c],
+              "missing_value");
+      w.check(nc_put_att_float(id, var, "scale_factor", NC_FLOAT, 1, &kHycomScale), names[c],
+              "scale_factor");
+      w.check(nc_put_att_float(id, var, "add_offset", NC_FLOAT, 1, &kHycomOffset), names[c],
+              "add_offset");
+    } else {
+      w.text(var, "units", "m s-1");
+      w.check(nc_def_var_deflate(id, var, 1, 1, 1), names[c], "deflate");
+      w.check(nc_put_att_float(id, var, "_FillValue", NC_FLOAT, 1, &kCopernicusFill), names[c],
+              "fill");
+    }
+  }
+  int vtau = -1;
+  if (hycom) {
+    vtau = w.var("tau", NC_DOUBLE, {dt});
+    w.text(vtau, "long_name", "Tau");
+    w.text(vtau, "units", "hours since analysis");
+    if (!spec.run_time.empty()) w.text(vtau, "time_origin", spec.run_time);
+    w.text(NC_GLOBAL, "Conventions", "CF-1.6 NAVO_netcdf_v1.1");
+  } else {
+    w.text(NC_GLOBAL, "Conventions", "CF-1.6");
+    if (!spec.run_time.empty()) w.text(NC_GLOBAL, "bulletin_date", spec.run_time);
+  }
+  w.text(NC_GLOBAL, "title", "meander synthetic forecast");
+  w.check(nc_enddef(id), "", "cannot leave define mode");
+
+  const std::size_t nt = time.size();
+  w.check(nc_put_var_double(id, vx, lon.data()), "lon", "cannot write");
+  w.check(nc_put_var_double(id, vy, lat.data()), "lat", "cannot write");
+  if (has_depth) w.check(nc_put_var_double(id, vz, spec.depths_m.data()), "depth", "cannot write");
+  {
+    const std::size_t start[1] = {0};
+    const std::size_t count[1] = {nt};
+    w.check(nc_put_vara_double(id, vt, start, count, time.data()), "time", "cannot write");
+  }
+  if (hycom) {
+    double run_s = epoch_s + time.front() * unit_s;
+    if (!spec.run_time.empty()) run_s = parse_timestamp(spec.run_time, Calendar::mixed_gregorian);
+    std::vector<double> tau(nt);
+    for (std::size_t k = 0; k < nt; ++k) tau[k] = (epoch_s + time[k] * unit_s - run_s) / 3600.0;
+    const std::size_t start[1] = {0};
+    const std::size_t count[1] = {nt};
+    w.check(nc_put_vara_double(id, vtau, start, count, tau.data()), "tau", "cannot write");
+  }
+
+  const std::size_t slab = nz * lat.size() * lon.size();
+  std::vector<short> packed(slab);
+  std::vector<float> floats(slab);
+  for (std::size_t k = 0; k < nt; ++k) {
+    const double unix_s = epoch_s + time[k] * unit_s;
+    std::vector<double> us(slab), vs(slab);
+    std::vector<bool> land(slab);
+    for (std::size_t z = 0; z < nz; ++z)
+      for (std::size_t j = 0; j < lat.size(); ++j)
+        for (std::size_t i = 0; i < lon.size(); ++i) {
+          const std::size_t n = (z * lat.size() + j) * lon.size() + i;
+          const double depth = has_depth ? spec.depths_m[z] : 0.0;
+          land[n] = spec.is_land && spec.is_land(lon[i], lat[j]);
+          const auto uv = spec.velocity_mps(lon[i], lat[j], depth, unix_s);
+          us[n] = uv.first;
+          vs[n] = uv.second;
+        }
+    std::vector<std::size_t> start{k};
+    std::vector<std::size_t> count{1};
+    if (has_depth) {
+      start.push_back(0);
+      count.push_back(nz);
+    }
+    start.insert(start.end(), {0, 0});
+    count.insert(count.end(), {lat.size(), lon.size()});
+    for (int c = 0; c < 2; ++c) {
+      const std::vector<double>& src = c == 0 ? us : vs;
+      if (hycom) {
+        for (std::size_t n = 0; n < slab; ++n) {
+          const double q = std::round((src[n] - kHycomOffset) / static_cast<double>(kHycomScale));
+          packed[n] = land[n] ? kHycomFill
+                              : static_cast<short>(std::clamp(q, -29999.0, 32767.0));
+        }
+        w.check(nc_put_vara_short(id, vars[c], start.data(), count.data(), packed.data()),
+                names[c], "cannot write");
+      } else {
+        for (std::size_t n = 0; n < slab; ++n)
+          floats[n] = land[n] ? kCopernicusFill : static_cast<float>(src[n]);
+        w.check(nc_put_vara_float(id, vars[c], start.data(), count.data(), floats.data()),
+                names[c], "cannot write");
+      }
+    }
+  }
+  w.close();
+}
+
+}  // namespace meander

@@ -1,0 +1,470 @@
+#include "gridded_field.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+namespace meander {
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kDegToRad = kPi / 180.0;
+/// Mean Earth radius (IUGG); only used to size the finite-difference step.
+constexpr double kEarthRadiusM = 6371008.8;
+constexpr std::size_t kMaxTableNodes = 50'000'000;
+
+[[noreturn]] void fail(const std::string& what) {
+  throw std::invalid_argument("GriddedField: " + what);
+}
+
+void check_axis(const std::vector<double>& v, const char* name, std::size_t min_size) {
+  if (v.size() < min_size) {
+    std::ostringstream msg;
+    msg << name << " needs at least " << min_size << " value(s), has " << v.size();
+    fail(msg.str());
+  }
+  for (std::size_t k = 0; k < v.size(); ++k) {
+    if (!std::isfinite(v[k])) {
+      std::ostringstream msg;
+      msg << name << "[" << k << "] is not finite";
+      fail(msg.str());
+    }
+    if (k > 0 && !(v[k] > v[k - 1])) {
+      std::ostringstream msg;
+      msg << name << " is not strictly ascending at index " << k << " (" << v[k - 1] << ", "
+          << v[k] << ")";
+      fail(msg.str());
+    }
+  }
+}
+
+double min_interval(const std::vector<double>& v) {
+  double d = kInf;
+  for (std::size_t k = 1; k < v.size(); ++k) d = std::min(d, v[k] - v[k - 1]);
+  return d;
+}
+
+/// Weight of every depth level in the band average: mean = sum_k w[k] * f[k] for the
+/// piecewise-linear profile f. Levels with weight 0 are not needed.
+std::vector<double> band_weights(const std::vector<double>& d, DepthBand band,
+                                 double surface_layer_m) {
+  const std::size_t nz = d.size();
+  std::vector<double> w(nz, 0.0);
+  if (nz == 1) {
+    w[0] = 1.0;  // a single level is the current at every depth (surface-only data)
+    return w;
+  }
+  const double range_top = d.front() <= surface_layer_m ? std::min(0.0, d.front()) : d.front();
+  const double range_bottom = d.back();
+  if (band.top_m < range_top || band.bottom_m > range_bottom) {
+    std::ostringstream msg;
+    msg << "depth band " << band.top_m << "-" << band.bottom_m
+        << " m lies outside the grid's depth range " << range_top << "-" << range_bottom << " m";
+    if (d.front() > surface_layer_m && band.top_m < d.front()) {
+      msg << " (the shallowest level, " << d.front() << " m, is deeper than surface_layer_m "
+          << surface_layer_m << " m)";
+    }
+    fail(msg.str());
+  }
+  // Position of depth z inside segment k: f(z) = (1 - s) f[k] + s f[k + 1].
+  auto segment_of = [&](double z) {
+    const auto it = std::upper_bound(d.begin(), d.end(), z);
+    const std::size_t k = static_cast<std::size_t>(it - d.begin());
+    return std::min(std::max<std::size_t>(k, 1), nz - 1) - 1;
+  };
+  auto frac = [&](std::size_t k, double z) {
+    return std::clamp((z - d[k]) / (d[k + 1] - d[k]), 0.0, 1.0);
+  };
+  if (band.bottom_m == band.top_m) {
+    const double z = band.top_m;
+    if (z <= d.front()) {
+      w[0] = 1.0;
+    } else {
+      const std::size_t k = segment_of(z);
+      const double s = frac(k, z);
+      w[k] += 1.0 - s;
+      w[k + 1] += s;
+    }
+    return w;
+  }
+  const double width = band.bottom_m - band.top_m;
+  // Above the shallowest level the profile is constant (the surface layer).
+  const double surface_end = std::min(band.bottom_m, d.front());
+  if (surface_end > band.top_m) w[0] += surface_end - band.top_m;
+  for (std::size_t k = 0; k + 1 < nz; ++k) {
+    const double a = std::max(band.top_m, d[k]);
+    const double b = std::min(band.bottom_m, d[k + 1]);
+    if (!(b > a)) continue;
+    const double sa = frac(k, a);
+    const double sb = frac(k, b);
+    const double half = 0.5 * (b - a);
+    w[k] += half * ((1.0 - sa) + (1.0 - sb));
+    w[k + 1] += half * (sa + sb);
+  }
+  for (double& x : w) x /= width;
+  return w;
+}
+
+long long floor_div(long long a, long long b) {
+  long long q = a / b;
+  if ((a % b != 0) && ((a < 0) != (b < 0))) --q;
+  return q;
+}
+
+/// "YYYY-MM-DDTHH:MMZ" for seconds since the Unix epoch (proleptic Gregorian, H. Hinnant's
+/// civil_from_days), truncated to the minute.
+std::string format_utc(double unix_s) {
+  if (!std::isfinite(unix_s) || std::abs(unix_s) > 1e14) return "?";
+  const long long minutes = static_cast<long long>(std::floor(unix_s / 60.0));
+  const long long days = floor_div(minutes, 1440);
+  const long long min_of_day = minutes - days * 1440;
+  const long long z = days + 719468;
+  const long long era = floor_div(z, 146097);
+  const long long doe = z - era * 146097;
+  const long long yoe = (doe - doe / 1460 + doe / 36524 - doe / 146096) / 365;
+  const long long doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
+  const long long mp = (5 * doy + 2) / 153;
+  const long long day = doy - (153 * mp + 2) / 5 + 1;
+  const long long month = mp < 10 ? mp + 3 : mp - 9;
+  const long long year = yoe + era * 400 + (month <= 2 ? 1 : 0);
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%04lld-%02lld-%02lldT%02lld:%02lldZ", year, month, day,
+                min_of_day / 60, min_of_day % 60);
+  return buf;
+}
+
+}  // namespace
+
+bool GriddedField::Axis::locate(double q, std::size_t& i0, std::size_t& i1,
+                                double& w) const noexcept {
+  const std::size_t n = values.size();
+  if (!(q >= values.front())) return false;  // also rejects NaN
+  if (q <= values.back()) {
+    if (n == 1) {
+      i0 = i1 = 0;
+      w = 0.0;
+      return true;
+    }
+    std::size_t k = 0;
+    if (uniform) {
+      const double f = (q - values.front()) * inv_step;
+      k = f >= static_cast<double>(n - 1) ? n - 2 : static_cast<std::size_t>(f);
+      // The uniform guess can be one cell off within rounding of a node; the weights below use
+      // the true node values, so fix the cell and stay exact.
+      if (q < values[k] && k > 0) {
+        --k;
+      } else if (q > values[k + 1] && k + 2 < n) {
+        ++k;
+      }
+    } else {
+      const auto it = std::upper_bound(values.begin(), values.end(), q);
+      k = std::min(static_cast<std::size_t>(it - values.begin()), n - 1) - 1;
+    }
+    i0 = k;
+    i1 = k + 1;
+    w = std::clamp((q - values[k]) / (values[k + 1] - values[k]), 0.0, 1.0);
+    return true;
+  }
+  if (periodic && q < values.front() + period) {
+    i0 = n - 1;
+    i1 = 0;
+    w = std::clamp((q - values.back()) / (values.front() + period - values.back()), 0.0, 1.0);
+    return true;
+  }
+  return false;
+}
+
+GriddedField::GriddedField(const ForecastGrid& grid, DepthBand band, const GeoMapping& map,
+                           Rect planning_bounds_m, GriddedFieldOptions opt)
+    : band_(band), bounds_(planning_bounds_m), opt_(opt) {
+  check_axis(grid.lon_deg, "lon_deg", 2);
+  check_axis(grid.lat_deg, "lat_deg", 2);
+  check_axis(grid.depth_m, "depth_m", 1);
+  check_axis(grid.time_s, "time_s", 1);
+  if (grid.lon_deg.back() - grid.lon_deg.front() >= 360.0 || grid.lon_deg.front() < -180.0 ||
+      grid.lon_deg.back() >= 360.0) {
+    fail("lon_deg must lie in [-180, 360) and span less than 360 degrees");
+  }
+  if (grid.lat_deg.front() < -90.0 || grid.lat_deg.back() > 90.0) {
+    fail("lat_deg must lie in [-90, 90]");
+  }
+  const std::size_t nx = grid.nx();
+  const std::size_t ny = grid.ny();
+  const std::size_t nz = grid.nz();
+  const std::size_t nt = grid.nt();
+  const std::size_t n3 = nt * nz * ny * nx;
+  if (grid.u_mps.size() != n3 || grid.v_mps.size() != n3) {
+    std::ostringstream msg;
+    msg << "u_mps/v_mps have " << grid.u_mps.size() << "/" << grid.v_mps.size()
+        << " values, expected nt*nz*ny*nx = " << nt << "*" << nz << "*" << ny << "*" << nx
+        << " = " << n3;
+    fail(msg.str());
+  }
+  if (!(std::isfinite(band.top_m) && std::isfinite(band.bottom_m) && band.top_m >= 0.0 &&
+        band.top_m <= band.bottom_m)) {
+    std::ostringstream msg;
+    msg << "depth band " << band.top_m << "-" << band.bottom_m
+        << " m must be finite with 0 <= top_m <= bottom_m";
+    fail(msg.str());
+  }
+  if (!planning_bounds_m.valid()) fail("planning bounds must be finite with positive extent");
+  if (!std::isfinite(opt.epoch_unix_s)) fail("epoch_unix_s must be finite");
+  if (!(std::isfinite(opt.table_spacing_m) && opt.table_spacing_m > 0.0)) {
+    fail("table_spacing_m must be finite and positive");
+  }
+  if (!(std::isfinite(opt.surface_layer_m) && opt.surface_layer_m >= 0.0)) {
+    fail("surface_layer_m must be finite and non-negative");
+  }
+
+  // Axes.
+  auto make_axis = [](const std::vector<double>& v) {
+    Axis a;
+    a.values = v;
+    if (v.size() >= 2) {
+      const double step = (v.back() - v.front()) / static_cast<double>(v.size() - 1);
+      bool uniform = true;
+      for (std::size_t k = 1; k < v.size() && uniform; ++k) {
+        uniform = std::abs((v[k] - v[k - 1]) - step) <= 1e-9 * step;
+      }
+      a.uniform = uniform;
+      a.inv_step = 1.0 / step;
+    }
+    return a;
+  };
+  lon_ = make_axis(grid.lon_deg);
+  lat_ = make_axis(grid.lat_deg);
+  time_ = make_axis(grid.time_s);
+  {
+    // A grid whose seam gap is no wider than its widest cell closes around the globe.
+    double widest = 0.0;
+    for (std::size_t k = 1; k < nx; ++k) {
+      widest = std::max(widest, grid.lon_deg[k] - grid.lon_deg[k - 1]);
+    }
+    const double gap = grid.lon_deg.front() + 360.0 - grid.lon_deg.back();
+    lon_.periodic = gap > 0.0 && gap <= widest * (1.0 + 1e-3);
+    lon_.period = 360.0;
+  }
+
+  // Depth-band average, one time slice at a time, accumulating level planes in double.
+  const std::vector<double> w = band_weights(grid.depth_m, band, opt.surface_layer_m);
+  const std::size_t plane = ny * nx;
+  uv_mps_.assign(nt * plane * 2, 0.0f);
+  std::vector<double> acc_u(plane);
+  std::vector<double> acc_v(plane);
+  double max_speed = 0.0;
+  for (std::size_t t = 0; t < nt; ++t) {
+    std::fill(acc_u.begin(), acc_u.end(), 0.0);
+    std::fill(acc_v.begin(), acc_v.end(), 0.0);
+    for (std::size_t z = 0; z < nz; ++z) {
+      if (w[z] == 0.0) continue;  // a level the band does not need may be NaN freely
+      const float* u = grid.u_mps.data() + grid.index(t, z, 0, 0);
+      const float* v = grid.v_mps.data() + grid.index(t, z, 0, 0);
+      for (std::size_t p = 0; p < plane; ++p) {
+        acc_u[p] += w[z] * static_cast<double>(u[p]);  // NaN propagates: the band needs it
+        acc_v[p] += w[z] * static_cast<double>(v[p]);
+      }
+    }
+    float* out = uv_mps_.data() + t * plane * 2;
+    for (std::size_t p = 0; p < plane; ++p) {
+      const float u = static_cast<float>(acc_u[p]);
+      const float v = static_cast<float>(acc_v[p]);
+      if (std::isfinite(u) && std::isfinite(v)) {
+        out[2 * p] = u;
+        out[2 * p + 1] = v;
+        max_speed = std::max(max_speed, std::hypot(static_cast<double>(u), static_cast<double>(v)));
+      } else {
+        // u and v are NaN together: one test per corner in velocity().
+        out[2 * p] = out[2 * p + 1] = std::numeric_limits<float>::quiet_NaN();
+      }
+    }
+  }
+  max_speed_ = max_speed;
+  time_scale_ = nt > 1 ? min_interval(grid.time_s) : kInf;
+  {
+    const double lat_c = 0.5 * (grid.lat_deg.front() + grid.lat_deg.back());
+    const double dlat_m = min_interval(grid.lat_deg) * kDegToRad * kEarthRadiusM;
+    const double dlon_m = min_interval(grid.lon_deg) * kDegToRad * kEarthRadiusM *
+                          std::max(std::cos(lat_c * kDegToRad), 1e-6);
+    gradient_step_m_ = std::min(dlat_m, dlon_m) / 20.0;
+  }
+
+  // Lookup table: nodes spaced at most table_spacing_m, on the bounds' corners, one node of
+  // margin on every side.
+  const double width = bounds_.x_max - bounds_.x_min;
+  const double height = bounds_.y_max - bounds_.y_min;
+  const double cells_x = std::max(1.0, std::ceil(width / opt.table_spacing_m));
+  const double cells_y = std::max(1.0, std::ceil(height / opt.table_spacing_m));
+  if ((cells_x + 3.0) * (cells_y + 3.0) > static_cast<double>(kMaxTableNodes)) {
+    std::ostringstream msg;
+    msg << "table_spacing_m " << opt.table_spacing_m << " over planning bounds " << width << " x "
+        << height << " m needs more than " << kMaxTableNodes << " lookup-table nodes";
+    fail(msg.str());
+  }
+  const double dx = width / cells_x;
+  const double dy = height / cells_y;
+  table_nx_ = static_cast<std::size_t>(cells_x) + 3;
+  table_ny_ = static_cast<std::size_t>(cells_y) + 3;
+  table_x0_m_ = bounds_.x_min - dx;
+  table_y0_m_ = bounds_.y_min - dy;
+  table_inv_dx_ = 1.0 / dx;
+  table_inv_dy_ = 1.0 / dy;
+  table_.resize(table_nx_ * table_ny_);
+  for (std::size_t j = 0; j < table_ny_; ++j) {
+    const double y = table_y0_m_ + static_cast<double>(j) * dy;
+    for (std::size_t i = 0; i < table_nx_; ++i) {
+      const double x = table_x0_m_ + static_cast<double>(i) * dx;
+      double lon = kNaN;
+      double lat = kNaN;
+      map.to_geographic(x, y, lon, lat);
+      const double a = map.east_to_x_angle_rad(x, y);
+      if (!(std::isfinite(lon) && std::isfinite(lat) && std::isfinite(a))) {
+        std::ostringstream msg;
+        msg << "the geographic mapping has no finite image of planning point (" << x << ", " << y
+            << ") m";
+        fail(msg.str());
+      }
+      // Keep longitude continuous over the table, so that interpolation never averages across
+      // the antimeridian; velocity() wraps the interpolated value into the grid's range.
+      const TableNode* ref = i > 0 ? &table_[j * table_nx_ + i - 1]
+                                   : (j > 0 ? &table_[(j - 1) * table_nx_] : nullptr);
+      if (ref != nullptr) lon += 360.0 * std::round((ref->lon_deg - lon) / 360.0);
+      table_[j * table_nx_ + i] = TableNode{lon, lat, std::cos(a), std::sin(a)};
+    }
+  }
+}
+
+bool GriddedField::table_lookup(double x, double y, double& lon_deg, double& lat_deg,
+                                double& cos_a, double& sin_a) const noexcept {
+  const double fx = (x - table_x0_m_) * table_inv_dx_;
+  const double fy = (y - table_y0_m_) * table_inv_dy_;
+  if (!(fx >= 0.0 && fy >= 0.0)) return false;
+  const std::size_t i = std::min(static_cast<std::size_t>(fx), table_nx_ - 2);
+  const std::size_t j = std::min(static_cast<std::size_t>(fy), table_ny_ - 2);
+  const double s = std::min(fx - static_cast<double>(i), 1.0);
+  const double r = std::min(fy - static_cast<double>(j), 1.0);
+  const TableNode& a = table_[j * table_nx_ + i];
+  const TableNode& b = table_[j * table_nx_ + i + 1];
+  const TableNode& c = table_[(j + 1) * table_nx_ + i];
+  const TableNode& d = table_[(j + 1) * table_nx_ + i + 1];
+  const double wa = (1.0 - s) * (1.0 - r);
+  const double wb = s * (1.0 - r);
+  const double wc = (1.0 - s) * r;
+  const double wd = s * r;
+  lon_deg = wa * a.lon_deg + wb * b.lon_deg + wc * c.lon_deg + wd * d.lon_deg;
+  lat_deg = wa * a.lat_deg + wb * b.lat_deg + wc * c.lat_deg + wd * d.lat_deg;
+  cos_a = wa * a.cos_a + wb * b.cos_a + wc * c.cos_a + wd * d.cos_a;
+  sin_a = wa * a.sin_a + wb * b.sin_a + wc * c.sin_a + wd * d.sin_a;
+  return true;
+}
+
+bool GriddedField::locate_space(double x, double y, std::size_t& i0, std::size_t& i1, double& wi,
+                                std::size_t& j0, std::size_t& j1, double& wj, double& cos_a,
+                                double& sin_a) const noexcept {
+  if (!(x >= bounds_.x_min && x <= bounds_.x_max && y >= bounds_.y_min && y <= bounds_.y_max)) {
+    return false;
+  }
+  double lon = 0.0;
+  double lat = 0.0;
+  if (!table_lookup(x, y, lon, lat, cos_a, sin_a)) return false;
+  // Into the grid's own convention: [lon_0, lon_0 + 360).
+  const double lon0 = lon_.values.front();
+  double r = std::fmod(lon - lon0, 360.0);
+  if (r < 0.0) r += 360.0;
+  if (r >= 360.0) r = 0.0;
+  return lon_.locate(lon0 + r, i0, i1, wi) && lat_.locate(lat, j0, j1, wj);
+}
+
+FieldStatus GriddedField::velocity(double x, double y, double t, Vec2& out) const noexcept {
+  std::size_t i0 = 0, i1 = 0, j0 = 0, j1 = 0;
+  double wi = 0.0, wj = 0.0, cos_a = 1.0, sin_a = 0.0;
+  if (!locate_space(x, y, i0, i1, wi, j0, j1, wj, cos_a, sin_a)) return FieldStatus::outside_space;
+
+  const double unix_s = opt_.epoch_unix_s + t;
+  std::size_t k0 = 0, k1 = 0;
+  double wt = 0.0;
+  if (!(unix_s >= time_.values.front())) {
+    if (!opt_.hold_last_slice || std::isnan(unix_s)) return FieldStatus::outside_time;
+    k0 = k1 = 0;
+  } else if (unix_s > time_.values.back()) {
+    if (!opt_.hold_last_slice) return FieldStatus::outside_time;
+    k0 = k1 = time_.values.size() - 1;
+  } else {
+    time_.locate(unix_s, k0, k1, wt);
+  }
+
+  const std::size_t nx = lon_.values.size();
+  const std::size_t plane = lat_.values.size() * nx;
+  const std::size_t offsets[4] = {j0 * nx + i0, j0 * nx + i1, j1 * nx + i0, j1 * nx + i1};
+  const double wc[4] = {(1.0 - wj) * (1.0 - wi), (1.0 - wj) * wi, wj * (1.0 - wi), wj * wi};
+  const std::size_t slices[2] = {k0, k1};
+  const double ws[2] = {1.0 - wt, wt};
+  const int n_slices = k1 == k0 ? 1 : 2;
+  double east = 0.0;
+  double north = 0.0;
+  for (int s = 0; s < n_slices; ++s) {
+    const float* base = uv_mps_.data() + slices[s] * plane * 2;
+    // With one slice its weight is 1 (hold, or a single forecast time).
+    const double weight_t = n_slices == 1 ? 1.0 : ws[s];
+    for (int c = 0; c < 4; ++c) {
+      const float* p = base + offsets[c] * 2;
+      if (std::isnan(p[0])) return FieldStatus::land;
+      east += weight_t * wc[c] * static_cast<double>(p[0]);
+      north += weight_t * wc[c] * static_cast<double>(p[1]);
+    }
+  }
+  out = Vec2(east * cos_a - north * sin_a, east * sin_a + north * cos_a);
+  return FieldStatus::ok;
+}
+
+bool GriddedField::is_land(double x_m, double y_m) const noexcept {
+  std::size_t i0 = 0, i1 = 0, j0 = 0, j1 = 0;
+  double wi = 0.0, wj = 0.0, cos_a = 1.0, sin_a = 0.0;
+  if (!locate_space(x_m, y_m, i0, i1, wi, j0, j1, wj, cos_a, sin_a)) return false;
+  const std::size_t nx = lon_.values.size();
+  const std::size_t offsets[4] = {j0 * nx + i0, j0 * nx + i1, j1 * nx + i0, j1 * nx + i1};
+  for (std::size_t off : offsets) {
+    if (!std::isnan(uv_mps_[off * 2])) return false;
+  }
+  return true;
+}
+
+bool GriddedField::table_position(double x_m, double y_m, double& lon_deg, double& lat_deg,
+                                  double& east_angle_rad) const noexcept {
+  if (!(x_m >= bounds_.x_min && x_m <= bounds_.x_max && y_m >= bounds_.y_min &&
+        y_m <= bounds_.y_max)) {
+    return false;
+  }
+  double lon = 0.0, lat = 0.0, cos_a = 1.0, sin_a = 0.0;
+  if (!table_lookup(x_m, y_m, lon, lat, cos_a, sin_a)) return false;
+  lon = std::fmod(lon + 180.0, 360.0);
+  if (lon < 0.0) lon += 360.0;
+  lon_deg = lon - 180.0;
+  lat_deg = lat;
+  east_angle_rad = std::atan2(sin_a, cos_a);
+  return true;
+}
+
+std::size_t GriddedField::stored_bytes() const noexcept {
+  return sizeof(*this) + uv_mps_.capacity() * sizeof(float) +
+         table_.capacity() * sizeof(TableNode) +
+         (lon_.values.capacity() + lat_.values.capacity() + time_.values.capacity()) *
+             sizeof(double);
+}
+
+std::string GriddedField::describe() const {
+  std::ostringstream s;
+  const std::size_t nt = time_.values.size();
+  s << "gridded forecast " << lon_.values.size() << "x" << lat_.values.size() << " points, " << nt
+    << (nt == 1 ? " time " : " times ") << format_utc(time_.values.front());
+  if (nt > 1) s << ".." << format_utc(time_.values.back());
+  s << ", band " << band_.top_m << "-" << band_.bottom_m << " m";
+  if (opt_.hold_last_slice) s << ", holding first/last slice";
+  return s.str();
+}
+
+}  // namespace meander
