@@ -6,6 +6,4 @@ target_include_directories(meander_config PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(meander_config PUBLIC meander_domain PRIVATE yaml-cpp meander_options)
 
 include(${CMAKE_CURRENT_SOURCE_DIR}/forecast.cmake)
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/geodesy.cmake)
-  include(${CMAKE_CURRENT_SOURCE_DIR}/geodesy.cmake)
-endif()
+include(${CMAKE_CURRENT_SOURCE_DIR}/geodesy.cmake)

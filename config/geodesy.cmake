@@ -26,7 +26,7 @@ if(NOT TARGET GeographicLib::GeographicLib)
     INTERFACE_INCLUDE_DIRECTORIES "${MEANDER_GEOGRAPHICLIB_INCLUDE_DIR}")
 endif()
 
-add_library(meander_geodesy STATIC ${CMAKE_CURRENT_SOURCE_DIR}/geodesy.cpp)
+add_library(meander_geodesy STATIC ${CMAKE_CURRENT_LIST_DIR}/geodesy.cpp)
 target_include_directories(meander_geodesy PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(meander_geodesy PUBLIC meander_domain
                       PRIVATE GeographicLib::GeographicLib meander_options)

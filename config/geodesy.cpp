@@ -93,8 +93,11 @@ void LocalCartesianMapping::to_planar(double lon_deg, double lat_deg, double& x_
 
 double LocalCartesianMapping::east_to_x_angle_rad(double x_m, double y_m) const {
   // A finite step east, rather than the analytic convergence, so the angle is that of this
-  // very projection (including the orthographic drop) wherever the point lies.
-  constexpr double kStepDeg = 1e-6;
+  // very projection (including the orthographic drop) wherever the point lies. 1e-4 degrees
+  // (about 8 m): Forward is accurate to ~1e-9 m, so a 1e-6-degree step (8 cm) left 1e-8 rad of
+  // rounding noise; a central difference has no first-order truncation error, and the
+  // second-order one is ~(step / R)^2, far below that.
+  constexpr double kStepDeg = 1e-4;
   double lon = 0.0;
   double lat = 0.0;
   to_geographic(x_m, y_m, lon, lat);
@@ -103,7 +106,7 @@ double LocalCartesianMapping::east_to_x_angle_rad(double x_m, double y_m) const 
   double y0 = 0.0;
   double x1 = 0.0;
   double y1 = 0.0;
-  // Central step, so the angle belongs to (x_m, y_m) itself and not to a point 1e-6 deg east.
+  // Central step, so the angle belongs to (x_m, y_m) itself and not to a point east of it.
   to_planar(lon - 0.5 * kStepDeg, lat, x0, y0);
   to_planar(lon + 0.5 * kStepDeg, lat, x1, y1);
   return std::atan2(y1 - y0, x1 - x0);

@@ -19,13 +19,15 @@ namespace meander {
 /// - `to_geographic(x, y)` is its exact inverse: it intersects the line through (x, y, 0) along
 ///   the origin's normal with the ellipsoid (the intersection nearer the plane) and converts that
 ///   point back. Round trips agree to better than 1e-9 degrees.
-/// - Distortion: the orthographic projection keeps tangential distances about the origin and
-///   shrinks radial ones by cos(r / R), r the distance from the origin. Measured against WGS84
-///   geodesics (tests/gridded_field_tests.cpp): planar distances are shorter by at most 1.1e-5
-///   (relative) for points within 50 km of the origin and 1.0e-4 within 150 km, i.e. about
-///   0.5 m in 50 km and 15 m in 150 km; for a route planner on a grid of a few hundred metres
-///   that is below the discretisation error, and it only rescales the vehicle's distance
-///   through water, not where the forecast is sampled (positions map exactly).
+/// - Distortion: the orthographic projection keeps tangential lengths about the origin and
+///   shrinks radial ones by cos(r / R), r the distance from the origin, so a planar distance
+///   between points within r of the origin is short by at most r^2 / (2 R^2) relative:
+///   3.1e-5 at 50 km, 2.8e-4 at 150 km. Measured against WGS84 geodesics at 40N
+///   (tests/gridded_field_tests.cpp, 4000 random pairs per disc): worst 2.5e-5 within 50 km,
+///   1.0e-4 within 100 km, 2.3e-4 within 150 km, 4.0e-4 within 200 km (e.g. a 100 km leg near
+///   the edge of a 150 km disc is planned about 23 m short). Positions map exactly both ways,
+///   so this only rescales the distance through water the planner believes a leg has, well
+///   below the travel-time uncertainty of a forecast current.
 /// - Points farther from the origin than the ellipsoid's limb (thousands of km) have no image:
 ///   `to_geographic` gives NaN.
 ///
@@ -39,8 +41,8 @@ class LocalCartesianMapping final : public GeoMapping {
 
   void to_geographic(double x_m, double y_m, double& lon_deg, double& lat_deg) const override;
   void to_planar(double lon_deg, double lat_deg, double& x_m, double& y_m) const override;
-  /// Direction of east at (x_m, y_m) from +x: maps a step of 1e-6 degrees east and takes the
-  /// angle of the planar displacement. About +sin(lat) * (lon - lon0) (positive east of the
+  /// Direction of east at (x_m, y_m) from +x: maps a central step of 1e-4 degrees east and takes
+  /// the angle of the planar displacement (accurate to ~1e-10 rad). About +sin(lat) * (lon - lon0) (positive east of the
   /// origin in the northern hemisphere); NaN where `to_geographic` is NaN.
   double east_to_x_angle_rad(double x_m, double y_m) const override;
 

@@ -7,6 +7,7 @@ add_library(meander_domain STATIC
   grid_graph.cpp
   search.cpp
   departure_scan.cpp
+  gridded_field.cpp
 )
 target_include_directories(meander_domain PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(meander_domain PUBLIC Eigen3::Eigen PRIVATE meander_options)

@@ -132,7 +132,7 @@ std::string format_utc(double unix_s) {
   const long long day = doy - (153 * mp + 2) / 5 + 1;
   const long long month = mp < 10 ? mp + 3 : mp - 9;
   const long long year = yoe + era * 400 + (month <= 2 ? 1 : 0);
-  char buf[64];
+  char buf[128];
   std::snprintf(buf, sizeof buf, "%04lld-%02lld-%02lldT%02lld:%02lldZ", year, month, day,
                 min_of_day / 60, min_of_day % 60);
   return buf;
@@ -371,11 +371,14 @@ bool GriddedField::locate_space(double x, double y, std::size_t& i0, std::size_t
   double lon = 0.0;
   double lat = 0.0;
   if (!table_lookup(x, y, lon, lat, cos_a, sin_a)) return false;
-  // Into the grid's own convention: [lon_0, lon_0 + 360).
+  // Into the grid's own convention: [lon_0, lon_0 + 360). (floor, not fmod: fmod alone cost
+  // more than the rest of an evaluation.)
   const double lon0 = lon_.values.front();
-  double r = std::fmod(lon - lon0, 360.0);
-  if (r < 0.0) r += 360.0;
-  if (r >= 360.0) r = 0.0;
+  double r = lon - lon0;
+  if (r < 0.0 || r >= 360.0) {
+    r -= 360.0 * std::floor(r / 360.0);
+    if (!(r < 360.0)) r = 0.0;  // rounding just below a multiple of 360
+  }
   return lon_.locate(lon0 + r, i0, i1, wi) && lat_.locate(lat, j0, j1, wj);
 }
 
@@ -462,7 +465,11 @@ std::string GriddedField::describe() const {
   s << "gridded forecast " << lon_.values.size() << "x" << lat_.values.size() << " points, " << nt
     << (nt == 1 ? " time " : " times ") << format_utc(time_.values.front());
   if (nt > 1) s << ".." << format_utc(time_.values.back());
-  s << ", band " << band_.top_m << "-" << band_.bottom_m << " m";
+  if (band_.top_m == band_.bottom_m) {
+    s << ", depth " << band_.top_m << " m";
+  } else {
+    s << ", band " << band_.top_m << "-" << band_.bottom_m << " m";
+  }
   if (opt_.hold_last_slice) s << ", holding first/last slice";
   return s.str();
 }

@@ -53,15 +53,19 @@ struct GriddedFieldOptions {
 /// - Position: a lookup table of longitude, latitude and the east direction (cos, sin of
 ///   GeoMapping::east_to_x_angle_rad) at nodes spaced at most table_spacing_m over the planning
 ///   bounds plus one node of margin, one GeoMapping::to_geographic call per node. velocity()
-///   interpolates it bilinearly and never calls the mapping. Measured position error of the
-///   table against LocalCartesianMapping at 500 m spacing over 200 km x 200 km at 40N: below
-///   0.1 mm (tests/gridded_field_tests.cpp); exact for a mapping linear in x, y.
+///   interpolates it bilinearly and never calls the mapping. Its position error against
+///   LocalCartesianMapping is dominated by the parallels' bow in the tangent plane,
+///   h^2 tan(lat) / (8 R) for spacing h: measured over 200 km x 200 km at 40N, 4.2 mm at 500 m
+///   (1.0 mm at 250 m, 17 mm at 1 km), east direction within 2e-10 rad
+///   (tests/gridded_field_tests.cpp); a mapping linear in x, y is reproduced to rounding.
 ///
 /// One velocity() evaluation reads 4 table nodes (4 doubles each) and 16 floats of forecast: the
-/// 4 grid corners of the lon/lat cell x the 2 forecast times bracketing t x (u, v). The paper's
+/// 4 grid corners of the lon/lat cell x the 2 forecast times bracketing t x (u, v), stored as
+/// 8 (u, v) pairs, the two lon-neighbours of each pair adjacent in memory. The paper's
 /// "3-5 sampling points" per interpolation (Eichhorn & Kremer, section II) are of the same
-/// order: here the 8 corner samples (4 in space x 2 in time) are one tight loop over contiguous
-/// (u, v) pairs, cheaper than dispatching them in parallel.
+/// order; here they are one branch-light loop of tens of nanoseconds, far too little work to
+/// hand to other threads: parallelism belongs to edges, parameter sets and departures.
+/// With only one slice in use (held, or a single forecast time) 8 floats are read.
 ///
 /// Statuses:
 /// - outside_space: (x, y) outside the planning bounds, or its lon/lat outside the grid (a grid
@@ -97,7 +101,7 @@ class GriddedField final : public CurrentField {
   /// 1/20 of the smaller grid spacing, in metres at the grid's centre latitude.
   double gradient_step() const noexcept override { return gradient_step_m_; }
   /// E.g. "gridded forecast 400x400 points, 48 times 2024-06-01T00:00Z..2024-06-03T00:00Z,
-  /// band 0-100 m" (lon x lat points).
+  /// band 0-100 m" (lon x lat points; "depth 20 m" for a single-depth band).
   std::string describe() const override;
 
   /// True when (x_m, y_m) lies in the planning bounds and the grid, and all four corners of its

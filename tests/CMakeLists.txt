@@ -20,9 +20,7 @@ target_link_libraries(report_tests PRIVATE meander_report Catch2::Catch2WithMain
 add_test(NAME report_tests COMMAND report_tests)
 
 include(${CMAKE_CURRENT_SOURCE_DIR}/forecast_tests.cmake)
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/gridded_field_tests.cmake)
-  include(${CMAKE_CURRENT_SOURCE_DIR}/gridded_field_tests.cmake)
-endif()
+include(${CMAKE_CURRENT_SOURCE_DIR}/gridded_field_tests.cmake)
 
 # Command-line behaviour of build/bin/meander (expected output, WILL_FAIL for bad input).
 include(${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_tests.cmake)

@@ -1,0 +1,762 @@
+#include "config/geodesy.hpp"
+#include "domain/gridded_field.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <iostream>
+#include <limits>
+#include <random>
+#include <utility>
+
+using namespace meander;
+
+namespace {
+
+constexpr double kDeg = kPi / 180.0;
+constexpr double kR = 6371000.0;
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kHour = 3600.0;
+constexpr double kEpoch = 1717200000.0;  // 2024-06-01T00:00:00Z
+
+/// x = R cos(lat0) (lon - lon0), y = R (lat - lat0) (radians), axes east and north: linear, so
+/// the lookup table reproduces it to rounding and lon/lat of every point are known exactly.
+class EquirectangularMapping final : public GeoMapping {
+ public:
+  EquirectangularMapping(double lon0_deg, double lat0_deg)
+      : lon0_(lon0_deg), lat0_(lat0_deg), kx_(kR * std::cos(lat0_deg * kDeg) * kDeg), ky_(kR * kDeg) {}
+  void to_geographic(double x, double y, double& lon, double& lat) const override {
+    lon = lon0_ + x / kx_;
+    lat = lat0_ + y / ky_;
+  }
+  void to_planar(double lon, double lat, double& x, double& y) const override {
+    x = (lon - lon0_) * kx_;
+    y = (lat - lat0_) * ky_;
+  }
+  double east_to_x_angle_rad(double, double) const override { return 0.0; }
+  double kx() const { return kx_; }  ///< metres per degree of longitude
+  double ky() const { return ky_; }  ///< metres per degree of latitude
+
+ private:
+  double lon0_, lat0_, kx_, ky_;
+};
+
+/// Planning +x points south and +y east, so geographic east lies at +90 degrees from +x.
+class SouthEastMapping final : public GeoMapping {
+ public:
+  SouthEastMapping(double lon0_deg, double lat0_deg) : inner_(lon0_deg, lat0_deg) {}
+  void to_geographic(double x, double y, double& lon, double& lat) const override {
+    inner_.to_geographic(y, -x, lon, lat);
+  }
+  void to_planar(double lon, double lat, double& x, double& y) const override {
+    double e = 0.0, n = 0.0;
+    inner_.to_planar(lon, lat, e, n);
+    x = -n;
+    y = e;
+  }
+  double east_to_x_angle_rad(double, double) const override { return 0.5 * kPi; }
+
+ private:
+  EquirectangularMapping inner_;
+};
+
+using ValueFn = std::function<std::pair<double, double>(double t_s, double z_m, double lat, double lon)>;
+
+std::vector<double> linspace(double a, double b, std::size_t n) {
+  std::vector<double> v(n);
+  for (std::size_t k = 0; k < n; ++k) v[k] = a + (b - a) * static_cast<double>(k) / static_cast<double>(n - 1);
+  return v;
+}
+
+ForecastGrid make_grid(std::vector<double> lon, std::vector<double> lat, std::vector<double> depth,
+                       std::vector<double> time, const ValueFn& f) {
+  ForecastGrid g;
+  g.lon_deg = std::move(lon);
+  g.lat_deg = std::move(lat);
+  g.depth_m = std::move(depth);
+  g.time_s = std::move(time);
+  const std::size_t n = g.nt() * g.nz() * g.ny() * g.nx();
+  g.u_mps.resize(n);
+  g.v_mps.resize(n);
+  for (std::size_t t = 0; t < g.nt(); ++t)
+    for (std::size_t z = 0; z < g.nz(); ++z)
+      for (std::size_t j = 0; j < g.ny(); ++j)
+        for (std::size_t i = 0; i < g.nx(); ++i) {
+          const auto uv = f(g.time_s[t], g.depth_m[z], g.lat_deg[j], g.lon_deg[i]);
+          g.u_mps[g.index(t, z, j, i)] = static_cast<float>(uv.first);
+          g.v_mps[g.index(t, z, j, i)] = static_cast<float>(uv.second);
+        }
+  return g;
+}
+
+std::vector<double> hours(std::size_t n) {
+  std::vector<double> t(n);
+  for (std::size_t k = 0; k < n; ++k) t[k] = kEpoch + kHour * static_cast<double>(k);
+  return t;
+}
+
+/// Independent reference: linear scans for the cells, textbook bilinear/linear formulas, on a
+/// single-depth grid. Returns false outside the grid.
+bool reference_velocity(const ForecastGrid& g, double lon, double lat, double unix_s, double& u,
+                        double& v) {
+  auto cell = [](const std::vector<double>& a, double q, std::size_t& k, double& w) {
+    if (q < a.front() || q > a.back()) return false;
+    k = 0;
+    while (k + 2 < a.size() && q > a[k + 1]) ++k;
+    w = (q - a[k]) / (a[k + 1] - a[k]);
+    return true;
+  };
+  std::size_t i = 0, j = 0, t = 0;
+  double wi = 0, wj = 0, wt = 0;
+  if (!cell(g.lon_deg, lon, i, wi) || !cell(g.lat_deg, lat, j, wj) || !cell(g.time_s, unix_s, t, wt))
+    return false;
+  auto bilinear = [&](const std::vector<float>& f, std::size_t tt) {
+    const double f00 = f[g.index(tt, 0, j, i)], f10 = f[g.index(tt, 0, j, i + 1)];
+    const double f01 = f[g.index(tt, 0, j + 1, i)], f11 = f[g.index(tt, 0, j + 1, i + 1)];
+    return f00 * (1 - wi) * (1 - wj) + f10 * wi * (1 - wj) + f01 * (1 - wi) * wj + f11 * wi * wj;
+  };
+  u = (1 - wt) * bilinear(g.u_mps, t) + wt * bilinear(g.u_mps, t + 1);
+  v = (1 - wt) * bilinear(g.v_mps, t) + wt * bilinear(g.v_mps, t + 1);
+  return true;
+}
+
+GriddedFieldOptions options(double epoch = kEpoch, bool hold = false) {
+  GriddedFieldOptions o;
+  o.epoch_unix_s = epoch;
+  o.hold_last_slice = hold;
+  return o;
+}
+
+Rect square(double half_m) { return Rect{-half_m, half_m, -half_m, half_m}; }
+
+/// Random single-depth grid over lon [10, 12], lat [40, 41.5], 5 hourly times.
+ForecastGrid random_grid(std::vector<double> lon, std::vector<double> lat, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> val(-1.0, 1.0);
+  return make_grid(std::move(lon), std::move(lat), {0.0}, hours(5),
+                   [&](double, double, double, double) { return std::make_pair(val(rng), val(rng)); });
+}
+
+void check_against_reference(const ForecastGrid& g) {
+  const EquirectangularMapping map(11.0, 40.75);
+  const Rect bounds = square(60000.0);
+  const GriddedField field(g, {0.0, 0.0}, map, bounds, options());
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> pos(-60000.0, 60000.0), time(0.0, 4 * kHour);
+  for (int n = 0; n < 2000; ++n) {
+    const double x = pos(rng), y = pos(rng), t = time(rng);
+    double lon = 0, lat = 0, u = 0, v = 0;
+    map.to_geographic(x, y, lon, lat);
+    REQUIRE(reference_velocity(g, lon, lat, kEpoch + t, u, v));
+    Vec2 c;
+    REQUIRE(field.velocity(x, y, t, c) == FieldStatus::ok);
+    CHECK(c.x() == Approx(u).margin(1e-9));
+    CHECK(c.y() == Approx(v).margin(1e-9));
+  }
+}
+
+/// Tangent-plane distance and geodesic distance between two geographic points.
+double planar_distance_m(const LocalCartesianMapping& m, double lon1, double lat1, double lon2, double lat2) {
+  double x1 = 0, y1 = 0, x2 = 0, y2 = 0;
+  m.to_planar(lon1, lat1, x1, y1);
+  m.to_planar(lon2, lat2, x2, y2);
+  return std::hypot(x2 - x1, y2 - y1);
+}
+
+/// Largest relative difference |planar - geodesic| / geodesic over random pairs of points
+/// within radius_m of the origin (planning-frame positions, uniformly in the disc).
+double worst_distance_error(const LocalCartesianMapping& m, double radius_m, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-radius_m, radius_m);
+  double worst = 0.0;
+  int pairs = 0;
+  while (pairs < 4000) {
+    const double x1 = u(rng), y1 = u(rng), x2 = u(rng), y2 = u(rng);
+    if (std::hypot(x1, y1) > radius_m || std::hypot(x2, y2) > radius_m) continue;
+    if (std::hypot(x2 - x1, y2 - y1) < 1000.0) continue;
+    double lon1 = 0, lat1 = 0, lon2 = 0, lat2 = 0;
+    m.to_geographic(x1, y1, lon1, lat1);
+    m.to_geographic(x2, y2, lon2, lat2);
+    const double s = geodesic_distance_m(lon1, lat1, lon2, lat2);
+    worst = std::max(worst, std::abs(std::hypot(x2 - x1, y2 - y1) - s) / s);
+    ++pairs;
+  }
+  return worst;
+}
+
+/// Largest distance (m) between the lookup table's position and the mapping's, over random
+/// points of the bounds.
+double worst_table_error_m(const GriddedField& f, const GeoMapping& m, Rect b, unsigned seed,
+                           double* worst_angle_rad = nullptr) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> ux(b.x_min, b.x_max), uy(b.y_min, b.y_max);
+  double worst = 0.0;
+  double worst_angle = 0.0;
+  for (int n = 0; n < 20000; ++n) {
+    const double x = ux(rng), y = uy(rng);
+    double lon = 0, lat = 0, a = 0, lon_t = 0, lat_t = 0, a_t = 0;
+    m.to_geographic(x, y, lon, lat);
+    a = m.east_to_x_angle_rad(x, y);
+    REQUIRE(f.table_position(x, y, lon_t, lat_t, a_t));
+    const double de = std::remainder(lon_t - lon, 360.0) * kDeg * kR * std::cos(lat * kDeg);
+    const double dn = (lat_t - lat) * kDeg * kR;
+    worst = std::max(worst, std::hypot(de, dn));
+    worst_angle = std::max(worst_angle, std::abs(a_t - a));
+  }
+  if (worst_angle_rad != nullptr) *worst_angle_rad = worst_angle;
+  return worst;
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------------
+// Interpolation
+
+TEST_CASE("the gridded velocity equals an independent bilinear-linear interpolation at random points",
+          "[gridded]") {
+  SECTION("on uniform axes") {
+    check_against_reference(random_grid(linspace(10.0, 12.0, 41), linspace(40.0, 41.5, 31), 1));
+  }
+  SECTION("on non-uniform axes") {
+    std::vector<double> lon = linspace(10.0, 12.0, 41), lat = linspace(40.0, 41.5, 31);
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<double> jitter(-0.015, 0.015);
+    for (std::size_t k = 1; k + 1 < lon.size(); ++k) lon[k] += jitter(rng);
+    for (std::size_t k = 1; k + 1 < lat.size(); ++k) lat[k] += jitter(rng);
+    check_against_reference(random_grid(lon, lat, 2));
+  }
+  SECTION("on axes uniform only to float rounding, as read from files") {
+    std::vector<double> lon = linspace(10.0, 12.0, 41), lat = linspace(40.0, 41.5, 31);
+    for (double& v : lon) v = static_cast<double>(static_cast<float>(v));
+    for (double& v : lat) v = static_cast<double>(static_cast<float>(v));
+    check_against_reference(random_grid(lon, lat, 3));
+  }
+}
+
+TEST_CASE("a field bilinear in space and linear in time is reproduced exactly", "[gridded]") {
+  // Dyadic coefficients on a quarter-degree grid: every node value is exact in float.
+  auto f = [](double t_s, double lon, double lat) {
+    const double a = lon - 10.0, b = lat - 40.0, h = (t_s - kEpoch) / kHour;
+    return std::make_pair(0.5 + 0.25 * a - 0.125 * b + 0.0625 * a * b + 0.03125 * h,
+                          -0.25 + 0.125 * a + 0.5 * b - 0.0625 * h * 2.0);
+  };
+  const ForecastGrid g = make_grid(linspace(10.0, 12.0, 9), linspace(40.0, 41.5, 7), {0.0}, hours(4),
+                                   [&](double t, double, double lat, double lon) { return f(t, lon, lat); });
+  const EquirectangularMapping map(11.0, 40.75);
+  const GriddedField field(g, {0.0, 0.0}, map, square(60000.0), options());
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> pos(-60000.0, 60000.0), time(0.0, 3 * kHour);
+  for (int n = 0; n < 1000; ++n) {
+    const double x = pos(rng), y = pos(rng), t = time(rng);
+    double lon = 0, lat = 0;
+    map.to_geographic(x, y, lon, lat);
+    const auto expected = f(kEpoch + t, lon, lat);
+    Vec2 c;
+    REQUIRE(field.velocity(x, y, t, c) == FieldStatus::ok);
+    CHECK(c.x() == Approx(expected.first).margin(1e-12));
+    CHECK(c.y() == Approx(expected.second).margin(1e-12));
+  }
+}
+
+TEST_CASE("the default finite-difference gradient of a gridded shear is its slope in metres",
+          "[gridded]") {
+  // u = 0.5 (lon - 10) m/s per degree; du/dx = 0.5 / (metres per degree of longitude).
+  const ForecastGrid g = make_grid(linspace(10.0, 12.0, 9), linspace(40.0, 41.5, 7), {0.0}, hours(2),
+                                   [](double, double, double, double lon) {
+                                     return std::make_pair(0.5 * (lon - 10.0), 0.0);
+                                   });
+  const EquirectangularMapping map(11.0, 40.75);
+  const GriddedField field(g, {0.0, 0.0}, map, square(60000.0), options());
+  Vec2 c;
+  FlowGradient grad;
+  unsigned long long evals = 0;
+  REQUIRE(field.velocity_gradient(1234.0, -5678.0, 1800.0, c, grad, evals) == FieldStatus::ok);
+  CHECK(grad.u_x == Approx(0.5 / map.kx()).epsilon(1e-6));
+  CHECK(grad.u_y == Approx(0.0).margin(1e-12));
+  CHECK(grad.v_x == Approx(0.0).margin(1e-12));
+  // 1/20 of the quarter-degree longitude spacing at 40.75 N.
+  CHECK(field.gradient_step() == Approx(0.25 * kDeg * 6371008.8 * std::cos(40.75 * kDeg) / 20.0));
+}
+
+// ---------------------------------------------------------------------------------------------
+// Statuses
+
+TEST_CASE("a cell with a NaN corner is land and cells away from it are not", "[gridded]") {
+  // Node (lon 11.0, lat 40.75) is land at every time.
+  const ForecastGrid g = make_grid(linspace(10.0, 12.0, 9), linspace(40.0, 41.5, 7), {0.0}, hours(3),
+                                   [](double, double, double lat, double lon) {
+                                     if (lon == 11.0 && lat == 40.75) return std::make_pair(kNaN, kNaN);
+                                     return std::make_pair(0.3, 0.1);
+                                   });
+  const EquirectangularMapping map(11.0, 40.75);
+  const GriddedField field(g, {0.0, 0.0}, map, square(60000.0), options());
+  Vec2 c;
+  // The four cells around the NaN node (the node is the planning origin).
+  for (double sx : {-1.0, 1.0})
+    for (double sy : {-1.0, 1.0}) CHECK(field.velocity(sx * 1000.0, sy * 1000.0, 0.0, c) == FieldStatus::land);
+  // Two cells away: fine.
+  const double far_x = 0.4 * map.kx(), far_y = 0.4 * map.ky();
+  REQUIRE(field.velocity(far_x, far_y, 0.0, c) == FieldStatus::ok);
+  CHECK(c.x() == Approx(0.3).margin(1e-7));
+  CHECK(c.y() == Approx(0.1).margin(1e-7));
+  // is_land wants all four corners NaN: never true for a single NaN node.
+  CHECK_FALSE(field.is_land(1000.0, 1000.0));
+  CHECK_FALSE(field.is_land(far_x, far_y));
+}
+
+TEST_CASE("missing data at the later bracketing time makes the sample land", "[gridded]") {
+  const ForecastGrid g = make_grid(linspace(10.0, 12.0, 9), linspace(40.0, 41.5, 7), {0.0}, hours(3),
+                                   [](double t, double, double, double) {
+                                     if (t == kEpoch + 2 * kHour) return std::make_pair(kNaN, kNaN);
+                                     return std::make_pair(0.3, 0.1);
+                                   });
+  const EquirectangularMapping map(11.0, 40.75);
+  const GriddedField field(g, {0.0, 0.0}, map, square(60000.0), options());
+  Vec2 c;
+  CHECK(field.velocity(0.0, 0.0, 0.5 * kHour, c) == FieldStatus::ok);
+  CHECK(field.velocity(0.0, 0.0, 1.5 * kHour, c) == FieldStatus::land);
+}
+
+TEST_CASE("a region whose corners are all NaN is land for is_land and velocity", "[gridded]") {
+  // Everything west of lon 10.75 is land.
+  const ForecastGrid g = make_grid(linspace(10.0, 12.0, 9), linspace(40.0, 41.5, 7), {0.0}, hours(2),
+                                   [](double, double, double, double lon) {
+                                     if (lon <= 10.5) return std::make_pair(kNaN, kNaN);
+                                     return std::make_pair(0.2, 0.0);
+                                   });
+  const EquirectangularMapping map(11.0, 40.75);
+  const GriddedField field(g, {0.0, 0.0}, map, square(80000.0), options());
+  Vec2 c;
+  const double x_land = (10.2 - 11.0) * map.kx();   // cell 10.0-10.25
+  const double x_coast = (10.6 - 11.0) * map.kx();  // cell 10.5-10.75: one side NaN
+  const double x_sea = (11.1 - 11.0) * map.kx();
+  CHECK(field.is_land(x_land, 0.0));
+  CHECK(field.velocity(x_land, 0.0, 0.0, c) == FieldStatus::land);
+  CHECK_FALSE(field.is_land(x_coast, 0.0));
+  CHECK(field.velocity(x_coast, 0.0, 0.0, c) == FieldStatus::land);
+  CHECK_FALSE(field.is_land(x_sea, 0.0));
+  CHECK(field.velocity(x_sea, 0.0, 0.0, c) == FieldStatus::ok);
+}
+
+TEST_CASE("points outside the planning bounds or the grid are outside_space", "[gridded]") {
+  const ForecastGrid g = random_grid(linspace(10.0, 12.0, 41), linspace(40.0, 41.5, 31), 5);
+  const EquirectangularMapping map(11.0, 40.75);
+  // Bounds reach past the grid's north edge (41.5 N is 83.4 km north of the origin).
+  const GriddedField field(g, {0.0, 0.0}, map, Rect{-50000.0, 50000.0, -50000.0, 100000.0}, options());
+  Vec2 c;
+  CHECK(field.velocity(0.0, 0.0, 0.0, c) == FieldStatus::ok);
+  CHECK(field.velocity(50001.0, 0.0, 0.0, c) == FieldStatus::outside_space);
+  CHECK(field.velocity(0.0, -50001.0, 0.0, c) == FieldStatus::outside_space);
+  CHECK(field.velocity(0.0, 90000.0, 0.0, c) == FieldStatus::outside_space);  // in bounds, north of the grid
+  CHECK(field.velocity(kNaN, 0.0, 0.0, c) == FieldStatus::outside_space);
+  CHECK_FALSE(field.is_land(0.0, 90000.0));
+  const Rect b = field.planning_bounds();
+  CHECK(b.x_min == -50000.0);
+  CHECK(b.y_max == 100000.0);
+}
+
+TEST_CASE("times outside the forecast are outside_time unless the slices are held", "[gridded]") {
+  // u = hour index, so the held value tells which slice is used.
+  const ForecastGrid g = make_grid(linspace(10.0, 12.0, 9), linspace(40.0, 41.5, 7), {0.0}, hours(5),
+                                   [](double t, double, double, double) {
+                                     return std::make_pair((t - kEpoch) / kHour, 0.0);
+                                   });
+  const EquirectangularMapping map(11.0, 40.75);
+  // Planning time 0 is one hour into the forecast.
+  const GriddedField strict(g, {0.0, 0.0}, map, square(50000.0), options(kEpoch + kHour, false));
+  const GriddedField held(g, {0.0, 0.0}, map, square(50000.0), options(kEpoch + kHour, true));
+  Vec2 c;
+  REQUIRE(strict.velocity(0.0, 0.0, 0.5 * kHour, c) == FieldStatus::ok);
+  CHECK(c.x() == Approx(1.5));
+  CHECK(strict.velocity(0.0, 0.0, -1.01 * kHour, c) == FieldStatus::outside_time);
+  CHECK(strict.velocity(0.0, 0.0, 3.01 * kHour, c) == FieldStatus::outside_time);
+  CHECK(strict.velocity(0.0, 0.0, kNaN, c) == FieldStatus::outside_time);
+  REQUIRE(strict.velocity(0.0, 0.0, 3.0 * kHour, c) == FieldStatus::ok);  // the last time itself
+  CHECK(c.x() == Approx(4.0));
+  REQUIRE(held.velocity(0.0, 0.0, -5.0 * kHour, c) == FieldStatus::ok);
+  CHECK(c.x() == Approx(0.0).margin(1e-12));
+  REQUIRE(held.velocity(0.0, 0.0, 50.0 * kHour, c) == FieldStatus::ok);
+  CHECK(c.x() == Approx(4.0));
+  CHECK(held.velocity(0.0, 0.0, kNaN, c) == FieldStatus::outside_time);
+  CHECK(held.first_time_unix_s() == kEpoch);
+  CHECK(held.last_time_unix_s() == kEpoch + 4 * kHour);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Depth band
+
+namespace {
+
+/// Every column has the same profile: depths 0, 10, 30, 60, 100 m, u = 1, 2, 4, 1, 0, v = -2 u.
+ForecastGrid profile_grid(bool nan_at_100m = false) {
+  const std::vector<double> depth = {0.0, 10.0, 30.0, 60.0, 100.0};
+  const double u[] = {1.0, 2.0, 4.0, 1.0, 0.0};
+  return make_grid(linspace(10.0, 12.0, 5), linspace(40.0, 41.5, 4), depth, hours(2),
+                   [&](double, double z, double, double) {
+                     const std::size_t k = static_cast<std::size_t>(
+                         std::find(depth.begin(), depth.end(), z) - depth.begin());
+                     if (nan_at_100m && k == 4) return std::make_pair(kNaN, kNaN);
+                     return std::make_pair(u[k], -2.0 * u[k]);
+                   });
+}
+
+Vec2 band_velocity(const ForecastGrid& g, DepthBand band) {
+  const EquirectangularMapping map(11.0, 40.75);
+  const GriddedField field(g, band, map, square(40000.0), options());
+  Vec2 c(kNaN, kNaN);
+  const FieldStatus s = field.velocity(1000.0, 2000.0, 600.0, c);
+  if (s != FieldStatus::ok) return Vec2(kNaN, kNaN);
+  return c;
+}
+
+}  // namespace
+
+TEST_CASE("the depth-band average is the trapezoid integral of the profile over the band",
+          "[gridded][depth]") {
+  const ForecastGrid g = profile_grid();
+  // 0-30: (1+2)/2*10 + (2+4)/2*20 = 75, / 30.
+  Vec2 c = band_velocity(g, {0.0, 30.0});
+  CHECK(c.x() == Approx(2.5));
+  CHECK(c.y() == Approx(-5.0));
+  // 5-45: f(5) = 1.5, f(45) = 2.5: (1.5+2)/2*5 + 60 + (4+2.5)/2*15 = 117.5, / 40.
+  CHECK(band_velocity(g, {5.0, 45.0}).x() == Approx(2.9375));
+  // Inside one interval, 12-20: mean of f(12) = 2.2 and f(20) = 3.
+  CHECK(band_velocity(g, {12.0, 20.0}).x() == Approx(2.6));
+  // A single depth interpolates; a level itself is the level.
+  CHECK(band_velocity(g, {20.0, 20.0}).x() == Approx(3.0));
+  CHECK(band_velocity(g, {30.0, 30.0}).x() == Approx(4.0));
+  // The whole column: 15 + 60 + 75 + 20 = 170, / 100.
+  CHECK(band_velocity(g, {0.0, 100.0}).x() == Approx(1.7));
+}
+
+TEST_CASE("a band below the seafloor is land and a band above it is not", "[gridded][depth]") {
+  const ForecastGrid g = profile_grid(true);  // the 100 m level is NaN: seafloor between 60 and 100 m
+  const EquirectangularMapping map(11.0, 40.75);
+  const GriddedField deep(g, {0.0, 80.0}, map, square(40000.0), options());
+  const GriddedField shallow(g, {0.0, 60.0}, map, square(40000.0), options());
+  Vec2 c;
+  CHECK(deep.velocity(1000.0, 2000.0, 0.0, c) == FieldStatus::land);
+  CHECK(deep.is_land(1000.0, 2000.0));
+  REQUIRE(shallow.velocity(1000.0, 2000.0, 0.0, c) == FieldStatus::ok);
+  // 0-60: 15 + 60 + 75 = 150, / 60.
+  CHECK(c.x() == Approx(2.5));
+}
+
+TEST_CASE("a band outside the grid's depth range or malformed is rejected", "[gridded][depth]") {
+  const ForecastGrid g = profile_grid();
+  const EquirectangularMapping map(11.0, 40.75);
+  auto build = [&](DepthBand b) { return GriddedField(g, b, map, square(40000.0), options()); };
+  REQUIRE_THROWS_WITH(build({0.0, 150.0}),
+                      Catch::Contains("depth band 0-150 m") && Catch::Contains("depth range 0-100 m"));
+  REQUIRE_THROWS_AS(build({120.0, 130.0}), std::invalid_argument);
+  REQUIRE_THROWS_AS(build({50.0, 40.0}), std::invalid_argument);
+  REQUIRE_THROWS_AS(build({-5.0, 40.0}), std::invalid_argument);
+  REQUIRE_THROWS_AS(build({kNaN, 40.0}), std::invalid_argument);
+}
+
+TEST_CASE("a shallowest level near the surface stands for the water above it", "[gridded][depth]") {
+  // Copernicus-like first level at 0.5 m: band 0-10 = 2 * 0.5 + (2+4)/2 * 9.5 = 29.5, / 10.
+  auto grid = [](double first_m) {
+    return make_grid(linspace(10.0, 12.0, 5), linspace(40.0, 41.5, 4), {first_m, 10.0}, hours(2),
+                     [=](double, double z, double, double) {
+                       return std::make_pair(z == first_m ? 2.0 : 4.0, 0.0);
+                     });
+  };
+  CHECK(band_velocity(grid(0.5), {0.0, 10.0}).x() == Approx(2.95));
+  CHECK(band_velocity(grid(0.5), {0.0, 0.0}).x() == Approx(2.0));
+  // A first level 5 m down is not a surface layer: the band starts outside the data.
+  const EquirectangularMapping map(11.0, 40.75);
+  REQUIRE_THROWS_WITH(GriddedField(grid(5.0), {0.0, 10.0}, map, square(40000.0), options()),
+                      Catch::Contains("surface_layer_m"));
+}
+
+TEST_CASE("a single-level grid is a surface current for any band", "[gridded][depth]") {
+  const ForecastGrid g = make_grid(linspace(10.0, 12.0, 5), linspace(40.0, 41.5, 4), {0.0}, hours(2),
+                                   [](double, double, double, double) { return std::make_pair(0.7, -0.2); });
+  const Vec2 c = band_velocity(g, {0.0, 1000.0});
+  CHECK(c.x() == Approx(0.7));
+  CHECK(c.y() == Approx(-0.2));
+}
+
+// ---------------------------------------------------------------------------------------------
+// Longitude conventions and rotation
+
+TEST_CASE("longitudes are wrapped into the grid's own convention", "[gridded][lon]") {
+  // u = lon in the grid's own numbers, so the result tells which node values were used.
+  auto grid = [](double lon_a, double lon_b) {
+    return make_grid(linspace(lon_a, lon_b, 21), linspace(40.0, 42.0, 9), {0.0}, hours(2),
+                     [](double, double, double, double lon) { return std::make_pair(lon, 0.0); });
+  };
+  Vec2 c;
+  SECTION("a 0..360 grid queried with negative longitudes") {
+    const GriddedField f(grid(345.0, 355.0), {0.0, 0.0}, EquirectangularMapping(-10.0, 41.0),
+                         square(50000.0), options());
+    REQUIRE(f.velocity(0.0, 0.0, 0.0, c) == FieldStatus::ok);
+    CHECK(c.x() == Approx(350.0));
+  }
+  SECTION("a -180..180 grid queried with longitudes past 180") {
+    const GriddedField f(grid(-15.0, -5.0), {0.0, 0.0}, EquirectangularMapping(350.0, 41.0),
+                         square(50000.0), options());
+    REQUIRE(f.velocity(0.0, 0.0, 0.0, c) == FieldStatus::ok);
+    CHECK(c.x() == Approx(-10.0));
+  }
+  SECTION("a 0..360 grid across the antimeridian queried from both sides") {
+    const EquirectangularMapping map(-179.9, 41.0);
+    const GriddedField f(grid(175.0, 185.0), {0.0, 0.0}, map, square(100000.0), options());
+    // 0.5 degrees west of the origin is lon -180.4 (= 179.6), 0.5 east is -179.4 (= 180.6).
+    REQUIRE(f.velocity(-0.5 * map.kx(), 0.0, 0.0, c) == FieldStatus::ok);
+    CHECK(c.x() == Approx(179.6));
+    REQUIRE(f.velocity(0.5 * map.kx(), 0.0, 0.0, c) == FieldStatus::ok);
+    CHECK(c.x() == Approx(180.6));
+  }
+  SECTION("a global grid interpolates across its seam") {
+    const ForecastGrid g = make_grid(linspace(0.0, 359.0, 360), linspace(40.0, 42.0, 9), {0.0}, hours(2),
+                                     [](double, double, double, double lon) {
+                                       return std::make_pair(lon == 0.0 ? 1.0 : 0.0, 0.0);
+                                     });
+    const GriddedField f(g, {0.0, 0.0}, EquirectangularMapping(-0.5, 41.0), square(50000.0), options());
+    REQUIRE(f.velocity(0.0, 0.0, 0.0, c) == FieldStatus::ok);  // lon 359.5: between 359 and 0
+    CHECK(c.x() == Approx(0.5));
+  }
+  SECTION("a regional grid does not wrap") {
+    const GriddedField f(grid(0.0, 10.0), {0.0, 0.0}, EquirectangularMapping(0.0, 41.0),
+                         square(50000.0), options());
+    CHECK(f.velocity(-1000.0, 0.0, 0.0, c) == FieldStatus::outside_space);
+    CHECK(f.velocity(1000.0, 0.0, 0.0, c) == FieldStatus::ok);
+  }
+}
+
+TEST_CASE("velocities are rotated from east/north into the planning frame", "[gridded]") {
+  const ForecastGrid east = make_grid(linspace(10.0, 12.0, 5), linspace(40.0, 41.5, 4), {0.0}, hours(2),
+                                      [](double, double, double, double) { return std::make_pair(0.4, 0.0); });
+  const ForecastGrid north = make_grid(linspace(10.0, 12.0, 5), linspace(40.0, 41.5, 4), {0.0}, hours(2),
+                                       [](double, double, double, double) { return std::make_pair(0.0, 0.3); });
+  const SouthEastMapping map(11.0, 40.75);  // east lies at +90 degrees from +x
+  Vec2 c;
+  REQUIRE(GriddedField(east, {0.0, 0.0}, map, square(40000.0), options()).velocity(100.0, 200.0, 0.0, c) ==
+          FieldStatus::ok);
+  CHECK(c.x() == Approx(0.0).margin(1e-12));
+  CHECK(c.y() == Approx(0.4));
+  REQUIRE(GriddedField(north, {0.0, 0.0}, map, square(40000.0), options()).velocity(100.0, 200.0, 0.0, c) ==
+          FieldStatus::ok);
+  CHECK(c.x() == Approx(-0.3));
+  CHECK(c.y() == Approx(0.0).margin(1e-12));
+}
+
+// ---------------------------------------------------------------------------------------------
+// Bounds, description, storage, invariants
+
+TEST_CASE("max_speed bounds every sampled speed and is attained at a node", "[gridded]") {
+  const ForecastGrid g = random_grid(linspace(10.0, 12.0, 41), linspace(40.0, 41.5, 31), 9);
+  const LocalCartesianMapping map(11.0, 40.75);
+  const GriddedField field(g, {0.0, 0.0}, map, square(60000.0), options());
+  double node_max = 0.0;
+  for (std::size_t k = 0; k < g.u_mps.size(); ++k)
+    node_max = std::max(node_max, std::hypot(static_cast<double>(g.u_mps[k]), static_cast<double>(g.v_mps[k])));
+  CHECK(field.max_speed() == Approx(node_max).epsilon(1e-12));
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> pos(-60000.0, 60000.0), time(0.0, 4 * kHour);
+  for (int n = 0; n < 20000; ++n) {
+    Vec2 c;
+    REQUIRE(field.velocity(pos(rng), pos(rng), time(rng), c) == FieldStatus::ok);
+    REQUIRE(c.norm() <= field.max_speed() * (1.0 + 1e-12));
+  }
+}
+
+TEST_CASE("the time scale is the smallest forecast interval", "[gridded]") {
+  std::vector<double> t = {kEpoch, kEpoch + 3 * kHour, kEpoch + 4 * kHour, kEpoch + 10 * kHour};
+  const ForecastGrid g = make_grid(linspace(10.0, 12.0, 5), linspace(40.0, 41.5, 4), {0.0}, t,
+                                   [](double, double, double, double) { return std::make_pair(0.1, 0.1); });
+  const EquirectangularMapping map(11.0, 40.75);
+  CHECK(GriddedField(g, {0.0, 0.0}, map, square(40000.0), options()).time_scale() == kHour);
+  const ForecastGrid one = make_grid(linspace(10.0, 12.0, 5), linspace(40.0, 41.5, 4), {0.0}, {kEpoch},
+                                     [](double, double, double, double) { return std::make_pair(0.1, 0.1); });
+  const GriddedField steady(one, {0.0, 0.0}, map, square(40000.0), options(kEpoch, true));
+  CHECK(std::isinf(steady.time_scale()));
+  Vec2 c;
+  CHECK(steady.velocity(0.0, 0.0, 1e6, c) == FieldStatus::ok);
+  const GriddedField instant(one, {0.0, 0.0}, map, square(40000.0), options(kEpoch, false));
+  CHECK(instant.velocity(0.0, 0.0, 0.0, c) == FieldStatus::ok);
+  CHECK(instant.velocity(0.0, 0.0, 1.0, c) == FieldStatus::outside_time);
+}
+
+TEST_CASE("describe names the grid size, time span and band", "[gridded]") {
+  const ForecastGrid g = make_grid(linspace(10.0, 12.0, 41), linspace(40.0, 41.5, 31), {0.0, 100.0}, hours(49),
+                                   [](double, double, double, double) { return std::make_pair(0.1, 0.1); });
+  const EquirectangularMapping map(11.0, 40.75);
+  const GriddedField f(g, {0.0, 100.0}, map, square(40000.0), options());
+  CHECK(f.describe() == "gridded forecast 41x31 points, 49 times 2024-06-01T00:00Z..2024-06-03T00:00Z, band 0-100 m");
+}
+
+TEST_CASE("the field keeps only band averages, not the 3-D forecast", "[gridded][memory]") {
+  // 100 x 100 points, 12 times: 40 levels of 3-D data are 38.4 MB; the field keeps 12*100*100
+  // (u, v) floats (0.96 MB) plus the lookup table (1.3 MB for 100 km x 100 km at 500 m),
+  // whatever the number of levels. For 400 x 400 points, 40 levels, 48 times the grid holds
+  // 2.46 GB and the field 61 MB + table.
+  auto grid = [](std::size_t nz) {
+    const std::vector<double> depth = nz == 1 ? std::vector<double>{0.0} : linspace(0.0, 1000.0, nz);
+    return make_grid(linspace(10.0, 12.0, 100), linspace(40.0, 41.5, 100), depth, hours(12),
+                     [](double, double z, double, double) { return std::make_pair(0.1 + 1e-4 * z, 0.0); });
+  };
+  const EquirectangularMapping map(11.0, 40.75);
+  GriddedField* kept = nullptr;
+  std::size_t bytes_40 = 0;
+  {
+    const ForecastGrid g40 = grid(40);
+    const std::size_t bytes_3d = (g40.u_mps.size() + g40.v_mps.size()) * sizeof(float);
+    kept = new GriddedField(g40, {0.0, 200.0}, map, square(50000.0), options());
+    bytes_40 = kept->stored_bytes();
+    CHECK(bytes_40 < bytes_3d / 10);
+  }  // the grid is gone; the field still answers
+  const ForecastGrid g1 = grid(1);
+  const GriddedField f1(g1, {0.0, 200.0}, map, square(50000.0), options());
+  CHECK(bytes_40 == f1.stored_bytes());
+  const std::size_t samples = 12u * 100u * 100u * 2u * sizeof(float);
+  const std::size_t table = 203u * 203u * 4u * sizeof(double);  // 100 km / 500 m + 3 nodes a side
+  CHECK(bytes_40 >= samples + table);
+  CHECK(bytes_40 < samples + table + 16384);
+  Vec2 c;
+  REQUIRE(kept->velocity(0.0, 0.0, 0.0, c) == FieldStatus::ok);
+  CHECK(c.x() == Approx(0.1 + 1e-4 * 100.0).epsilon(1e-6));  // band mean of a linear profile
+  delete kept;
+}
+
+TEST_CASE("malformed grids, bounds and options are rejected with a reason", "[gridded]") {
+  const EquirectangularMapping map(11.0, 40.75);
+  auto good = [] {
+    return make_grid(linspace(10.0, 12.0, 5), linspace(40.0, 41.5, 4), {0.0}, hours(2),
+                     [](double, double, double, double) { return std::make_pair(0.1, 0.1); });
+  };
+  ForecastGrid g = good();
+  g.lat_deg[2] = g.lat_deg[1];
+  REQUIRE_THROWS_WITH(GriddedField(g, {0, 0}, map, square(1e4), options()), Catch::Contains("lat_deg"));
+  g = good();
+  g.u_mps.pop_back();
+  REQUIRE_THROWS_WITH(GriddedField(g, {0, 0}, map, square(1e4), options()), Catch::Contains("u_mps"));
+  g = good();
+  g.time_s.clear();
+  REQUIRE_THROWS_WITH(GriddedField(g, {0, 0}, map, square(1e4), options()), Catch::Contains("time_s"));
+  g = good();
+  REQUIRE_THROWS_WITH(GriddedField(g, {0, 0}, map, Rect{0, 0, 0, 1}, options()), Catch::Contains("bounds"));
+  GriddedFieldOptions o = options();
+  o.table_spacing_m = 0.0;
+  REQUIRE_THROWS_WITH(GriddedField(g, {0, 0}, map, square(1e4), o), Catch::Contains("table_spacing_m"));
+  o.table_spacing_m = 1.0;
+  REQUIRE_THROWS_WITH(GriddedField(g, {0, 0}, map, square(1e5), o), Catch::Contains("lookup-table nodes"));
+  // A mapping with no image of the bounds (beyond the limb of the tangent plane).
+  o.table_spacing_m = 1e5;
+  REQUIRE_THROWS_WITH(GriddedField(g, {0, 0}, LocalCartesianMapping(11.0, 40.75), square(7e6), o),
+                      Catch::Contains("no finite image"));
+}
+
+// ---------------------------------------------------------------------------------------------
+// LocalCartesianMapping
+
+TEST_CASE("the tangent-plane mapping round-trips geographic and planar positions", "[geodesy]") {
+  for (const auto& origin : {std::make_pair(-70.0, 40.0), std::make_pair(179.5, -35.0), std::make_pair(0.0, 0.0),
+                             std::make_pair(10.0, 75.0)}) {
+    const LocalCartesianMapping m(origin.first, origin.second);
+    std::mt19937 rng(17);
+    std::uniform_real_distribution<double> d(-1.5, 1.5);
+    for (int n = 0; n < 2000; ++n) {
+      const double lon = origin.first + d(rng), lat = origin.second + d(rng);
+      double x = 0, y = 0, lon2 = 0, lat2 = 0, x2 = 0, y2 = 0;
+      m.to_planar(lon, lat, x, y);
+      m.to_geographic(x, y, lon2, lat2);
+      CHECK(std::abs(std::remainder(lon2 - lon, 360.0)) < 1e-9);
+      CHECK(std::abs(lat2 - lat) < 1e-9);
+      m.to_planar(lon2, lat2, x2, y2);
+      CHECK(std::hypot(x2 - x, y2 - y) < 1e-6);
+    }
+    double x = 1, y = 1;
+    m.to_planar(origin.first, origin.second, x, y);
+    CHECK(std::hypot(x, y) < 1e-6);
+  }
+}
+
+TEST_CASE("tangent-plane distances are within the measured bound of WGS84 geodesics", "[geodesy]") {
+  // The orthographic projection keeps tangential lengths and shrinks radial ones by cos(r / R),
+  // so no planar distance within radius r of the origin is short by more than r^2 / (2 R^2):
+  // 3.1e-5 at 50 km, 2.8e-4 at 150 km. Measured over 4000 random pairs in the disc at 40 N
+  // (see [.measure]): worst 2.5e-5 (50 km), 1.0e-4 (100 km), 2.3e-4 (150 km), 4.0e-4 (200 km).
+  const LocalCartesianMapping m(-70.0, 40.0);
+  auto bound = [](double r) { return r * r / (2.0 * kR * kR); };
+  CHECK(worst_distance_error(m, 50000.0, 1) < bound(50000.0));
+  CHECK(worst_distance_error(m, 50000.0, 1) > 0.7 * bound(50000.0));
+  CHECK(worst_distance_error(m, 150000.0, 2) < bound(150000.0));
+  // Straight out from the origin the shrink is r^2 / (6 R^2) of the distance.
+  double lon = 0, lat = 0;
+  m.to_geographic(150000.0, 0.0, lon, lat);
+  const double s = geodesic_distance_m(-70.0, 40.0, lon, lat);
+  CHECK(planar_distance_m(m, -70.0, 40.0, lon, lat) < s);
+  CHECK((s - 150000.0) / s == Approx(150000.0 * 150000.0 / (6.0 * kR * kR)).epsilon(0.05));
+}
+
+TEST_CASE("the tangent plane's east direction turns by about sin(lat) times the longitude offset",
+          "[geodesy]") {
+  const LocalCartesianMapping m(-70.0, 40.0);
+  CHECK(m.east_to_x_angle_rad(0.0, 0.0) == Approx(0.0).margin(1e-9));
+  double x = 0, y = 0;
+  m.to_planar(-69.0, 40.0, x, y);  // 1 degree east
+  const double east = m.east_to_x_angle_rad(x, y);
+  CHECK(east > 0.0);
+  CHECK(east == Approx(std::sin(40.0 * kDeg) * 1.0 * kDeg).epsilon(0.01));
+  m.to_planar(-71.0, 40.0, x, y);  // 1 degree west
+  CHECK(m.east_to_x_angle_rad(x, y) == Approx(-east).epsilon(1e-3));
+  const LocalCartesianMapping south(-70.0, -40.0);
+  south.to_planar(-69.0, -40.0, x, y);
+  CHECK(south.east_to_x_angle_rad(x, y) == Approx(-east).epsilon(1e-3));
+}
+
+TEST_CASE("the tangent-plane mapping rejects bad origins and has no image past the limb", "[geodesy]") {
+  REQUIRE_THROWS_AS(LocalCartesianMapping(0.0, 90.0), std::invalid_argument);
+  REQUIRE_THROWS_AS(LocalCartesianMapping(kNaN, 10.0), std::invalid_argument);
+  REQUIRE_THROWS_AS(LocalCartesianMapping(0.0, std::numeric_limits<double>::infinity()), std::invalid_argument);
+  const LocalCartesianMapping m(0.0, 0.0);
+  double lon = 0, lat = 0;
+  m.to_geographic(7e6, 0.0, lon, lat);
+  CHECK(std::isnan(lon));
+  CHECK(std::isnan(lat));
+  CHECK(std::isnan(m.east_to_x_angle_rad(7e6, 0.0)));
+}
+
+TEST_CASE("the lookup table reproduces the tangent-plane mapping to millimetres at 500 m spacing",
+          "[geodesy][gridded]") {
+  // 200 km x 200 km at 40 N, table spacing h = 500 m. The parallels bow in the tangent plane
+  // (y = x^2 tan(lat) / (2 R)), so bilinear interpolation of latitude errs by up to
+  // h^2 tan(lat) / (8 R) = 4.1 mm. Measured (see [.measure]): worst position error 4.2 mm
+  // (1.0 mm at 250 m, 17 mm at 1 km, 67 mm at 2 km), east direction 1.5e-10 rad.
+  const ForecastGrid g = random_grid(linspace(-71.5, -68.5, 61), linspace(38.8, 41.2, 49), 4);
+  const LocalCartesianMapping map(-70.0, 40.0);
+  const Rect b = square(100000.0);
+  const GriddedField f(g, {0.0, 0.0}, map, b, options());
+  double worst_angle = 0.0;
+  const double predicted_m = 500.0 * 500.0 * std::tan(40.0 * kDeg) / (8.0 * kR);
+  const double measured_m = worst_table_error_m(f, map, b, 3, &worst_angle);
+  CHECK(measured_m < 1.1 * predicted_m);
+  CHECK(measured_m > 0.5 * predicted_m);
+  CHECK(worst_angle < 1e-9);
+  // A linear mapping is reproduced to rounding.
+  const EquirectangularMapping linear(-70.0, 40.0);
+  const GriddedField fl(g, {0.0, 0.0}, linear, b, options());
+  CHECK(worst_table_error_m(fl, linear, b, 4) < 1e-6);
+}
+
+TEST_CASE("measured distortion of the tangent plane and of the lookup table", "[.measure]") {
+  const LocalCartesianMapping m(-70.0, 40.0);
+  for (double r : {50000.0, 100000.0, 150000.0, 200000.0})
+    std::cout << "planar vs geodesic, pairs within " << r / 1000 << " km: worst relative "
+              << worst_distance_error(m, r, 1) << "\n";
+  const ForecastGrid g = random_grid(linspace(-71.5, -68.5, 61), linspace(38.8, 41.2, 49), 4);
+  for (double spacing : {250.0, 500.0, 1000.0, 2000.0}) {
+    GriddedFieldOptions o = options();
+    o.table_spacing_m = spacing;
+    const GriddedField f(g, {0.0, 0.0}, m, square(100000.0), o);
+    double angle = 0.0;
+    const double err = worst_table_error_m(f, m, square(100000.0), 3, &angle);
+    std::cout << "table spacing " << spacing << " m over 200 km: worst position error " << err
+              << " m, east direction " << angle << " rad, stored " << f.stored_bytes() << " B\n";
+  }
+}
