@@ -8,6 +8,7 @@ add_library(meander_domain STATIC
   search.cpp
   departure_scan.cpp
   gridded_field.cpp
+  utc_time.cpp
 )
 target_include_directories(meander_domain PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(meander_domain PUBLIC Eigen3::Eigen PRIVATE meander_options)

@@ -205,6 +205,16 @@ GriddedField::GriddedField(const ForecastGrid& grid, DepthBand band, const GeoMa
         << " = " << n3;
     fail(msg.str());
   }
+  const bool with_error = !grid.u_err_mps.empty() || !grid.v_err_mps.empty();
+  if (with_error && (grid.u_err_mps.size() != n3 || grid.v_err_mps.size() != n3)) {
+    std::ostringstream msg;
+    msg << "u_err_mps/v_err_mps have " << grid.u_err_mps.size() << "/" << grid.v_err_mps.size()
+        << " values, expected none (no error data) or nt*nz*ny*nx = " << n3 << " each";
+    if (grid.u_err_mps.empty() != grid.v_err_mps.empty()) {
+      msg << " (give both error variables or neither)";
+    }
+    fail(msg.str());
+  }
   if (!(std::isfinite(band.top_m) && std::isfinite(band.bottom_m) && band.top_m >= 0.0 &&
         band.top_m <= band.bottom_m)) {
     std::ostringstream msg;
@@ -253,37 +263,66 @@ GriddedField::GriddedField(const ForecastGrid& grid, DepthBand band, const GeoMa
   // Depth-band average, one time slice at a time, accumulating level planes in double.
   const std::vector<double> w = band_weights(grid.depth_m, band, opt.surface_layer_m);
   const std::size_t plane = ny * nx;
-  uv_mps_.assign(nt * plane * 2, 0.0f);
   std::vector<double> acc_u(plane);
   std::vector<double> acc_v(plane);
-  double max_speed = 0.0;
-  for (std::size_t t = 0; t < nt; ++t) {
-    std::fill(acc_u.begin(), acc_u.end(), 0.0);
-    std::fill(acc_v.begin(), acc_v.end(), 0.0);
-    for (std::size_t z = 0; z < nz; ++z) {
-      if (w[z] == 0.0) continue;  // a level the band does not need may be NaN freely
-      const float* u = grid.u_mps.data() + grid.index(t, z, 0, 0);
-      const float* v = grid.v_mps.data() + grid.index(t, z, 0, 0);
+  // Band-averages the pair (a, b) into `out` as float pairs; a sample is NaN, both components
+  // together (one test per corner at evaluation), where a level the band needs is NaN (or, with
+  // `negative_is_missing`, negative) or the average is not finite as a float.
+  auto band_average = [&](const std::vector<float>& a, const std::vector<float>& b,
+                          bool negative_is_missing, std::vector<float>& out) {
+    out.assign(nt * plane * 2, 0.0f);
+    for (std::size_t t = 0; t < nt; ++t) {
+      std::fill(acc_u.begin(), acc_u.end(), 0.0);
+      std::fill(acc_v.begin(), acc_v.end(), 0.0);
+      for (std::size_t z = 0; z < nz; ++z) {
+        if (w[z] == 0.0) continue;  // a level the band does not need may be NaN freely
+        const float* u = a.data() + grid.index(t, z, 0, 0);
+        const float* v = b.data() + grid.index(t, z, 0, 0);
+        for (std::size_t p = 0; p < plane; ++p) {
+          acc_u[p] += w[z] * static_cast<double>(u[p]);  // NaN propagates: the band needs it
+          acc_v[p] += w[z] * static_cast<double>(v[p]);
+        }
+        if (negative_is_missing) {
+          for (std::size_t p = 0; p < plane; ++p) {
+            if (u[p] < 0.0f || v[p] < 0.0f) acc_u[p] = kNaN;  // not a standard deviation
+          }
+        }
+      }
+      float* o = out.data() + t * plane * 2;
       for (std::size_t p = 0; p < plane; ++p) {
-        acc_u[p] += w[z] * static_cast<double>(u[p]);  // NaN propagates: the band needs it
-        acc_v[p] += w[z] * static_cast<double>(v[p]);
+        const float u = static_cast<float>(acc_u[p]);
+        const float v = static_cast<float>(acc_v[p]);
+        if (std::isfinite(u) && std::isfinite(v)) {
+          o[2 * p] = u;
+          o[2 * p + 1] = v;
+        } else {
+          o[2 * p] = o[2 * p + 1] = std::numeric_limits<float>::quiet_NaN();
+        }
       }
     }
-    float* out = uv_mps_.data() + t * plane * 2;
-    for (std::size_t p = 0; p < plane; ++p) {
-      const float u = static_cast<float>(acc_u[p]);
-      const float v = static_cast<float>(acc_v[p]);
-      if (std::isfinite(u) && std::isfinite(v)) {
-        out[2 * p] = u;
-        out[2 * p + 1] = v;
-        max_speed = std::max(max_speed, std::hypot(static_cast<double>(u), static_cast<double>(v)));
-      } else {
-        // u and v are NaN together: one test per corner in velocity().
-        out[2 * p] = out[2 * p + 1] = std::numeric_limits<float>::quiet_NaN();
+  };
+  auto max_norm = [](const std::vector<float>& pairs) {
+    double m = 0.0;
+    for (std::size_t k = 0; k < pairs.size(); k += 2) {
+      if (std::isnan(pairs[k])) continue;
+      m = std::max(m, std::hypot(static_cast<double>(pairs[k]), static_cast<double>(pairs[k + 1])));
+    }
+    return m;
+  };
+  band_average(grid.u_mps, grid.v_mps, false, uv_mps_);
+  max_speed_ = max_norm(uv_mps_);
+  double max_error_sample = 0.0;
+  if (with_error) {
+    band_average(grid.u_err_mps, grid.v_err_mps, true, err_mps_);
+    // Land in the velocity is land in the error too, so that max_norm sees only the samples
+    // velocity_and_error() can use.
+    for (std::size_t k = 0; k < uv_mps_.size(); k += 2) {
+      if (std::isnan(uv_mps_[k])) {
+        err_mps_[k] = err_mps_[k + 1] = std::numeric_limits<float>::quiet_NaN();
       }
     }
+    max_error_sample = max_norm(err_mps_);
   }
-  max_speed_ = max_speed;
   time_scale_ = nt > 1 ? min_interval(grid.time_s) : kInf;
   {
     const double lat_c = 0.5 * (grid.lat_deg.front() + grid.lat_deg.back());
@@ -314,6 +353,8 @@ GriddedField::GriddedField(const ForecastGrid& grid, DepthBand band, const GeoMa
   table_inv_dx_ = 1.0 / dx;
   table_inv_dy_ = 1.0 / dy;
   table_.resize(table_nx_ * table_ny_);
+  // max (|cos a| + |sin a|) over the nodes: the norm of the conservative error rotation.
+  double rotation_gain = 0.0;
   for (std::size_t j = 0; j < table_ny_; ++j) {
     const double y = table_y0_m_ + static_cast<double>(j) * dy;
     for (std::size_t i = 0; i < table_nx_; ++i) {
@@ -334,8 +375,11 @@ GriddedField::GriddedField(const ForecastGrid& grid, DepthBand band, const GeoMa
                                    : (j > 0 ? &table_[(j - 1) * table_nx_] : nullptr);
       if (ref != nullptr) lon += 360.0 * std::round((ref->lon_deg - lon) / 360.0);
       table_[j * table_nx_ + i] = TableNode{lon, lat, std::cos(a), std::sin(a)};
+      const TableNode& node = table_[j * table_nx_ + i];
+      rotation_gain = std::max(rotation_gain, std::abs(node.cos_a) + std::abs(node.sin_a));
     }
   }
+  max_error_speed_ = max_error_sample * rotation_gain;
 }
 
 bool GriddedField::table_lookup(double x, double y, double& lon_deg, double& lat_deg,
@@ -382,6 +426,22 @@ bool GriddedField::locate_space(double x, double y, std::size_t& i0, std::size_t
   return lon_.locate(lon0 + r, i0, i1, wi) && lat_.locate(lat, j0, j1, wj);
 }
 
+// velocity() keeps its own copy of these steps (its code is unchanged by the error support).
+bool GriddedField::locate_time(double t, std::size_t& k0, std::size_t& k1,
+                               double& wt) const noexcept {
+  const double unix_s = opt_.epoch_unix_s + t;
+  if (!(unix_s >= time_.values.front())) {
+    if (!opt_.hold_last_slice || std::isnan(unix_s)) return false;
+    k0 = k1 = 0;
+  } else if (unix_s > time_.values.back()) {
+    if (!opt_.hold_last_slice) return false;
+    k0 = k1 = time_.values.size() - 1;
+  } else {
+    time_.locate(unix_s, k0, k1, wt);
+  }
+  return true;
+}
+
 FieldStatus GriddedField::velocity(double x, double y, double t, Vec2& out) const noexcept {
   std::size_t i0 = 0, i1 = 0, j0 = 0, j1 = 0;
   double wi = 0.0, wj = 0.0, cos_a = 1.0, sin_a = 0.0;
@@ -424,6 +484,51 @@ FieldStatus GriddedField::velocity(double x, double y, double t, Vec2& out) cons
   return FieldStatus::ok;
 }
 
+FieldStatus GriddedField::velocity_and_error(double x, double y, double t, Vec2& vel,
+                                             Vec2& err) const noexcept {
+  if (err_mps_.empty()) {
+    err = Vec2::Zero();
+    return velocity(x, y, t, vel);
+  }
+  // The same steps as velocity(), reading the error pairs alongside; kept separate so that
+  // velocity() does no work for the errors.
+  std::size_t i0 = 0, i1 = 0, j0 = 0, j1 = 0;
+  double wi = 0.0, wj = 0.0, cos_a = 1.0, sin_a = 0.0;
+  if (!locate_space(x, y, i0, i1, wi, j0, j1, wj, cos_a, sin_a)) return FieldStatus::outside_space;
+  std::size_t k0 = 0, k1 = 0;
+  double wt = 0.0;
+  if (!locate_time(t, k0, k1, wt)) return FieldStatus::outside_time;
+
+  const std::size_t nx = lon_.values.size();
+  const std::size_t plane = lat_.values.size() * nx;
+  const std::size_t offsets[4] = {j0 * nx + i0, j0 * nx + i1, j1 * nx + i0, j1 * nx + i1};
+  const double wc[4] = {(1.0 - wj) * (1.0 - wi), (1.0 - wj) * wi, wj * (1.0 - wi), wj * wi};
+  const std::size_t slices[2] = {k0, k1};
+  const double ws[2] = {1.0 - wt, wt};
+  const int n_slices = k1 == k0 ? 1 : 2;
+  double east = 0.0, north = 0.0, err_e = 0.0, err_n = 0.0;
+  for (int s = 0; s < n_slices; ++s) {
+    const std::size_t base = slices[s] * plane * 2;
+    const double weight_t = n_slices == 1 ? 1.0 : ws[s];
+    for (int c = 0; c < 4; ++c) {
+      const float* p = uv_mps_.data() + base + offsets[c] * 2;
+      const float* q = err_mps_.data() + base + offsets[c] * 2;
+      if (std::isnan(p[0]) || std::isnan(q[0])) return FieldStatus::land;
+      const double wgt = weight_t * wc[c];
+      east += wgt * static_cast<double>(p[0]);
+      north += wgt * static_cast<double>(p[1]);
+      err_e += wgt * static_cast<double>(q[0]);
+      err_n += wgt * static_cast<double>(q[1]);
+    }
+  }
+  vel = Vec2(east * cos_a - north * sin_a, east * sin_a + north * cos_a);
+  // Conservative rotation of standard deviations (see the class comment).
+  const double ac = std::abs(cos_a);
+  const double as = std::abs(sin_a);
+  err = Vec2(ac * err_e + as * err_n, as * err_e + ac * err_n);
+  return FieldStatus::ok;
+}
+
 bool GriddedField::is_land(double x_m, double y_m) const noexcept {
   std::size_t i0 = 0, i1 = 0, j0 = 0, j1 = 0;
   double wi = 0.0, wj = 0.0, cos_a = 1.0, sin_a = 0.0;
@@ -453,7 +558,7 @@ bool GriddedField::table_position(double x_m, double y_m, double& lon_deg, doubl
 }
 
 std::size_t GriddedField::stored_bytes() const noexcept {
-  return sizeof(*this) + uv_mps_.capacity() * sizeof(float) +
+  return sizeof(*this) + (uv_mps_.capacity() + err_mps_.capacity()) * sizeof(float) +
          table_.capacity() * sizeof(TableNode) +
          (lon_.values.capacity() + lat_.values.capacity() + time_.values.capacity()) *
              sizeof(double);

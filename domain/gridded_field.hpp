@@ -48,6 +48,15 @@ struct GriddedFieldOptions {
 ///   ends) is NaN — the seafloor lies above the band's bottom, or data are missing — the
 ///   sample is NaN: the glider cannot fly that band there. Only the band averages are kept,
 ///   as float (u, v) pairs: nt * ny * nx * 8 bytes, whatever nz is.
+/// - Forecast error (optional): when the grid has u_err_mps and v_err_mps (error standard
+///   deviations of the east and north components), they are band-averaged with the same weights
+///   and kept as a second array of float (err_e, err_n) pairs, another nt * ny * nx * 8 bytes;
+///   without them nothing is stored. An error sample is NaN where any level the band needs has
+///   a NaN or negative error, or where the velocity sample is NaN. A NaN error only affects
+///   velocity_and_error(), which then says land; velocity() never reads the errors.
+///   The weighted mean of the levels' standard deviations is the band mean's standard
+///   deviation when the levels' errors are fully correlated and an upper bound of it otherwise
+///   (sd(sum w_k X_k) <= sum w_k sd(X_k) for w_k >= 0): conservative, like the rotation below.
 /// - A single-level grid is a surface (or single-depth) current: any valid band is accepted
 ///   and that level is used as it is.
 /// - Position: a lookup table of longitude, latitude and the east direction (cos, sin of
@@ -66,6 +75,7 @@ struct GriddedFieldOptions {
 /// order; here they are one branch-light loop of tens of nanoseconds, far too little work to
 /// hand to other threads: parallelism belongs to edges, parameter sets and departures.
 /// With only one slice in use (held, or a single forecast time) 8 floats are read.
+/// velocity_and_error() reads as many error floats again, from their own array.
 ///
 /// Statuses:
 /// - outside_space: (x, y) outside the planning bounds, or its lon/lat outside the grid (a grid
@@ -75,6 +85,18 @@ struct GriddedFieldOptions {
 /// - land: any of the 4 corners at either of the 2 bracketing times is NaN, even with weight 0
 ///   (conservative: an edge never crosses land or missing data);
 /// - ok: out = the interpolated (east, north) velocity rotated into planning-frame (x, y).
+///
+/// velocity_and_error() interpolates the error exactly like the velocity (same cell, weights and
+/// statuses, plus land where any needed error corner is NaN) and expresses it in the planning
+/// frame conservatively. With the interpolated direction of east (c, s) = (cos a, sin a), the
+/// planning components are x = c E - s N and y = s E + c N for east/north errors E, N with
+/// standard deviations e, n and any correlation rho in [-1, 1]:
+///   sd(x) = sqrt(c^2 e^2 + s^2 n^2 - 2 c s rho e n) <= |c| e + |s| n =: err_x,
+///   sd(y) = sqrt(s^2 e^2 + c^2 n^2 + 2 c s rho e n) <= |s| e + |c| n =: err_y,
+/// attained by x at rho = -sign(c s) and by y at rho = sign(c s). So err is an upper bound of
+/// the rotated components' standard deviations whatever the (unknown) correlation of the
+/// forecast's east and north errors, and tight; for a = 0 (mod 90 degrees) it is the exact
+/// rotation, e.g. a = 90 degrees swaps the components. See max_error_speed() for |err|.
 ///
 /// Longitudes from the mapping are wrapped into the grid's own range [lon_0, lon_0 + 360), so
 /// 0..360 and -180..180 grids both work with either sign of longitude.
@@ -86,6 +108,8 @@ class GriddedField final : public CurrentField {
   /// finite or not strictly ascending (lon and lat need >= 2 points, lon spans < 360 degrees,
   /// lat within [-90, 90]); u_mps/v_mps do not have nt * nz * ny * nx values; the band is not
   /// finite, has top_m < 0 or top_m > bottom_m, or lies outside the grid's depth range;
+  /// only one of u_err_mps/v_err_mps is non-empty, or they are non-empty without nt * nz * ny * nx
+  /// values each;
   /// planning_bounds_m is not valid(); an option is out of range; the lookup table would exceed
   /// 50 million nodes; or the mapping gives a non-finite result at a table node.
   GriddedField(const ForecastGrid& grid, DepthBand band, const GeoMapping& map,
@@ -93,6 +117,22 @@ class GriddedField final : public CurrentField {
 
   /// Velocity in m/s in the planning frame at (x, y) metres and field time t seconds.
   FieldStatus velocity(double x, double y, double t, Vec2& out) const noexcept override;
+  /// velocity() and the forecast's error standard deviations in the planning frame (m/s, the
+  /// conservative rotation above). Statuses as velocity(), and land where any of the error
+  /// corners it needs is NaN. With error data, vel and err are written only when the result is
+  /// ok; without (has_error() false), err is 0 (the CurrentField default) and vel as velocity().
+  FieldStatus velocity_and_error(double x, double y, double t, Vec2& vel,
+                                 Vec2& err) const noexcept override;
+  /// An upper bound of |err| from velocity_and_error (m/s): H * A, where H is the largest
+  /// hypot(err_e, err_n) over the stored error samples at which the velocity is also valid and
+  /// A = max (|cos a| + |sin a|) over the lookup-table nodes. The interpolated error is a convex
+  /// combination of samples (|(e, n)| <= H), the interpolated (cos a, sin a) one of nodes
+  /// (|c| + |s| <= A), and the rotation matrix [[|c|, |s|], [|s|, |c|]] has norm |c| + |s|; so
+  /// |err| <= A H. A is 1 for a mapping whose east is a planning axis and at most sqrt(2) (east
+  /// at 45 degrees). 0 without error data.
+  double max_error_speed() const noexcept override { return max_error_speed_; }
+  /// True when the field holds forecast error data (the grid had u_err_mps and v_err_mps).
+  bool has_error() const noexcept { return !err_mps_.empty(); }
   /// Largest |c| over all stored band-averaged samples (m/s). Interpolation is a convex
   /// combination and the interpolated rotation cannot lengthen a vector, so this is a true bound.
   double max_speed() const noexcept override { return max_speed_; }
@@ -122,7 +162,8 @@ class GriddedField final : public CurrentField {
   double last_time_unix_s() const noexcept { return time_.values.back(); }
   /// The band this field averages over (metres).
   DepthBand band() const noexcept { return band_; }
-  /// Bytes held by the field: band-averaged samples, lookup table and axes.
+  /// Bytes held by the field: band-averaged samples (and errors, when present), lookup table and
+  /// axes.
   std::size_t stored_bytes() const noexcept;
 
  private:
@@ -152,6 +193,9 @@ class GriddedField final : public CurrentField {
                     std::size_t& j0, std::size_t& j1, double& wj, double& cos_a,
                     double& sin_a) const noexcept;
 
+  /// The time slices bracketing field time t and the weight of k1; false when outside_time.
+  bool locate_time(double t, std::size_t& k0, std::size_t& k1, double& wt) const noexcept;
+
   Axis lon_;
   Axis lat_;
   Axis time_;
@@ -160,6 +204,9 @@ class GriddedField final : public CurrentField {
   GriddedFieldOptions opt_;
   /// Band-averaged (u, v) pairs, m/s, laid out [time][lat][lon][component]; NaN = land/missing.
   std::vector<float> uv_mps_;
+  /// Band-averaged error standard deviations (err_e, err_n), m/s, laid out like uv_mps_; empty
+  /// without error data. A separate array, so that velocity() reads no more memory than before.
+  std::vector<float> err_mps_;
   /// Lookup table, row-major [j][i], node (i, j) at (x0 + i dx, y0 + j dy).
   std::vector<TableNode> table_;
   std::size_t table_nx_ = 0;
@@ -169,6 +216,7 @@ class GriddedField final : public CurrentField {
   double table_inv_dx_ = 0.0;
   double table_inv_dy_ = 0.0;
   double max_speed_ = 0.0;
+  double max_error_speed_ = 0.0;
   double time_scale_ = 0.0;
   double gradient_step_m_ = 0.0;
 };

@@ -652,6 +652,345 @@ TEST_CASE("malformed grids, bounds and options are rejected with a reason", "[gr
 }
 
 // ---------------------------------------------------------------------------------------------
+// Forecast error
+
+namespace {
+
+/// Planning +x lies at angle_rad clockwise of east, i.e. geographic east lies at +angle_rad from
+/// +x (SouthEastMapping is angle 90 degrees): a constant rotation, linear in x, y.
+class RotatedMapping final : public GeoMapping {
+ public:
+  RotatedMapping(double lon0_deg, double lat0_deg, double angle_rad)
+      : inner_(lon0_deg, lat0_deg), c_(std::cos(angle_rad)), s_(std::sin(angle_rad)), a_(angle_rad) {}
+  void to_geographic(double x, double y, double& lon, double& lat) const override {
+    inner_.to_geographic(c_ * x + s_ * y, -s_ * x + c_ * y, lon, lat);
+  }
+  void to_planar(double lon, double lat, double& x, double& y) const override {
+    double e = 0.0, n = 0.0;
+    inner_.to_planar(lon, lat, e, n);
+    x = c_ * e - s_ * n;
+    y = s_ * e + c_ * n;
+  }
+  double east_to_x_angle_rad(double, double) const override { return a_; }
+
+ private:
+  EquirectangularMapping inner_;
+  double c_, s_, a_;
+};
+
+/// Fills u_err_mps/v_err_mps from f, like make_grid fills the velocities.
+void add_errors(ForecastGrid& g, const ValueFn& f) {
+  g.u_err_mps.resize(g.u_mps.size());
+  g.v_err_mps.resize(g.v_mps.size());
+  for (std::size_t t = 0; t < g.nt(); ++t)
+    for (std::size_t z = 0; z < g.nz(); ++z)
+      for (std::size_t j = 0; j < g.ny(); ++j)
+        for (std::size_t i = 0; i < g.nx(); ++i) {
+          const auto e = f(g.time_s[t], g.depth_m[z], g.lat_deg[j], g.lon_deg[i]);
+          g.u_err_mps[g.index(t, z, j, i)] = static_cast<float>(e.first);
+          g.v_err_mps[g.index(t, z, j, i)] = static_cast<float>(e.second);
+        }
+}
+
+ValueFn constant(double a, double b) {
+  return [=](double, double, double, double) { return std::make_pair(a, b); };
+}
+
+/// A random single-depth grid (random_grid) with random errors in [0, 0.5) m/s.
+ForecastGrid random_grid_with_errors(unsigned seed) {
+  ForecastGrid g = random_grid(linspace(10.0, 12.0, 41), linspace(40.0, 41.5, 31), seed);
+  std::mt19937 rng(seed + 100);
+  std::uniform_real_distribution<double> err(0.0, 0.5);
+  add_errors(g, [&](double, double, double, double) { return std::make_pair(err(rng), err(rng)); });
+  return g;
+}
+
+/// Largest hypot(err_e, err_n) over a single-depth grid's error nodes.
+double node_error_max(const ForecastGrid& g) {
+  double m = 0.0;
+  for (std::size_t k = 0; k < g.u_err_mps.size(); ++k)
+    m = std::max(m, std::hypot(static_cast<double>(g.u_err_mps[k]), static_cast<double>(g.v_err_mps[k])));
+  return m;
+}
+
+}  // namespace
+
+TEST_CASE("the band-averaged forecast error is the trapezoid integral of the error profile",
+          "[gridded][error][depth]") {
+  // Error profile at depths 0, 10, 30, 60, 100 m: east 0.1, 0.2, 0.4, 0.1, 0.0; north 3 x east.
+  ForecastGrid g = profile_grid();
+  const std::vector<double> depth = g.depth_m;
+  add_errors(g, [&](double, double z, double, double) {
+    const double e[] = {0.1, 0.2, 0.4, 0.1, 0.0};
+    const auto k = static_cast<std::size_t>(std::find(depth.begin(), depth.end(), z) - depth.begin());
+    return std::make_pair(e[k], 3.0 * e[k]);
+  });
+  const EquirectangularMapping map(11.0, 40.75);
+  auto band_error = [&](DepthBand band) {
+    const GriddedField field(g, band, map, square(40000.0), options());
+    REQUIRE(field.has_error());
+    Vec2 c, err;
+    REQUIRE(field.velocity_and_error(1000.0, 2000.0, 600.0, c, err) == FieldStatus::ok);
+    return err;
+  };
+  // 0-30: (0.1+0.2)/2*10 + (0.2+0.4)/2*20 = 7.5, / 30.
+  Vec2 err = band_error({0.0, 30.0});
+  CHECK(err.x() == Approx(0.25).epsilon(1e-6));
+  CHECK(err.y() == Approx(0.75).epsilon(1e-6));
+  // 5-45: f(5) = 0.15, f(45) = 0.25: (0.15+0.2)/2*5 + 6 + (0.4+0.25)/2*15 = 11.75, / 40.
+  CHECK(band_error({5.0, 45.0}).x() == Approx(0.29375).epsilon(1e-6));
+  // Inside one interval, 12-20: mean of f(12) = 0.22 and f(20) = 0.3.
+  CHECK(band_error({12.0, 20.0}).x() == Approx(0.26).epsilon(1e-6));
+  // A single depth interpolates.
+  CHECK(band_error({20.0, 20.0}).y() == Approx(0.9).epsilon(1e-6));
+  // The whole column: 1.5 + 6 + 7.5 + 2 = 17, / 100.
+  CHECK(band_error({0.0, 100.0}).x() == Approx(0.17).epsilon(1e-6));
+}
+
+TEST_CASE("the interpolated forecast error equals an independent bilinear-linear interpolation",
+          "[gridded][error]") {
+  const ForecastGrid g = random_grid_with_errors(21);
+  ForecastGrid errors_as_velocity = g;  // the reference interpolates u_mps/v_mps
+  errors_as_velocity.u_mps = g.u_err_mps;
+  errors_as_velocity.v_mps = g.v_err_mps;
+  const EquirectangularMapping map(11.0, 40.75);  // east is +x: the error is not rotated
+  const GriddedField field(g, {0.0, 0.0}, map, square(60000.0), options());
+  std::mt19937 rng(8);
+  std::uniform_real_distribution<double> pos(-60000.0, 60000.0), time(0.0, 4 * kHour);
+  for (int n = 0; n < 2000; ++n) {
+    const double x = pos(rng), y = pos(rng), t = time(rng);
+    double lon = 0, lat = 0, e = 0, nn = 0;
+    map.to_geographic(x, y, lon, lat);
+    REQUIRE(reference_velocity(errors_as_velocity, lon, lat, kEpoch + t, e, nn));
+    Vec2 c, c_only, err;
+    REQUIRE(field.velocity_and_error(x, y, t, c, err) == FieldStatus::ok);
+    CHECK(err.x() == Approx(e).margin(1e-9));
+    CHECK(err.y() == Approx(nn).margin(1e-9));
+    // The velocity is velocity()'s, to the bit.
+    REQUIRE(field.velocity(x, y, t, c_only) == FieldStatus::ok);
+    CHECK(c.x() == c_only.x());
+    CHECK(c.y() == c_only.y());
+  }
+}
+
+TEST_CASE("a 90-degree mapping swaps the error components", "[gridded][error]") {
+  ForecastGrid g = make_grid(linspace(10.0, 12.0, 5), linspace(40.0, 41.5, 4), {0.0}, hours(2),
+                             constant(0.4, 0.0));
+  add_errors(g, constant(0.1, 0.3));
+  const SouthEastMapping map(11.0, 40.75);  // east lies at +90 degrees from +x
+  const GriddedField field(g, {0.0, 0.0}, map, square(40000.0), options());
+  Vec2 c, err;
+  REQUIRE(field.velocity_and_error(100.0, 200.0, 0.0, c, err) == FieldStatus::ok);
+  CHECK(c.x() == Approx(0.0).margin(1e-12));
+  CHECK(c.y() == Approx(0.4));
+  CHECK(err.x() == Approx(0.3).epsilon(1e-6));  // north error along +x (south)
+  CHECK(err.y() == Approx(0.1).epsilon(1e-6));  // east error along +y
+  CHECK(field.max_error_speed() == Approx(std::hypot(0.1, 0.3)).epsilon(1e-6));
+}
+
+TEST_CASE("the rotated error bounds the rotated components' standard deviations for any correlation",
+          "[gridded][error]") {
+  ForecastGrid g = make_grid(linspace(10.0, 12.0, 5), linspace(40.0, 41.5, 4), {0.0}, hours(2),
+                             constant(0.2, 0.1));
+  const double e = 0.1, n = 0.3;
+  add_errors(g, constant(e, n));
+  const double sd_e = static_cast<double>(static_cast<float>(e));
+  const double sd_n = static_cast<double>(static_cast<float>(n));
+  for (double deg : {30.0, 45.0, 135.0, -60.0, 200.0}) {
+    const double a = deg * kDeg, ca = std::cos(a), sa = std::sin(a);
+    const RotatedMapping map(11.0, 40.75, a);
+    const GriddedField field(g, {0.0, 0.0}, map, square(40000.0), options());
+    Vec2 c, err;
+    REQUIRE(field.velocity_and_error(-3000.0, 5000.0, 1800.0, c, err) == FieldStatus::ok);
+    CHECK(err.x() == Approx(std::abs(ca) * sd_e + std::abs(sa) * sd_n).epsilon(1e-12));
+    CHECK(err.y() == Approx(std::abs(sa) * sd_e + std::abs(ca) * sd_n).epsilon(1e-12));
+    // x = c E - s N, y = s E + c N for east/north errors E, N with correlation rho.
+    double worst_x = 0.0, worst_y = 0.0;
+    for (double rho : {-1.0, -0.5, 0.0, 0.5, 1.0}) {
+      const double sd_x = std::sqrt(std::max(0.0, ca * ca * sd_e * sd_e + sa * sa * sd_n * sd_n -
+                                                      2.0 * ca * sa * rho * sd_e * sd_n));
+      const double sd_y = std::sqrt(std::max(0.0, sa * sa * sd_e * sd_e + ca * ca * sd_n * sd_n +
+                                                      2.0 * ca * sa * rho * sd_e * sd_n));
+      CHECK(sd_x <= err.x() * (1.0 + 1e-12));
+      CHECK(sd_y <= err.y() * (1.0 + 1e-12));
+      worst_x = std::max(worst_x, sd_x);
+      worst_y = std::max(worst_y, sd_y);
+    }
+    // ... and is attained at full correlation: the bound is tight.
+    CHECK(worst_x == Approx(err.x()).epsilon(1e-12));
+    CHECK(worst_y == Approx(err.y()).epsilon(1e-12));
+    // max_error_speed is |(e, n)| (|cos a| + |sin a|), at most sqrt(2) |(e, n)|.
+    CHECK(field.max_error_speed() == Approx(std::hypot(sd_e, sd_n) * (std::abs(ca) + std::abs(sa))).epsilon(1e-12));
+    CHECK(err.norm() <= field.max_error_speed() * (1.0 + 1e-12));
+    CHECK(field.max_error_speed() <= std::sqrt(2.0) * std::hypot(sd_e, sd_n) * (1.0 + 1e-12));
+  }
+}
+
+TEST_CASE("max_error_speed bounds every interpolated and rotated error", "[gridded][error]") {
+  const ForecastGrid g = random_grid_with_errors(22);
+  const double node_max = node_error_max(g);
+  SECTION("on the tangent plane, whose east turns slightly across the bounds") {
+    const LocalCartesianMapping map(11.0, 40.75);
+    const GriddedField field(g, {0.0, 0.0}, map, square(60000.0), options());
+    CHECK(field.max_error_speed() >= node_max);
+    CHECK(field.max_error_speed() <= node_max * (1.0 + 0.02));  // east within ~0.5 degrees of +x
+    std::mt19937 rng(6);
+    std::uniform_real_distribution<double> pos(-60000.0, 60000.0), time(0.0, 4 * kHour);
+    for (int k = 0; k < 20000; ++k) {
+      Vec2 c, err;
+      REQUIRE(field.velocity_and_error(pos(rng), pos(rng), time(rng), c, err) == FieldStatus::ok);
+      REQUIRE(err.norm() <= field.max_error_speed() * (1.0 + 1e-12));
+    }
+  }
+  SECTION("with east at 45 degrees, the worst case of the conservative rotation") {
+    const RotatedMapping map(11.0, 40.75, 45.0 * kDeg);
+    const GriddedField field(g, {0.0, 0.0}, map, square(40000.0), options());
+    CHECK(field.max_error_speed() == Approx(std::sqrt(2.0) * node_max).epsilon(1e-12));
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<double> pos(-40000.0, 40000.0), time(0.0, 4 * kHour);
+    for (int k = 0; k < 20000; ++k) {
+      Vec2 c, err;
+      REQUIRE(field.velocity_and_error(pos(rng), pos(rng), time(rng), c, err) == FieldStatus::ok);
+      REQUIRE(err.norm() <= field.max_error_speed() * (1.0 + 1e-12));
+    }
+  }
+}
+
+TEST_CASE("without error data the error is zero and velocity_and_error is velocity", "[gridded][error]") {
+  const ForecastGrid g = random_grid(linspace(10.0, 12.0, 41), linspace(40.0, 41.5, 31), 23);
+  const LocalCartesianMapping map(11.0, 40.75);
+  const GriddedField field(g, {0.0, 0.0}, map, square(60000.0), options());
+  CHECK_FALSE(field.has_error());
+  CHECK(field.max_error_speed() == 0.0);
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<double> pos(-60000.0, 60000.0), time(0.0, 4 * kHour);
+  for (int n = 0; n < 1000; ++n) {
+    const double x = pos(rng), y = pos(rng), t = time(rng);
+    Vec2 c, c_only, err(9.0, 9.0);
+    REQUIRE(field.velocity_and_error(x, y, t, c, err) == FieldStatus::ok);
+    CHECK(err.x() == 0.0);
+    CHECK(err.y() == 0.0);
+    REQUIRE(field.velocity(x, y, t, c_only) == FieldStatus::ok);
+    CHECK(c.x() == c_only.x());
+    CHECK(c.y() == c_only.y());
+  }
+}
+
+TEST_CASE("velocity_and_error gives velocity's statuses where the error is valid", "[gridded][error]") {
+  // Land west of lon 10.5 and missing data at hour 3; bounds reach past the grid's north edge.
+  ForecastGrid g = make_grid(linspace(10.0, 12.0, 9), linspace(40.0, 41.5, 7), {0.0}, hours(5),
+                             [](double t, double, double, double lon) {
+                               if (lon <= 10.5 || t == kEpoch + 3 * kHour) return std::make_pair(kNaN, kNaN);
+                               return std::make_pair(0.3, -0.1);
+                             });
+  add_errors(g, constant(0.05, 0.02));
+  const EquirectangularMapping map(11.0, 40.75);
+  for (bool hold : {false, true}) {
+    const GriddedField field(g, {0.0, 0.0}, map, Rect{-90000.0, 90000.0, -50000.0, 100000.0},
+                             options(kEpoch + kHour, hold));
+    std::mt19937 rng(10);
+    std::uniform_real_distribution<double> px(-100000.0, 100000.0), py(-60000.0, 110000.0),
+        time(-2.0 * kHour, 5.0 * kHour);
+    int counts[4] = {0, 0, 0, 0};
+    for (int n = 0; n < 5000; ++n) {
+      const double x = px(rng), y = py(rng), t = time(rng);
+      Vec2 c, c_only, err;
+      const FieldStatus s = field.velocity_and_error(x, y, t, c, err);
+      REQUIRE(s == field.velocity(x, y, t, c_only));
+      ++counts[static_cast<int>(s)];
+    }
+    // Every status was exercised (held slices are never outside_time).
+    CHECK(counts[static_cast<int>(FieldStatus::ok)] > 0);
+    CHECK(counts[static_cast<int>(FieldStatus::outside_space)] > 0);
+    CHECK(counts[static_cast<int>(FieldStatus::land)] > 0);
+    CHECK((counts[static_cast<int>(FieldStatus::outside_time)] > 0) == !hold);
+  }
+}
+
+TEST_CASE("a NaN or negative error corner is land for velocity_and_error but not for velocity",
+          "[gridded][error]") {
+  // Error node (lon 11.0, lat 40.75) is NaN at every time; node (11.5, 40.75) is negative.
+  ForecastGrid g = make_grid(linspace(10.0, 12.0, 9), linspace(40.0, 41.5, 7), {0.0}, hours(3),
+                             constant(0.3, 0.1));
+  add_errors(g, [](double, double, double lat, double lon) {
+    if (lon == 11.0 && lat == 40.75) return std::make_pair(0.1, kNaN);
+    if (lon == 11.5 && lat == 40.75) return std::make_pair(-0.1, 0.1);
+    return std::make_pair(0.1, 0.2);
+  });
+  const EquirectangularMapping map(11.0, 40.75);
+  const GriddedField field(g, {0.0, 0.0}, map, square(60000.0), options());
+  Vec2 c, err;
+  const double x_negative = 0.5 * map.kx();
+  for (double x0 : {0.0, x_negative})
+    for (double sx : {-1.0, 1.0})
+      for (double sy : {-1.0, 1.0}) {
+        CHECK(field.velocity_and_error(x0 + sx * 1000.0, sy * 1000.0, 0.0, c, err) == FieldStatus::land);
+        CHECK(field.velocity(x0 + sx * 1000.0, sy * 1000.0, 0.0, c) == FieldStatus::ok);
+        CHECK_FALSE(field.is_land(x0 + sx * 1000.0, sy * 1000.0));
+      }
+  // Away from both nodes: fine.
+  REQUIRE(field.velocity_and_error(-0.4 * map.kx(), 0.4 * map.ky(), 0.0, c, err) == FieldStatus::ok);
+  CHECK(err.x() == Approx(0.1).epsilon(1e-6));
+  CHECK(err.y() == Approx(0.2).epsilon(1e-6));
+  // The invalid samples do not enter the bound.
+  CHECK(field.max_error_speed() == Approx(std::hypot(0.1, 0.2)).epsilon(1e-6));
+}
+
+TEST_CASE("an error level the band does not need may be missing, one it needs may not",
+          "[gridded][error][depth]") {
+  ForecastGrid g = profile_grid();  // velocities valid at every level
+  add_errors(g, [](double, double z, double, double) {
+    return z == 100.0 ? std::make_pair(kNaN, kNaN) : std::make_pair(0.1, 0.1);
+  });
+  const EquirectangularMapping map(11.0, 40.75);
+  const GriddedField shallow(g, {0.0, 60.0}, map, square(40000.0), options());
+  const GriddedField deep(g, {0.0, 80.0}, map, square(40000.0), options());
+  Vec2 c, err;
+  REQUIRE(shallow.velocity_and_error(1000.0, 2000.0, 0.0, c, err) == FieldStatus::ok);
+  CHECK(err.x() == Approx(0.1).epsilon(1e-6));
+  CHECK(deep.velocity_and_error(1000.0, 2000.0, 0.0, c, err) == FieldStatus::land);
+  CHECK(deep.velocity(1000.0, 2000.0, 0.0, c) == FieldStatus::ok);
+  CHECK(deep.max_error_speed() == 0.0);  // no valid error sample at all
+}
+
+TEST_CASE("error variables of the wrong size, or only one of them, are rejected", "[gridded][error]") {
+  const EquirectangularMapping map(11.0, 40.75);
+  auto good = [] {
+    ForecastGrid g = make_grid(linspace(10.0, 12.0, 5), linspace(40.0, 41.5, 4), {0.0}, hours(2),
+                               constant(0.1, 0.1));
+    add_errors(g, constant(0.01, 0.02));
+    return g;
+  };
+  ForecastGrid g = good();
+  REQUIRE_NOTHROW(GriddedField(g, {0, 0}, map, square(1e4), options()));
+  g.u_err_mps.pop_back();
+  REQUIRE_THROWS_WITH(GriddedField(g, {0, 0}, map, square(1e4), options()),
+                      Catch::Contains("u_err_mps/v_err_mps have 39/40 values"));
+  g = good();
+  g.v_err_mps.push_back(0.0f);
+  REQUIRE_THROWS_WITH(GriddedField(g, {0, 0}, map, square(1e4), options()), Catch::Contains("v_err_mps"));
+  g = good();
+  g.v_err_mps.clear();
+  REQUIRE_THROWS_WITH(GriddedField(g, {0, 0}, map, square(1e4), options()),
+                      Catch::Contains("u_err_mps") && Catch::Contains("both error variables or neither"));
+  g = good();
+  g.u_err_mps.clear();
+  REQUIRE_THROWS_AS(GriddedField(g, {0, 0}, map, square(1e4), options()), std::invalid_argument);
+}
+
+TEST_CASE("error data add one more float pair per band-averaged sample and nothing without them",
+          "[gridded][error][memory]") {
+  ForecastGrid g = make_grid(linspace(10.0, 12.0, 100), linspace(40.0, 41.5, 100), {0.0, 50.0, 100.0}, hours(12),
+                             constant(0.1, 0.0));
+  const EquirectangularMapping map(11.0, 40.75);
+  const GriddedField plain(g, {0.0, 100.0}, map, square(50000.0), options());
+  add_errors(g, constant(0.02, 0.01));
+  const GriddedField with_error(g, {0.0, 100.0}, map, square(50000.0), options());
+  CHECK(with_error.has_error());
+  CHECK(with_error.stored_bytes() - plain.stored_bytes() == 12u * 100u * 100u * 2u * sizeof(float));
+}
+
+// ---------------------------------------------------------------------------------------------
 // LocalCartesianMapping
 
 TEST_CASE("the tangent-plane mapping round-trips geographic and planar positions", "[geodesy]") {
