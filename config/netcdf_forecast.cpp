@@ -1,5 +1,6 @@
 #include "config/netcdf_forecast.hpp"
 
+#include <dlfcn.h>
 #include <netcdf.h>
 
 #include <algorithm>
@@ -7,6 +8,9 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
 #include <limits>
 #include <mutex>
 #include <numeric>
@@ -65,16 +69,12 @@ std::string fmt(double x) {
   return buf;
 }
 
-std::string quoted(const std::string& s) { return "'" + s + "'"; }
+std::string in_quotes(const std::string& s) { return "'" + s + "'"; }
 
 std::string join(const std::vector<std::string>& parts, const std::string& sep) {
   std::string out;
   for (std::size_t i = 0; i < parts.size(); ++i) out += (i ? sep : "") + parts[i];
   return out;
-}
-
-bool contains(const std::vector<std::string>& list, const std::string& s) {
-  return std::find(list.begin(), list.end(), s) != list.end();
 }
 
 bool starts_with(const std::string& s, const std::string& prefix) {
@@ -241,14 +241,16 @@ double unit_seconds(const std::string& unit_text) {
 double velocity_unit_scale(const std::string& units) {
   const std::string u = lower(trim(units));
   // Spellings differ only in the length word and the separator before the time part.
-  const std::pair<const char*, double> lengths[] = {
-      {"m", 1.0},           {"meter", 1.0},       {"meters", 1.0},  {"metre", 1.0},
-      {"metres", 1.0},      {"cm", 0.01},         {"centimeter", 0.01}, {"centimeters", 0.01},
-      {"centimetre", 0.01}, {"centimetres", 0.01}, {"mm", 0.001},   {"millimeter", 0.001},
+  // clang-format off
+  static const std::pair<const char*, double> lengths[] = {
+      {"m", 1.0},           {"meter", 1.0},         {"meters", 1.0},       {"metre", 1.0},
+      {"metres", 1.0},      {"cm", 0.01},           {"centimeter", 0.01},  {"centimeters", 0.01},
+      {"centimetre", 0.01}, {"centimetres", 0.01},  {"mm", 0.001},         {"millimeter", 0.001},
       {"millimeters", 0.001}, {"millimetre", 0.001}, {"millimetres", 0.001}};
-  const char* const times[] = {"/s",      "/sec",       "/second",   " s-1",     ".s-1",
-                               "*s-1",    " s^-1",      " s**-1",    "s-1",      " second-1",
-                               " per second", "/seconds", " sec-1", ".s^-1"};
+  static const char* const times[] = {"/s",   "/sec", "/second", "/seconds", " per second",
+                                      " s-1", ".s-1", "*s-1",    "s-1",      " s^-1",
+                                      ".s^-1", " s**-1", " sec-1", " second-1"};
+  // clang-format on
   for (const auto& length : lengths) {
     for (const char* time : times) {
       if (u == std::string(length.first) + time) return length.second;
@@ -260,8 +262,7 @@ double velocity_unit_scale(const std::string& units) {
 double length_unit_scale(const std::string& units) {
   const std::string u = lower(trim(units));
   if (u == "m" || u == "meter" || u == "meters" || u == "metre" || u == "metres") return 1.0;
-  if (u == "km" || u == "kilometer" || u == "kilometers" || u == "kilometre" ||
-      u == "kilometres")
+  if (u == "km" || u == "kilometer" || u == "kilometers" || u == "kilometre" || u == "kilometres")
     return 1000.0;
   if (u == "cm" || u == "centimeter" || u == "centimeters") return 0.01;
   return 0.0;
@@ -290,14 +291,178 @@ bool is_plain_degree_unit(const std::string& units) {
 
 std::string nc_message(int status) { return nc_strerror(status); }
 
+// HDF5 keeps its "print errors" switch per thread in thread-safe builds, and netCDF-C turns it
+// off only on the thread that initialised the library: on any other thread (an actor's), every
+// netCDF-4 open prints HDF5-DIAG traces of harmless probes to stderr. Turn it off on each
+// thread, looking the function up at run time so there is no link or header dependency on HDF5
+// (and nothing happens when netCDF was built without it).
+void quiet_hdf5_diagnostics_on_this_thread() {
+  thread_local bool done = false;
+  if (done) return;
+  done = true;
+  void* symbol = dlsym(RTLD_DEFAULT, "H5Eset_auto2");
+  if (symbol == nullptr) return;
+  using SetAuto =
+      int (*)(std::int64_t, void*, void*);  // herr_t H5Eset_auto2(hid_t, H5E_auto2_t, void*)
+  SetAuto set_auto = nullptr;
+  std::memcpy(&set_auto, &symbol, sizeof set_auto);
+  set_auto(0 /* H5E_DEFAULT */, nullptr, nullptr);
+}
+
+/// The smallest size a classic-format (CDF-1, CDF-2, CDF-5) file must have, from its header:
+/// netCDF-C reads a truncated classic file without complaint and returns zeros past the end.
+/// nullopt when the header cannot be parsed here (netCDF-C opened it, so it is not checked).
+std::optional<std::uint64_t> classic_required_size(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  bool ok = static_cast<bool>(in);
+  auto read = [&](int bytes) -> std::uint64_t {
+    unsigned char b[8] = {};
+    if (!ok || !in.read(reinterpret_cast<char*>(b), bytes)) {
+      ok = false;
+      return 0;
+    }
+    std::uint64_t v = 0;
+    for (int i = 0; i < bytes; ++i) v = (v << 8) | b[i];  // big-endian
+    return v;
+  };
+  auto pad4 = [](std::uint64_t n) { return (n + 3) / 4 * 4; };
+  auto skip = [&](std::uint64_t n) {
+    if (ok && !in.seekg(static_cast<std::streamoff>(n), std::ios::cur)) ok = false;
+  };
+  if (read(1) != 'C' || read(1) != 'D' || read(1) != 'F') return std::nullopt;
+  const std::uint64_t version = read(1);
+  if (version != 1 && version != 2 && version != 5) return std::nullopt;
+  const int count_bytes = version == 5 ? 8 : 4;   // nelems, lengths, dimids, vsize, numrecs
+  const int offset_bytes = version == 1 ? 4 : 8;  // begin
+  const std::uint64_t numrecs = read(count_bytes);
+  const std::uint64_t streaming = version == 5 ? ~std::uint64_t{0} : 0xFFFFFFFFull;
+  if (numrecs == streaming) return std::nullopt;
+  constexpr std::uint64_t kMaxItems = 10000000;
+  auto type_size = [](std::uint64_t t) -> std::uint64_t {
+    switch (t) {
+      case 1:
+      case 2:
+      case 7:
+        return 1;
+      case 3:
+      case 8:
+        return 2;
+      case 4:
+      case 5:
+      case 9:
+        return 4;
+      case 6:
+      case 10:
+      case 11:
+        return 8;
+      default:
+        return 0;
+    }
+  };
+  auto name = [&]() { skip(pad4(read(count_bytes))); };
+  auto attributes = [&]() {
+    const std::uint64_t tag = read(4);
+    const std::uint64_t n = read(count_bytes);
+    if ((tag != 0x0C && !(tag == 0 && n == 0)) || n > kMaxItems) ok = false;
+    for (std::uint64_t a = 0; ok && a < n; ++a) {
+      name();
+      const std::uint64_t size = type_size(read(4));
+      const std::uint64_t count = read(count_bytes);
+      if (size == 0) ok = false;
+      skip(pad4(size * count));
+    }
+  };
+
+  std::vector<std::uint64_t> dims;
+  {
+    const std::uint64_t tag = read(4);
+    const std::uint64_t n = read(count_bytes);
+    if ((tag != 0x0A && !(tag == 0 && n == 0)) || n > kMaxItems) return std::nullopt;
+    for (std::uint64_t d = 0; ok && d < n; ++d) {
+      name();
+      dims.push_back(read(count_bytes));
+    }
+  }
+  attributes();
+  struct Var {
+    bool record;
+    std::uint64_t bytes;  ///< whole variable, or one record of it
+    std::uint64_t begin;
+  };
+  std::vector<Var> vars;
+  {
+    const std::uint64_t tag = read(4);
+    const std::uint64_t n = read(count_bytes);
+    if ((tag != 0x0B && !(tag == 0 && n == 0)) || n > kMaxItems) return std::nullopt;
+    for (std::uint64_t k = 0; ok && k < n; ++k) {
+      name();
+      const std::uint64_t nd = read(count_bytes);
+      if (nd > 1024) return std::nullopt;
+      Var v{false, 1, 0};
+      for (std::uint64_t d = 0; ok && d < nd; ++d) {
+        const std::uint64_t id = read(count_bytes);
+        if (id >= dims.size()) return std::nullopt;
+        if (d == 0 && dims[id] == 0)
+          v.record = true;
+        else
+          v.bytes *= dims[id];
+      }
+      attributes();
+      v.bytes *= type_size(read(4));
+      read(count_bytes);  // vsize: clamped for huge variables, so recomputed above
+      v.begin = read(offset_bytes);
+      vars.push_back(v);
+    }
+  }
+  if (!ok) return std::nullopt;
+  // One record holds every record variable padded to 4 bytes, unless there is only one.
+  std::uint64_t recsize = 0;
+  std::size_t nrec = 0;
+  for (const auto& v : vars)
+    if (v.record) {
+      recsize += pad4(v.bytes);
+      ++nrec;
+    }
+  if (nrec == 1)
+    for (const auto& v : vars)
+      if (v.record) recsize = v.bytes;
+  std::uint64_t required = 0;
+  for (const auto& v : vars) {
+    if (!v.record)
+      required = std::max(required, v.begin + v.bytes);
+    else if (numrecs > 0)
+      required = std::max(required, v.begin + (numrecs - 1) * recsize + v.bytes);
+  }
+  return required;
+}
+
 /// An open netCDF file; every failure becomes a ForecastError naming the file.
 class NcFile {
  public:
   explicit NcFile(std::string path) : path_(std::move(path)) {
+    quiet_hdf5_diagnostics_on_this_thread();
     const int status = nc_open(path_.c_str(), NC_NOWRITE, &id_);
     if (status != NC_NOERR) {
       id_ = -1;
-      throw ForecastError(path_, "", "cannot open as netCDF: " + nc_message(status));
+      std::string reason = "cannot open as netCDF: " + nc_message(status);
+      if (status == NC_EHDFERR) reason += " (a truncated or corrupt netCDF-4 file?)";
+      throw ForecastError(path_, "", reason);
+    }
+    int format = 0;
+    check(nc_inq_format(id_, &format), "", "cannot inquire the format");
+    if (format == NC_FORMAT_CLASSIC || format == NC_FORMAT_64BIT_OFFSET ||
+        format == NC_FORMAT_CDF5) {
+      std::error_code ec;
+      const auto size = std::filesystem::file_size(path_, ec);
+      const auto required = classic_required_size(path_);
+      if (!ec && required && size < *required) {
+        nc_close(id_);
+        id_ = -1;
+        throw ForecastError(path_, "",
+                            "truncated: the file has " + std::to_string(size) +
+                                " bytes but its header describes " + std::to_string(*required) +
+                                " (an interrupted download?)");
+      }
     }
   }
   NcFile(const NcFile&) = delete;
@@ -370,7 +535,7 @@ std::string att_item(const NcFile& f, int varid, const std::string& att) {
   return var_meta(f, varid).name + ":" + att;
 }
 
-bool is_numeric(nc_type t) { return t != NC_CHAR && t != NC_STRING && t > NC_NAT && t <= NC_STRING; }
+bool is_numeric(nc_type t) { return t >= NC_BYTE && t <= NC_UINT64 && t != NC_CHAR; }
 
 std::optional<nc_type> att_type(const NcFile& f, int varid, const char* att) {
   nc_type type = NC_NAT;
@@ -406,7 +571,8 @@ std::optional<std::string> text_att(const NcFile& f, int varid, const char* att)
   f.fail(item, "must be text");
 }
 
-/// A numeric attribute as doubles; nullopt when absent. Text where numbers are expected is an error.
+/// A numeric attribute as doubles; nullopt when absent. Text where numbers are expected is an
+/// error.
 std::optional<std::vector<double>> num_att(const NcFile& f, int varid, const char* att) {
   nc_type type = NC_NAT;
   std::size_t len = 0;
@@ -421,7 +587,11 @@ std::optional<std::vector<double>> num_att(const NcFile& f, int varid, const cha
   return values;
 }
 
+/// A text attribute used for discovery only: absent or not text reads as "", so an odd
+/// attribute on some unrelated variable cannot make a file unreadable.
 std::string text_att_or(const NcFile& f, int varid, const char* att) {
+  const auto type = att_type(f, varid, att);
+  if (!type || (*type != NC_CHAR && *type != NC_STRING)) return "";
   return text_att(f, varid, att).value_or("");
 }
 
@@ -433,11 +603,16 @@ enum class Axis { x, y, z, t, none };
 
 const char* axis_label(Axis a) {
   switch (a) {
-    case Axis::x: return "longitude";
-    case Axis::y: return "latitude";
-    case Axis::z: return "depth";
-    case Axis::t: return "time";
-    case Axis::none: break;
+    case Axis::x:
+      return "longitude";
+    case Axis::y:
+      return "latitude";
+    case Axis::z:
+      return "depth";
+    case Axis::t:
+      return "time";
+    case Axis::none:
+      break;
   }
   return "unknown";
 }
@@ -467,39 +642,51 @@ AxisGuess classify(const NcFile& f, const VarMeta& v) {
   const bool has_formula = att_type(f, v.id, "formula_terms").has_value();
 
   if (sn == "grid_longitude" || sn == "grid_latitude") {
-    g.unsupported = "rotated grid: " + quoted(v.name) + " has standard_name " + sn;
+    g.unsupported = "rotated grid: " + in_quotes(v.name) + " has standard_name " + sn;
     return g;
   }
   if (sn == "projection_x_coordinate" || sn == "projection_y_coordinate") {
-    g.unsupported = "projected grid: " + quoted(v.name) + " has standard_name " + sn;
+    g.unsupported = "projected grid: " + in_quotes(v.name) + " has standard_name " + sn;
     return g;
   }
   if (has_formula || sn.find("ocean_s_coordinate") != std::string::npos ||
       sn.find("ocean_sigma") != std::string::npos ||
       sn.find("ocean_double_sigma") != std::string::npos) {
-    g.unsupported = "terrain-following or dimensionless vertical coordinate " + quoted(v.name);
+    g.unsupported = "terrain-following or dimensionless vertical coordinate " + in_quotes(v.name);
     return g;
   }
 
-  if (axis == "x") g.axis = Axis::x;
-  else if (axis == "y") g.axis = Axis::y;
-  else if (axis == "z") g.axis = Axis::z;
-  else if (axis == "t") g.axis = Axis::t;
-  else if (sn == "longitude") g.axis = Axis::x;
-  else if (sn == "latitude") g.axis = Axis::y;
+  if (axis == "x")
+    g.axis = Axis::x;
+  else if (axis == "y")
+    g.axis = Axis::y;
+  else if (axis == "z")
+    g.axis = Axis::z;
+  else if (axis == "t")
+    g.axis = Axis::t;
+  else if (sn == "longitude")
+    g.axis = Axis::x;
+  else if (sn == "latitude")
+    g.axis = Axis::y;
   else if (sn == "depth" || sn == "height" || sn == "altitude" || sn == "depth_below_geoid")
     g.axis = Axis::z;
-  else if (sn == "time") g.axis = Axis::t;
-  else if (is_lon_unit(units)) g.axis = Axis::x;
-  else if (is_lat_unit(units)) g.axis = Axis::y;
-  else if (lower(units).find(" since ") != std::string::npos) g.axis = Axis::t;
-  else if (positive == "up" || positive == "down") g.axis = Axis::z;
-  else g.axis = axis_from_name(v.name);
+  else if (sn == "time")
+    g.axis = Axis::t;
+  else if (is_lon_unit(units))
+    g.axis = Axis::x;
+  else if (is_lat_unit(units))
+    g.axis = Axis::y;
+  else if (lower(units).find(" since ") != std::string::npos)
+    g.axis = Axis::t;
+  else if (positive == "up" || positive == "down")
+    g.axis = Axis::z;
+  else
+    g.axis = axis_from_name(v.name);
 
   // A horizontal axis in metres is a projection, not a longitude/latitude grid.
-  if ((g.axis == Axis::x || g.axis == Axis::y) && !trim(units).empty() &&
-      !is_lon_unit(units) && !is_lat_unit(units) && !is_plain_degree_unit(units)) {
-    g.unsupported = "projected grid: " + quoted(v.name) + " has units " + quoted(units) +
+  if ((g.axis == Axis::x || g.axis == Axis::y) && !trim(units).empty() && !is_lon_unit(units) &&
+      !is_lat_unit(units) && !is_plain_degree_unit(units)) {
+    g.unsupported = "projected grid: " + in_quotes(v.name) + " has units " + in_quotes(units) +
                     " (expected degrees_east/degrees_north)";
   }
   return g;
@@ -544,10 +731,10 @@ void check_grid_mapping(const NcFile& f, const VarMeta& v) {
   std::string name = split_words(*mapping).front();
   if (!name.empty() && name.back() == ':') name.pop_back();
   const auto mv = find_var(f, name);
-  if (!mv) f.fail(v.name + ":grid_mapping", "names " + quoted(name) + ", which does not exist");
+  if (!mv) f.fail(v.name + ":grid_mapping", "names " + in_quotes(name) + ", which does not exist");
   const std::string kind = lower(trim(text_att_or(f, mv->id, "grid_mapping_name")));
   if (kind == "latitude_longitude") return;
-  f.fail(v.name, "unsupported layout: grid mapping " + quoted(name) + " is " +
+  f.fail(v.name, "unsupported layout: grid mapping " + in_quotes(name) + " is " +
                      (kind.empty() ? std::string("unnamed") : kind) +
                      " (only regular latitude_longitude grids are supported)");
 }
@@ -557,7 +744,7 @@ void check_not_staggered_roms(const NcFile& f, const VarMeta& v) {
     const std::string n = lower(dim_name(f, dimid));
     if (starts_with(n, "xi_") || starts_with(n, "eta_")) {
       f.fail(v.name, "unsupported layout: staggered ROMS-style grid (dimension " +
-                         quoted(dim_name(f, dimid)) + ")");
+                         in_quotes(dim_name(f, dimid)) + ")");
     }
   }
 }
@@ -578,7 +765,7 @@ std::string dims_text(const NcFile& f, const VarMeta& v) {
 
 void check_not_curvilinear(const NcFile& f, const VarMeta& v) {
   auto refuse = [&](const VarMeta& c) {
-    f.fail(v.name, "unsupported layout: curvilinear grid: coordinate " + quoted(c.name) +
+    f.fail(v.name, "unsupported layout: curvilinear grid: coordinate " + in_quotes(c.name) +
                        " is " + std::to_string(c.dims.size()) + "-D " + dims_text(f, c) +
                        " (only 1-D longitude and latitude are supported)");
   };
@@ -617,17 +804,17 @@ VarLayout analyse_variable(const NcFile& f, const VarMeta& v) {
     role.dimid = dimid;
     role.name = dim_name(f, dimid);
     role.len = dim_len(f, dimid);
-    if (role.len == 0) f.fail(v.name, "dimension " + quoted(role.name) + " is empty");
+    if (role.len == 0) f.fail(v.name, "dimension " + in_quotes(role.name) + " is empty");
 
     // The NUG coordinate variable (same name, 1-D over the dimension), else a 1-D auxiliary
     // coordinate named in the `coordinates` attribute.
     if (auto c = find_var(f, role.name)) {
       if (c->dims.size() != 1 || c->dims[0] != dimid) {
         if (c->dims.size() >= 2 && is_horizontal_coordinate(f, *c)) {
-          f.fail(v.name, "unsupported layout: curvilinear grid: coordinate " + quoted(c->name) +
+          f.fail(v.name, "unsupported layout: curvilinear grid: coordinate " + in_quotes(c->name) +
                              " is " + std::to_string(c->dims.size()) + "-D " + dims_text(f, *c));
         }
-        f.fail(c->name, "has the name of dimension " + quoted(role.name) +
+        f.fail(c->name, "has the name of dimension " + in_quotes(role.name) +
                             " but is not a 1-D variable over it " + dims_text(f, *c));
       }
       role.coord = c;
@@ -650,17 +837,17 @@ VarLayout analyse_variable(const NcFile& f, const VarMeta& v) {
       if (role.len == 1) {
         role.axis = Axis::none;
       } else if (!role.coord && axis_from_name(role.name) != Axis::none) {
-        f.fail(v.name, "dimension " + quoted(role.name) + " (length " + std::to_string(role.len) +
-                           ") has no coordinate variable");
+        f.fail(v.name, "dimension " + in_quotes(role.name) + " (length " +
+                           std::to_string(role.len) + ") has no coordinate variable");
       } else {
-        f.fail(v.name, "unrecognised dimension " + quoted(role.name) + " (length " +
+        f.fail(v.name, "unrecognised dimension " + in_quotes(role.name) + " (length " +
                            std::to_string(role.len) +
                            "): expected longitude, latitude, depth or time");
       }
     }
     for (const auto& other : layout.dims) {
       if (other.axis != Axis::none && other.axis == role.axis) {
-        f.fail(v.name, "dimensions " + quoted(other.name) + " and " + quoted(role.name) +
+        f.fail(v.name, "dimensions " + in_quotes(other.name) + " and " + in_quotes(role.name) +
                            " both look like " + axis_label(role.axis));
       }
     }
@@ -679,15 +866,15 @@ VarLayout analyse_variable(const NcFile& f, const VarMeta& v) {
 // ---------------------------------------------------------------------------------------------
 
 struct ComponentSearch {
-  const char* what;  ///< "eastward velocity"
+  const char* what;                         ///< "eastward velocity"
   std::vector<std::string> standard_names;  ///< in priority order
   std::vector<std::string> names;           ///< in priority order
 };
 
-const ComponentSearch kEast{"eastward velocity",
-                            {"eastward_sea_water_velocity", "surface_eastward_sea_water_velocity",
-                             "sea_water_x_velocity"},
-                            {"water_u", "uo", "u"}};
+const ComponentSearch kEast{
+    "eastward velocity",
+    {"eastward_sea_water_velocity", "surface_eastward_sea_water_velocity", "sea_water_x_velocity"},
+    {"water_u", "uo", "u"}};
 const ComponentSearch kNorth{"northward velocity",
                              {"northward_sea_water_velocity",
                               "surface_northward_sea_water_velocity", "sea_water_y_velocity"},
@@ -735,15 +922,24 @@ VarMeta find_component(const NcFile& f, const std::string& override_name,
 double type_default_fill(nc_type t, bool& has) {
   has = true;
   switch (t) {
-    case NC_SHORT: return NC_FILL_SHORT;
-    case NC_USHORT: return NC_FILL_USHORT;
-    case NC_INT: return NC_FILL_INT;
-    case NC_UINT: return NC_FILL_UINT;
-    case NC_INT64: return static_cast<double>(NC_FILL_INT64);
-    case NC_UINT64: return static_cast<double>(NC_FILL_UINT64);
-    case NC_FLOAT: return static_cast<double>(NC_FILL_FLOAT);
-    case NC_DOUBLE: return NC_FILL_DOUBLE;
-    default: break;  // bytes: the NUG advises against treating the default as missing
+    case NC_SHORT:
+      return NC_FILL_SHORT;
+    case NC_USHORT:
+      return NC_FILL_USHORT;
+    case NC_INT:
+      return NC_FILL_INT;
+    case NC_UINT:
+      return NC_FILL_UINT;
+    case NC_INT64:
+      return static_cast<double>(NC_FILL_INT64);
+    case NC_UINT64:
+      return static_cast<double>(NC_FILL_UINT64);
+    case NC_FLOAT:
+      return static_cast<double>(NC_FILL_FLOAT);
+    case NC_DOUBLE:
+      return NC_FILL_DOUBLE;
+    default:
+      break;  // bytes: the NUG advises against treating the default as missing
   }
   has = false;
   return 0.0;
@@ -773,8 +969,8 @@ Packing packing_for(const NcFile& f, const VarMeta& v) {
   }
   p.unit_to_si = velocity_unit_scale(*units);
   if (p.unit_to_si == 0.0) {
-    f.fail(v.name + ":units", "unsupported velocity unit " + quoted(*units) +
-                                  " (expected m/s, m s-1, cm/s, ...)");
+    f.fail(v.name + ":units",
+           "unsupported velocity unit " + in_quotes(*units) + " (expected m/s, m s-1, cm/s, ...)");
   }
   if (const auto u = text_att(f, v.id, "_Unsigned"); u && lower(trim(*u)) == "true") {
     f.fail(v.name + ":_Unsigned", "unsigned packing is not supported");
@@ -807,7 +1003,8 @@ Packing packing_for(const NcFile& f, const VarMeta& v) {
   auto apply_valid = [&](const char* att, double* lo, double* hi) {
     const auto values = num_att(f, v.id, att);
     if (!values) return;
-    const bool unpacked = packed_type && att_type(f, v.id, att) == packed_type && *packed_type != v.type;
+    const bool unpacked =
+        packed_type && att_type(f, v.id, att) == packed_type && *packed_type != v.type;
     double& min_ref = unpacked ? p.unpacked_min : p.packed_min;
     double& max_ref = unpacked ? p.unpacked_max : p.packed_max;
     if (lo && hi) {
@@ -836,10 +1033,10 @@ Packing packing_for(const NcFile& f, const VarMeta& v) {
 
 /// A contiguous block of file indices along one axis and where it lands in the output.
 struct Run {
-  std::size_t start = 0;      ///< first file index
+  std::size_t start = 0;  ///< first file index
   std::size_t count = 1;
-  bool reversed = false;      ///< the file stores this block descending
-  std::size_t out_offset = 0; ///< output index of the block's first (smallest) value
+  bool reversed = false;       ///< the file stores this block descending
+  std::size_t out_offset = 0;  ///< output index of the block's first (smallest) value
 };
 
 struct AxisSelection {
@@ -851,7 +1048,7 @@ struct AxisSelection {
 struct FileAxis {
   std::vector<double> sorted;  ///< ascending
   bool descending = false;
-  std::size_t n = 0;           ///< points in the file
+  std::size_t n = 0;  ///< points in the file
 
   Run run_for(std::size_t m0, std::size_t m1, std::size_t out_offset) const {
     Run r;
@@ -879,7 +1076,8 @@ std::vector<double> read_coordinate_values(const NcFile& f, const VarMeta& c) {
   const auto scale = num_att(f, c.id, "scale_factor");
   const auto offset = num_att(f, c.id, "add_offset");
   std::vector<double> missing;
-  if (const auto fill = num_att(f, c.id, "_FillValue")) missing.push_back(in_var_type((*fill)[0], c.type));
+  if (const auto fill = num_att(f, c.id, "_FillValue"))
+    missing.push_back(in_var_type((*fill)[0], c.type));
   if (const auto mv = num_att(f, c.id, "missing_value"))
     for (double m : *mv) missing.push_back(in_var_type(m, c.type));
   for (std::size_t i = 0; i < n; ++i) {
@@ -904,19 +1102,18 @@ FileAxis make_file_axis(const NcFile& f, const std::string& name, std::vector<do
     for (std::size_t i = 0; i + 1 < v.size(); ++i) {
       const double step = v[i + 1] - v[i];
       if (step == 0.0) {
-        f.fail(name, "repeated coordinate value " + fmt(v[i]) + " at indices " +
-                         std::to_string(i) + " and " + std::to_string(i + 1));
+        f.fail(name, "repeated coordinate value " + fmt(v[i]) + " at indices " + std::to_string(i) +
+                         " and " + std::to_string(i + 1));
       }
       if ((step < 0.0) != a.descending) {
         if (is_longitude && std::abs(step) > 180.0) {
-          f.fail(name, "longitudes jump from " + fmt(v[i]) + " to " + fmt(v[i + 1]) +
-                           " at index " + std::to_string(i) +
+          f.fail(name, "longitudes jump from " + fmt(v[i]) + " to " + fmt(v[i + 1]) + " at index " +
+                           std::to_string(i) +
                            ": a grid crossing the dateline (or Greenwich) of its own convention "
                            "is not supported; longitudes must be strictly monotonic");
         }
         f.fail(name, "coordinate is not strictly monotonic: value " + std::to_string(i) + " is " +
-                         fmt(v[i]) + ", value " + std::to_string(i + 1) + " is " +
-                         fmt(v[i + 1]));
+                         fmt(v[i]) + ", value " + std::to_string(i + 1) + " is " + fmt(v[i + 1]));
       }
     }
   }
@@ -962,14 +1159,9 @@ AxisSelection select_longitude(const NcFile& f, const std::string& name, std::ve
   for (double& x : s) x += shift;
 
   // Which sorted indices to keep: the whole axis unless a box is asked for.
-  auto whole = [&]() {
-    AxisSelection sel = a.select(0, n - 1);
-    if (a.descending && n < a.n) {
-      // The dropped seam column is the first in file order for a descending axis.
-      sel.runs[0].start = a.n - n;
-    }
-    return sel;
-  };
+  // run_for maps sorted indices to file indices with the file's full length, so a dropped
+  // seam column (the last sorted value) is simply never read.
+  auto whole = [&]() { return a.select(0, n - 1); };
   if (!o.lon_min_deg) return whole();
 
   const double west = *o.lon_min_deg;
@@ -999,9 +1191,7 @@ AxisSelection select_longitude(const NcFile& f, const std::string& name, std::ve
                        fmt(kept.back()));
     }
     const auto [m0, m1] = select_with_margin(kept, best_west, best_west + width);
-    AxisSelection sel = a.select(m0, m1);
-    if (a.descending && n < a.n) sel.runs[0].start += a.n - n;
-    return sel;
+    return a.select(m0, m1);
   }
 
   // Global axis: index the longitudes periodically, k -> kept[k mod n] + 360 floor(k / n).
@@ -1027,6 +1217,8 @@ AxisSelection select_longitude(const NcFile& f, const std::string& name, std::ve
   if (sel.values.back() >= 360.0) out_shift = -360.0;
   if (sel.values.front() + out_shift < -180.0) out_shift += 360.0;
   for (double& x : sel.values) x += out_shift;
+  // A box wider than 180 degrees across both seams fits no single convention: read everything.
+  if (sel.values.front() < -180.0 || sel.values.back() >= 360.0) return whole();
   // Split the periodic range at the seam into runs of file indices.
   std::ptrdiff_t k = lo;
   while (k <= hi) {
@@ -1034,9 +1226,7 @@ AxisSelection select_longitude(const NcFile& f, const std::string& name, std::ve
     const std::ptrdiff_t block_end = std::min(hi, (q + 1) * nn - 1);
     const auto m0 = static_cast<std::size_t>(k - q * nn);
     const auto m1 = static_cast<std::size_t>(block_end - q * nn);
-    Run r = a.run_for(m0, m1, static_cast<std::size_t>(k - lo));
-    if (a.descending && n < a.n) r.start += a.n - n;
-    sel.runs.push_back(r);
+    sel.runs.push_back(a.run_for(m0, m1, static_cast<std::size_t>(k - lo)));
     k = block_end + 1;
   }
   return sel;
@@ -1065,19 +1255,24 @@ std::vector<double> depth_values(const NcFile& f, const VarMeta& c, std::vector<
     f.fail(c.name + ":units", "missing; depth units must be stated (m)");
   const double to_m = length_unit_scale(*units);
   if (to_m == 0.0)
-    f.fail(c.name + ":units", "unsupported depth unit " + quoted(*units) + " (expected m)");
+    f.fail(c.name + ":units", "unsupported depth unit " + in_quotes(*units) + " (expected m)");
   const std::string positive = lower(trim(text_att_or(f, c.id, "positive")));
   const std::string sn = lower(trim(text_att_or(f, c.id, "standard_name")));
   bool up = false;
-  if (positive == "up") up = true;
-  else if (positive == "down") up = false;
+  if (positive == "up")
+    up = true;
+  else if (positive == "down")
+    up = false;
   else if (!positive.empty())
-    f.fail(c.name + ":positive", "must be 'up' or 'down' (got " + quoted(positive) + ")");
-  else if (sn == "height" || sn == "altitude") up = true;
-  else if (sn != "depth" && std::all_of(raw.begin(), raw.end(), [](double z) { return z <= 0.0; }) &&
+    f.fail(c.name + ":positive", "must be 'up' or 'down' (got " + in_quotes(positive) + ")");
+  else if (sn == "height" || sn == "altitude")
+    up = true;
+  else if (sn != "depth" &&
+           std::all_of(raw.begin(), raw.end(), [](double z) { return z <= 0.0; }) &&
            std::any_of(raw.begin(), raw.end(), [](double z) { return z < 0.0; }))
-    f.fail(c.name, "negative vertical coordinates without a 'positive' attribute: direction "
-                   "is ambiguous");
+    f.fail(c.name,
+           "negative vertical coordinates without a 'positive' attribute: direction "
+           "is ambiguous");
   for (double& z : raw) z = (up ? -z : z) * to_m;
   return raw;
 }
@@ -1118,8 +1313,8 @@ AxisSelection select_time(const NcFile& f, const VarMeta& c, std::vector<double>
                           const ForecastReadOptions& o) {
   const FileAxis a = make_file_axis(f, c.name, time_values(f, c, std::move(raw)), false);
   if (!o.time_min_s && !o.time_max_s) return a.select(0, a.n - 1);
-  const auto [m0, m1] = select_with_margin(a.sorted, o.time_min_s.value_or(-kInf),
-                                           o.time_max_s.value_or(kInf));
+  const auto [m0, m1] =
+      select_with_margin(a.sorted, o.time_min_s.value_or(-kInf), o.time_max_s.value_or(kInf));
   return a.select(m0, m1);
 }
 
@@ -1176,32 +1371,29 @@ void check_same_grid(const NcFile& f, const VarLayout& a, const VarLayout& b, bo
   for (Axis axis : {Axis::x, Axis::y, Axis::z, Axis::t}) {
     const DimRole* ra = a.role(axis);
     const DimRole* rb = b.role(axis);
-    if ((ra == nullptr) != (rb == nullptr) || (ra && rb && ra->len != rb->len &&
-                                               ra->dimid == rb->dimid))
-      same_axes = false;
+    if ((ra == nullptr) != (rb == nullptr)) same_axes = false;
   }
   if (!same_axes) {
-    f.fail(b.var.name, "shape mismatch: " + quoted(a.var.name) + " has dimensions " +
-                           a.describe() + " but " + quoted(b.var.name) + " has " + b.describe());
+    f.fail(b.var.name, "shape mismatch: " + in_quotes(a.var.name) + " has dimensions " +
+                           a.describe() + " but " + in_quotes(b.var.name) + " has " + b.describe());
   }
   for (Axis axis : {Axis::x, Axis::y, Axis::z, Axis::t}) {
     const DimRole* ra = a.role(axis);
     const DimRole* rb = b.role(axis);
     if (!ra || ra->dimid == rb->dimid) continue;
-    const bool same_values =
-        ra->len == rb->len &&
-        read_coordinate_values(f, *ra->coord) == read_coordinate_values(f, *rb->coord);
+    const bool same_values = ra->len == rb->len && read_coordinate_values(f, *ra->coord) ==
+                                                       read_coordinate_values(f, *rb->coord);
     if (same_values) continue;
     if (error_var) {
-      f.fail(b.var.name, "is not on the grid of " + quoted(a.var.name) + ": " +
-                             axis_label(axis) + " dimension " + quoted(rb->name) + " vs " +
-                             quoted(ra->name));
+      f.fail(b.var.name, "is not on the grid of " + in_quotes(a.var.name) + ": " +
+                             axis_label(axis) + " dimension " + in_quotes(rb->name) + " vs " +
+                             in_quotes(ra->name));
     }
-    f.fail(b.var.name, std::string("unsupported layout: staggered grid: ") + quoted(a.var.name) +
-                           " uses " + axis_label(axis) + " dimension " + quoted(ra->name) +
-                           " (length " + std::to_string(ra->len) + ") and " + quoted(b.var.name) +
-                           " uses " + quoted(rb->name) + " (length " + std::to_string(rb->len) +
-                           ")");
+    f.fail(b.var.name, std::string("unsupported layout: staggered grid: ") + in_quotes(a.var.name) +
+                           " uses " + axis_label(axis) + " dimension " + in_quotes(ra->name) +
+                           " (length " + std::to_string(ra->len) + ") and " +
+                           in_quotes(b.var.name) + " uses " + in_quotes(rb->name) + " (length " +
+                           std::to_string(rb->len) + ")");
   }
 }
 
@@ -1232,20 +1424,42 @@ void read_variable(const NcFile& f, const VarLayout& lay, const Selections& sel,
       std::size_t sx = 0, sy = 0, sz = 0;
       for (std::size_t d = 0; d < ndims; ++d) {
         switch (lay.dims[d].axis) {
-          case Axis::x: start[d] = xrun.start; count[d] = xrun.count; break;
-          case Axis::y: start[d] = yrun.start; count[d] = yrun.count; break;
-          case Axis::z: start[d] = zrun.start; count[d] = zrun.count; break;
-          case Axis::t: start[d] = ft; count[d] = 1; break;
-          case Axis::none: start[d] = 0; count[d] = 1; break;
+          case Axis::x:
+            start[d] = xrun.start;
+            count[d] = xrun.count;
+            break;
+          case Axis::y:
+            start[d] = yrun.start;
+            count[d] = yrun.count;
+            break;
+          case Axis::z:
+            start[d] = zrun.start;
+            count[d] = zrun.count;
+            break;
+          case Axis::t:
+            start[d] = ft;
+            count[d] = 1;
+            break;
+          case Axis::none:
+            start[d] = 0;
+            count[d] = 1;
+            break;
         }
       }
       std::size_t stride = 1;
       for (std::size_t d = ndims; d-- > 0;) {
         switch (lay.dims[d].axis) {
-          case Axis::x: sx = stride; break;
-          case Axis::y: sy = stride; break;
-          case Axis::z: sz = stride; break;
-          default: break;
+          case Axis::x:
+            sx = stride;
+            break;
+          case Axis::y:
+            sy = stride;
+            break;
+          case Axis::z:
+            sz = stride;
+            break;
+          default:
+            break;
         }
         stride *= count[d];
       }
@@ -1272,8 +1486,8 @@ void read_variable(const NcFile& f, const VarLayout& lay, const Selections& sel,
                      std::string(is_error && value < 0.0 ? "negative error standard deviation "
                                                          : "implausible velocity ") +
                          fmt(value) + " m/s at lon " + fmt(sel.x.values[xrun.out_offset + ox]) +
-                         ", lat " + fmt(sel.y.values[oy]) + ", depth " +
-                         fmt(sel.z.values[oz]) + " m, time " + fmt(sel.t.values[ot]) +
+                         ", lat " + fmt(sel.y.values[oy]) + ", depth " + fmt(sel.z.values[oz]) +
+                         " m, time " + fmt(sel.t.values[ot]) +
                          " s (an undeclared fill value or wrong units?)");
             }
             row[ox] = static_cast<float>(value);
@@ -1297,9 +1511,11 @@ void validate_options(const ForecastReadOptions& o) {
   finite(o.time_min_s, "time_min_s");
   finite(o.time_max_s, "time_max_s");
   if (o.lon_min_deg.has_value() != o.lon_max_deg.has_value())
-    throw std::invalid_argument("ForecastReadOptions: set both lon_min_deg and lon_max_deg or neither");
+    throw std::invalid_argument(
+        "ForecastReadOptions: set both lon_min_deg and lon_max_deg or neither");
   if (o.lat_min_deg.has_value() != o.lat_max_deg.has_value())
-    throw std::invalid_argument("ForecastReadOptions: set both lat_min_deg and lat_max_deg or neither");
+    throw std::invalid_argument(
+        "ForecastReadOptions: set both lat_min_deg and lat_max_deg or neither");
   if (o.lat_min_deg && *o.lat_min_deg > *o.lat_max_deg)
     throw std::invalid_argument("ForecastReadOptions: lat_min_deg > lat_max_deg");
   if (o.time_min_s && o.time_max_s && *o.time_min_s > *o.time_max_s)
@@ -1341,7 +1557,7 @@ struct ReadResult {
   std::optional<double> run_time_s;
 };
 
-ReadResult read_one(const std::string& path, const ForecastReadOptions& o) {
+ReadResult read_one(const std::string& path, const ForecastReadOptions& o, bool want_run_time) {
   validate_options(o);
   const std::lock_guard<std::mutex> lock(netcdf_mutex());
   const NcFile f(path);
@@ -1387,12 +1603,13 @@ ReadResult read_one(const std::string& path, const ForecastReadOptions& o) {
     }
   }
   if (valid == 0) {
-    const bool u_empty = std::all_of(g.u_mps.begin(), g.u_mps.end(), [](float x) { return std::isnan(x); });
+    const bool u_empty =
+        std::all_of(g.u_mps.begin(), g.u_mps.end(), [](float x) { return std::isnan(x); });
     f.fail(u_empty ? u.name : v.name,
            "contains no valid data in the selected region (every value is fill, missing or NaN)");
   }
   g.sources = {path};
-  r.run_time_s = find_run_time(f);
+  if (want_run_time) r.run_time_s = find_run_time(f);
   return r;
 }
 
@@ -1403,6 +1620,7 @@ ReadResult read_one(const std::string& path, const ForecastReadOptions& o) {
 class NcWriter {
  public:
   NcWriter(std::string path, int mode) : path_(std::move(path)) {
+    quiet_hdf5_diagnostics_on_this_thread();
     check(nc_create(path_.c_str(), mode, &id_), "", "cannot create");
   }
   NcWriter(const NcWriter&) = delete;
@@ -1452,7 +1670,8 @@ std::vector<double> linspace(double a, double b, int n) {
 // Public API
 // ---------------------------------------------------------------------------------------------
 
-std::pair<double, double> parse_cf_time_units(const std::string& units, const std::string& calendar) {
+std::pair<double, double> parse_cf_time_units(const std::string& units,
+                                              const std::string& calendar) {
   const Calendar cal = parse_calendar(calendar);
   const std::string u = trim(units);
   const std::string lu = lower(u);
@@ -1465,7 +1684,7 @@ std::pair<double, double> parse_cf_time_units(const std::string& units, const st
 }
 
 ForecastGrid read_forecast(const std::string& path, const ForecastReadOptions& options) {
-  return read_one(path, options).grid;
+  return read_one(path, options, false).grid;
 }
 
 ForecastGrid read_forecast_series(const std::vector<std::string>& paths,
@@ -1473,7 +1692,7 @@ ForecastGrid read_forecast_series(const std::vector<std::string>& paths,
   if (paths.empty()) throw std::invalid_argument("read_forecast_series: no files");
   std::vector<ReadResult> parts;
   parts.reserve(paths.size());
-  for (const auto& p : paths) parts.push_back(read_one(p, options));
+  for (const auto& p : paths) parts.push_back(read_one(p, options, true));
 
   auto same = [](const std::vector<double>& a, const std::vector<double>& b, double tol) {
     if (a.size() != b.size()) return false;
@@ -1485,16 +1704,20 @@ ForecastGrid read_forecast_series(const std::vector<std::string>& paths,
   for (std::size_t i = 1; i < parts.size(); ++i) {
     const ForecastGrid& g = parts[i].grid;
     const char* what = nullptr;
-    if (!same(g.lon_deg, first.lon_deg, 1e-6)) what = "longitude";
-    else if (!same(g.lat_deg, first.lat_deg, 1e-6)) what = "latitude";
-    else if (!same(g.depth_m, first.depth_m, 1e-3)) what = "depth";
-    else if (g.u_err_mps.empty() != first.u_err_mps.empty()) what = "error variables";
+    if (!same(g.lon_deg, first.lon_deg, 1e-6))
+      what = "longitude";
+    else if (!same(g.lat_deg, first.lat_deg, 1e-6))
+      what = "latitude";
+    else if (!same(g.depth_m, first.depth_m, 1e-3))
+      what = "depth";
+    else if (g.u_err_mps.empty() != first.u_err_mps.empty())
+      what = "error variables";
     if (what) {
       throw ForecastError(paths[i], what,
                           "grid differs from " + paths[0] + " (" + std::to_string(g.nx()) + "x" +
                               std::to_string(g.ny()) + "x" + std::to_string(g.nz()) + " vs " +
-                              std::to_string(first.nx()) + "x" + std::to_string(first.ny()) +
-                              "x" + std::to_string(first.nz()) +
+                              std::to_string(first.nx()) + "x" + std::to_string(first.ny()) + "x" +
+                              std::to_string(first.nz()) +
                               "); files of one series must share one grid");
     }
   }
@@ -1562,7 +1785,8 @@ void write_synthetic_forecast(const std::string& path, const SyntheticForecastSp
   if (!spec.velocity_mps) throw std::invalid_argument("write_synthetic_forecast: no velocity_mps");
   for (double x : {spec.lon0_deg, spec.lon1_deg, spec.lat0_deg, spec.lat1_deg, spec.dt_hours,
                    spec.start_hours})
-    if (!std::isfinite(x)) throw std::invalid_argument("write_synthetic_forecast: non-finite value");
+    if (!std::isfinite(x))
+      throw std::invalid_argument("write_synthetic_forecast: non-finite value");
   if (spec.ntimes > 1 && !(spec.dt_hours > 0.0))
     throw std::invalid_argument("write_synthetic_forecast: dt_hours must be > 0");
   const auto [unit_s, epoch_s] = parse_cf_time_units(spec.time_units);
@@ -1707,16 +1931,15 @@ void write_synthetic_forecast(const std::string& path, const SyntheticForecastSp
       if (hycom) {
         for (std::size_t n = 0; n < slab; ++n) {
           const double q = std::round((src[n] - kHycomOffset) / static_cast<double>(kHycomScale));
-          packed[n] = land[n] ? kHycomFill
-                              : static_cast<short>(std::clamp(q, -29999.0, 32767.0));
+          packed[n] = land[n] ? kHycomFill : static_cast<short>(std::clamp(q, -29999.0, 32767.0));
         }
-        w.check(nc_put_vara_short(id, vars[c], start.data(), count.data(), packed.data()),
-                names[c], "cannot write");
+        w.check(nc_put_vara_short(id, vars[c], start.data(), count.data(), packed.data()), names[c],
+                "cannot write");
       } else {
         for (std::size_t n = 0; n < slab; ++n)
           floats[n] = land[n] ? kCopernicusFill : static_cast<float>(src[n]);
-        w.check(nc_put_vara_float(id, vars[c], start.data(), count.data(), floats.data()),
-                names[c], "cannot write");
+        w.check(nc_put_vara_float(id, vars[c], start.data(), count.data(), floats.data()), names[c],
+                "cannot write");
       }
     }
   }

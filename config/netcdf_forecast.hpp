@@ -6,14 +6,14 @@
 /// around its netCDF calls, so calls from several threads are serialised (safe, not parallel).
 /// Nothing else in the process may call netCDF-C concurrently with them.
 
-#include "domain/forecast_grid.hpp"
-
 #include <functional>
 #include <optional>
 #include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
+
+#include "domain/forecast_grid.hpp"
 
 namespace meander {
 
@@ -119,10 +119,10 @@ struct SyntheticForecastSpec {
   int nlat = 2;
   /// Depth levels, metres positive down; empty = no depth dimension (surface-only variables).
   std::vector<double> depths_m{0.0};
-  int ntimes = 1;                  ///< >= 1
-  double dt_hours = 1.0;           ///< time step, hours
+  int ntimes = 1;                                              ///< >= 1
+  double dt_hours = 1.0;                                       ///< time step, hours
   std::string time_units = "hours since 2000-01-01 00:00:00";  ///< CF units of the time axis
-  double start_hours = 0.0;        ///< first time, in `time_units`
+  double start_hours = 0.0;                                    ///< first time, in `time_units`
   /// Velocity (u, v) in m/s at (lon_deg, lat_deg, depth_m, unix seconds). Required.
   std::function<std::pair<double, double>(double, double, double, double)> velocity_mps;
   /// Land mask (written as fill values); empty = all water.

@@ -1,1 +1,11 @@
-# Tests of the netCDF forecast reader; filled in with the forecasts issue.
+# Tests of the netCDF forecast reader (meander_netcdf). Included from tests/CMakeLists.txt.
+# Fixtures are written at test time into a temporary directory with the netCDF-C API; one test
+# also builds a realistic HYCOM header from CDL with ncgen (netcdf-bin) and is skipped without it.
+add_executable(forecast_tests ${CMAKE_CURRENT_LIST_DIR}/forecast_tests.cpp)
+target_link_libraries(forecast_tests PRIVATE meander_netcdf meander_netcdf_c Catch2::Catch2WithMain
+                      Threads::Threads meander_options)
+find_program(MEANDER_NCGEN ncgen)
+if(MEANDER_NCGEN)
+  target_compile_definitions(forecast_tests PRIVATE MEANDER_NCGEN="${MEANDER_NCGEN}")
+endif()
+add_test(NAME forecast_tests COMMAND forecast_tests)

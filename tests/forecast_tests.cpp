@@ -1,0 +1,1356 @@
+// Tests of the netCDF forecast reader (config/netcdf_forecast.hpp). Every fixture is written with
+// the netCDF-C API (directly, or through write_synthetic_forecast) into a temporary directory.
+
+#include <netcdf.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <map>
+#include <stdexcept>
+#include <string>
+#include <thread>
+#include <tuple>
+#include <utility>
+#include <vector>
+
+#include "config/netcdf_forecast.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using Catch::Matchers::Contains;
+using meander::ForecastError;
+using meander::ForecastGrid;
+using meander::ForecastReadOptions;
+using meander::parse_cf_time_units;
+using meander::read_forecast;
+using meander::read_forecast_series;
+using meander::SyntheticForecastSpec;
+using meander::write_synthetic_forecast;
+
+constexpr double kUnix2000 = 946684800.0;   // 2000-01-01T00:00:00Z
+constexpr double kUnix1950 = -631152000.0;  // 1950-01-01T00:00:00Z
+const double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+/// A fresh directory under the system temp dir, removed with everything in it.
+class TempDir {
+ public:
+  TempDir() {
+    static std::atomic<int> counter{0};
+    path_ = fs::temp_directory_path() / ("meander_forecast_tests_" + std::to_string(::getpid()) +
+                                         "_" + std::to_string(counter++));
+    fs::create_directories(path_);
+  }
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+  ~TempDir() {
+    std::error_code ec;
+    fs::remove_all(path_, ec);
+  }
+  std::string file(const std::string& name) const { return (path_ / name).string(); }
+
+ private:
+  fs::path path_;
+};
+
+// ---------------------------------------------------------------------------------------------
+// A declarative fixture writer over netCDF-C
+// ---------------------------------------------------------------------------------------------
+
+void nc_ok(int status, const std::string& what) {
+  if (status != NC_NOERR) throw std::runtime_error("fixture: " + what + ": " + nc_strerror(status));
+}
+
+struct NumAtt {
+  std::string name;
+  nc_type type;
+  std::vector<double> values;
+};
+
+struct VarSpec {
+  std::string name;
+  nc_type type = NC_DOUBLE;
+  std::vector<std::string> dims;
+  std::map<std::string, std::string> text;
+  std::vector<NumAtt> num;
+  std::vector<double> data;  ///< in the variable's dimension order; empty = not written
+};
+
+struct FileSpec {
+  std::vector<std::pair<std::string, std::size_t>> dims;  ///< length 0 = unlimited
+  std::vector<VarSpec> vars;
+  std::map<std::string, std::string> global_text;
+  int format = NC_NETCDF4;
+  std::string unlimited;  ///< a dimension defined as unlimited, written with its listed length
+
+  VarSpec& var(const std::string& name) {
+    for (auto& v : vars)
+      if (v.name == name) return v;
+    throw std::logic_error("fixture: no variable " + name);
+  }
+  std::size_t dim_len(const std::string& name) const {
+    for (const auto& d : dims)
+      if (d.first == name) return d.second;
+    throw std::logic_error("fixture: no dimension " + name);
+  }
+  void remove_var(const std::string& name) {
+    for (auto it = vars.begin(); it != vars.end(); ++it)
+      if (it->name == name) {
+        vars.erase(it);
+        return;
+      }
+  }
+};
+
+void write_file(const std::string& path, const FileSpec& spec) {
+  int id = -1;
+  nc_ok(nc_create(path.c_str(), NC_CLOBBER | spec.format, &id), "create " + path);
+  std::map<std::string, int> dimids;
+  for (const auto& d : spec.dims) {
+    int dimid = -1;
+    const bool unlimited = d.second == 0 || d.first == spec.unlimited;
+    nc_ok(nc_def_dim(id, d.first.c_str(), unlimited ? NC_UNLIMITED : d.second, &dimid),
+          "dim " + d.first);
+    dimids[d.first] = dimid;
+  }
+  std::vector<int> varids;
+  for (const auto& v : spec.vars) {
+    std::vector<int> dims;
+    for (const auto& d : v.dims) dims.push_back(dimids.at(d));
+    int varid = -1;
+    nc_ok(
+        nc_def_var(id, v.name.c_str(), v.type, static_cast<int>(dims.size()), dims.data(), &varid),
+        "var " + v.name);
+    for (const auto& [name, value] : v.text)
+      nc_ok(nc_put_att_text(id, varid, name.c_str(), value.size(), value.c_str()), name);
+    for (const auto& a : v.num)
+      nc_ok(nc_put_att_double(id, varid, a.name.c_str(), a.type, a.values.size(), a.values.data()),
+            a.name);
+    varids.push_back(varid);
+  }
+  for (const auto& [name, value] : spec.global_text)
+    nc_ok(nc_put_att_text(id, NC_GLOBAL, name.c_str(), value.size(), value.c_str()), name);
+  nc_ok(nc_enddef(id), "enddef");
+  for (std::size_t k = 0; k < spec.vars.size(); ++k) {
+    const auto& v = spec.vars[k];
+    if (v.data.empty()) continue;
+    std::vector<std::size_t> start(v.dims.size(), 0);
+    std::vector<std::size_t> count;
+    std::size_t total = 1;
+    for (const auto& d : v.dims) {
+      const std::size_t len = spec.dim_len(d);
+      if (len == 0) throw std::logic_error("fixture: data over an empty unlimited dimension");
+      count.push_back(len);
+      total *= len;
+    }
+    if (total != v.data.size())
+      throw std::logic_error("fixture: " + v.name + " data size " + std::to_string(v.data.size()) +
+                             " != " + std::to_string(total));
+    nc_ok(nc_put_vara_double(id, varids[k], start.data(), count.data(), v.data.data()),
+          "put " + v.name);
+  }
+  nc_ok(nc_close(id), "close");
+}
+
+using Index = std::map<std::string, std::size_t>;
+
+/// Values over `dims` (row-major in that order), from a function of the named indices.
+std::vector<double> generate(const FileSpec& spec, const std::vector<std::string>& dims,
+                             const std::function<double(const Index&)>& f) {
+  std::vector<std::size_t> lens;
+  std::size_t total = 1;
+  for (const auto& d : dims) {
+    lens.push_back(spec.dim_len(d));
+    total *= lens.back();
+  }
+  std::vector<double> out;
+  out.reserve(total);
+  std::vector<std::size_t> idx(dims.size(), 0);
+  for (std::size_t n = 0; n < total; ++n) {
+    Index named;
+    for (std::size_t d = 0; d < dims.size(); ++d) named[dims[d]] = idx[d];
+    out.push_back(f(named));
+    for (std::size_t d = dims.size(); d-- > 0;) {
+      if (++idx[d] < lens[d]) break;
+      idx[d] = 0;
+    }
+  }
+  return out;
+}
+
+VarSpec coord(const std::string& name, const std::string& dim, std::vector<double> values,
+              std::map<std::string, std::string> text) {
+  VarSpec v;
+  v.name = name;
+  v.type = NC_DOUBLE;
+  v.dims = {dim};
+  v.text = std::move(text);
+  v.data = std::move(values);
+  return v;
+}
+
+std::vector<double> range(double first, double step, std::size_t n) {
+  std::vector<double> v(n);
+  for (std::size_t i = 0; i < n; ++i) v[i] = first + step * static_cast<double>(i);
+  return v;
+}
+
+/// The known velocity of the generic fixtures, m/s, from grid indices (time, depth, lat, lon).
+double known_u(std::size_t t, std::size_t k, std::size_t j, std::size_t i) {
+  return 0.001 * static_cast<double>(i) + 0.01 * static_cast<double>(j) +
+         0.1 * static_cast<double>(k) + 0.5 * static_cast<double>(t) - 0.3;
+}
+double known_v(std::size_t t, std::size_t k, std::size_t j, std::size_t i) {
+  return -0.5 * known_u(t, k, j, i) + 0.05;
+}
+
+/// A plain CF file: dims (time, depth, lat, lon) = (2, 3, 4, 5), float u/v in m/s.
+FileSpec plain_file() {
+  FileSpec s;
+  s.dims = {{"time", 2}, {"depth", 3}, {"lat", 4}, {"lon", 5}};
+  s.vars.push_back(
+      coord("time", "time", {0.0, 6.0},
+            {{"units", "hours since 2000-01-01 00:00:00"}, {"standard_name", "time"}}));
+  s.vars.push_back(
+      coord("depth", "depth", {0.0, 10.0, 30.0}, {{"units", "m"}, {"positive", "down"}}));
+  s.vars.push_back(coord("lat", "lat", {40.0, 40.5, 41.0, 41.5}, {{"units", "degrees_north"}}));
+  s.vars.push_back(
+      coord("lon", "lon", {-70.0, -69.5, -69.0, -68.5, -68.0}, {{"units", "degrees_east"}}));
+  const std::vector<std::string> dims{"time", "depth", "lat", "lon"};
+  for (int c = 0; c < 2; ++c) {
+    VarSpec v;
+    v.name = c == 0 ? "u" : "v";
+    v.type = NC_FLOAT;
+    v.dims = dims;
+    v.text = {{"units", "m/s"}};
+    v.data = generate(s, dims, [c](const Index& x) {
+      const auto f = c == 0 ? known_u : known_v;
+      return f(x.at("time"), x.at("depth"), x.at("lat"), x.at("lon"));
+    });
+    s.vars.push_back(v);
+  }
+  return s;
+}
+
+std::string error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const ForecastError& e) {
+    return e.what();
+  }
+  FAIL("expected a ForecastError");
+  return {};
+}
+
+float as_float(double x) { return static_cast<float>(x); }
+
+// ---------------------------------------------------------------------------------------------
+// Layouts
+// ---------------------------------------------------------------------------------------------
+
+TEST_CASE("A HYCOM file reads back packed shorts unpacked, with fill values as NaN", "[layout]") {
+  TempDir dir;
+  const std::string path = dir.file("hycom.nc");
+  FileSpec s;
+  s.format = NC_64BIT_OFFSET;
+  s.dims = {{"time", 2}, {"depth", 2}, {"lat", 3}, {"lon", 4}};
+  s.vars.push_back(coord(
+      "time", "time", {219144.0, 219147.0},
+      {{"units", "hours since 2000-01-01 00:00:00"}, {"calendar", "gregorian"}, {"axis", "T"}}));
+  s.vars.push_back(
+      coord("depth", "depth", {0.0, 15.0}, {{"units", "m"}, {"positive", "down"}, {"axis", "Z"}}));
+  s.vars.push_back(coord("lat", "lat", {20.0, 20.04, 20.08}, {{"units", "degrees_north"}}));
+  s.vars.push_back(
+      coord("lon", "lon", {280.0, 280.08, 280.16, 280.24}, {{"units", "degrees_east"}}));
+  const std::vector<std::string> dims{"time", "depth", "lat", "lon"};
+  auto packed = [](const Index& x) {
+    const std::size_t n = ((x.at("time") * 2 + x.at("depth")) * 3 + x.at("lat")) * 4 + x.at("lon");
+    if (n % 7 == 3) return -30000.0;  // land
+    return static_cast<double>(static_cast<long>(n * 37 % 2000) - 1000);
+  };
+  for (int c = 0; c < 2; ++c) {
+    VarSpec v;
+    v.name = c == 0 ? "water_u" : "water_v";
+    v.type = NC_SHORT;
+    v.dims = dims;
+    v.text = {
+        {"units", "m/s"},
+        {"standard_name", c == 0 ? "eastward_sea_water_velocity" : "northward_sea_water_velocity"}};
+    v.num = {{"_FillValue", NC_SHORT, {-30000}},
+             {"missing_value", NC_SHORT, {-30000}},
+             {"scale_factor", NC_FLOAT, {0.001}},
+             {"add_offset", NC_FLOAT, {c == 0 ? 0.0 : 0.25}}};
+    v.data = generate(s, dims, packed);
+    s.vars.push_back(v);
+  }
+  write_file(path, s);
+
+  const ForecastGrid g = read_forecast(path);
+  REQUIRE(g.nx() == 4);
+  REQUIRE(g.ny() == 3);
+  REQUIRE(g.nz() == 2);
+  REQUIRE(g.nt() == 2);
+  CHECK(g.lon_deg[0] == 280.0);  // the file's 0..360 convention is kept
+  CHECK(g.lat_deg[2] == Approx(20.08));
+  CHECK(g.depth_m[1] == 15.0);
+  CHECK(g.time_s[0] == kUnix2000 + 219144.0 * 3600.0);
+  CHECK(g.time_s[1] == kUnix2000 + 219147.0 * 3600.0);
+  CHECK(g.sources == std::vector<std::string>{path});
+
+  const double scale = static_cast<double>(0.001f);  // the attribute is a float
+  const double offset_v = static_cast<double>(0.25f);
+  const std::vector<double> raw = s.var("water_u").data;
+  std::size_t land = 0;
+  for (std::size_t n = 0; n < raw.size(); ++n) {
+    if (raw[n] == -30000.0) {
+      CHECK(std::isnan(g.u_mps[n]));
+      CHECK(std::isnan(g.v_mps[n]));
+      ++land;
+    } else {
+      CHECK(g.u_mps[n] == as_float(raw[n] * scale));
+      CHECK(g.v_mps[n] == as_float(raw[n] * scale + offset_v));
+    }
+  }
+  CHECK(land > 0);
+  CHECK(g.u_err_mps.empty());
+}
+
+const char* const kHycomCdl = R"(netcdf hycom_glby {
+dimensions:
+	time = 2 ;
+	depth = 2 ;
+	lat = 2 ;
+	lon = 3 ;
+variables:
+	double time(time) ;
+		time:long_name = "Valid Time" ;
+		time:units = "hours since 2000-01-01 00:00:00" ;
+		time:time_origin = "2000-01-01 00:00:00" ;
+		time:calendar = "gregorian" ;
+		time:axis = "T" ;
+		time:NAVO_code = 13 ;
+	double tau(time) ;
+		tau:long_name = "Tau" ;
+		tau:units = "hours since analysis" ;
+		tau:time_origin = "2024-12-31 12:00:00" ;
+		tau:NAVO_code = 56 ;
+	double depth(depth) ;
+		depth:long_name = "Depth" ;
+		depth:standard_name = "depth" ;
+		depth:units = "m" ;
+		depth:positive = "down" ;
+		depth:axis = "Z" ;
+		depth:NAVO_code = 5 ;
+	double lat(lat) ;
+		lat:long_name = "Latitude" ;
+		lat:units = "degrees_north" ;
+		lat:axis = "Y" ;
+		lat:NAVO_code = 1 ;
+	double lon(lon) ;
+		lon:long_name = "Longitude" ;
+		lon:units = "degrees_east" ;
+		lon:modulo = "360 degrees" ;
+		lon:axis = "X" ;
+		lon:NAVO_code = 2 ;
+	short water_u(time, depth, lat, lon) ;
+		water_u:long_name = "Eastward Water Velocity" ;
+		water_u:standard_name = "eastward_sea_water_velocity" ;
+		water_u:units = "m/s" ;
+		water_u:_FillValue = -30000s ;
+		water_u:missing_value = -30000s ;
+		water_u:scale_factor = 0.001f ;
+		water_u:add_offset = 0.f ;
+		water_u:NAVO_code = 17 ;
+		water_u:actual_range = -0.5f, 1.5f ;
+		water_u:cell_methods = "time: mean" ;
+	short water_v(time, depth, lat, lon) ;
+		water_v:long_name = "Northward Water Velocity" ;
+		water_v:standard_name = "northward_sea_water_velocity" ;
+		water_v:units = "m/s" ;
+		water_v:_FillValue = -30000s ;
+		water_v:missing_value = -30000s ;
+		water_v:scale_factor = 0.001f ;
+		water_v:add_offset = 0.f ;
+		water_v:NAVO_code = 18 ;
+
+// global attributes:
+		:classification_level = "UNCLASSIFIED" ;
+		:distribution_statement = "Approved for public release. Distribution unlimited." ;
+		:institution = "Fleet Numerical Meteorology and Oceanography Center" ;
+		:source = "HYCOM archive file" ;
+		:Conventions = "CF-1.6 NAVO_netcdf_v1.1" ;
+data:
+ time = 219156, 219159 ;
+ tau = 12, 15 ;
+ depth = 0, 2 ;
+ lat = 26.5, 26.54 ;
+ lon = 273.6, 273.68, 273.76 ;
+ water_u = 100, 200, -30000, 101, 201, -30000, 150, 250, -30000, 151, 251, -30000,
+           110, 210, -30000, 111, 211, -30000, 160, 260, -30000, 161, 261, -30000 ;
+ water_v = -50, -60, -30000, -51, -61, -30000, -55, -65, -30000, -56, -66, -30000,
+           -52, -62, -30000, -53, -63, -30000, -57, -67, -30000, -58, -68, -30000 ;
+}
+)";
+
+TEST_CASE("A HYCOM header as served by THREDDS, built from CDL with ncgen, reads", "[layout]") {
+#ifndef MEANDER_NCGEN
+  WARN("ncgen not found at configure time; CDL fixture skipped");
+#else
+  TempDir dir;
+  const std::string cdl = dir.file("hycom.cdl");
+  const std::string path = dir.file("hycom_glby.nc");
+  std::ofstream(cdl) << kHycomCdl;
+  const std::string command = std::string(MEANDER_NCGEN) + " -k nc4 -o '" + path + "' '" + cdl + "'";
+  REQUIRE(std::system(command.c_str()) == 0);
+
+  const ForecastGrid g = read_forecast(path);
+  REQUIRE(g.nx() == 3);
+  REQUIRE(g.nt() == 2);
+  CHECK(g.lon_deg == std::vector<double>{273.6, 273.68, 273.76});
+  CHECK(g.time_s[1] == kUnix2000 + 219159.0 * 3600.0);
+  const double scale = static_cast<double>(0.001f);
+  CHECK(g.u_mps[g.index(0, 0, 0, 0)] == as_float(100 * scale));
+  CHECK(g.u_mps[g.index(1, 1, 1, 1)] == as_float(261 * scale));
+  CHECK(g.v_mps[g.index(0, 1, 0, 1)] == as_float(-65 * scale));
+  CHECK(std::isnan(g.u_mps[g.index(0, 0, 0, 2)]));  // the land column
+  CHECK(std::isnan(g.v_mps[g.index(1, 1, 1, 2)]));
+#endif
+}
+
+TEST_CASE("A Copernicus file reads back floats, with 1e20 fill and NaN as missing", "[layout]") {
+  TempDir dir;
+  const std::string path = dir.file("cmems.nc");
+  FileSpec s;
+  s.dims = {{"time", 3}, {"depth", 2}, {"latitude", 3}, {"longitude", 4}};
+  s.vars.push_back(coord("time", "time", {613608.0, 613609.0, 613610.0},
+                         {{"units", "hours since 1950-01-01"}, {"standard_name", "time"}}));
+  s.vars.push_back(coord("depth", "depth", {0.494, 1.541},
+                         {{"units", "m"}, {"positive", "down"}, {"standard_name", "depth"}}));
+  s.vars.push_back(coord("latitude", "latitude", {35.0, 35.083, 35.167},
+                         {{"units", "degrees_north"}, {"standard_name", "latitude"}}));
+  s.vars.push_back(coord("longitude", "longitude", {-10.0, -9.917, -9.833, -9.75},
+                         {{"units", "degrees_east"}, {"standard_name", "longitude"}}));
+  const std::vector<std::string> dims{"time", "depth", "latitude", "longitude"};
+  for (int c = 0; c < 2; ++c) {
+    VarSpec v;
+    v.name = c == 0 ? "uo" : "vo";
+    v.type = NC_FLOAT;
+    v.dims = dims;
+    v.text = {
+        {"units", "m s-1"},
+        {"standard_name", c == 0 ? "eastward_sea_water_velocity" : "northward_sea_water_velocity"}};
+    v.num = {{"_FillValue", NC_FLOAT, {1e20}}};
+    v.data = generate(s, dims, [&](const Index& x) {
+      if (x.at("longitude") == 0 && x.at("latitude") == 0) return 1e20;
+      if (c == 1 && x.at("longitude") == 3 && x.at("latitude") == 2) return kNaN;
+      const auto f = c == 0 ? known_u : known_v;
+      return f(x.at("time"), x.at("depth"), x.at("latitude"), x.at("longitude"));
+    });
+    s.vars.push_back(v);
+  }
+  write_file(path, s);
+
+  const ForecastGrid g = read_forecast(path);
+  REQUIRE(g.nx() == 4);
+  REQUIRE(g.nt() == 3);
+  CHECK(g.lon_deg.front() == -10.0);
+  CHECK(g.time_s[0] == kUnix1950 + 613608.0 * 3600.0);
+  for (std::size_t t = 0; t < 3; ++t)
+    for (std::size_t k = 0; k < 2; ++k)
+      for (std::size_t j = 0; j < 3; ++j)
+        for (std::size_t i = 0; i < 4; ++i) {
+          const std::size_t n = g.index(t, k, j, i);
+          if ((i == 0 && j == 0) || (i == 3 && j == 2)) {
+            CHECK(std::isnan(g.u_mps[n]));  // a point missing in v is missing in u as well
+            CHECK(std::isnan(g.v_mps[n]));
+          } else {
+            CHECK(g.u_mps[n] == as_float(known_u(t, k, j, i)));
+            CHECK(g.v_mps[n] == as_float(known_v(t, k, j, i)));
+          }
+        }
+}
+
+TEST_CASE("Any dimension order and oddly named coordinates are identified by their attributes",
+          "[layout]") {
+  TempDir dir;
+  const std::string path = dir.file("odd.nc");
+  FileSpec s;
+  s.dims = {{"ex", 5}, {"why", 4}, {"zed", 3}, {"tee", 2}};
+  s.vars.push_back(coord("ex", "ex", range(10.0, 0.25, 5), {{"axis", "X"}}));
+  s.vars.push_back(coord("why", "why", range(-5.0, 0.25, 4), {{"axis", "Y"}}));
+  s.vars.push_back(coord("zed", "zed", {5.0, 10.0, 20.0}, {{"axis", "Z"}, {"units", "meters"}}));
+  s.vars.push_back(coord("tee", "tee", {0.0, 30.0},
+                         {{"axis", "T"}, {"units", "minutes since 2000-01-01T00:00:00Z"}}));
+  const std::vector<std::string> dims{"ex", "why", "zed", "tee"};  // lon fastest is last here
+  for (int c = 0; c < 2; ++c) {
+    VarSpec v;
+    v.name = c == 0 ? "east" : "north";
+    v.type = NC_DOUBLE;
+    v.dims = dims;
+    v.text = {{"units", "meter/second"},
+              {"standard_name", c == 0 ? "surface_eastward_sea_water_velocity"
+                                       : "surface_northward_sea_water_velocity"}};
+    v.data = generate(s, dims, [c](const Index& x) {
+      const auto f = c == 0 ? known_u : known_v;
+      return f(x.at("tee"), x.at("zed"), x.at("why"), x.at("ex"));
+    });
+    s.vars.push_back(v);
+  }
+  write_file(path, s);
+
+  const ForecastGrid g = read_forecast(path);
+  REQUIRE(g.nx() == 5);
+  REQUIRE(g.ny() == 4);
+  REQUIRE(g.nz() == 3);
+  REQUIRE(g.nt() == 2);
+  CHECK(g.time_s[1] == kUnix2000 + 1800.0);
+  for (std::size_t t = 0; t < 2; ++t)
+    for (std::size_t k = 0; k < 3; ++k)
+      for (std::size_t j = 0; j < 4; ++j)
+        for (std::size_t i = 0; i < 5; ++i) {
+          CHECK(g.u_mps[g.index(t, k, j, i)] == as_float(known_u(t, k, j, i)));
+          CHECK(g.v_mps[g.index(t, k, j, i)] == as_float(known_v(t, k, j, i)));
+        }
+}
+
+TEST_CASE("A surface variable without depth or time dimensions reads as one level and one slice",
+          "[layout]") {
+  TempDir dir;
+  const std::string path = dir.file("surface.nc");
+  FileSpec s;
+  s.dims = {{"lon", 3}, {"lat", 2}};
+  s.vars.push_back(coord("lat", "lat", {1.0, 2.0}, {{"units", "degrees_north"}}));
+  s.vars.push_back(coord("lon", "lon", {5.0, 6.0, 7.0}, {{"units", "degrees_east"}}));
+  VarSpec t;
+  t.name = "time";
+  t.dims = {};
+  t.text = {{"units", "days since 2000-01-01"}, {"standard_name", "time"}};
+  t.data = {2.0};
+  s.vars.push_back(t);
+  for (int c = 0; c < 2; ++c) {
+    VarSpec v;
+    v.name = c == 0 ? "u" : "v";
+    v.type = NC_FLOAT;
+    v.dims = {"lon", "lat"};  // transposed 2-D
+    v.text = {{"units", "cm/s"}, {"coordinates", "time"}};
+    v.data = generate(s, v.dims, [c](const Index& x) {
+      return (c == 0 ? 10.0 : -10.0) * static_cast<double>(x.at("lon") + 3 * x.at("lat"));
+    });
+    s.vars.push_back(v);
+  }
+  write_file(path, s);
+
+  const ForecastGrid g = read_forecast(path);
+  REQUIRE(g.nx() == 3);
+  REQUIRE(g.ny() == 2);
+  REQUIRE(g.nz() == 1);
+  REQUIRE(g.nt() == 1);
+  CHECK(g.depth_m[0] == 0.0);
+  CHECK(g.time_s[0] == kUnix2000 + 2.0 * 86400.0);  // from the scalar time coordinate
+  for (std::size_t j = 0; j < 2; ++j)
+    for (std::size_t i = 0; i < 3; ++i) {
+      CHECK(g.u_mps[g.index(0, 0, j, i)] == as_float(0.1 * static_cast<double>(i + 3 * j)));
+      CHECK(g.v_mps[g.index(0, 0, j, i)] == as_float(-0.1 * static_cast<double>(i + 3 * j)));
+    }
+}
+
+TEST_CASE("Several variables with one standard name are told apart by the usual names",
+          "[layout]") {
+  TempDir dir;
+  const std::string path = dir.file("merged.nc");
+  FileSpec s = plain_file();
+  s.var("u").name = "uo";
+  s.var("uo").text["standard_name"] = "eastward_sea_water_velocity";
+  VarSpec tide = s.var("uo");
+  tide.name = "utotal";
+  for (double& x : tide.data) x = 1.0;
+  s.vars.push_back(tide);
+  write_file(path, s);
+  CHECK(read_forecast(path).u_mps[0] == as_float(known_u(0, 0, 0, 0)));  // uo, not utotal
+
+  s.var("uo").name = "ua";
+  write_file(path, s);
+  CHECK_THAT(error_of([&] { read_forecast(path); }), Contains("ambiguous") &&
+                                                         Contains("ua, utotal") &&
+                                                         Contains("eastward_sea_water_velocity"));
+}
+
+TEST_CASE("A repeated seam column (-180 and 180) is dropped", "[layout]") {
+  TempDir dir;
+  const std::string path = dir.file("seam.nc");
+  FileSpec s = plain_file();
+  s.var("lon").data = {-180.0, -90.0, 0.0, 90.0, 180.0};
+  write_file(path, s);
+  const ForecastGrid g = read_forecast(path);
+  CHECK(g.lon_deg == std::vector<double>{-180.0, -90.0, 0.0, 90.0});
+  CHECK(g.u_mps[g.index(1, 2, 3, 3)] == as_float(known_u(1, 2, 3, 3)));
+  CHECK(g.u_mps.size() == 2 * 3 * 4 * 4);
+}
+
+TEST_CASE("A descending latitude axis is flipped together with the data", "[layout]") {
+  TempDir dir;
+  const std::string path = dir.file("descending.nc");
+  FileSpec s = plain_file();
+  s.var("lat").data = {41.5, 41.0, 40.5, 40.0};  // file row j holds what plain_file has at 3-j
+  write_file(path, s);
+
+  const ForecastGrid g = read_forecast(path);
+  REQUIRE(g.lat_deg == std::vector<double>{40.0, 40.5, 41.0, 41.5});
+  for (std::size_t t = 0; t < 2; ++t)
+    for (std::size_t k = 0; k < 3; ++k)
+      for (std::size_t j = 0; j < 4; ++j)
+        for (std::size_t i = 0; i < 5; ++i)
+          CHECK(g.u_mps[g.index(t, k, j, i)] == as_float(known_u(t, k, 3 - j, i)));
+
+  SECTION("and a subset of it picks the right rows") {
+    ForecastReadOptions o;
+    o.lat_min_deg = 41.2;
+    o.lat_max_deg = 41.6;  // inside: 41.5; margin: 41.0
+    const ForecastGrid sub = read_forecast(path, o);
+    REQUIRE(sub.lat_deg == std::vector<double>{41.0, 41.5});
+    for (std::size_t j = 0; j < 2; ++j)
+      CHECK(sub.u_mps[sub.index(1, 2, j, 4)] == as_float(known_u(1, 2, 1 - j, 4)));
+  }
+}
+
+TEST_CASE("Heights with positive up become depths positive down, in ascending order", "[layout]") {
+  TempDir dir;
+  const std::string path = dir.file("heights.nc");
+  FileSpec s = plain_file();
+  s.var("depth").data = {-30.0, -10.0, 0.0};
+  s.var("depth").text = {{"units", "m"}, {"positive", "up"}};
+  write_file(path, s);
+
+  const ForecastGrid g = read_forecast(path);
+  REQUIRE(g.depth_m == std::vector<double>{0.0, 10.0, 30.0});
+  CHECK(g.u_mps[g.index(0, 0, 1, 1)] == as_float(known_u(0, 2, 1, 1)));
+  CHECK(g.u_mps[g.index(0, 2, 1, 1)] == as_float(known_u(0, 0, 1, 1)));
+}
+
+TEST_CASE("Velocities in cm/s are converted to m/s", "[units]") {
+  TempDir dir;
+  const std::string path = dir.file("cms.nc");
+  FileSpec s = plain_file();
+  for (const char* name : {"u", "v"}) {
+    s.var(name).text["units"] = "cm s-1";
+    for (double& x : s.var(name).data) x *= 100.0;
+  }
+  write_file(path, s);
+  const ForecastGrid g = read_forecast(path);
+  CHECK(g.u_mps[g.index(1, 2, 3, 4)] ==
+        as_float(static_cast<double>(as_float(known_u(1, 2, 3, 4) * 100.0)) * 0.01));
+}
+
+TEST_CASE("Velocity units that are unknown or missing are rejected naming variable and unit",
+          "[units]") {
+  TempDir dir;
+  const std::string path = dir.file("knots.nc");
+  FileSpec s = plain_file();
+  SECTION("unknown") {
+    s.var("u").text["units"] = "knots";
+    write_file(path, s);
+    const std::string msg = error_of([&] { read_forecast(path); });
+    CHECK_THAT(msg, Contains(path) && Contains("u:units") && Contains("'knots'"));
+  }
+  SECTION("missing") {
+    s.var("v").text.erase("units");
+    write_file(path, s);
+    const std::string msg = error_of([&] { read_forecast(path); });
+    CHECK_THAT(msg, Contains(path) && Contains("v:units") && Contains("missing"));
+  }
+}
+
+TEST_CASE("valid_range on packed values marks out-of-range data missing", "[units]") {
+  TempDir dir;
+  const std::string path = dir.file("valid.nc");
+  FileSpec s = plain_file();
+  for (const char* name : {"u", "v"}) {
+    s.var(name).type = NC_SHORT;
+    s.var(name).num = {{"scale_factor", NC_FLOAT, {0.001}}, {"valid_range", NC_SHORT, {-500, 500}}};
+    for (double& x : s.var(name).data) x = std::round(x * 1000.0);
+  }
+  write_file(path, s);
+  const ForecastGrid g = read_forecast(path);
+  for (std::size_t n = 0; n < g.u_mps.size(); ++n) {
+    const double raw_u = s.var("u").data[n];
+    const double raw_v = s.var("v").data[n];
+    if (std::abs(raw_u) > 500 || std::abs(raw_v) > 500) {
+      CHECK(std::isnan(g.u_mps[n]));
+    } else {
+      CHECK(g.u_mps[n] == as_float(raw_u * static_cast<double>(0.001f)));
+    }
+  }
+}
+
+TEST_CASE("Error standard deviation variables are read on the velocity grid", "[layout]") {
+  TempDir dir;
+  const std::string path = dir.file("errors.nc");
+  FileSpec s = plain_file();
+  for (const char* name : {"u_std", "v_std"}) {
+    VarSpec e = s.var("u");
+    e.name = name;
+    for (double& x : e.data) x = std::abs(x) * 0.5;
+    s.vars.push_back(e);
+  }
+  write_file(path, s);
+  ForecastReadOptions o;
+  o.u_err_var = "u_std";
+  o.v_err_var = "v_std";
+  const ForecastGrid g = read_forecast(path, o);
+  REQUIRE(g.u_err_mps.size() == g.u_mps.size());
+  CHECK(g.u_err_mps[g.index(1, 1, 1, 1)] == as_float(std::abs(known_u(1, 1, 1, 1)) * 0.5));
+  CHECK(g.v_err_mps[g.index(0, 2, 3, 0)] == as_float(std::abs(known_u(0, 2, 3, 0)) * 0.5));
+
+  o.v_err_var = "nope";
+  CHECK_THAT(error_of([&] { read_forecast(path, o); }), Contains("nope") && Contains("not found"));
+}
+
+// ---------------------------------------------------------------------------------------------
+// CF time
+// ---------------------------------------------------------------------------------------------
+
+TEST_CASE("CF time units give seconds per unit and the reference epoch in unix seconds", "[time]") {
+  using P = std::pair<double, double>;
+  CHECK(parse_cf_time_units("hours since 2000-01-01 00:00:00") == P{3600.0, kUnix2000});
+  CHECK(parse_cf_time_units("hours since 2000-01-01") == P{3600.0, kUnix2000});
+  CHECK(parse_cf_time_units("days since 1950-01-01") == P{86400.0, kUnix1950});
+  CHECK(parse_cf_time_units("seconds since 1970-01-01T00:00:00Z") == P{1.0, 0.0});
+  CHECK(parse_cf_time_units("  Hours Since 2000-1-1 0:0:0  ") == P{3600.0, kUnix2000});
+  CHECK(parse_cf_time_units("minutes since 2020-02-29 12:30:15.5") == P{60.0, 1582979415.5});
+  CHECK(parse_cf_time_units("days since 1900-12-31 00:00:00") == P{86400.0, -2177539200.0});
+  CHECK(parse_cf_time_units("d since 2000-01-01 UTC") == P{86400.0, kUnix2000});
+  CHECK(parse_cf_time_units("s since 2000-01-01T00:00:00.000000000") == P{1.0, kUnix2000});
+  for (const char* unit : {"s", "sec", "secs", "second", "seconds"})
+    CHECK(parse_cf_time_units(std::string(unit) + " since 1970-01-01").first == 1.0);
+  for (const char* unit : {"min", "mins", "minute", "minutes"})
+    CHECK(parse_cf_time_units(std::string(unit) + " since 1970-01-01").first == 60.0);
+  for (const char* unit : {"h", "hr", "hrs", "hour", "hours"})
+    CHECK(parse_cf_time_units(std::string(unit) + " since 1970-01-01").first == 3600.0);
+  for (const char* unit : {"d", "day", "days"})
+    CHECK(parse_cf_time_units(std::string(unit) + " since 1970-01-01").first == 86400.0);
+}
+
+TEST_CASE("CF time references honour time zone offsets", "[time]") {
+  CHECK(parse_cf_time_units("hours since 2000-01-01 00:00:00 +02:00").second == kUnix2000 - 7200.0);
+  CHECK(parse_cf_time_units("hours since 2000-01-01T02:00:00+02:00").second == kUnix2000);
+  CHECK(parse_cf_time_units("hours since 2000-01-01T00:00:00Z").second == kUnix2000);
+  CHECK(parse_cf_time_units("hrs since 2000-01-01T06:00:00+0530").second == 946686600.0);
+  // The CF conventions' own example.
+  CHECK(parse_cf_time_units("seconds since 1992-10-8 15:15:42.5 -6:00").second == 718578942.5);
+  CHECK(parse_cf_time_units("hours since 2000-01-01 00:00 -06").second == kUnix2000 + 21600.0);
+}
+
+TEST_CASE("CF calendars that cannot be mapped to UTC are rejected", "[time]") {
+  for (const char* cal :
+       {"noleap", "365_day", "all_leap", "366_day", "360_day", "julian", "none", "martian"}) {
+    CHECK_THROWS_WITH(parse_cf_time_units("days since 2000-01-01", cal), Contains(cal));
+  }
+  for (const char* cal : {"standard", "gregorian", "proleptic_gregorian", "", "Gregorian"})
+    CHECK(parse_cf_time_units("days since 2000-01-01", cal).second == kUnix2000);
+  // The standard calendar is Julian before 1582-10-15; proleptic_gregorian is not.
+  const double gregorian_start = parse_cf_time_units("days since 1582-10-15").second;
+  CHECK(parse_cf_time_units("days since 1582-10-04").second == gregorian_start - 86400.0);
+  CHECK(parse_cf_time_units("days since 1582-10-04", "proleptic_gregorian").second ==
+        gregorian_start - 11.0 * 86400.0);
+  CHECK_THROWS_AS(parse_cf_time_units("days since 1582-10-10"), std::invalid_argument);
+}
+
+TEST_CASE("Malformed CF time units are rejected with a reason", "[time]") {
+  CHECK_THROWS_WITH(parse_cf_time_units("months since 2000-01-01"), Contains("no fixed length"));
+  CHECK_THROWS_WITH(parse_cf_time_units("years since 2000-01-01"), Contains("no fixed length"));
+  CHECK_THROWS_WITH(parse_cf_time_units("fortnights since 2000-01-01"),
+                    Contains("unknown time unit"));
+  CHECK_THROWS_WITH(parse_cf_time_units("hours after 2000-01-01"), Contains("since"));
+  CHECK_THROWS_WITH(parse_cf_time_units("hours since analysis"), Contains("year"));
+  CHECK_THROWS_WITH(parse_cf_time_units("hours since 2000-13-01"), Contains("month"));
+  CHECK_THROWS_WITH(parse_cf_time_units("hours since 2001-02-29"), Contains("day"));
+  CHECK_THROWS_WITH(parse_cf_time_units("hours since 2000-01-01 25:00:00"),
+                    Contains("time of day"));
+  CHECK_THROWS_WITH(parse_cf_time_units("hours since 2000-01-01 00:00:00 CET"),
+                    Contains("unexpected text"));
+  CHECK_NOTHROW(parse_cf_time_units("hours since 2000-02-29"));
+}
+
+TEST_CASE("A time axis in a non-UTC calendar is refused naming the variable", "[time][bad]") {
+  TempDir dir;
+  const std::string path = dir.file("noleap.nc");
+  FileSpec s = plain_file();
+  s.var("time").text["calendar"] = "noleap";
+  write_file(path, s);
+  CHECK_THAT(error_of([&] { read_forecast(path); }),
+             Contains(path) && Contains("time:calendar") && Contains("noleap"));
+}
+
+// ---------------------------------------------------------------------------------------------
+// Series
+// ---------------------------------------------------------------------------------------------
+
+SyntheticForecastSpec series_spec(double start_hours, int ntimes, double u_mps,
+                                  const std::string& run_time) {
+  SyntheticForecastSpec spec;
+  spec.layout = SyntheticForecastSpec::Layout::copernicus;
+  spec.lon0_deg = -10.0;
+  spec.lon1_deg = -9.0;
+  spec.lat0_deg = 40.0;
+  spec.lat1_deg = 41.0;
+  spec.nlon = 3;
+  spec.nlat = 3;
+  spec.depths_m = {0.0, 20.0};
+  spec.ntimes = ntimes;
+  spec.dt_hours = 12.0;
+  spec.time_units = "hours since 2020-01-01 00:00:00";
+  spec.start_hours = start_hours;
+  spec.velocity_mps = [u_mps](double, double, double, double) {
+    return std::make_pair(u_mps, 0.0);
+  };
+  spec.run_time = run_time;
+  return spec;
+}
+
+const double kUnix2020 = 1577836800.0;
+
+TEST_CASE("Consecutive files of a series are joined in time", "[series]") {
+  TempDir dir;
+  const std::string a = dir.file("a.nc");
+  const std::string b = dir.file("b.nc");
+  write_synthetic_forecast(a, series_spec(0.0, 2, 0.1, ""));
+  write_synthetic_forecast(b, series_spec(24.0, 3, 0.2, ""));
+  const ForecastGrid g = read_forecast_series({a, b});
+  REQUIRE(g.nt() == 5);
+  CHECK(g.time_s == std::vector<double>{kUnix2020, kUnix2020 + 43200.0, kUnix2020 + 86400.0,
+                                        kUnix2020 + 129600.0, kUnix2020 + 172800.0});
+  CHECK(g.u_mps[g.index(1, 1, 2, 2)] == 0.1f);
+  CHECK(g.u_mps[g.index(2, 0, 0, 0)] == 0.2f);
+  CHECK(g.u_mps.size() == 5 * 2 * 3 * 3);
+  CHECK(g.sources == std::vector<std::string>{a, b});
+}
+
+TEST_CASE("A newer forecast run replaces the overlapping times of an older one", "[series]") {
+  TempDir dir;
+  const std::string older = dir.file("run1.nc");
+  const std::string newer = dir.file("run2.nc");
+  SECTION("judged by the run time attribute, whatever the list order") {
+    write_synthetic_forecast(older, series_spec(0.0, 5, 0.1, "2020-01-01 00:00:00"));   // 0..48 h
+    write_synthetic_forecast(newer, series_spec(24.0, 5, 0.2, "2020-01-02 00:00:00"));  // 24..72 h
+    const ForecastGrid g = read_forecast_series({newer, older});
+    REQUIRE(g.nt() == 7);
+    CHECK(g.time_s.front() == kUnix2020);
+    CHECK(g.time_s.back() == kUnix2020 + 72.0 * 3600.0);
+    for (std::size_t t = 0; t < 7; ++t)
+      CHECK(g.u_mps[g.index(t, 0, 1, 1)] == (t < 2 ? 0.1f : 0.2f));
+    CHECK(g.sources == std::vector<std::string>{older, newer});
+  }
+  SECTION("judged by list order when the files carry no run time") {
+    write_synthetic_forecast(older, series_spec(0.0, 5, 0.1, ""));
+    write_synthetic_forecast(newer, series_spec(24.0, 5, 0.2, ""));
+    const ForecastGrid later_wins = read_forecast_series({older, newer});
+    CHECK(later_wins.u_mps[later_wins.index(3, 0, 0, 0)] == 0.2f);
+    const ForecastGrid reversed = read_forecast_series({newer, older});
+    REQUIRE(reversed.nt() == 7);
+    // `older` is last in the list, so it is the newer run: it keeps 0..48 h.
+    CHECK(reversed.u_mps[reversed.index(4, 0, 0, 0)] == 0.1f);
+    CHECK(reversed.u_mps[reversed.index(5, 0, 0, 0)] == 0.2f);
+  }
+  SECTION("HYCOM runs are judged by tau:time_origin") {
+    SyntheticForecastSpec s1 = series_spec(0.0, 5, 0.1, "2020-01-01 00:00:00");
+    SyntheticForecastSpec s2 = series_spec(24.0, 5, 0.2, "2020-01-02 00:00:00");
+    s1.layout = s2.layout = SyntheticForecastSpec::Layout::hycom;
+    write_synthetic_forecast(older, s1);
+    write_synthetic_forecast(newer, s2);
+    const ForecastGrid g = read_forecast_series({newer, older});
+    CHECK(g.u_mps[g.index(2, 0, 0, 0)] == as_float(200 * static_cast<double>(0.001f)));
+    CHECK(g.u_mps[g.index(1, 0, 0, 0)] == as_float(100 * static_cast<double>(0.001f)));
+  }
+}
+
+TEST_CASE("Files of a series on different grids are rejected naming both files", "[series][bad]") {
+  TempDir dir;
+  const std::string a = dir.file("a.nc");
+  const std::string b = dir.file("b.nc");
+  write_synthetic_forecast(a, series_spec(0.0, 2, 0.1, ""));
+  SyntheticForecastSpec other = series_spec(24.0, 2, 0.1, "");
+  other.nlon = 4;
+  write_synthetic_forecast(b, other);
+  CHECK_THAT(error_of([&] {
+               read_forecast_series({a, b});
+             }),
+             Contains(a) && Contains(b) && Contains("longitude"));
+  CHECK_THROWS_AS(read_forecast_series({}), std::invalid_argument);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Bad input: every one a ForecastError naming the file and what is wrong
+// ---------------------------------------------------------------------------------------------
+
+TEST_CASE("A truncated file is reported, not read", "[bad]") {
+  TempDir dir;
+  for (auto layout :
+       {SyntheticForecastSpec::Layout::hycom, SyntheticForecastSpec::Layout::copernicus}) {
+    const std::string path = dir.file("truncated.nc");
+    SyntheticForecastSpec spec = series_spec(0.0, 4, 0.1, "");
+    spec.layout = layout;
+    spec.nlon = spec.nlat = 20;
+    write_synthetic_forecast(path, spec);
+    const auto size = fs::file_size(path);
+    SECTION(std::string(layout == SyntheticForecastSpec::Layout::hycom ? "classic" : "netCDF-4") +
+            " file cut in half") {
+      fs::resize_file(path, size / 2);
+      const std::string msg = error_of([&] { read_forecast(path); });
+      CHECK_THAT(msg, Contains(path) && (Contains("truncated") || Contains("cannot open")));
+    }
+    if (layout == SyntheticForecastSpec::Layout::hycom) {
+      SECTION("classic file missing only its last bytes") {
+        fs::resize_file(path, size - 1);
+        CHECK_THAT(
+            error_of([&] { read_forecast(path); }),
+            Contains(path) && Contains("truncated: the file has " + std::to_string(size - 1)));
+      }
+      SECTION("the intact classic file reads") { CHECK(read_forecast(path).nt() == 4); }
+    }
+  }
+}
+
+TEST_CASE("The classic size check accepts intact files and catches a missing last byte", "[bad]") {
+  TempDir dir;
+  const std::string path = dir.file("classic.nc");
+  for (int format : {0, NC_64BIT_OFFSET, NC_64BIT_DATA}) {
+    for (const char* unlimited : {"", "time"}) {
+      FileSpec s = plain_file();
+      s.format = format;
+      s.unlimited = unlimited;  // record variables: time, u and v (padded records)
+      s.var("u").type = NC_SHORT;
+      for (double& x : s.var("u").data) x = std::round(x * 100.0);
+      s.var("u").text["units"] = "cm/s";
+      write_file(path, s);
+      INFO("format " << format << ", unlimited '" << unlimited << "'");
+      CHECK(read_forecast(path).u_mps.size() == 2 * 3 * 4 * 5);
+      fs::resize_file(path, fs::file_size(path) - 1);
+      CHECK_THAT(error_of([&] { read_forecast(path); }), Contains("truncated"));
+    }
+  }
+}
+
+TEST_CASE("A file that is not netCDF is reported", "[bad]") {
+  TempDir dir;
+  const std::string path = dir.file("notes.nc");
+  std::ofstream(path) << "this is not a forecast\n";
+  CHECK_THAT(error_of([&] { read_forecast(path); }),
+             Contains(path) && Contains("cannot open as netCDF"));
+  CHECK_THAT(error_of([&] { read_forecast(dir.file("absent.nc")); }), Contains("absent.nc"));
+}
+
+TEST_CASE("Missing velocity variables are reported with the names searched", "[bad]") {
+  TempDir dir;
+  const std::string path = dir.file("novel.nc");
+  FileSpec s = plain_file();
+  s.var("u").name = "speed";
+  write_file(path, s);
+  const std::string msg = error_of([&] { read_forecast(path); });
+  CHECK_THAT(msg, Contains(path) && Contains("eastward velocity") &&
+                      Contains("eastward_sea_water_velocity") && Contains("water_u") &&
+                      Contains("uo"));
+  ForecastReadOptions o;
+  o.u_var = "speed";
+  CHECK(read_forecast(path, o).nx() == 5);  // an override finds it
+  o.u_var = "zonal";
+  CHECK_THAT(error_of([&] { read_forecast(path, o); }), Contains("zonal") && Contains("not found"));
+}
+
+TEST_CASE("u and v of different shapes are reported", "[bad]") {
+  TempDir dir;
+  const std::string path = dir.file("shapes.nc");
+  FileSpec s = plain_file();
+  VarSpec& v = s.var("v");
+  v.dims = {"time", "lat", "lon"};
+  v.data.resize(2 * 4 * 5);
+  write_file(path, s);
+  CHECK_THAT(error_of([&] { read_forecast(path); }),
+             Contains(path) && Contains("v: shape mismatch") && Contains("depth=3"));
+}
+
+TEST_CASE("A coordinate that is not strictly monotonic is reported by name", "[bad]") {
+  TempDir dir;
+  const std::string path = dir.file("zigzag.nc");
+  FileSpec s = plain_file();
+  SECTION("out of order") {
+    s.var("lon").data = {-70.0, -69.5, -69.8, -68.5, -68.0};
+    write_file(path, s);
+    CHECK_THAT(error_of([&] { read_forecast(path); }),
+               Contains(path) && Contains("lon: coordinate is not strictly monotonic"));
+  }
+  SECTION("repeated") {
+    s.var("time").data = {6.0, 6.0};
+    write_file(path, s);
+    CHECK_THAT(error_of([&] { read_forecast(path); }),
+               Contains(path) && Contains("time: repeated coordinate value"));
+  }
+  SECTION("crossing the dateline in a -180..180 file") {
+    s.var("lon").data = {179.0, 179.5, -180.0, -179.5, -179.0};
+    write_file(path, s);
+    CHECK_THAT(error_of([&] { read_forecast(path); }), Contains("lon") && Contains("dateline"));
+  }
+}
+
+TEST_CASE("A file whose velocities are all fill values is reported", "[bad]") {
+  TempDir dir;
+  const std::string path = dir.file("land.nc");
+  FileSpec s = plain_file();
+  for (const char* name : {"u", "v"}) {
+    s.var(name).num = {{"_FillValue", NC_FLOAT, {-999.0}}};
+    for (double& x : s.var(name).data) x = -999.0;
+  }
+  write_file(path, s);
+  CHECK_THAT(error_of([&] { read_forecast(path); }),
+             Contains(path) && Contains("u: contains no valid data"));
+}
+
+TEST_CASE("A NaN among the coordinates is reported", "[bad]") {
+  TempDir dir;
+  const std::string path = dir.file("nan.nc");
+  FileSpec s = plain_file();
+  s.var("lat").data[2] = kNaN;
+  write_file(path, s);
+  CHECK_THAT(error_of([&] { read_forecast(path); }),
+             Contains(path) && Contains("lat: coordinate value 2 is nan"));
+}
+
+TEST_CASE("An empty dimension is reported", "[bad]") {
+  TempDir dir;
+  const std::string path = dir.file("empty.nc");
+  FileSpec s = plain_file();
+  s.dims[0].second = 0;  // unlimited time with no records
+  for (auto& v : s.vars) v.data.clear();
+  write_file(path, s);
+  CHECK_THAT(error_of([&] { read_forecast(path); }),
+             Contains(path) && Contains("dimension 'time' is empty"));
+}
+
+TEST_CASE("A velocity with an unrecognised dimension is reported", "[bad]") {
+  TempDir dir;
+  const std::string path = dir.file("ensemble.nc");
+  FileSpec s = plain_file();
+  s.dims.push_back({"member", 3});
+  for (const char* name : {"u", "v"}) {
+    s.var(name).dims.insert(s.var(name).dims.begin(), "member");
+    const auto one = s.var(name).data;
+    s.var(name).data.clear();
+    for (int m = 0; m < 3; ++m)
+      s.var(name).data.insert(s.var(name).data.end(), one.begin(), one.end());
+  }
+  write_file(path, s);
+  CHECK_THAT(error_of([&] { read_forecast(path); }),
+             Contains(path) && Contains("unrecognised dimension 'member' (length 3)"));
+}
+
+TEST_CASE("An implausible speed (an undeclared fill value) is reported, not planned with",
+          "[bad]") {
+  TempDir dir;
+  const std::string path = dir.file("undeclared.nc");
+  FileSpec s = plain_file();
+  s.var("u").data[7] = -9999.0;
+  write_file(path, s);
+  CHECK_THAT(error_of([&] { read_forecast(path); }),
+             Contains(path) && Contains("u: implausible velocity -9999"));
+}
+
+TEST_CASE("A curvilinear grid with 2-D latitude and longitude is refused", "[bad][unsupported]") {
+  TempDir dir;
+  const std::string path = dir.file("curvilinear.nc");
+  FileSpec s;
+  s.dims = {{"time", 1}, {"y", 3}, {"x", 4}};
+  s.vars.push_back(coord("time", "time", {0.0}, {{"units", "hours since 2000-01-01"}}));
+  for (const char* name : {"lat", "lon"}) {
+    VarSpec c;
+    c.name = name;
+    c.dims = {"y", "x"};
+    c.text = {{"units", name[1] == 'a' ? "degrees_north" : "degrees_east"}};
+    c.data = generate(s, c.dims,
+                      [](const Index& x) { return static_cast<double>(x.at("x") + x.at("y")); });
+    s.vars.push_back(c);
+  }
+  for (const char* name : {"u", "v"}) {
+    VarSpec v;
+    v.name = name;
+    v.type = NC_FLOAT;
+    v.dims = {"time", "y", "x"};
+    v.text = {{"units", "m/s"}, {"coordinates", "lon lat"}};
+    v.data.assign(12, 0.1);
+    s.vars.push_back(v);
+  }
+  write_file(path, s);
+  CHECK_THAT(error_of([&] { read_forecast(path); }),
+             Contains(path) && Contains("unsupported layout: curvilinear grid") &&
+                 Contains("'lon' is 2-D"));
+  // Without a coordinates attribute the 2-D coordinates are still found.
+  for (const char* name : {"u", "v"}) s.var(name).text.erase("coordinates");
+  write_file(path, s);
+  CHECK_THAT(error_of([&] { read_forecast(path); }), Contains("curvilinear grid"));
+}
+
+TEST_CASE("A staggered grid is refused", "[bad][unsupported]") {
+  TempDir dir;
+  const std::string path = dir.file("staggered.nc");
+  SECTION("ROMS-style xi_u/eta_v dimensions") {
+    FileSpec s;
+    s.dims = {{"ocean_time", 1}, {"eta_u", 3}, {"xi_u", 3}, {"eta_v", 2}, {"xi_v", 4}};
+    s.vars.push_back(
+        coord("ocean_time", "ocean_time", {0.0}, {{"units", "seconds since 2000-01-01"}}));
+    VarSpec u;
+    u.name = "u";
+    u.type = NC_FLOAT;
+    u.dims = {"ocean_time", "eta_u", "xi_u"};
+    u.text = {{"units", "meter second-1"}};
+    u.data.assign(9, 0.0);
+    VarSpec v = u;
+    v.name = "v";
+    v.dims = {"ocean_time", "eta_v", "xi_v"};
+    v.data.assign(8, 0.0);
+    s.vars = {s.vars[0], u, v};
+    write_file(path, s);
+    CHECK_THAT(error_of([&] { read_forecast(path); }),
+               Contains(path) && Contains("u: unsupported layout: staggered") && Contains("eta_u"));
+  }
+  SECTION("u and v on different longitude coordinates") {
+    FileSpec s = plain_file();
+    s.dims.push_back({"lon_u", 5});
+    s.vars.push_back(coord("lon_u", "lon_u", {-69.75, -69.25, -68.75, -68.25, -67.75},
+                           {{"units", "degrees_east"}}));
+    s.var("u").dims[3] = "lon_u";
+    write_file(path, s);
+    CHECK_THAT(
+        error_of([&] { read_forecast(path); }),
+        Contains(path) && Contains("unsupported layout: staggered grid") && Contains("'lon_u'"));
+  }
+}
+
+TEST_CASE("A rotated pole grid is refused", "[bad][unsupported]") {
+  TempDir dir;
+  const std::string path = dir.file("rotated.nc");
+  FileSpec s = plain_file();
+  VarSpec crs;
+  crs.name = "rotated_pole";
+  crs.type = NC_INT;
+  crs.text = {{"grid_mapping_name", "rotated_latitude_longitude"}};
+  s.vars.push_back(crs);
+  s.var("u").text["grid_mapping"] = "rotated_pole";
+  write_file(path, s);
+  CHECK_THAT(error_of([&] { read_forecast(path); }), Contains(path) &&
+                                                         Contains("u: unsupported layout") &&
+                                                         Contains("rotated_latitude_longitude"));
+}
+
+// ---------------------------------------------------------------------------------------------
+// Subsetting
+// ---------------------------------------------------------------------------------------------
+
+/// A regular grid: lon lon0 + i (nx points), lat 0..ny-1, 5 depths, 10 hourly times.
+FileSpec grid_file(double lon0, std::size_t nx, std::size_t ny) {
+  FileSpec s;
+  s.dims = {{"time", 10}, {"depth", 5}, {"lat", ny}, {"lon", nx}};
+  s.vars.push_back(
+      coord("time", "time", range(0.0, 1.0, 10), {{"units", "hours since 2000-01-01"}}));
+  s.vars.push_back(coord("depth", "depth", {0.0, 10.0, 20.0, 50.0, 100.0},
+                         {{"units", "m"}, {"positive", "down"}}));
+  s.vars.push_back(coord("lat", "lat", range(0.0, 1.0, ny), {{"units", "degrees_north"}}));
+  s.vars.push_back(coord("lon", "lon", range(lon0, 1.0, nx), {{"units", "degrees_east"}}));
+  const std::vector<std::string> dims{"time", "depth", "lat", "lon"};
+  for (int c = 0; c < 2; ++c) {
+    VarSpec v;
+    v.name = c == 0 ? "u" : "v";
+    v.type = NC_FLOAT;
+    v.dims = dims;
+    v.text = {{"units", "m/s"}};
+    v.data = generate(s, dims, [c](const Index& x) {
+      return (c == 0 ? 1.0 : -1.0) *
+             (0.001 * static_cast<double>(x.at("lon")) + 0.01 * static_cast<double>(x.at("lat")) +
+              0.1 * static_cast<double>(x.at("depth")) + 0.2 * static_cast<double>(x.at("time")));
+    });
+    s.vars.push_back(v);
+  }
+  return s;
+}
+
+/// Checks that every point of `sub` holds the value `full` has at the same coordinates.
+void check_same_values(const ForecastGrid& full, const ForecastGrid& sub) {
+  auto find = [](const std::vector<double>& axis, double x, double period) {
+    for (std::size_t i = 0; i < axis.size(); ++i) {
+      const double d = period > 0 ? std::remainder(axis[i] - x, period) : axis[i] - x;
+      if (std::abs(d) < 1e-9) return i;
+    }
+    FAIL("coordinate " << x << " not in the full grid");
+    return std::size_t{0};
+  };
+  for (std::size_t t = 0; t < sub.nt(); ++t)
+    for (std::size_t k = 0; k < sub.nz(); ++k)
+      for (std::size_t j = 0; j < sub.ny(); ++j)
+        for (std::size_t i = 0; i < sub.nx(); ++i) {
+          const std::size_t n = full.index(
+              find(full.time_s, sub.time_s[t], 0), find(full.depth_m, sub.depth_m[k], 0),
+              find(full.lat_deg, sub.lat_deg[j], 0), find(full.lon_deg, sub.lon_deg[i], 360.0));
+          REQUIRE(sub.u_mps[sub.index(t, k, j, i)] == full.u_mps[n]);
+          REQUIRE(sub.v_mps[sub.index(t, k, j, i)] == full.v_mps[n]);
+        }
+}
+
+TEST_CASE("A bounding box, depth limit and time window read only that region plus one cell",
+          "[subset]") {
+  TempDir dir;
+  const std::string path = dir.file("region.nc");
+  write_file(path, grid_file(0.0, 20, 10));
+  const ForecastGrid full = read_forecast(path);
+  ForecastReadOptions o;
+  o.lon_min_deg = 5.5;
+  o.lon_max_deg = 8.2;
+  o.lat_min_deg = 2.0;
+  o.lat_max_deg = 4.0;
+  o.depth_max_m = 15.0;
+  o.time_min_s = kUnix2000 + 2 * 3600.0;
+  o.time_max_s = kUnix2000 + 4 * 3600.0;
+  const ForecastGrid g = read_forecast(path, o);
+  CHECK(g.lon_deg == std::vector<double>{5.0, 6.0, 7.0, 8.0, 9.0});
+  CHECK(g.lat_deg == std::vector<double>{1.0, 2.0, 3.0, 4.0, 5.0});
+  CHECK(g.depth_m == std::vector<double>{0.0, 10.0, 20.0});
+  CHECK(g.time_s == std::vector<double>{kUnix2000 + 3600.0, kUnix2000 + 7200.0, kUnix2000 + 10800.0,
+                                        kUnix2000 + 14400.0, kUnix2000 + 18000.0});
+  CHECK(g.u_mps.size() == 5 * 3 * 5 * 5);
+  check_same_values(full, g);
+
+  SECTION("a box given in the other longitude convention") {
+    const std::string west = dir.file("west.nc");
+    write_file(west, grid_file(-80.0, 21, 10));  // -80..-60
+    ForecastReadOptions w;
+    w.lon_min_deg = 285.0;
+    w.lon_max_deg = 290.0;
+    const ForecastGrid gw = read_forecast(west, w);
+    CHECK(gw.lon_deg == range(-76.0, 1.0, 8));
+    check_same_values(read_forecast(west), gw);
+  }
+  SECTION("a box outside the file") {
+    ForecastReadOptions far;
+    far.lat_min_deg = 50.0;
+    far.lat_max_deg = 51.0;
+    CHECK_THAT(error_of([&] { read_forecast(path, far); }),
+               Contains(path) && Contains("lat: latitude box") && Contains("does not overlap"));
+  }
+  SECTION("a time window after the forecast keeps its last slice") {
+    ForecastReadOptions late;
+    late.time_min_s = kUnix2000 + 100 * 3600.0;
+    late.time_max_s = kUnix2000 + 200 * 3600.0;
+    const ForecastGrid gl = read_forecast(path, late);
+    CHECK(gl.time_s == std::vector<double>{kUnix2000 + 9 * 3600.0});
+  }
+  SECTION("inconsistent options") {
+    ForecastReadOptions half;
+    half.lon_min_deg = 3.0;
+    CHECK_THROWS_AS(read_forecast(path, half), std::invalid_argument);
+    ForecastReadOptions nan;
+    nan.depth_max_m = kNaN;
+    CHECK_THROWS_AS(read_forecast(path, nan), std::invalid_argument);
+  }
+}
+
+TEST_CASE("A box across the seam of a global 0..360 file is read in two parts", "[subset]") {
+  TempDir dir;
+  const std::string path = dir.file("global.nc");
+  write_file(path, grid_file(0.0, 360, 3));
+  const ForecastGrid full = read_forecast(path);
+  ForecastReadOptions o;
+  o.lon_min_deg = -2.0;
+  o.lon_max_deg = 2.0;
+  const ForecastGrid g = read_forecast(path, o);
+  CHECK(g.lon_deg == range(-3.0, 1.0, 7));
+  check_same_values(full, g);
+  o.lon_min_deg = 358.0;  // the same box in the file's own convention
+  o.lon_max_deg = 2.0;
+  CHECK(read_forecast(path, o).lon_deg == range(-3.0, 1.0, 7));
+}
+
+// ---------------------------------------------------------------------------------------------
+// Synthetic files
+// ---------------------------------------------------------------------------------------------
+
+TEST_CASE("Synthetic forecasts round-trip through the reader in both layouts", "[synthetic]") {
+  TempDir dir;
+  SyntheticForecastSpec spec;
+  spec.lon0_deg = 300.0;
+  spec.lon1_deg = 302.0;
+  spec.lat0_deg = 30.0;
+  spec.lat1_deg = 28.0;  // written descending
+  spec.nlon = 5;
+  spec.nlat = 3;
+  spec.depths_m = {0.0, 50.0, 200.0};
+  spec.ntimes = 4;
+  spec.dt_hours = 3.0;
+  spec.time_units = "hours since 2000-01-01 00:00:00";
+  spec.start_hours = 175320.0;  // 2020-01-01
+  auto velocity = [](double lon, double lat, double depth, double unix_s) {
+    const double tide = std::sin((unix_s - 1577836800.0) / 44712.0 * 6.283185307179586);
+    return std::make_pair(0.3 + 0.1 * (lon - 300.0) - 0.001 * depth + 0.05 * tide,
+                          -0.2 + 0.05 * (lat - 28.0));
+  };
+  spec.velocity_mps = velocity;
+  spec.is_land = [](double lon, double lat) { return lon > 301.9 && lat > 29.9; };
+
+  for (auto layout :
+       {SyntheticForecastSpec::Layout::hycom, SyntheticForecastSpec::Layout::copernicus}) {
+    spec.layout = layout;
+    const bool hycom = layout == SyntheticForecastSpec::Layout::hycom;
+    if (!hycom) {
+      spec.lon0_deg = -60.0;
+      spec.lon1_deg = -58.0;
+      spec.time_units = "hours since 1950-01-01";
+      spec.start_hours = 613608.0;  // 2020-01-01
+      spec.velocity_mps = [velocity](double lon, double lat, double depth, double t) {
+        return velocity(lon + 360.0, lat, depth, t);
+      };
+      spec.is_land = [](double lon, double lat) { return lon > -58.1 && lat > 29.9; };
+    }
+    const std::string path = dir.file(hycom ? "synthetic_hycom.nc" : "synthetic_cmems.nc");
+    write_synthetic_forecast(path, spec);
+    const ForecastGrid g = read_forecast(path);
+    REQUIRE(g.nx() == 5);
+    REQUIRE(g.ny() == 3);
+    REQUIRE(g.nz() == 3);
+    REQUIRE(g.nt() == 4);
+    CHECK(g.lon_deg.front() == Approx(hycom ? 300.0 : -60.0));
+    CHECK(g.lat_deg == std::vector<double>{28.0, 29.0, 30.0});
+    CHECK(g.time_s[0] == 1577836800.0);
+    CHECK(g.time_s[3] == 1577836800.0 + 9 * 3600.0);
+    const double tol = hycom ? 0.0005 + 1e-6 : 1e-6;
+    for (std::size_t t = 0; t < 4; ++t)
+      for (std::size_t k = 0; k < 3; ++k)
+        for (std::size_t j = 0; j < 3; ++j)
+          for (std::size_t i = 0; i < 5; ++i) {
+            const std::size_t n = g.index(t, k, j, i);
+            if (i == 4 && j == 2) {
+              CHECK(std::isnan(g.u_mps[n]));
+              continue;
+            }
+            const double lon = hycom ? g.lon_deg[i] : g.lon_deg[i] + 360.0;
+            const auto uv = velocity(lon, g.lat_deg[j], g.depth_m[k], g.time_s[t]);
+            CHECK(std::abs(g.u_mps[n] - uv.first) <= tol);
+            CHECK(std::abs(g.v_mps[n] - uv.second) <= tol);
+          }
+  }
+}
+
+TEST_CASE("Concurrent reads from several threads are serialised and agree", "[threads]") {
+  TempDir dir;
+  const std::string path = dir.file("shared.nc");
+  write_synthetic_forecast(path, series_spec(0.0, 3, 0.1, ""));
+  const ForecastGrid reference = read_forecast(path);
+  std::vector<ForecastGrid> results(4);
+  std::vector<std::thread> threads;
+  for (std::size_t k = 0; k < results.size(); ++k)
+    threads.emplace_back([&, k] { results[k] = read_forecast(path); });
+  for (auto& t : threads) t.join();
+  for (const auto& r : results) CHECK(r.u_mps == reference.u_mps);
+}
+
+}  // namespace
