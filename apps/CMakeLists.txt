@@ -10,6 +10,23 @@ add_executable(meander
   main.cpp
   plan_command.cpp
   bench_command.cpp
+  forecast_command.cpp
 )
-target_link_libraries(meander PRIVATE meander_config meander_report meander_domain CLI11::CLI11
+target_link_libraries(meander PRIVATE meander_config meander_netcdf meander_geodesy meander_report
+                      meander_domain CLI11::CLI11
                       nlohmann_json::nlohmann_json meander_options)
+
+# The example missions' forecast files: synthetic, deterministic, written by the build (they are
+# not committed; config/examples/forecasts/ is ignored by git).
+set(MEANDER_EXAMPLE_FORECASTS ${PROJECT_SOURCE_DIR}/config/examples/forecasts)
+foreach(layout hycom copernicus)
+  set(file ${MEANDER_EXAMPLE_FORECASTS}/nj_shelf_${layout}.nc)
+  add_custom_command(OUTPUT ${file}
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${MEANDER_EXAMPLE_FORECASTS}
+    COMMAND $<TARGET_FILE:meander> forecast synth --kind nj-shelf --layout ${layout} --out ${file}
+    DEPENDS meander ${CMAKE_CURRENT_SOURCE_DIR}/forecast_command.cpp
+    COMMENT "Writing the example forecast nj_shelf_${layout}.nc"
+    VERBATIM)
+  list(APPEND meander_example_files ${file})
+endforeach()
+add_custom_target(example_forecasts ALL DEPENDS ${meander_example_files})

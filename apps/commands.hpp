@@ -35,6 +35,14 @@ struct BenchOptions {
 };
 int run_bench(const BenchOptions& o);
 
+struct ForecastSynthOptions {
+  std::string kind = "nj-shelf";  ///< nj-shelf | jet
+  std::string layout = "hycom";   ///< hycom | copernicus
+  std::string out;                ///< file to write
+  int nlon = 0, nlat = 0, ntimes = 0;  ///< jet only: grid size (0: defaults)
+};
+int run_forecast_synth(const ForecastSynthOptions& o);
+
 /// "model, cores, compiler, build type" of this machine and binary, for benchmark headers.
 std::string machine_description();
 

@@ -29,6 +29,21 @@ int main(int argc, char** argv) {
   s->add_option("--algorithm", scan.algorithm, "override search.algorithm");
   s->add_option("--out", scan.out_dir, "also write scan.csv into this directory");
 
+  ForecastSynthOptions synth;
+  auto* fc = app.add_subcommand("forecast", "forecast file tools");
+  fc->require_subcommand(1);
+  auto* fs = fc->add_subcommand("synth", "write a deterministic synthetic forecast (netCDF)");
+  fs->add_option("--kind", synth.kind, "nj-shelf (New Jersey shelf, 3 days) or jet (analytic jet in metres)")
+      ->check(CLI::IsMember({"nj-shelf", "jet"}))
+      ->capture_default_str();
+  fs->add_option("--layout", synth.layout, "hycom or copernicus")
+      ->check(CLI::IsMember({"hycom", "copernicus"}))
+      ->capture_default_str();
+  fs->add_option("--out", synth.out, "file to write")->required();
+  fs->add_option("--nlon", synth.nlon, "jet: longitude points");
+  fs->add_option("--nlat", synth.nlat, "jet: latitude points");
+  fs->add_option("--ntimes", synth.ntimes, "jet: times");
+
   BenchOptions bench;
   auto* b = app.add_subcommand("bench", "print benchmark figures");
   b->add_option("which", bench.which, "paper | throughput | accuracy")
@@ -46,6 +61,7 @@ int main(int argc, char** argv) {
     if (p->parsed()) return run_plan(plan);
     if (s->parsed()) return run_scan(scan);
     if (b->parsed()) return run_bench(bench);
+    if (fs->parsed()) return run_forecast_synth(synth);
   } catch (const std::exception& e) {
     std::cerr << "meander: " << e.what() << "\n";
     return kExitIo;

@@ -4,6 +4,7 @@
 /// converted (longitude/latitude in WGS84 degrees, planar metres about the mission origin).
 
 #include "domain/geometry.hpp"
+#include "domain/utc_time.hpp"
 
 #include <cstddef>
 #include <string>
@@ -20,8 +21,6 @@ struct GeoWaypoint {
   int dive_profile = -1;       ///< index of the depth band flown on the leg into it, -1: none
 };
 
-/// "2024-06-01T12:00:00Z" (seconds rounded to the nearest whole second).
-std::string iso8601_utc(double unix_s);
 
 /// Route metadata written into GeoJSON properties.
 struct RouteMeta {

@@ -1,7 +1,9 @@
 // `meander plan` and `meander scan`.
 #include "apps/commands.hpp"
+#include "apps/operator_outputs.hpp"
 #include "apps/report.hpp"
 #include "config/mission_config.hpp"
+#include "config/netcdf_forecast.hpp"
 #include "domain/departure_scan.hpp"
 
 #include <chrono>
@@ -24,6 +26,10 @@ bool load_mission(const std::string& path, const std::string& algorithm, Mission
                        : load_mission_config(path);
   } catch (const ConfigError& e) {
     std::cerr << "meander: " << e.what() << "\n";
+    return false;
+  } catch (const std::invalid_argument& e) {  // e.g. an invalid mapping origin
+    std::cerr << "meander: " << (path.empty() ? "<embedded default mission>" : path) << ": "
+              << e.what() << "\n";
     return false;
   }
   if (!algorithm.empty()) {
@@ -54,10 +60,70 @@ bool build_problem(const MissionConfig& m, PlanningProblem& out) {
   try {
     out = make_problem(m);
     return true;
+  } catch (const ConfigError& e) {
+    std::cerr << "meander: " << e.what() << "\n";
+  } catch (const ForecastError& e) {
+    std::cerr << "meander: " << e.what() << "\n";
   } catch (const std::invalid_argument& e) {
     std::cerr << "meander: " << m.source << ": " << e.what() << "\n";
-    return false;
   }
+  return false;
+}
+
+/// The route in WGS84 and UTC.
+std::vector<GeoWaypoint> geo_route(const SearchResult& r, const GeoFrame& geo) {
+  std::vector<GeoWaypoint> out;
+  for (const auto& w : r.path) {
+    GeoWaypoint g;
+    geo.mapping->to_geographic(w.position.x(), w.position.y(), g.lon_deg, g.lat_deg);
+    g.t_min_unix_s = geo.epoch_unix_s + w.arrival.lo;
+    g.t_max_unix_s = geo.epoch_unix_s + w.arrival.hi;
+    g.dive_profile = w.profile;
+    out.push_back(g);
+  }
+  return out;
+}
+
+/// GeoJSON, the Slocum goto list (thinned to the cap, the start dropped: the glider is there)
+/// and the MOOS-IvP points string. Returns the file names written.
+std::vector<std::string> write_operator_outputs(const std::filesystem::path& dir,
+                                                const MissionConfig& m, const SearchResult& r,
+                                                const GeoFrame& geo) {
+  const std::vector<GeoWaypoint> route = geo_route(r, geo);
+  std::vector<std::string> written;
+  const RouteMeta meta{name(r.algorithm), to_string(r.status), geo.epoch_unix_s};
+  write_file_atomic((dir / "route.geojson").string(), geojson_route(route, meta));
+  written.push_back((dir / "route.geojson").string());
+
+  std::vector<Vec2> xy;
+  for (const auto& w : r.path) xy.push_back(w.position);
+  const auto keep = thin_route(xy, static_cast<std::size_t>(m.outputs.goto_max_waypoints) + 1);
+  std::vector<GeoWaypoint> goto_points;
+  std::vector<Vec2> moos;
+  for (std::size_t k = 1; k < keep.size(); ++k) {
+    goto_points.push_back(route[keep[k]]);
+    moos.push_back(xy[keep[k]]);
+  }
+  if (!goto_points.empty()) {
+    GotoOptions o;
+    o.max_waypoints = static_cast<std::size_t>(m.outputs.goto_max_waypoints);
+    o.list_when_wpt_dist_m = m.outputs.goto_wpt_dist_m;
+    o.initial_wpt = m.outputs.goto_initial_wpt;
+    o.num_legs_to_run = m.outputs.goto_num_legs_to_run;
+    const std::string comment =
+        std::string("meander ") + name(r.algorithm) + " route, departing " +
+        iso8601_utc(geo.epoch_unix_s) + ", arrival " + iso8601_utc(route.back().t_min_unix_s) +
+        " .. " + iso8601_utc(route.back().t_max_unix_s) + "\n" + std::to_string(goto_points.size()) +
+        " of " + std::to_string(route.size() - 1) + " route waypoints (shape-preserving thinning)";
+    write_file_atomic((dir / m.outputs.goto_file).string(), slocum_goto(goto_points, o, comment));
+    written.push_back((dir / m.outputs.goto_file).string());
+  }
+  char origin[160];
+  std::snprintf(origin, sizeof origin, "// LatOrigin = %.7f, LongOrigin = %.7f\n", geo.origin_lat_deg,
+                geo.origin_lon_deg);
+  write_file_atomic((dir / "moos_points.txt").string(), std::string(origin) + moos_points(moos) + "\n");
+  written.push_back((dir / "moos_points.txt").string());
+  return written;
 }
 
 int exit_code(SearchStatus s) {
@@ -101,9 +167,13 @@ int run_plan(const PlanOptions& o) {
     return kExitIo;
   }
   const std::filesystem::path dir(o.out_dir);
-  write_file_atomic((dir / "route.json").string(), route_json(problem, r, wall_s));
+  const GeoFrame geo = geo_frame(m);
+  const GeoFrame* geo_ptr = geo.mapping ? &geo : nullptr;
+  write_file_atomic((dir / "route.json").string(), route_json(problem, r, wall_s, geo_ptr));
   write_file_atomic((dir / "route.csv").string(), route_csv(r));
-  write_file_atomic((dir / "plot.svg").string(), plot_svg(problem, r));
+  write_file_atomic((dir / "plot.svg").string(), plot_svg(problem, r, geo_ptr));
+  std::vector<std::string> extra;
+  if (geo_ptr && r.status == SearchStatus::found) extra = write_operator_outputs(dir, m, r, geo);
 
   const GridGraph& g = *problem.graph;
   std::printf("meander plan: %s\n", m.source.c_str());
@@ -112,22 +182,37 @@ int run_plan(const PlanOptions& o) {
   std::printf("  graph        %u x %u vertices, spacing %g, %d neighbours\n", g.nx(), g.ny(),
               g.spacing(), g.connectivity());
   std::printf("  algorithm    %s\n", name(r.algorithm));
-  std::printf("  from (%g, %g) to (%g, %g), departing %g\n", m.start.x(), m.start.y(), m.goal.x(),
-              m.goal.y(), m.departure_time);
+  if (geo_ptr) {
+    std::printf("  from (lon %.5f, lat %.5f) to (lon %.5f, lat %.5f), departing %s\n",
+                m.geo.start_lonlat.x(), m.geo.start_lonlat.y(), m.geo.goal_lonlat.x(),
+                m.geo.goal_lonlat.y(), iso8601_utc(m.geo.depart_unix_s).c_str());
+    std::printf("  frame        tangent plane about (lon %.5f, lat %.5f), metres and seconds\n",
+                m.geo.origin_lon_deg, m.geo.origin_lat_deg);
+  } else {
+    std::printf("  from (%g, %g) to (%g, %g), departing %g\n", m.start.x(), m.start.y(), m.goal.x(),
+                m.goal.y(), m.departure_time);
+  }
   std::printf("  status       %s%s%s\n", to_string(r.status), r.message.empty() ? "" : ": ",
               r.message.c_str());
   if (r.status == SearchStatus::found) {
     const Interval travel{r.arrival.lo - r.depart_time, r.arrival.hi - r.depart_time};
     std::printf("  arrival      %s (travel time %s) over %zu waypoints\n",
                 interval_text(r.arrival).c_str(), interval_text(travel).c_str(), r.path.size());
+    if (geo_ptr)
+      std::printf("  arrival UTC  %s .. %s (%.2f .. %.2f h)\n",
+                  iso8601_utc(geo.epoch_unix_s + r.arrival.lo).c_str(),
+                  iso8601_utc(geo.epoch_unix_s + r.arrival.hi).c_str(), travel.lo / 3600.0,
+                  travel.hi / 3600.0);
   }
   std::printf("  work         RCFC %llu, CFC %llu, CMC %llu, expanded %llu in %.3f s\n",
               static_cast<unsigned long long>(r.counters.rcfc),
               static_cast<unsigned long long>(r.counters.cfc),
               static_cast<unsigned long long>(r.counters.cmc),
               static_cast<unsigned long long>(r.counters.expanded), wall_s);
-  std::printf("  wrote        %s, %s, %s\n", (dir / "route.json").c_str(),
+  std::printf("  wrote        %s, %s, %s", (dir / "route.json").c_str(),
               (dir / "route.csv").c_str(), (dir / "plot.svg").c_str());
+  for (const auto& f : extra) std::printf(", %s", f.c_str());
+  std::printf("\n");
   return exit_code(r.status);
 }
 

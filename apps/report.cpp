@@ -1,5 +1,7 @@
 #include "apps/report.hpp"
 
+#include "apps/operator_outputs.hpp"
+
 #include <nlohmann/json.hpp>
 
 #include <fcntl.h>
@@ -31,10 +33,47 @@ using Json = nlohmann::ordered_json;
 // JSON has no inf or nan: an unreachable arrival is null, never a string or a huge number.
 Json number(double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); }
 
-Json point_json(const Vec2& p) {
+// ---------------------------------------------------------------------------------------------
+// Geographic missions
+
+/// The frame to write geographically: a GeoFrame without a mapping cannot place anything on the
+/// Earth, so it is treated as absent (planar output) rather than half-filled.
+const GeoFrame* usable(const GeoFrame* geo) noexcept { return geo && geo->mapping ? geo : nullptr; }
+
+// iso8601_utc prints four-digit years; outside them (and for non-finite times) there is no
+// honest UTC string, so JSON gets null like every other unrepresentable number.
+constexpr double kUtcMin_unix_s = -62167219200.0;  // 0000-01-01T00:00:00Z
+constexpr double kUtcMax_unix_s = 253402300799.0;  // 9999-12-31T23:59:59Z
+
+/// UTC of planning time t_s (seconds after the frame's epoch); empty when not representable.
+std::string utc_text(const GeoFrame& geo, double t_s) {
+  const double unix_s = geo.epoch_unix_s + t_s;
+  if (!(unix_s >= kUtcMin_unix_s && unix_s <= kUtcMax_unix_s)) return {};
+  return iso8601_utc(unix_s);
+}
+
+Json utc_json(const GeoFrame& geo, double t_s) {
+  const std::string s = utc_text(geo, t_s);
+  return s.empty() ? Json(nullptr) : Json(s);
+}
+
+/// Planning-frame point -> WGS84 degrees (NaN where the mapping has no image).
+void lon_lat(const GeoFrame& geo, const Vec2& p, double& lon_deg, double& lat_deg) {
+  lon_deg = lat_deg = std::numeric_limits<double>::quiet_NaN();
+  if (std::isfinite(p.x()) && std::isfinite(p.y()))
+    geo.mapping->to_geographic(p.x(), p.y(), lon_deg, lat_deg);
+}
+
+Json point_json(const Vec2& p, const GeoFrame* geo = nullptr) {
   Json j;
   j["x"] = number(p.x());
   j["y"] = number(p.y());
+  if (geo) {
+    double lon_deg = 0.0, lat_deg = 0.0;
+    lon_lat(*geo, p, lon_deg, lat_deg);
+    j["lon"] = number(lon_deg);
+    j["lat"] = number(lat_deg);
+  }
   return j;
 }
 
@@ -49,10 +88,23 @@ const char* mode_name(ErrorMode m) noexcept {
   return m == ErrorMode::absolute ? "absolute" : "relative";
 }
 
-Json problem_json(const PlanningProblem& problem) {
+Json problem_json(const PlanningProblem& problem, const GeoFrame* geo) {
   Json p;
-  p["start"] = point_json(problem.start);
-  p["goal"] = point_json(problem.goal);
+  p["frame"] = geo ? "geographic" : "planar";
+  if (geo) {
+    Json origin;
+    origin["lon"] = number(geo->origin_lon_deg);
+    origin["lat"] = number(geo->origin_lat_deg);
+    p["origin"] = std::move(origin);
+    Json box;
+    box["lon_min"] = number(geo->lon_min_deg);
+    box["lon_max"] = number(geo->lon_max_deg);
+    box["lat_min"] = number(geo->lat_min_deg);
+    box["lat_max"] = number(geo->lat_max_deg);
+    p["box"] = std::move(box);
+  }
+  p["start"] = point_json(problem.start, geo);
+  p["goal"] = point_json(problem.goal, geo);
   p["depart_time"] = number(problem.depart_time);
   p["vehicle_speed"] = number(problem.vehicle_speed);
   p["field"] = problem.field ? Json(problem.field->describe()) : Json(nullptr);
@@ -333,17 +385,81 @@ Rect plot_domain(const PlanningProblem& problem, const SearchResult& result) {
 
 bool finite_point(const Vec2& p) { return std::isfinite(p.x()) && std::isfinite(p.y()); }
 
+/// The map panel's coordinates (u, v): planning-frame x, y, or with a GeoFrame longitude and
+/// latitude in degrees.
+struct MapView {
+  const GeoFrame* geo = nullptr;
+  Rect box;              ///< the area drawn, in map coordinates
+  double u_scale = 1.0;  ///< drawn length of one u unit over one v unit: cos(mid latitude) for geo
+
+  /// Planning-frame point -> map coordinates; false when it has no image.
+  bool to_map(const Vec2& p, double& u, double& v) const {
+    if (!geo) {
+      u = p.x();
+      v = p.y();
+      return finite_point(p);
+    }
+    lon_lat(*geo, p, u, v);
+    return std::isfinite(u) && std::isfinite(v);
+  }
+  /// Map coordinates -> planning-frame point; false when it has no image.
+  bool to_planning(double u, double v, double& x, double& y) const {
+    if (!geo) {
+      x = u;
+      y = v;
+      return true;
+    }
+    geo->mapping->to_planar(u, v, x, y);
+    return std::isfinite(x) && std::isfinite(y);
+  }
+};
+
+/// The geographic box drawn: the frame's box, else the bounding box of the planar plot domain's
+/// outline mapped to degrees.
+Rect geo_box(const GeoFrame& geo, const Rect& planar) {
+  const Rect given{geo.lon_min_deg, geo.lon_max_deg, geo.lat_min_deg, geo.lat_max_deg};
+  if (given.valid()) return given;
+  Rect r{kInfinity, -kInfinity, kInfinity, -kInfinity};
+  constexpr int kSteps = 32;
+  for (int k = 0; k <= kSteps; ++k) {
+    const double f = static_cast<double>(k) / kSteps;
+    const double x = planar.x_min + f * (planar.x_max - planar.x_min);
+    const double y = planar.y_min + f * (planar.y_max - planar.y_min);
+    for (const Vec2& p : {Vec2{x, planar.y_min}, Vec2{x, planar.y_max}, Vec2{planar.x_min, y},
+                          Vec2{planar.x_max, y}}) {
+      double lon_deg = 0.0, lat_deg = 0.0;
+      lon_lat(geo, p, lon_deg, lat_deg);
+      if (!(std::isfinite(lon_deg) && std::isfinite(lat_deg))) continue;
+      r.x_min = std::min(r.x_min, lon_deg);
+      r.x_max = std::max(r.x_max, lon_deg);
+      r.y_min = std::min(r.y_min, lat_deg);
+      r.y_max = std::max(r.y_max, lat_deg);
+    }
+  }
+  if (r.valid()) return r;
+  return Rect{geo.origin_lon_deg - 0.5, geo.origin_lon_deg + 0.5, geo.origin_lat_deg - 0.5,
+              geo.origin_lat_deg + 0.5};
+}
+
 }  // namespace
 
 // ---------------------------------------------------------------------------------------------
 
 std::string route_json(const PlanningProblem& problem, const SearchResult& result,
-                       double wall_time_s) {
+                       double wall_time_s, const GeoFrame* geo_in) {
+  const GeoFrame* geo = usable(geo_in);
+  // The profile index means something only when there was a choice of depth bands.
+  const bool several_profiles = problem.dive_profiles.size() > 1;
   Json j;
   j["status"] = to_string(result.status);
   j["algorithm"] = name(result.algorithm);
   j["departure_time"] = number(result.depart_time);
+  if (geo) j["departure_utc"] = utc_json(*geo, result.depart_time);
   j["arrival_time"] = interval_json(result.arrival.lo, result.arrival.hi);
+  if (geo) {
+    j["arrival_time"]["min_utc"] = utc_json(*geo, result.arrival.lo);
+    j["arrival_time"]["max_utc"] = utc_json(*geo, result.arrival.hi);
+  }
   // inf - finite stays inf and becomes null; inf - inf would be nan, also null
   j["travel_time"] =
       interval_json(result.arrival.lo - result.depart_time, result.arrival.hi - result.depart_time);
@@ -353,8 +469,19 @@ std::string route_json(const PlanningProblem& problem, const SearchResult& resul
     Json wp;
     wp["x"] = number(w.position.x());
     wp["y"] = number(w.position.y());
+    if (geo) {
+      double lon_deg = 0.0, lat_deg = 0.0;
+      lon_lat(*geo, w.position, lon_deg, lat_deg);
+      wp["lon"] = number(lon_deg);
+      wp["lat"] = number(lat_deg);
+    }
     wp["t_min"] = number(w.arrival.lo);
     wp["t_max"] = number(w.arrival.hi);
+    if (geo) {
+      wp["t_min_utc"] = utc_json(*geo, w.arrival.lo);
+      wp["t_max_utc"] = utc_json(*geo, w.arrival.hi);
+    }
+    if (several_profiles && w.profile >= 0) wp["dive_profile"] = w.profile;
     waypoints.push_back(std::move(wp));
   }
   j["waypoints"] = std::move(waypoints);
@@ -365,7 +492,7 @@ std::string route_json(const PlanningProblem& problem, const SearchResult& resul
   counters["expanded"] = result.counters.expanded;
   j["counters"] = std::move(counters);
   j["wall_time_s"] = number(wall_time_s);
-  j["problem"] = problem_json(problem);
+  j["problem"] = problem_json(problem, geo);
   // replace: a field description with invalid UTF-8 must not make the report throw
   return j.dump(2, ' ', false, Json::error_handler_t::replace) + "\n";
 }
@@ -384,11 +511,22 @@ std::string route_csv(const SearchResult& result) {
   return out.str();
 }
 
-std::string plot_svg(const PlanningProblem& problem, const SearchResult& result) {
-  const Rect dom = plot_domain(problem, result);
+std::string plot_svg(const PlanningProblem& problem, const SearchResult& result,
+                     const GeoFrame* geo_in) {
+  const GeoFrame* geo = usable(geo_in);
+  MapView view;
+  view.geo = geo;
+  view.box = plot_domain(problem, result);
+  if (geo) {
+    view.box = geo_box(*geo, view.box);
+    const double lat_mid_rad = 0.5 * (view.box.y_min + view.box.y_max) * kPi / 180.0;
+    view.u_scale = std::max(std::cos(lat_mid_rad), 0.05);  // a box at a pole stays drawable
+  }
+  const Rect& dom = view.box;
   const double dx = dom.x_max - dom.x_min;
   const double dy = dom.y_max - dom.y_min;
-  const double aspect = dy / dx;
+  // geographic: true shape at the mid latitude, width / height = dlon cos(lat_mid) / dlat
+  const double aspect = geo ? dy / (dx * view.u_scale) : dy / dx;
 
   // Layout (pixels). The map keeps the domain's aspect ratio.
   constexpr double kMarginLeft = 72.0;
@@ -400,21 +538,39 @@ std::string plot_svg(const PlanningProblem& problem, const SearchResult& result)
   if (map_h < 60.0) map_h = 60.0;  // a very long thin domain: keep a visible strip
   const double width = std::max(kMarginLeft + map_w + kSideW, 640.0);
 
+  // Geographic missions: times are seconds after the frame's epoch, shown as UTC and hours.
+  auto utc = [geo](double t_s) {
+    const std::string s = utc_text(*geo, t_s);
+    return s.empty() ? std::string("?") : s;
+  };
+  // a no-break space keeps a value and its unit on one line when the summary wraps
+  const std::string nbsp = "\u00a0";
+  auto hours = [&nbsp](double dt_s) { return human(dt_s / 3600.0) + nbsp + "h"; };
+
   // Header: title, one summary line, then wrapped detail lines (field, uncertainty, message).
   const bool has_route = !result.path.empty();
   const double t = problem.depart_time;
   std::string title = std::string(name(result.algorithm)) + " \u2014 " + to_string(result.status);
   if (has_route && result.arrival.finite()) {
-    title += ", arrival [" + human(result.arrival.lo) + ", " + human(result.arrival.hi) + "]";
+    if (geo) {
+      title += ", arrival [" + utc(result.arrival.lo) + ", " + utc(result.arrival.hi) + "]";
+    } else {
+      title += ", arrival [" + human(result.arrival.lo) + ", " + human(result.arrival.hi) + "]";
+    }
   } else {
     title += ", no route";
   }
-  std::string summary = "current speed |c| and direction at departure t = " + human(t);
+  std::string summary =
+      geo ? "current speed and direction at departure " + utc(t)
+          : "current speed |c| and direction at departure t = " + human(t);
   if (has_route && result.arrival.finite()) {
-    summary += "; travel time [" + human(result.arrival.lo - result.depart_time) + ", " +
-               human(result.arrival.hi - result.depart_time) + "]";
+    const double lo = result.arrival.lo - result.depart_time;
+    const double hi = result.arrival.hi - result.depart_time;
+    summary += geo ? "; travel time [" + hours(lo) + ", " + hours(hi) + "]"
+                   : "; travel time [" + human(lo) + ", " + human(hi) + "]";
   }
   summary += "; vehicle speed " + human(problem.vehicle_speed);
+  if (geo) summary += nbsp + "m/s";
   const std::size_t wrap_chars = static_cast<std::size_t>((width - kMarginLeft - 20.0) / 6.0);
   std::vector<std::pair<std::string, const char*>> details;  // text, colour
   {
@@ -444,43 +600,69 @@ std::string plot_svg(const PlanningProblem& problem, const SearchResult& result)
   const Axis ax{dom.x_min, dom.x_max, map_x0, map_x1};
   const Axis ay{dom.y_min, dom.y_max, map_y1, map_y0};  // north up
 
-  // Sample |c| at the departure time on the raster (cell centres).
+  // Sample |c| at the departure time on the raster (cell centres). Geographic: the centre's
+  // longitude and latitude are mapped into the planning frame, where the field lives.
+  enum CellKind : unsigned char { kNoData, kCurrent, kFieldLand };
   const int ncols = 120;
   const int nrows = std::clamp(static_cast<int>(std::lround(ncols * aspect)), 4, 240);
   std::vector<double> speed(static_cast<std::size_t>(ncols) * nrows,
                             std::numeric_limits<double>::quiet_NaN());
+  std::vector<unsigned char> kind(speed.size(), kNoData);
   double vmax = 0.0;
   if (problem.field) {
     for (int r = 0; r < nrows; ++r)
       for (int c = 0; c < ncols; ++c) {
-        const double x = dom.x_min + (c + 0.5) * dx / ncols;
-        const double y = dom.y_min + (r + 0.5) * dy / nrows;
+        const double u = dom.x_min + (c + 0.5) * dx / ncols;
+        const double w = dom.y_min + (r + 0.5) * dy / nrows;
+        double x = 0.0, y = 0.0;
+        if (!view.to_planning(u, w, x, y)) continue;
         Vec2 v{0.0, 0.0};
-        if (problem.field->velocity(x, y, t, v) == FieldStatus::ok && finite_point(v)) {
+        const FieldStatus status = problem.field->velocity(x, y, t, v);
+        const std::size_t i = static_cast<std::size_t>(r) * ncols + c;
+        if (status == FieldStatus::ok && finite_point(v)) {
           const double s = v.norm();
-          speed[static_cast<std::size_t>(r) * ncols + c] = s;
+          speed[i] = s;
+          kind[i] = kCurrent;
           vmax = std::max(vmax, s);
+        } else if (status == FieldStatus::land) {
+          kind[i] = kFieldLand;
         }
       }
   }
-  // Arrows on a coarser lattice, sampled at their own points.
+  // Arrows on a coarser lattice, sampled at their own points. (du, dv) is the arrow's direction
+  // in map units drawn to scale: the velocity itself in the planar frame; geographically the
+  // velocity turned back to (east, north), with east stretched by 1 / cos(lat) (a degree of
+  // longitude is that much shorter) and shrunk by the drawn u_scale.
   const int acols = 20;
   const int arows = std::clamp(static_cast<int>(std::lround(acols * aspect)), 2, 40);
   struct Arrow {
-    double x, y;
-    Vec2 v;
+    double u, v;    // map coordinates of the arrow's centre
+    double speed;   // |c|
+    double du, dv;  // drawn direction (not normalised)
   };
   std::vector<Arrow> arrows;
   if (problem.field) {
     for (int r = 0; r < arows; ++r)
       for (int c = 0; c < acols; ++c) {
-        const double x = dom.x_min + (c + 0.5) * dx / acols;
-        const double y = dom.y_min + (r + 0.5) * dy / arows;
+        const double u = dom.x_min + (c + 0.5) * dx / acols;
+        const double w = dom.y_min + (r + 0.5) * dy / arows;
+        double x = 0.0, y = 0.0;
+        if (!view.to_planning(u, w, x, y)) continue;
         Vec2 v{0.0, 0.0};
-        if (problem.field->velocity(x, y, t, v) == FieldStatus::ok && finite_point(v)) {
-          arrows.push_back({x, y, v});
-          vmax = std::max(vmax, v.norm());
+        if (problem.field->velocity(x, y, t, v) != FieldStatus::ok || !finite_point(v)) continue;
+        Arrow a{u, w, v.norm(), v.x(), v.y()};
+        if (geo) {
+          const double to_x_rad = geo->mapping->east_to_x_angle_rad(x, y);
+          const double cos_lat = std::cos(w * kPi / 180.0);
+          if (!std::isfinite(to_x_rad) || !(cos_lat > 1e-6)) continue;
+          // (x, y) = R(a) (e, n), so (e, n) = R(-a) (x, y)
+          const double east = v.x() * std::cos(to_x_rad) + v.y() * std::sin(to_x_rad);
+          const double north = -v.x() * std::sin(to_x_rad) + v.y() * std::cos(to_x_rad);
+          a.du = east * view.u_scale / cos_lat;
+          a.dv = north;
         }
+        arrows.push_back(a);
+        vmax = std::max(vmax, a.speed);
       }
   }
   // Nice upper end of the colour scale so the bar's top tick is labelled.
@@ -504,8 +686,14 @@ std::string plot_svg(const PlanningProblem& problem, const SearchResult& result)
     << "\"/></clipPath></defs>\n";
   svg.rect(0, 0, width, height, "#ffffff");
 
-  // Title: "ALGORITHM — status, arrival [t-, t+]".
-  svg.text(map_x0, 26, title, "start", 17.0, " font-weight=\"bold\"");
+  // Title: "ALGORITHM — status, arrival [t-, t+]". Two UTC instants make it long: shrink the
+  // font rather than run past the right edge (bold sans is about 0.6 em a character).
+  double title_size = 17.0;
+  if (geo) {
+    const double chars = static_cast<double>(title.size());
+    title_size = std::clamp((width - map_x0 - 10.0) / (0.6 * chars), 12.0, 17.0);
+  }
+  svg.text(map_x0, 26, title, "start", title_size, " font-weight=\"bold\"");
   svg.text(map_x0, 46, summary, "start", 12.0, " fill=\"#333333\"");
   for (std::size_t k = 0; k < details.size(); ++k) {
     const std::string fill = " fill=\"" + std::string(details[k].second) + "\"";
@@ -542,7 +730,7 @@ std::string plot_svg(const PlanningProblem& problem, const SearchResult& result)
   o << "</g>\n";
 
   // Land cells of the grid, merged along rows.
-  if (problem.graph && problem.graph->has_land()) {
+  if (!geo && problem.graph && problem.graph->has_land()) {
     const GridGraph& g = *problem.graph;
     const double h = g.spacing();
     o << "<g id=\"land\" clip-path=\"url(#map-clip)\" shape-rendering=\"crispEdges\">\n";
@@ -566,6 +754,89 @@ std::string plot_svg(const PlanningProblem& problem, const SearchResult& result)
     o << "</g>\n";
   }
 
+  // Geographic land: cells the field calls land, then the grid's land cells, each run of cells
+  // along a grid row mapped corner by corner (a planar rectangle is not one in degrees).
+  if (geo) {
+    const bool field_land =
+        std::find(kind.begin(), kind.end(), static_cast<unsigned char>(kFieldLand)) != kind.end();
+    const bool grid_land = problem.graph && problem.graph->has_land();
+    if (field_land || grid_land) {
+      o << "<g id=\"land\" clip-path=\"url(#map-clip)\" fill=\"" << kLandGrey << "\">\n";
+      o << "<g shape-rendering=\"crispEdges\">\n";
+      for (int r = 0; r < nrows; ++r) {
+        const double y_top = ay(dom.y_min + (r + 1) * dy / nrows);
+        const std::size_t row = static_cast<std::size_t>(r) * ncols;
+        for (int c = 0; c < ncols;) {
+          if (kind[row + c] != kFieldLand) {
+            ++c;
+            continue;
+          }
+          int e = c + 1;
+          while (e < ncols && kind[row + e] == kFieldLand) ++e;
+          o << "<rect x=\"" << px(map_x0 + c * cw) << "\" y=\"" << px(y_top) << "\" width=\""
+            << px((e - c) * cw + 0.4) << "\" height=\"" << px(ch + 0.4) << "\"/>\n";
+          c = e;
+        }
+      }
+      o << "</g>\n";
+      if (grid_land) {
+        const GridGraph& g = *problem.graph;
+        const double h = g.spacing();
+        const Rect& gd = g.domain();
+        // a hairline of the fill hides the anti-aliased seams between neighbouring rows
+        o << "<g stroke=\"" << kLandGrey << "\" stroke-width=\"0.5\" stroke-linejoin=\"round\">\n";
+        for (std::uint32_t cj = 0; cj + 1 < g.ny(); ++cj) {
+          std::uint32_t ci = 0;
+          while (ci + 1 < g.nx()) {
+            if (!g.land_cell(ci, cj)) {
+              ++ci;
+              continue;
+            }
+            std::uint32_t ce = ci + 1;
+            while (ce + 1 < g.nx() && g.land_cell(ce, cj)) ++ce;
+            // lower edge west to east, upper edge back, through every cell corner
+            std::vector<std::pair<double, double>> pts;
+            bool ok = true;
+            for (int side = 0; side < 2 && ok; ++side) {
+              const double y = gd.y_min + (cj + side) * h;
+              for (std::uint32_t k = 0; k <= ce - ci && ok; ++k) {
+                const std::uint32_t ck = side == 0 ? ci + k : ce - k;
+                double u = 0.0, w = 0.0;
+                ok = view.to_map(Vec2{gd.x_min + ck * h, y}, u, w);
+                pts.emplace_back(ax(u), ay(w));
+              }
+            }
+            if (ok) o << "<polygon points=\"" << points_attr(pts) << "\"/>\n";
+            ci = ce;
+          }
+        }
+        o << "</g>\n";
+      }
+      o << "</g>\n";
+    }
+    // The planning grid's outline: where routes can go inside the geographic box.
+    if (problem.graph) {
+      const Rect& gd = problem.graph->domain();
+      constexpr int kSteps = 24;
+      std::vector<std::pair<double, double>> pts;
+      const std::array<Vec2, 5> corners{Vec2{gd.x_min, gd.y_min}, Vec2{gd.x_max, gd.y_min},
+                                        Vec2{gd.x_max, gd.y_max}, Vec2{gd.x_min, gd.y_max},
+                                        Vec2{gd.x_min, gd.y_min}};
+      for (std::size_t side = 0; side + 1 < corners.size(); ++side)
+        for (int k = 0; k < kSteps; ++k) {
+          const Vec2 p = corners[side] + (corners[side + 1] - corners[side]) *
+                                             (static_cast<double>(k) / kSteps);
+          double u = 0.0, w = 0.0;
+          if (view.to_map(p, u, w)) pts.emplace_back(ax(u), ay(w));
+        }
+      if (pts.size() >= 3) {
+        o << "<polygon id=\"grid-boundary\" clip-path=\"url(#map-clip)\" points=\""
+          << points_attr(pts) << "\" fill=\"none\" stroke=\"#ffffff\" stroke-width=\"1.2\" "
+          << "stroke-dasharray=\"6 4\" stroke-opacity=\"0.9\"/>\n";
+      }
+    }
+  }
+
   // Current arrows: length proportional to speed, the strongest ~0.9 of the lattice spacing.
   {
     const double cell_px = std::min(map_w / acols, map_h / arows);
@@ -573,12 +844,14 @@ std::string plot_svg(const PlanningProblem& problem, const SearchResult& result)
     o << "<g id=\"arrows\" fill=\"#ffffff\" fill-opacity=\"0.92\" stroke=\"#1a1a1a\" "
          "stroke-width=\"0.6\" stroke-linejoin=\"round\">\n";
     for (const Arrow& a : arrows) {
-      const double s = a.v.norm();
+      const double s = a.speed;
       const double len = max_len * s / cmax;
       if (!(len >= 2.0)) continue;  // too weak to show a direction
-      const double ux = a.v.x() / s, uy = -a.v.y() / s;  // SVG y points down
+      const double dn = geo ? std::hypot(a.du, a.dv) : s;
+      if (!(dn > 0.0)) continue;
+      const double ux = a.du / dn, uy = -a.dv / dn;  // SVG y points down
       const double nx = -uy, ny = ux;
-      const double cx = ax(a.x), cy = ay(a.y);
+      const double cx = ax(a.u), cy = ay(a.v);
       const double head = std::min(0.4 * len, 7.0);
       const double hw = std::max(0.45 * head, 1.6);  // head half-width
       const double sw = 0.8;                         // shaft half-width
@@ -597,8 +870,10 @@ std::string plot_svg(const PlanningProblem& problem, const SearchResult& result)
   // Route: dark casing under a red line, so it reads on every colour of viridis.
   if (has_route) {
     std::vector<std::pair<double, double>> pts;
-    for (const Waypoint& w : result.path)
-      if (finite_point(w.position)) pts.emplace_back(ax(w.position.x()), ay(w.position.y()));
+    for (const Waypoint& w : result.path) {
+      double u = 0.0, v = 0.0;
+      if (view.to_map(w.position, u, v)) pts.emplace_back(ax(u), ay(v));
+    }
     const std::string attr = points_attr(pts);
     o << "<g id=\"route\" clip-path=\"url(#map-clip)\" fill=\"none\" stroke-linejoin=\"round\" "
          "stroke-linecap=\"round\">\n";
@@ -617,45 +892,53 @@ std::string plot_svg(const PlanningProblem& problem, const SearchResult& result)
   }
 
   // Start (circle) and goal (star).
-  if (finite_point(problem.start)) {
-    o << "<circle id=\"start\" cx=\"" << px(ax(problem.start.x())) << "\" cy=\""
-      << px(ay(problem.start.y())) << "\" r=\"6.5\" fill=\"#ffffff\" stroke=\"#000000\" "
+  double su = 0.0, sv = 0.0;
+  if (view.to_map(problem.start, su, sv)) {
+    o << "<circle id=\"start\" cx=\"" << px(ax(su)) << "\" cy=\"" << px(ay(sv))
+      << "\" r=\"6.5\" fill=\"#ffffff\" stroke=\"#000000\" "
       << "stroke-width=\"2\"/>\n";
   }
-  if (finite_point(problem.goal)) {
-    o << "<polygon id=\"goal\" points=\""
-      << star_points(ax(problem.goal.x()), ay(problem.goal.y()), 10.0, 4.2)
+  double gu = 0.0, gv = 0.0;
+  if (view.to_map(problem.goal, gu, gv)) {
+    o << "<polygon id=\"goal\" points=\"" << star_points(ax(gu), ay(gv), 10.0, 4.2)
       << "\" fill=\"#ffd60a\" stroke=\"#000000\" stroke-width=\"1.6\" "
          "stroke-linejoin=\"round\"/>\n";
   }
 
-  // Frame, ticks and labels.
+  // Frame, ticks and labels. Geographic ticks are signed degrees (negative: west, south).
   o << "<rect x=\"" << px(map_x0) << "\" y=\"" << px(map_y0) << "\" width=\"" << px(map_w)
     << "\" height=\"" << px(map_h) << "\" fill=\"none\" stroke=\"#000000\" stroke-width=\"1\"/>\n";
   {
+    const std::string unit = geo ? "\u00b0" : "";
     const Ticks tx = nice_ticks(dom.x_min, dom.x_max, std::max(3, static_cast<int>(map_w / 80)));
     for (const double v : tx.values) {
       const double x = ax(v);
       svg.line(x, map_y1, x, map_y1 + 5, "#000000", 1);
-      svg.text(x, map_y1 + 18, tick_label(v, tx), "middle", 11.0);
+      svg.text(x, map_y1 + 18, tick_label(v, tx) + unit, "middle", 11.0);
     }
-    svg.text(0.5 * (map_x0 + map_x1), map_y1 + 36, "x (east)", "middle", 12.0);
+    svg.text(0.5 * (map_x0 + map_x1), map_y1 + 36, geo ? "longitude (\u00b0E)" : "x (east)",
+             "middle", 12.0);
     const Ticks ty = nice_ticks(dom.y_min, dom.y_max, std::max(3, static_cast<int>(map_h / 70)));
     for (const double v : ty.values) {
       const double y = ay(v);
       svg.line(map_x0 - 5, y, map_x0, y, "#000000", 1);
-      svg.text(map_x0 - 8, y + 4, tick_label(v, ty), "end", 11.0);
+      svg.text(map_x0 - 8, y + 4, tick_label(v, ty) + unit, "end", 11.0);
     }
     const double ly = 0.5 * (map_y0 + map_y1);
     o << "<text x=\"18\" y=\"" << px(ly) << "\" font-size=\"12\" text-anchor=\"middle\" "
-      << "transform=\"rotate(-90 18 " << px(ly) << ")\">y (north)</text>\n";
+      << "transform=\"rotate(-90 18 " << px(ly) << ")\">"
+      << (geo ? "latitude (\u00b0N)" : "y (north)") << "</text>\n";
   }
 
   // Colour bar with labelled ticks, then the legend.
   {
     const double bx = map_x1 + 22, bw = 16;
     const double by0 = map_y0 + 24, bh = std::min(260.0, std::max(90.0, map_h - 150.0));
-    svg.text(bx - 2, map_y0 + 8, "|c| at t = " + human(t), "start", 11.0);
+    if (geo) {
+      svg.text(bx - 12, map_y0 + 8, "|c| (m/s) at departure", "start", 11.0);
+    } else {
+      svg.text(bx - 2, map_y0 + 8, "|c| at t = " + human(t), "start", 11.0);
+    }
     const int steps = 64;
     o << "<g shape-rendering=\"crispEdges\">\n";
     for (int k = 0; k < steps; ++k) {
@@ -692,7 +975,7 @@ std::string plot_svg(const PlanningProblem& problem, const SearchResult& result)
     legend_text("goal");
     ly += 20;
     svg.rect(bx + 2, ly - 6, 14, 12, kLandGrey, " stroke=\"#000000\" stroke-width=\"0.5\"");
-    legend_text("land (grid)");
+    legend_text(geo ? "land" : "land (grid)");
     ly += 20;
     svg.rect(bx + 2, ly - 6, 14, 12, kNoDataGrey, " stroke=\"#000000\" stroke-width=\"0.5\"");
     legend_text("no current data");
@@ -703,22 +986,33 @@ std::string plot_svg(const PlanningProblem& problem, const SearchResult& result)
       << px(ly + 0.8) << ' ' << px(bx) << ',' << px(ly + 0.8)
       << "\" fill=\"#ffffff\" stroke=\"#1a1a1a\" stroke-width=\"0.6\"/>\n";
     legend_text("current");
+    if (geo && problem.graph) {
+      ly += 20;
+      o << "<line x1=\"" << px(bx - 2) << "\" y1=\"" << px(ly) << "\" x2=\"" << px(bx + 20)
+        << "\" y2=\"" << px(ly) << "\" stroke=\"#555555\" stroke-width=\"1.4\" "
+        << "stroke-dasharray=\"6 4\"/>\n";
+      legend_text("planning grid");
+    }
   }
 
   // --- Arrival intervals along the route (Figure 9) -------------------------------------------
   {
     const double py0 = panel_top, py1 = panel_top + panel_h;
-    svg.text(panel_x0, py0 - 12, "arrival interval [t\u2212, t+] at each waypoint", "start", 13.0,
-             " font-weight=\"bold\"");
+    // Geographic: hours after the departure (times are seconds); planar: the field's own time.
+    const double t0_s = std::isfinite(result.depart_time) ? result.depart_time : 0.0;
+    auto tv = [geo, t0_s](double time) { return geo ? (time - t0_s) / 3600.0 : time; };
+    std::string panel_title = "arrival interval [t\u2212, t+] at each waypoint";
+    if (geo) panel_title += ", hours after departure " + utc(t0_s);
+    svg.text(panel_x0, py0 - 12, panel_title, "start", 13.0, " font-weight=\"bold\"");
     std::vector<std::size_t> idx;  // waypoints with finite intervals
     double tlo = kInfinity, thi = -kInfinity, wmax = 0.0;
     for (std::size_t k = 0; k < result.path.size(); ++k) {
       const Interval& a = result.path[k].arrival;
       if (!(std::isfinite(a.lo) && std::isfinite(a.hi))) continue;
       idx.push_back(k);
-      tlo = std::min(tlo, a.lo);
-      thi = std::max(thi, a.hi);
-      wmax = std::max(wmax, a.hi - a.lo);
+      tlo = std::min(tlo, tv(a.lo));
+      thi = std::max(thi, tv(a.hi));
+      wmax = std::max(wmax, tv(a.hi) - tv(a.lo));
     }
     if (idx.empty()) {
       o << "<rect x=\"" << px(panel_x0) << "\" y=\"" << px(py0) << "\" width=\""
@@ -727,7 +1021,7 @@ std::string plot_svg(const PlanningProblem& problem, const SearchResult& result)
       svg.text(0.5 * (panel_x0 + panel_x1), 0.5 * (py0 + py1), "no route: no arrival intervals",
                "middle", 14.0, " fill=\"#555\"");
     } else {
-      if (std::isfinite(result.depart_time)) tlo = std::min(tlo, result.depart_time);
+      if (std::isfinite(result.depart_time)) tlo = std::min(tlo, tv(result.depart_time));
       if (thi <= tlo) {
         thi = tlo + std::max(1.0, std::abs(tlo) * 1e-3);
       }
@@ -755,8 +1049,8 @@ std::string plot_svg(const PlanningProblem& problem, const SearchResult& result)
       std::vector<std::pair<double, double>> lo_pts, hi_pts;
       for (const std::size_t k : idx) {
         const double x = px_axis(static_cast<double>(k));
-        lo_pts.emplace_back(x, pt_axis(result.path[k].arrival.lo));
-        hi_pts.emplace_back(x, pt_axis(result.path[k].arrival.hi));
+        lo_pts.emplace_back(x, pt_axis(tv(result.path[k].arrival.lo)));
+        hi_pts.emplace_back(x, pt_axis(tv(result.path[k].arrival.hi)));
       }
       std::vector<std::pair<double, double>> band = hi_pts;
       band.insert(band.end(), lo_pts.rbegin(), lo_pts.rend());
@@ -799,7 +1093,8 @@ std::string plot_svg(const PlanningProblem& problem, const SearchResult& result)
                12.0);
       const double ly = 0.5 * (py0 + py1);
       o << "<text x=\"18\" y=\"" << px(ly) << "\" font-size=\"12\" text-anchor=\"middle\" "
-        << "transform=\"rotate(-90 18 " << px(ly) << ")\">time</text>\n";
+        << "transform=\"rotate(-90 18 " << px(ly) << ")\">"
+        << (geo ? "hours after departure" : "time") << "</text>\n";
       // legend and the final spread, which the band may be too thin to show
       const double lx = panel_x1 + 10;
       svg.line(lx, py0 + 10, lx + 18, py0 + 10, "#d62728", 2);
@@ -807,7 +1102,7 @@ std::string plot_svg(const PlanningProblem& problem, const SearchResult& result)
       svg.line(lx, py0 + 28, lx + 18, py0 + 28, "#1f77b4", 2);
       svg.text(lx + 22, py0 + 32, "t\u2212", "start", 11.0);
       svg.text(lx, py0 + 58, "max spread", "start", 11.0);
-      svg.text(lx, py0 + 72, human(wmax), "start", 11.0);
+      svg.text(lx, py0 + 72, geo ? human(wmax) + nbsp + "h" : human(wmax), "start", 11.0);
     }
   }
 

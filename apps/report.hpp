@@ -1,6 +1,7 @@
 #pragma once
 /// Operator outputs of `meander plan`: route.json, route.csv and plot.svg.
 
+#include "domain/geo_mapping.hpp"
 #include "domain/search.hpp"
 
 #include <string>
@@ -10,8 +11,14 @@ namespace meander {
 /// route.json: status, algorithm, departure_time, arrival_time {min, max}, waypoints
 /// [{x, y, t_min, t_max}], counters {rcfc, cfc, cmc, expanded}, wall_time_s, plus the problem
 /// summary (start, goal, vehicle speed, grid, uncertainty). Infinite times are written as null.
+///
+/// With `geo` (a geographic mission), every waypoint also has lon, lat (WGS84 degrees), t_min_utc
+/// and t_max_utc (ISO 8601), the top level departure_utc and arrival_time.min_utc/max_utc, and
+/// the problem summary the origin and geographic box; x, y stay planning-frame metres and times
+/// seconds after the departure. Waypoints carry "dive_profile" (index) when the leg into them
+/// was flown in a dive profile and the problem has several.
 std::string route_json(const PlanningProblem& problem, const SearchResult& result,
-                       double wall_time_s);
+                       double wall_time_s, const GeoFrame* geo = nullptr);
 
 /// route.csv: header "index,x,y,t_min,t_max" then one line per waypoint.
 std::string route_csv(const SearchResult& result);
@@ -19,7 +26,13 @@ std::string route_csv(const SearchResult& result);
 /// plot.svg: current speed (colour) and arrows at the departure time over the graph's domain,
 /// land cells, the route, start and goal (the paper's Figure 6), and beneath it the arrival
 /// intervals [t-, t+] along the route (Figure 9). Valid for every status (no route: no line).
-std::string plot_svg(const PlanningProblem& problem, const SearchResult& result);
+///
+/// With `geo`, the map is drawn in longitude/latitude over the mission's geographic box
+/// (axes in degrees east/north, aspect true at the box's mid latitude), with land from the
+/// field's statuses and the graph's land cells, current arrows at departure and the route; the
+/// interval panel labels times in hours after the departure (UTC of the departure in the title).
+std::string plot_svg(const PlanningProblem& problem, const SearchResult& result,
+                     const GeoFrame* geo = nullptr);
 
 /// Writes `content` to `path` atomically (temporary file in the same directory, fsync, rename).
 /// Throws std::runtime_error naming the path and the system error.

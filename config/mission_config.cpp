@@ -1,5 +1,9 @@
 #include "config/mission_config.hpp"
 
+#include "config/geodesy.hpp"
+#include "config/netcdf_forecast.hpp"
+#include "domain/utc_time.hpp"
+
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -7,6 +11,7 @@
 #include <cerrno>
 #include <climits>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -254,8 +259,12 @@ class Section {
 // ---------------------------------------------------------------------------------------------
 // Sections
 
-const std::vector<std::string> kSections{"field",  "vehicle", "uncertainty", "domain", "graph",
-                                         "search", "cost",    "robust",      "mission", "scan"};
+const std::vector<std::string> kSections{"field",  "vehicle", "uncertainty", "domain",
+                                         "graph",  "search",  "cost",        "robust",
+                                         "mission", "scan",   "outputs"};
+const std::vector<std::string> kForecastKeys{"kind",      "files",           "u_var",
+                                             "v_var",     "u_err_var",       "v_err_var",
+                                             "hold_last_slice", "dive_profiles", "table_spacing_m"};
 const std::vector<std::string> kJetKeys{"kind", "B0", "epsilon", "omega", "theta", "k", "c"};
 const std::vector<std::string> kUniformKeys{"kind", "u", "v"};
 const std::vector<std::string> kLinearKeys{"kind",  "u0",    "v0",    "du_dx",
@@ -288,7 +297,7 @@ void read_field(const Reader& r, const YAML::Node& root, MissionConfig& m) {
   if (!n.IsMap())
     r.fail("field", "must be a map of keys (kind, ...), got " + describe(n), &n);
   Section s(r, n, "field");
-  const YAML::Node kind_node = s.require("kind", "one of meandering_jet, uniform, linear");
+  const YAML::Node kind_node = s.require("kind", "one of meandering_jet, uniform, linear, forecast");
   const std::string kind = r.text(kind_node, "field.kind");
   FieldConfig& f = m.field;
   if (kind == "meandering_jet") {
@@ -318,8 +327,64 @@ void read_field(const Reader& r, const YAML::Node& root, MissionConfig& m) {
     } else {
       f.origin = Vec2(0.0, 0.0);
     }
+  } else if (kind == "forecast") {
+    r.check_keys(n, "field", kForecastKeys, "not a key of field kind forecast");
+    f.kind = FieldConfig::Kind::forecast;
+    ForecastFieldConfig& fc = f.forecast;
+    const YAML::Node files = s.require("files", "list of netCDF forecast files");
+    const std::string fkey = s.key("files");
+    std::vector<YAML::Node> items;
+    if (files.IsScalar()) {
+      items.push_back(files);
+    } else if (files.IsSequence() && files.size() > 0) {
+      for (std::size_t i = 0; i < files.size(); ++i) items.push_back(files[i]);
+    } else {
+      r.fail(fkey, "must be a file name or a non-empty list of file names (got " + describe(files) + ")",
+             &files);
+    }
+    const std::filesystem::path base = std::filesystem::path(r.file()).parent_path();
+    for (std::size_t i = 0; i < items.size(); ++i) {
+      const std::string name = r.text(items[i], files.IsScalar() ? fkey : index_key(fkey, i));
+      const std::filesystem::path p(name);
+      fc.files.push_back((p.is_absolute() || base.empty() ? p : base / p).string());
+    }
+    auto opt_text = [&](const char* k) { return s.has(k) ? r.text(s.find(k), s.key(k)) : std::string(); };
+    fc.u_var = opt_text("u_var");
+    fc.v_var = opt_text("v_var");
+    fc.u_err_var = opt_text("u_err_var");
+    fc.v_err_var = opt_text("v_err_var");
+    s.check(fc.u_err_var.empty() == fc.v_err_var.empty(), fc.u_err_var.empty() ? "v_err_var" : "u_err_var",
+            "set both u_err_var and v_err_var, or neither");
+    s.check(fc.u_var.empty() == fc.v_var.empty(), fc.u_var.empty() ? "v_var" : "u_var",
+            "set both u_var and v_var, or neither");
+    if (s.has("hold_last_slice"))
+      fc.hold_last_slice = r.boolean(s.find("hold_last_slice"), s.key("hold_last_slice"));
+    fc.table_spacing_m = s.number("table_spacing_m", fc.table_spacing_m);
+    s.check(fc.table_spacing_m > 0.0, "table_spacing_m", "must be > 0" + got(fc.table_spacing_m));
+    if (s.has("dive_profiles")) {
+      const YAML::Node list = s.find("dive_profiles");
+      const std::string key = s.key("dive_profiles");
+      if (!list.IsSequence() || list.size() == 0)
+        r.fail(key, "must be a non-empty list of depth bands [top_m, bottom_m] (got " + describe(list) + ")",
+               &list);
+      if (list.size() > 255) r.fail(key, "at most 255 dive profiles", &list);
+      fc.dive_profiles.clear();
+      for (std::size_t i = 0; i < list.size(); ++i) {
+        const std::string item_key = index_key(key, i);
+        const auto b = r.numbers(list[i], item_key, 2, "[top_m, bottom_m]");
+        if (!(b[0] >= 0.0 && b[1] >= b[0])) {
+          const YAML::Node item = list[i];
+          r.fail(item_key, "must be [top_m, bottom_m] with 0 <= top_m <= bottom_m (got [" +
+                               format_number(b[0]) + ", " + format_number(b[1]) + "])",
+                 &item);
+        }
+        fc.dive_profiles.push_back(DepthBand{b[0], b[1]});
+      }
+    }
+    m.geo.enabled = true;
   } else {
-    r.fail("field.kind", "unknown field kind '" + kind + "' (valid kinds: meandering_jet, uniform, linear)",
+    r.fail("field.kind",
+           "unknown field kind '" + kind + "' (valid kinds: meandering_jet, uniform, linear, forecast)",
            &kind_node);
   }
 }
@@ -336,7 +401,11 @@ ErrorMode read_mode(const Reader& r, const Section& s, const std::string& k) {
   const std::string v = r.text(n, s.key(k));
   if (v == "relative") return ErrorMode::relative;
   if (v == "absolute") return ErrorMode::absolute;
-  r.fail(s.key(k), "must be relative or absolute (got '" + v + "')", &n);
+  if (v == "forecast" && k == "current_mode") return ErrorMode::forecast;
+  r.fail(s.key(k),
+         std::string("must be relative") + (k == "current_mode" ? ", absolute or forecast" : " or absolute") +
+             " (got '" + v + "')",
+         &n);
 }
 
 void read_uncertainty(const Reader& r, const YAML::Node& root, MissionConfig& m) {
@@ -357,6 +426,10 @@ void read_uncertainty(const Reader& r, const YAML::Node& root, MissionConfig& m)
   e.speed = bound("speed", 0.0);
   e.current_mode = read_mode(r, s, "current_mode");
   e.speed_mode = read_mode(r, s, "speed_mode");
+  if (e.current_mode == ErrorMode::forecast)
+    s.check(m.field.kind == FieldConfig::Kind::forecast && !m.field.forecast.u_err_var.empty(),
+            "current_mode",
+            "forecast needs a forecast field with error variables (field.u_err_var, field.v_err_var)");
   if (e.speed_mode == ErrorMode::relative)
     s.check(e.speed < 1.0, "speed",
             "a relative speed bound must be < 1, or the vehicle could stop" + got(e.speed));
@@ -409,8 +482,50 @@ std::string rect_text(const Rect& b) {
 }
 
 void read_domain(const Reader& r, const YAML::Node& root, MissionConfig& m) {
-  const Section s = section(r, root, "domain", {"x", "y"}, true);
-  m.domain = read_rect(r, s);
+  if (!m.geo.enabled) {
+    const Section s = section(r, root, "domain", {"x", "y"}, true);
+    m.domain = read_rect(r, s);
+    return;
+  }
+  // A forecast mission: a WGS84 box, planned in metres on the tangent plane about `origin`.
+  const Section s = section(r, root, "domain", {"lon", "lat", "origin"}, true);
+  const auto lon = read_range(r, s.require("lon", "[lon_min, lon_max], degrees east"), s.key("lon"));
+  const auto lat = read_range(r, s.require("lat", "[lat_min, lat_max], degrees north"), s.key("lat"));
+  s.check(lon.first >= -180.0 && lon.second <= 360.0 && lon.second - lon.first < 180.0, "lon",
+          "must lie within [-180, 360] and span less than 180 degrees");
+  s.check(lat.first > -89.0 && lat.second < 89.0, "lat", "must lie within (-89, 89) degrees");
+  GeoMissionConfig& g = m.geo;
+  g.lon_min_deg = lon.first;
+  g.lon_max_deg = lon.second;
+  g.lat_min_deg = lat.first;
+  g.lat_max_deg = lat.second;
+  g.origin_lon_deg = 0.5 * (lon.first + lon.second);
+  g.origin_lat_deg = 0.5 * (lat.first + lat.second);
+  if (s.has("origin")) {
+    const auto o = r.numbers(s.find("origin"), s.key("origin"), 2, "[lon, lat]");
+    s.check(o[0] >= lon.first && o[0] <= lon.second && o[1] >= lat.first && o[1] <= lat.second,
+            "origin", "must lie inside the domain's lon/lat box");
+    g.origin_lon_deg = o[0];
+    g.origin_lat_deg = o[1];
+  }
+  g.mapping = std::make_shared<LocalCartesianMapping>(g.origin_lon_deg, g.origin_lat_deg);
+  // The planning rectangle: the bounding box of the projected lon/lat box's outline.
+  Rect b{1e300, -1e300, 1e300, -1e300};
+  for (int i = 0; i <= 64; ++i) {
+    const double f = i / 64.0;
+    const double lons[] = {lon.first + f * (lon.second - lon.first), lon.first, lon.second};
+    const double lats[] = {lat.first + f * (lat.second - lat.first), lat.first, lat.second};
+    for (auto [lo, la] : {std::pair{lons[0], lat.first}, std::pair{lons[0], lat.second},
+                          std::pair{lon.first, lats[0]}, std::pair{lon.second, lats[0]}}) {
+      double x, y;
+      g.mapping->to_planar(lo, la, x, y);
+      b.x_min = std::min(b.x_min, x);
+      b.x_max = std::max(b.x_max, x);
+      b.y_min = std::min(b.y_min, y);
+      b.y_max = std::max(b.y_max, y);
+    }
+  }
+  m.domain = b;
 }
 
 /// Vertices per axis exactly as GridGraph computes them.
@@ -418,7 +533,9 @@ double grid_count(double extent, double spacing) { return std::floor(extent / sp
 
 void read_graph(const Reader& r, const YAML::Node& root, MissionConfig& m) {
   const Section s = section(r, root, "graph", {"spacing", "connectivity", "forbidden"}, true);
-  m.spacing = s.required_number("spacing", "distance between grid vertices, length units, > 0");
+  m.spacing = s.required_number(
+      "spacing", m.geo.enabled ? "distance between grid vertices, metres, > 0"
+                               : "distance between grid vertices, length units, > 0");
   s.check(m.spacing > 0.0, "spacing", "must be > 0" + got(m.spacing));
   const double nx = grid_count(m.domain.x_max - m.domain.x_min, m.spacing);
   const double ny = grid_count(m.domain.y_max - m.domain.y_min, m.spacing);
@@ -446,8 +563,16 @@ void read_graph(const Reader& r, const YAML::Node& root, MissionConfig& m) {
     for (std::size_t i = 0; i < list.size(); ++i) {
       const std::string item_key = index_key(key, i);
       const YAML::Node item = list[i];
-      r.check_keys(item, item_key, {"x", "y"}, "unknown key");
-      m.forbidden.push_back(read_rect(r, Section(r, item, item_key)));
+      if (m.geo.enabled) {
+        r.check_keys(item, item_key, {"lon", "lat"}, "unknown key (a geographic mission uses lon, lat)");
+        const Section is(r, item, item_key);
+        const auto lo = read_range(r, is.require("lon", "[lon_min, lon_max]"), is.key("lon"));
+        const auto la = read_range(r, is.require("lat", "[lat_min, lat_max]"), is.key("lat"));
+        m.geo.forbidden_lonlat.push_back(Rect{lo.first, lo.second, la.first, la.second});
+      } else {
+        r.check_keys(item, item_key, {"x", "y"}, "unknown key");
+        m.forbidden.push_back(read_rect(r, Section(r, item, item_key)));
+      }
     }
   }
 }
@@ -521,11 +646,71 @@ Vec2 read_point(const Reader& r, const Section& s, const std::string& k, const M
   return v;
 }
 
+/// A geographic point {lon: .., lat: ..} inside the mission box and outside land rectangles;
+/// returns (lon, lat) and writes the planning-frame position to `xy`.
+Vec2 read_geo_point(const Reader& r, const Section& s, const std::string& k, const MissionConfig& m,
+                    Vec2& xy) {
+  const YAML::Node n = s.require(k, "{lon: degrees east, lat: degrees north}");
+  const std::string key = s.key(k);
+  r.check_keys(n, key, {"lon", "lat"}, "unknown key");
+  const Section ps(r, n, key);
+  const double lon = ps.required_number("lon", "degrees east");
+  const double lat = ps.required_number("lat", "degrees north");
+  const auto& g = m.geo;
+  const std::string at = "(lon " + format_number(lon) + ", lat " + format_number(lat) + ")";
+  if (!(lon >= g.lon_min_deg && lon <= g.lon_max_deg && lat >= g.lat_min_deg && lat <= g.lat_max_deg))
+    r.fail(key, at + " lies outside the domain (lon [" + format_number(g.lon_min_deg) + ", " +
+                    format_number(g.lon_max_deg) + "], lat [" + format_number(g.lat_min_deg) + ", " +
+                    format_number(g.lat_max_deg) + "])",
+           &n);
+  for (std::size_t i = 0; i < g.forbidden_lonlat.size(); ++i) {
+    const Rect& f = g.forbidden_lonlat[i];
+    if (f.contains({lon, lat}))
+      r.fail(key, at + " lies in the land rectangle graph.forbidden[" + std::to_string(i) + "]", &n);
+  }
+  double x, y;
+  g.mapping->to_planar(lon, lat, x, y);
+  xy = Vec2(x, y);
+  return Vec2(lon, lat);
+}
+
 void read_mission(const Reader& r, const YAML::Node& root, MissionConfig& m) {
   const Section s = section(r, root, "mission", {"start", "goal", "departure_time"}, true);
-  m.start = read_point(r, s, "start", m);
-  m.goal = read_point(r, s, "goal", m);
-  m.departure_time = s.number("departure_time", 0.0);
+  if (!m.geo.enabled) {
+    m.start = read_point(r, s, "start", m);
+    m.goal = read_point(r, s, "goal", m);
+    m.departure_time = s.number("departure_time", 0.0);
+    return;
+  }
+  m.geo.start_lonlat = read_geo_point(r, s, "start", m, m.start);
+  m.geo.goal_lonlat = read_geo_point(r, s, "goal", m, m.goal);
+  const YAML::Node d = s.require("departure_time", "UTC, ISO 8601, e.g. 2024-06-01T06:00:00Z");
+  const std::string text = r.text(d, s.key("departure_time"));
+  try {
+    m.geo.depart_unix_s = parse_utc(text);
+  } catch (const std::invalid_argument& e) {
+    r.fail(s.key("departure_time"), std::string("must be a UTC time in ISO 8601 (") + e.what() + ")", &d);
+  }
+  m.departure_time = 0.0;  // planning time is seconds after the departure
+}
+
+void read_outputs(const Reader& r, const YAML::Node& root, MissionConfig& m) {
+  const Section s = section(r, root, "outputs",
+                            {"goto_max_waypoints", "goto_wpt_dist_m", "goto_initial_wpt",
+                             "goto_num_legs_to_run", "goto_file"},
+                            false);
+  OutputConfig& o = m.outputs;
+  o = OutputConfig{};
+  o.goto_max_waypoints = s.integer("goto_max_waypoints", o.goto_max_waypoints, 2, 1000);
+  o.goto_wpt_dist_m = s.number("goto_wpt_dist_m", o.goto_wpt_dist_m);
+  s.check(o.goto_wpt_dist_m > 0.0, "goto_wpt_dist_m", "must be > 0" + got(o.goto_wpt_dist_m));
+  o.goto_initial_wpt = s.integer("goto_initial_wpt", o.goto_initial_wpt, -2, 999);
+  o.goto_num_legs_to_run = s.integer("goto_num_legs_to_run", o.goto_num_legs_to_run, -2, 1000);
+  s.check(o.goto_num_legs_to_run != 0, "goto_num_legs_to_run", "must be -2, -1 or > 0 (got 0)");
+  if (s.has("goto_file")) {
+    o.goto_file = r.text(s.find("goto_file"), s.key("goto_file"));
+    s.check(o.goto_file.find('/') == std::string::npos, "goto_file", "must be a file name, not a path");
+  }
 }
 
 void read_scan(const Reader& r, const YAML::Node& root, MissionConfig& m) {
@@ -585,6 +770,7 @@ MissionConfig parse_mission_config(const std::string& yaml_text, const std::stri
   read_robust(r, root, m);
   read_mission(r, root, m);
   read_scan(r, root, m);
+  read_outputs(r, root, m);
   return m;
 }
 
@@ -699,20 +885,134 @@ std::shared_ptr<const CurrentField> make_field(const FieldConfig& f) {
       return std::make_shared<UniformField>(f.velocity);
     case FieldConfig::Kind::linear:
       return std::make_shared<LinearField>(f.velocity, f.gradient, f.origin, f.bounds);
+    case FieldConfig::Kind::forecast:
+      throw std::invalid_argument("make_field: a forecast field needs its mission (make_problem)");
   }
   throw std::invalid_argument("make_field: unknown field kind");
 }
 
+double parse_utc(const std::string& text) {
+  // CF's reference-time grammar is exactly the ISO 8601 subset operators write.
+  return parse_cf_time_units("seconds since " + text).second;
+}
+
+GeoFrame geo_frame(const MissionConfig& m) {
+  GeoFrame f;
+  if (!m.geo.enabled) return f;
+  f.mapping = m.geo.mapping;
+  f.epoch_unix_s = m.geo.depart_unix_s;
+  f.lon_min_deg = m.geo.lon_min_deg;
+  f.lon_max_deg = m.geo.lon_max_deg;
+  f.lat_min_deg = m.geo.lat_min_deg;
+  f.lat_max_deg = m.geo.lat_max_deg;
+  f.origin_lon_deg = m.geo.origin_lon_deg;
+  f.origin_lat_deg = m.geo.origin_lat_deg;
+  return f;
+}
+
+namespace {
+
+std::string files_text(const std::vector<std::string>& files) {
+  return files.size() == 1 ? files[0] : join(files);
+}
+
+/// The forecast mission's fields, one per dive profile, and its land-masked graph.
+void make_forecast_problem(const MissionConfig& m, PlanningProblem& p) {
+  const ForecastFieldConfig& fc = m.field.forecast;
+  const GeoMissionConfig& g = m.geo;
+  ForecastReadOptions o;
+  o.u_var = fc.u_var;
+  o.v_var = fc.v_var;
+  o.u_err_var = fc.u_err_var;
+  o.v_err_var = fc.v_err_var;
+  // Only the mission's box (the planar rectangle's geographic outline, plus the reader's one
+  // cell of margin), the depths the dive profiles need and the times from the departure on.
+  double lon_lo = g.lon_min_deg, lon_hi = g.lon_max_deg, lat_lo = g.lat_min_deg, lat_hi = g.lat_max_deg;
+  for (double x : {m.domain.x_min, m.domain.x_max})
+    for (double y : {m.domain.y_min, m.domain.y_max}) {
+      double lon, lat;
+      g.mapping->to_geographic(x, y, lon, lat);
+      lon_lo = std::min(lon_lo, lon);
+      lon_hi = std::max(lon_hi, lon);
+      lat_lo = std::min(lat_lo, lat);
+      lat_hi = std::max(lat_hi, lat);
+    }
+  o.lon_min_deg = lon_lo;
+  o.lon_max_deg = lon_hi;
+  o.lat_min_deg = lat_lo;
+  o.lat_max_deg = lat_hi;
+  double depth_max = 0.0;
+  for (const auto& b : fc.dive_profiles) depth_max = std::max(depth_max, b.bottom_m);
+  o.depth_max_m = depth_max;
+  o.time_min_s = g.depart_unix_s;
+  const ForecastGrid grid = read_forecast_series(fc.files, o);
+
+  const std::string files = files_text(fc.files);
+  if (!fc.hold_last_slice &&
+      (g.depart_unix_s < grid.time_s.front() || g.depart_unix_s > grid.time_s.back()))
+    throw ConfigError(m.source, "mission.departure_time",
+                      iso8601_utc(g.depart_unix_s) + " is outside the forecast's times [" +
+                          iso8601_utc(grid.time_s.front()) + ", " + iso8601_utc(grid.time_s.back()) +
+                          "] in " + files + " (field.hold_last_slice holds the last forecast)");
+
+  GriddedFieldOptions go;
+  go.epoch_unix_s = g.depart_unix_s;
+  go.hold_last_slice = fc.hold_last_slice;
+  go.table_spacing_m = fc.table_spacing_m;
+  std::vector<std::shared_ptr<const CurrentField>> profiles;
+  std::shared_ptr<const GriddedField> first;
+  for (std::size_t i = 0; i < fc.dive_profiles.size(); ++i) {
+    try {
+      auto f = std::make_shared<const GriddedField>(grid, fc.dive_profiles[i], *g.mapping, m.domain, go);
+      if (!first) first = f;
+      profiles.push_back(std::move(f));
+    } catch (const std::invalid_argument& e) {
+      throw ConfigError(m.source, "field.dive_profiles[" + std::to_string(i) + "]",
+                        std::string(e.what()) + " (forecast " + files + ")");
+    }
+  }
+  p.field = first;
+  if (profiles.size() > 1) p.dive_profiles = profiles;
+
+  // Start and goal must be in the forecast's water.
+  for (const auto& [key, xy] : {std::pair<const char*, Vec2>{"mission.start", m.start},
+                                std::pair<const char*, Vec2>{"mission.goal", m.goal}}) {
+    Vec2 c;
+    const FieldStatus st = first->velocity(xy.x(), xy.y(), 0.0, c);
+    if (st == FieldStatus::outside_space)
+      throw ConfigError(m.source, key, "lies outside the forecast's coverage in " + files);
+    if (st == FieldStatus::land || first->is_land(xy.x(), xy.y()))
+      throw ConfigError(m.source, key, "lies on land (or missing data) in the forecast " + files);
+  }
+
+  auto graph = std::make_shared<GridGraph>(m.domain, m.spacing, m.connectivity);
+  graph->mark_land([&](const Vec2& centre) {
+    if (first->is_land(centre.x(), centre.y())) return true;
+    if (g.forbidden_lonlat.empty()) return false;
+    double lon, lat;
+    g.mapping->to_geographic(centre.x(), centre.y(), lon, lat);
+    return std::any_of(g.forbidden_lonlat.begin(), g.forbidden_lonlat.end(),
+                       [&](const Rect& r) { return r.contains({lon, lat}); });
+  });
+  p.graph = std::move(graph);
+}
+
+}  // namespace
+
 PlanningProblem make_problem(const MissionConfig& m) {
   PlanningProblem p;
-  p.field = make_field(m.field);
-  auto graph = std::make_shared<GridGraph>(m.domain, m.spacing, m.connectivity);
-  if (!m.forbidden.empty())
-    graph->mark_land([&](const Vec2& centre) {
-      return std::any_of(m.forbidden.begin(), m.forbidden.end(),
-                         [&](const Rect& land) { return land.contains(centre); });
-    });
-  p.graph = std::move(graph);
+  if (m.field.kind == FieldConfig::Kind::forecast) {
+    make_forecast_problem(m, p);
+  } else {
+    p.field = make_field(m.field);
+    auto graph = std::make_shared<GridGraph>(m.domain, m.spacing, m.connectivity);
+    if (!m.forbidden.empty())
+      graph->mark_land([&](const Vec2& centre) {
+        return std::any_of(m.forbidden.begin(), m.forbidden.end(),
+                           [&](const Rect& land) { return land.contains(centre); });
+      });
+    p.graph = std::move(graph);
+  }
   p.uncertainty = UncertaintyModel(m.errors, m.interior_points);
   p.vehicle_speed = m.vehicle_speed;
   p.cost = m.cost;

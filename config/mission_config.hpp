@@ -4,6 +4,8 @@
 
 #include "domain/departure_scan.hpp"
 #include "domain/fields.hpp"
+#include "domain/geo_mapping.hpp"
+#include "domain/gridded_field.hpp"
 #include "domain/search.hpp"
 
 #include <memory>
@@ -27,15 +29,52 @@ class ConfigError : public std::runtime_error {
   std::string key_;
 };
 
+/// A gridded forecast from netCDF files (field kind `forecast`).
+struct ForecastFieldConfig {
+  std::vector<std::string> files;  ///< paths as resolved against the config file's folder
+  std::string u_var, v_var;        ///< velocity variable overrides; empty: discovered
+  std::string u_err_var, v_err_var;  ///< optional error standard-deviation variables
+  bool hold_last_slice = false;    ///< hold the first/last time outside the forecast
+  /// Depth bands a glider may fly (metres, positive down); each edge takes the fastest.
+  std::vector<DepthBand> dive_profiles{DepthBand{0.0, 0.0}};
+  double table_spacing_m = 500.0;  ///< planar -> geographic lookup table spacing
+};
+
 /// Which current field to plan in, and its parameters.
 struct FieldConfig {
-  enum class Kind { meandering_jet, uniform, linear };
+  enum class Kind { meandering_jet, uniform, linear, forecast };
   Kind kind = Kind::meandering_jet;
   MeanderingJetParams jet;           ///< kind meandering_jet
   Vec2 velocity{0.0, 0.0};           ///< kind uniform: (u, v); kind linear: c0
   Eigen::Matrix2d gradient = Eigen::Matrix2d::Zero();  ///< kind linear: [[du_dx, du_dy], [dv_dx, dv_dy]]
   Vec2 origin{0.0, 0.0};             ///< kind linear: p0
+  ForecastFieldConfig forecast;      ///< kind forecast
   Rect bounds;                       ///< kind linear: coverage; the parser sets it to the domain
+};
+
+/// A geographic mission (field kind `forecast`): WGS84 box, start and goal, UTC departure. The
+/// planning frame is a local tangent plane in metres about `origin`, time is seconds after the
+/// departure.
+struct GeoMissionConfig {
+  bool enabled = false;
+  double lon_min_deg = 0.0, lon_max_deg = 0.0, lat_min_deg = 0.0, lat_max_deg = 0.0;
+  double origin_lon_deg = 0.0, origin_lat_deg = 0.0;
+  Vec2 start_lonlat{0.0, 0.0};
+  Vec2 goal_lonlat{0.0, 0.0};
+  double depart_unix_s = 0.0;
+  std::shared_ptr<const GeoMapping> mapping;  ///< planning metres <-> WGS84
+  /// graph.forbidden in a geographic mission: {lon: [min, max], lat: [min, max]} rectangles,
+  /// stored as Rect{lon_min, lon_max, lat_min, lat_max}.
+  std::vector<Rect> forbidden_lonlat;
+};
+
+/// Operator outputs of geographic missions (section `outputs`).
+struct OutputConfig {
+  int goto_max_waypoints = 8;         ///< cap on the goto file's num_waypoints (>= 2)
+  double goto_wpt_dist_m = 100.0;     ///< list_when_wpt_dist (m, > 0)
+  int goto_initial_wpt = 0;           ///< initial_wpt: 0..N-1, -1 after last achieved, -2 closest
+  int goto_num_legs_to_run = -2;      ///< -2 traverse once, -1 loop, N > 0 legs
+  std::string goto_file = "goto_l10.ma";  ///< file name of the goto list
 };
 
 /// A whole mission, as read from YAML. Units: the planning frame's (dimensionless for the
@@ -57,6 +96,8 @@ struct MissionConfig {
   Vec2 goal{0.0, 0.0};               ///< mission.goal
   double departure_time = 0.0;       ///< mission.departure_time
   ScanSettings scan;                 ///< scan.* (used by `meander scan`)
+  GeoMissionConfig geo;              ///< geographic missions only (field kind forecast)
+  OutputConfig outputs;              ///< outputs.*
 };
 
 /// Reads and validates a YAML mission file. Throws ConfigError naming the file, the key and the
@@ -80,6 +121,18 @@ std::shared_ptr<const CurrentField> make_field(const FieldConfig& f);
 /// The grid's cells whose centre lies in (or on the edge of) a graph.forbidden rectangle are land.
 /// A MissionConfig from parse_mission_config always builds; one assembled in code that breaks a
 /// domain invariant makes the domain constructors throw std::invalid_argument.
+/// For a forecast mission this reads the netCDF files (only the mission's box, depths and
+/// times) and throws ForecastError (config/netcdf_forecast.hpp) for files it cannot use, and
+/// ConfigError for a mission the forecast does not cover (start or goal outside it or on land,
+/// departure outside its times, a dive profile outside its depths).
 PlanningProblem make_problem(const MissionConfig& m);
+
+/// The geographic frame of a forecast mission (mapping, UTC epoch, box, origin); for a planar
+/// mission the frame's mapping is null.
+GeoFrame geo_frame(const MissionConfig& m);
+
+/// Seconds since 1970-01-01T00:00:00Z of an ISO 8601 UTC time ("2024-06-01T06:00:00Z",
+/// "2024-06-01 06:00", "2024-06-01T06:00:00+02:00"). Throws std::invalid_argument.
+double parse_utc(const std::string& text);
 
 }  // namespace meander

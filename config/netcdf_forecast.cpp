@@ -1931,13 +1931,16 @@ void write_synthetic_forecast(const std::string& path, const SyntheticForecastSp
       if (hycom) {
         for (std::size_t n = 0; n < slab; ++n) {
           const double q = std::round((src[n] - kHycomOffset) / static_cast<double>(kHycomScale));
-          packed[n] = land[n] ? kHycomFill : static_cast<short>(std::clamp(q, -29999.0, 32767.0));
+          // Land, and a NaN velocity (below the sea floor), are written as the fill value.
+          packed[n] = land[n] || std::isnan(src[n])
+                          ? kHycomFill
+                          : static_cast<short>(std::clamp(q, -29999.0, 32767.0));
         }
         w.check(nc_put_vara_short(id, vars[c], start.data(), count.data(), packed.data()), names[c],
                 "cannot write");
       } else {
         for (std::size_t n = 0; n < slab; ++n)
-          floats[n] = land[n] ? kCopernicusFill : static_cast<float>(src[n]);
+          floats[n] = land[n] || std::isnan(src[n]) ? kCopernicusFill : static_cast<float>(src[n]);
         w.check(nc_put_vara_float(id, vars[c], start.data(), count.data(), floats.data()), names[c],
                 "cannot write");
       }

@@ -123,7 +123,8 @@ struct SyntheticForecastSpec {
   double dt_hours = 1.0;                                       ///< time step, hours
   std::string time_units = "hours since 2000-01-01 00:00:00";  ///< CF units of the time axis
   double start_hours = 0.0;                                    ///< first time, in `time_units`
-  /// Velocity (u, v) in m/s at (lon_deg, lat_deg, depth_m, unix seconds). Required.
+  /// Velocity (u, v) in m/s at (lon_deg, lat_deg, depth_m, unix seconds). Required. NaN (e.g.
+  /// below the sea floor) is written as the fill value.
   std::function<std::pair<double, double>(double, double, double, double)> velocity_mps;
   /// Land mask (written as fill values); empty = all water.
   std::function<bool(double, double)> is_land;

@@ -3,6 +3,8 @@
 /// geographic forecast grids. Pure interface; the GeographicLib implementation lives in
 /// config/geodesy.hpp so that the domain never links a geodesy library.
 
+#include <memory>
+
 namespace meander {
 
 /// Planning frame <-> geographic coordinates.
@@ -34,6 +36,19 @@ class GeoMapping {
   /// x = e cos(a) - n sin(a), y = e sin(a) + n cos(a). Zero everywhere for a frame whose axes are
   /// east and north; about sin(lat) * (lon - lon0) for a tangent plane about (lon0, lat0).
   virtual double east_to_x_angle_rad(double x_m, double y_m) const = 0;
+};
+
+/// How a geographic mission's planning frame sits on the Earth and in time: everything an
+/// output writer needs to turn planning metres and seconds into WGS84 and UTC.
+struct GeoFrame {
+  std::shared_ptr<const GeoMapping> mapping;  ///< planning metres <-> WGS84 degrees
+  double epoch_unix_s = 0.0;    ///< planning time 0 (s) is this UTC instant (the departure)
+  double lon_min_deg = 0.0;     ///< the mission's geographic box, WGS84 degrees
+  double lon_max_deg = 0.0;
+  double lat_min_deg = 0.0;
+  double lat_max_deg = 0.0;
+  double origin_lon_deg = 0.0;  ///< the planning frame's origin (MOOS LatOrigin/LongOrigin)
+  double origin_lat_deg = 0.0;
 };
 
 }  // namespace meander

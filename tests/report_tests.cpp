@@ -6,6 +6,8 @@
 
 #include <unistd.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -309,5 +311,385 @@ TEST_CASE("write_file_atomic names the path when the directory does not exist", 
     const std::string what = e.what();
     CHECK(what.find("cannot write " + path) != std::string::npos);
     CHECK(what.find("No such file or directory") != std::string::npos);
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Geographic missions
+
+namespace {
+
+constexpr double kEarthRadius_m = 6371000.0;
+constexpr double kDegToRad = meander::kPi / 180.0;
+constexpr double kLon0_deg = -70.0;
+constexpr double kLat0_deg = 40.0;
+constexpr double kEpoch_unix_s = 1717243200.0;  // 2024-06-01T12:00:00Z
+
+/// Equirectangular planning frame about (lon0, lat0), its axes turned by `east_to_x_rad` from
+/// east/north: (x, y) = R(a) (E, N) with E = R cos(lat0) dlon, N = R dlat (radians).
+class TestMapping final : public meander::GeoMapping {
+ public:
+  explicit TestMapping(double east_to_x_rad = 0.0) : a_rad_(east_to_x_rad) {}
+  void to_geographic(double x_m, double y_m, double& lon_deg, double& lat_deg) const override {
+    const double e_m = x_m * std::cos(a_rad_) + y_m * std::sin(a_rad_);
+    const double n_m = -x_m * std::sin(a_rad_) + y_m * std::cos(a_rad_);
+    lon_deg = kLon0_deg + e_m / (kEarthRadius_m * std::cos(kLat0_deg * kDegToRad)) / kDegToRad;
+    lat_deg = kLat0_deg + n_m / kEarthRadius_m / kDegToRad;
+  }
+  void to_planar(double lon_deg, double lat_deg, double& x_m, double& y_m) const override {
+    const double e_m =
+        kEarthRadius_m * std::cos(kLat0_deg * kDegToRad) * (lon_deg - kLon0_deg) * kDegToRad;
+    const double n_m = kEarthRadius_m * (lat_deg - kLat0_deg) * kDegToRad;
+    x_m = e_m * std::cos(a_rad_) - n_m * std::sin(a_rad_);
+    y_m = e_m * std::sin(a_rad_) + n_m * std::cos(a_rad_);
+  }
+  double east_to_x_angle_rad(double, double) const override { return a_rad_; }
+
+ private:
+  double a_rad_;
+};
+
+meander::GeoFrame test_frame(double east_to_x_rad = 0.0) {
+  meander::GeoFrame f;
+  f.mapping = std::make_shared<TestMapping>(east_to_x_rad);
+  f.epoch_unix_s = kEpoch_unix_s;
+  f.lon_min_deg = -70.3;
+  f.lon_max_deg = -69.7;
+  f.lat_min_deg = 39.8;
+  f.lat_max_deg = 40.2;
+  f.origin_lon_deg = kLon0_deg;
+  f.origin_lat_deg = kLat0_deg;
+  return f;
+}
+
+meander::PlanningProblem geo_problem() {
+  meander::PlanningProblem p;
+  p.field = std::make_shared<meander::UniformField>(Vec2{0.2, 0.1});  // m/s
+  p.graph = std::make_shared<meander::GridGraph>(meander::Rect{-20000, 20000, -15000, 15000},
+                                                 2000.0, 8);
+  p.vehicle_speed = 0.5;  // m/s
+  p.search.algorithm = meander::Algorithm::rzastar_tve;
+  p.start = Vec2{-16000.0, -10000.0};
+  p.goal = Vec2{16000.0, 12000.0};
+  p.depart_time = 0.0;
+  return p;
+}
+
+meander::SearchResult geo_result() {
+  meander::SearchResult r;
+  r.status = meander::SearchStatus::found;
+  r.algorithm = meander::Algorithm::rzastar_tve;
+  r.depart_time = 0.0;
+  r.path = {
+      {Vec2{-16000.0, -10000.0}, 0, {0.0, 0.0}, -1},
+      {Vec2{0.0, 2000.0}, 0, {3600.4, 3900.0}, 0},
+      {Vec2{16000.0, 12000.0}, 0, {7261.6, 8000.0}, 1},
+  };
+  r.arrival = {7261.6, 8000.0};
+  return r;
+}
+
+/// A current of 0.3 m/s turning about the origin, land north of y = 9 km west of x = 0 (the
+/// field's own land status), no data beyond 30 km: something worth looking at.
+class CoastField final : public meander::CurrentField {
+ public:
+  meander::FieldStatus velocity(double x, double y, double, Vec2& out) const noexcept override {
+    if (std::hypot(x, y) > 30000.0) return meander::FieldStatus::outside_space;
+    if (y > 9000.0 && x < 0.0) return meander::FieldStatus::land;
+    const double r = std::max(std::hypot(x, y), 1.0);
+    const double s = 0.3 * std::min(r / 8000.0, 1.0);
+    out = Vec2{-y / r * s, x / r * s};
+    return meander::FieldStatus::ok;
+  }
+  double max_speed() const noexcept override { return 0.3; }
+  double time_scale() const noexcept override { return std::numeric_limits<double>::infinity(); }
+  std::string describe() const override { return "test vortex with a coast"; }
+};
+
+/// The points of every polygon in the group with the given id.
+std::vector<std::vector<std::pair<double, double>>> group_polygons(const std::string& svg,
+                                                                   const std::string& id) {
+  std::vector<std::vector<std::pair<double, double>>> out;
+  const std::size_t begin = svg.find("<g id=\"" + id + "\"");
+  if (begin == std::string::npos) return out;
+  const std::size_t end = svg.find("</g>", begin);
+  const std::string group = svg.substr(begin, end - begin);
+  const std::regex polygon("<polygon points=\"([^\"]*)\"");
+  for (auto it = std::sregex_iterator(group.begin(), group.end(), polygon);
+       it != std::sregex_iterator(); ++it) {
+    std::istringstream in((*it)[1].str());
+    std::vector<std::pair<double, double>> pts;
+    double x = 0.0, y = 0.0;
+    char comma = 0;
+    while (in >> x >> comma >> y) pts.emplace_back(x, y);
+    out.push_back(pts);
+  }
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("route_json with a GeoFrame writes lon/lat of the mapping's inverse", "[report][geo]") {
+  const auto frame = test_frame();
+  const auto result = geo_result();
+  const auto j = nlohmann::json::parse(meander::route_json(geo_problem(), result, 0.0, &frame));
+  const auto& wps = j.at("waypoints");
+  REQUIRE(wps.size() == 3);
+  for (std::size_t k = 0; k < wps.size(); ++k) {
+    double lon_deg = 0.0, lat_deg = 0.0;
+    frame.mapping->to_geographic(result.path[k].position.x(), result.path[k].position.y(),
+                                 lon_deg, lat_deg);
+    CHECK(wps[k].at("lon").get<double>() == lon_deg);
+    CHECK(wps[k].at("lat").get<double>() == lat_deg);
+    // x, y stay planning metres and times seconds
+    CHECK(wps[k].at("x").get<double>() == result.path[k].position.x());
+    CHECK(wps[k].at("t_min").get<double>() == result.path[k].arrival.lo);
+  }
+  const double m_per_deg_lat = kEarthRadius_m * kDegToRad;  // 111.195 km
+  CHECK(wps[0].at("lon").get<double>() ==
+        Approx(kLon0_deg - 16000.0 / (m_per_deg_lat * std::cos(kLat0_deg * kDegToRad))));
+  CHECK(wps[0].at("lat").get<double>() == Approx(kLat0_deg - 10000.0 / m_per_deg_lat));
+  CHECK(wps[1].at("lon").get<double>() == kLon0_deg);
+  // the problem's start and goal too
+  CHECK(j.at("problem").at("start").at("lon").get<double>() == wps[0].at("lon").get<double>());
+  CHECK(j.at("problem").at("goal").at("lat").get<double>() == wps[2].at("lat").get<double>());
+}
+
+TEST_CASE("route_json with a GeoFrame writes UTC for the departure and every arrival",
+          "[report][geo]") {
+  const auto frame = test_frame();
+  const auto j =
+      nlohmann::json::parse(meander::route_json(geo_problem(), geo_result(), 0.0, &frame));
+  CHECK(j.at("departure_time").get<double>() == 0.0);
+  CHECK(j.at("departure_utc") == "2024-06-01T12:00:00Z");
+  CHECK(j.at("arrival_time").at("min").get<double>() == 7261.6);
+  CHECK(j.at("arrival_time").at("min_utc") == "2024-06-01T14:01:02Z");
+  CHECK(j.at("arrival_time").at("max_utc") == "2024-06-01T14:13:20Z");
+  const auto& wps = j.at("waypoints");
+  CHECK(wps[0].at("t_min_utc") == "2024-06-01T12:00:00Z");
+  CHECK(wps[1].at("t_min_utc") == "2024-06-01T13:00:00Z");
+  CHECK(wps[1].at("t_max_utc") == "2024-06-01T13:05:00Z");
+  CHECK(wps[2].at("t_min_utc") == "2024-06-01T14:01:02Z");
+  // documented key order inside a waypoint and next to departure_time
+  std::vector<std::string> keys;
+  const auto ordered =
+      nlohmann::ordered_json::parse(meander::route_json(geo_problem(), geo_result(), 0.0, &frame));
+  for (const auto& item : ordered.at("waypoints")[1].items()) keys.push_back(item.key());
+  CHECK(keys == std::vector<std::string>{"x", "y", "lon", "lat", "t_min", "t_max", "t_min_utc",
+                                         "t_max_utc"});
+  keys.clear();
+  for (const auto& item : ordered.items()) keys.push_back(item.key());
+  REQUIRE(keys.size() >= 4);
+  CHECK(keys[2] == "departure_time");
+  CHECK(keys[3] == "departure_utc");
+}
+
+TEST_CASE("route_json with a GeoFrame writes an unreachable arrival's UTC as null",
+          "[report][geo]") {
+  const auto frame = test_frame();
+  auto result = no_route_result();
+  result.depart_time = 0.0;
+  const auto text = meander::route_json(geo_problem(), result, 0.0, &frame);
+  CHECK(text.find("inf") == std::string::npos);
+  const auto j = nlohmann::json::parse(text);
+  CHECK(j.at("arrival_time").at("min_utc").is_null());
+  CHECK(j.at("arrival_time").at("max_utc").is_null());
+  CHECK(j.at("departure_utc") == "2024-06-01T12:00:00Z");
+  CHECK(j.at("waypoints").empty());
+}
+
+TEST_CASE("route_json says which frame it is in, with the origin and box when geographic",
+          "[report][geo]") {
+  const auto frame = test_frame();
+  const auto geo =
+      nlohmann::json::parse(meander::route_json(geo_problem(), geo_result(), 0.0, &frame));
+  const auto& p = geo.at("problem");
+  CHECK(p.at("frame") == "geographic");
+  CHECK(p.at("origin").at("lon").get<double>() == kLon0_deg);
+  CHECK(p.at("origin").at("lat").get<double>() == kLat0_deg);
+  CHECK(p.at("box").at("lon_min").get<double>() == -70.3);
+  CHECK(p.at("box").at("lon_max").get<double>() == -69.7);
+  CHECK(p.at("box").at("lat_min").get<double>() == 39.8);
+  CHECK(p.at("box").at("lat_max").get<double>() == 40.2);
+
+  const auto planar = nlohmann::json::parse(meander::route_json(geo_problem(), geo_result(), 0.0));
+  CHECK(planar.at("problem").at("frame") == "planar");
+  CHECK_FALSE(planar.at("problem").contains("origin"));
+  CHECK_FALSE(planar.at("problem").contains("box"));
+  CHECK_FALSE(planar.at("problem").at("start").contains("lon"));
+  CHECK_FALSE(planar.contains("departure_utc"));
+  CHECK_FALSE(planar.at("arrival_time").contains("min_utc"));
+  CHECK_FALSE(planar.at("waypoints")[1].contains("lon"));
+  CHECK_FALSE(planar.at("waypoints")[1].contains("t_min_utc"));
+
+  // a frame without a mapping cannot place anything: written as planar, not half-filled
+  meander::GeoFrame no_mapping = frame;
+  no_mapping.mapping.reset();
+  CHECK(meander::route_json(geo_problem(), geo_result(), 0.0, &no_mapping) ==
+        meander::route_json(geo_problem(), geo_result(), 0.0));
+}
+
+TEST_CASE("route_json writes dive_profile only when the problem has several", "[report][geo]") {
+  const auto frame = test_frame();
+  auto problem = geo_problem();
+  const auto one = nlohmann::json::parse(meander::route_json(problem, geo_result(), 0.0, &frame));
+  for (const auto& wp : one.at("waypoints")) CHECK_FALSE(wp.contains("dive_profile"));
+
+  problem.dive_profiles = {problem.field};
+  const auto single =
+      nlohmann::json::parse(meander::route_json(problem, geo_result(), 0.0, &frame));
+  for (const auto& wp : single.at("waypoints")) CHECK_FALSE(wp.contains("dive_profile"));
+
+  problem.dive_profiles = {problem.field, std::make_shared<meander::UniformField>(Vec2{0, 0})};
+  const auto several =
+      nlohmann::json::parse(meander::route_json(problem, geo_result(), 0.0, &frame));
+  const auto& wps = several.at("waypoints");
+  CHECK_FALSE(wps[0].contains("dive_profile"));  // the start: no leg into it
+  CHECK(wps[1].at("dive_profile").get<int>() == 0);
+  CHECK(wps[2].at("dive_profile").get<int>() == 1);
+}
+
+TEST_CASE("plot_svg with a GeoFrame draws a well-formed map in longitude and latitude",
+          "[report][geo]") {
+  const auto frame = test_frame();
+  const auto svg = meander::plot_svg(geo_problem(), geo_result(), &frame);
+  CHECK(svg.rfind("<?xml", 0) == 0);
+  CHECK(svg.find("</svg>") > svg.size() - 10);
+  CHECK(count(svg, "<svg") == 1);
+  CHECK(count(svg, "<g") == count(svg, "</g>"));
+  CHECK(count(svg, "<text") == count(svg, "</text>"));
+  CHECK(svg.find("longitude (\xC2\xB0" "E)") != std::string::npos);
+  CHECK(svg.find("latitude (\xC2\xB0N)") != std::string::npos);
+  CHECK(svg.find("x (east)") == std::string::npos);
+  CHECK(svg.find(">-70.0\xC2\xB0</text>") != std::string::npos);  // a degree tick
+  CHECK(svg.find("|c| (m/s) at departure") != std::string::npos);
+  CHECK(svg.find("hours after departure") != std::string::npos);
+  CHECK(svg.find("hours after departure 2024-06-01T12:00:00Z") != std::string::npos);
+  CHECK(svg.find("arrival [2024-06-01T14:01:02Z, 2024-06-01T14:13:20Z]") != std::string::npos);
+  CHECK(svg.find("id=\"route\"") != std::string::npos);
+  CHECK(svg.find("id=\"start\"") != std::string::npos);
+  CHECK(svg.find("id=\"goal\"") != std::string::npos);
+  CHECK(svg.find("id=\"grid-boundary\"") != std::string::npos);
+  CHECK(svg.find("id=\"land\"") == std::string::npos);  // uniform field, no land cells
+  const std::regex non_finite("=\"[^\"]*(nan|inf)[^\"]*\"", std::regex::icase);
+  CHECK_FALSE(std::regex_search(svg, non_finite));
+  // a frame without a mapping draws the planar plot
+  meander::GeoFrame no_mapping = frame;
+  no_mapping.mapping.reset();
+  CHECK(meander::plot_svg(geo_problem(), geo_result(), &no_mapping) ==
+        meander::plot_svg(geo_problem(), geo_result()));
+}
+
+TEST_CASE("plot_svg with a GeoFrame keeps the box's true shape at its mid latitude",
+          "[report][geo]") {
+  const auto frame = test_frame();
+  const auto svg = meander::plot_svg(geo_problem(), geo_result(), &frame);
+  const std::regex clip(
+      "<clipPath id=\"map-clip\"><rect x=\"[^\"]*\" y=\"[^\"]*\" width=\"([^\"]*)\" "
+      "height=\"([^\"]*)\"");
+  std::smatch m;
+  REQUIRE(std::regex_search(svg, m, clip));
+  const double w = std::stod(m[1].str()), h = std::stod(m[2].str());
+  const double expected = 0.6 * std::cos(40.0 * kDegToRad) / 0.4;
+  CHECK(w / h == Approx(expected).epsilon(0.01));
+}
+
+TEST_CASE("plot_svg with a GeoFrame points current arrows in geographic directions",
+          "[report][geo]") {
+  // The planning frame is turned 30 degrees from east; a current along it is due east in the
+  // planning frame's own terms R(30 deg) (1, 0) and must be drawn pointing right (east).
+  const double a_rad = 30.0 * kDegToRad;
+  const auto frame = test_frame(a_rad);
+  auto problem = geo_problem();
+  problem.field =
+      std::make_shared<meander::UniformField>(Vec2{0.3 * std::cos(a_rad), 0.3 * std::sin(a_rad)});
+  const auto arrows = group_polygons(meander::plot_svg(problem, geo_result(), &frame), "arrows");
+  REQUIRE(arrows.size() > 10);
+  for (const auto& pts : arrows) {
+    REQUIRE(pts.size() == 7);
+    const double tail_x = 0.5 * (pts[0].first + pts[6].first);
+    const double tail_y = 0.5 * (pts[0].second + pts[6].second);
+    const double dx = pts[3].first - tail_x, dy = pts[3].second - tail_y;
+    CHECK(dx > 5.0);
+    CHECK(std::abs(dy) < 0.02 * dx + 0.02);
+  }
+  // due north in the planning frame's terms R(30 deg) (0, 1): drawn pointing up (SVG y down)
+  problem.field = std::make_shared<meander::UniformField>(
+      Vec2{-0.3 * std::sin(a_rad), 0.3 * std::cos(a_rad)});
+  for (const auto& pts :
+       group_polygons(meander::plot_svg(problem, geo_result(), &frame), "arrows")) {
+    const double tail_x = 0.5 * (pts[0].first + pts[6].first);
+    const double tail_y = 0.5 * (pts[0].second + pts[6].second);
+    CHECK(pts[3].second - tail_y < -5.0);
+    CHECK(std::abs(pts[3].first - tail_x) < 0.02);
+  }
+}
+
+TEST_CASE("plot_svg with a GeoFrame draws land from the field and from the grid",
+          "[report][geo]") {
+  const auto frame = test_frame();
+  auto problem = geo_problem();
+  problem.field = std::make_shared<CoastField>();
+  const auto field_land = meander::plot_svg(problem, geo_result(), &frame);
+  CHECK(field_land.find("id=\"land\"") != std::string::npos);
+  CHECK(field_land.find("</svg>") > field_land.size() - 10);
+
+  problem = geo_problem();  // uniform field: only the grid's land
+  auto graph = std::make_shared<meander::GridGraph>(meander::Rect{-20000, 20000, -15000, 15000},
+                                                    2000.0, 8);
+  graph->set_land_cell(3, 3, true);
+  graph->set_land_cell(4, 3, true);
+  problem.graph = graph;
+  const auto svg = meander::plot_svg(problem, geo_result(), &frame);
+  const std::size_t land = svg.find("id=\"land\"");
+  REQUIRE(land != std::string::npos);
+  // one run of two cells: a polygon through the 3 + 3 cell corners
+  const std::string group = svg.substr(land, svg.find("id=\"grid-boundary\"", land) - land);
+  CHECK(count(group, "<polygon points=") == 1);
+}
+
+TEST_CASE("plot_svg with a GeoFrame copes with no route, no grid and no box", "[report][geo]") {
+  auto frame = test_frame();
+  auto problem = geo_problem();
+  const auto no_route = meander::plot_svg(problem, no_route_result(), &frame);
+  CHECK(no_route.find("</svg>") > no_route.size() - 10);
+  CHECK(no_route.find("id=\"route\"") == std::string::npos);
+  CHECK(no_route.find("no route") != std::string::npos);
+  // no box: the planar domain's outline mapped to degrees is drawn instead
+  frame.lon_min_deg = frame.lon_max_deg = frame.lat_min_deg = frame.lat_max_deg = 0.0;
+  problem.graph.reset();
+  const auto svg = meander::plot_svg(problem, geo_result(), &frame);
+  CHECK(svg.find("</svg>") > svg.size() - 10);
+  CHECK(svg.find("longitude") != std::string::npos);
+  CHECK(svg.find(">-70.0\xC2\xB0</text>") != std::string::npos);
+  CHECK(svg.find("id=\"grid-boundary\"") == std::string::npos);
+  const std::regex non_finite("=\"[^\"]*(nan|inf)[^\"]*\"", std::regex::icase);
+  CHECK_FALSE(std::regex_search(svg, non_finite));
+  CHECK_FALSE(std::regex_search(no_route, non_finite));
+}
+
+TEST_CASE("plot_svg with a GeoFrame: the map to look at", "[report][geo]") {
+  const auto frame = test_frame();
+  auto problem = geo_problem();
+  problem.field = std::make_shared<CoastField>();
+  auto graph = std::make_shared<meander::GridGraph>(meander::Rect{-20000, 20000, -15000, 15000},
+                                                    2000.0, 8);
+  graph->mark_land([](const Vec2& c) { return c.y() > 9000.0 && c.x() < 0.0; });
+  graph->set_land_cell(14, 4, true);  // an island the field does not know about
+  graph->set_land_cell(15, 4, true);
+  graph->set_land_cell(15, 5, true);
+  problem.graph = graph;
+  auto result = geo_result();
+  result.path = {{Vec2{-16000.0, -10000.0}, 0, {0.0, 0.0}, -1},
+                 {Vec2{-8000.0, -12000.0}, 0, {1600.0, 1700.0}, 0},
+                 {Vec2{4000.0, -8000.0}, 0, {4200.0, 4600.0}, 0},
+                 {Vec2{14000.0, 2000.0}, 0, {7300.0, 8200.0}, 1},
+                 {Vec2{16000.0, 12000.0}, 0, {9400.0, 10900.0}, 1}};
+  result.arrival = {9400.0, 10900.0};
+  const auto svg = meander::plot_svg(problem, result, &frame);
+  CHECK(svg.find("</svg>") > svg.size() - 10);
+  CHECK(svg.size() < 1500000);
+  if (const char* out = std::getenv("MEANDER_REPORT_GEO_PLOT")) {  // for looking at it
+    meander::write_file_atomic(out, svg);
   }
 }
