@@ -487,14 +487,49 @@ void read_domain(const Reader& r, const YAML::Node& root, MissionConfig& m) {
     m.domain = read_rect(r, s);
     return;
   }
-  // A forecast mission: a WGS84 box, planned in metres on the tangent plane about `origin`.
-  const Section s = section(r, root, "domain", {"lon", "lat", "origin"}, true);
+  // A forecast mission: a WGS84 box, or a box in metres about `origin`, planned in metres on
+  // the tangent plane about `origin`.
+  const Section s = section(r, root, "domain", {"lon", "lat", "x", "y", "origin"}, true);
+  GeoMissionConfig& g = m.geo;
+  const bool metric = s.has("x") || s.has("y");
+  if (metric) {
+    s.check(!s.has("lon") && !s.has("lat"), s.has("lon") ? "lon" : "lat",
+            "give the box either as lon/lat or as x/y metres about origin, not both");
+    m.domain = read_rect(r, s);
+    const auto o = r.numbers(s.require("origin", "[lon, lat] of the planning frame's origin, degrees"),
+                             s.key("origin"), 2, "[lon, lat]");
+    s.check(o[0] >= -180.0 && o[0] <= 360.0 && o[1] > -89.0 && o[1] < 89.0, "origin",
+            "must be a longitude in [-180, 360] and a latitude in (-89, 89)");
+    g.origin_lon_deg = o[0];
+    g.origin_lat_deg = o[1];
+    g.mapping = std::make_shared<LocalCartesianMapping>(o[0], o[1]);
+    g.lon_min_deg = g.lat_min_deg = 1e300;
+    g.lon_max_deg = g.lat_max_deg = -1e300;
+    for (int i = 0; i <= 64; ++i) {
+      const double f = i / 64.0;
+      const Rect& d = m.domain;
+      const double xs = d.x_min + f * (d.x_max - d.x_min), ys = d.y_min + f * (d.y_max - d.y_min);
+      for (auto [x, y] : {std::pair{xs, d.y_min}, std::pair{xs, d.y_max}, std::pair{d.x_min, ys},
+                          std::pair{d.x_max, ys}}) {
+        double lon, lat;
+        g.mapping->to_geographic(x, y, lon, lat);
+        if (o[0] > 180.0 && lon < 0.0) lon += 360.0;  // keep the origin's convention
+        g.lon_min_deg = std::min(g.lon_min_deg, lon);
+        g.lon_max_deg = std::max(g.lon_max_deg, lon);
+        g.lat_min_deg = std::min(g.lat_min_deg, lat);
+        g.lat_max_deg = std::max(g.lat_max_deg, lat);
+      }
+    }
+    s.check(std::isfinite(g.lon_min_deg) && g.lon_max_deg - g.lon_min_deg < 180.0 &&
+                g.lat_min_deg > -89.0 && g.lat_max_deg < 89.0,
+            "x", "the box is too large for a tangent-plane mission");
+    return;
+  }
   const auto lon = read_range(r, s.require("lon", "[lon_min, lon_max], degrees east"), s.key("lon"));
   const auto lat = read_range(r, s.require("lat", "[lat_min, lat_max], degrees north"), s.key("lat"));
   s.check(lon.first >= -180.0 && lon.second <= 360.0 && lon.second - lon.first < 180.0, "lon",
           "must lie within [-180, 360] and span less than 180 degrees");
   s.check(lat.first > -89.0 && lat.second < 89.0, "lat", "must lie within (-89, 89) degrees");
-  GeoMissionConfig& g = m.geo;
   g.lon_min_deg = lon.first;
   g.lon_max_deg = lon.second;
   g.lat_min_deg = lat.first;
@@ -513,10 +548,10 @@ void read_domain(const Reader& r, const YAML::Node& root, MissionConfig& m) {
   Rect b{1e300, -1e300, 1e300, -1e300};
   for (int i = 0; i <= 64; ++i) {
     const double f = i / 64.0;
-    const double lons[] = {lon.first + f * (lon.second - lon.first), lon.first, lon.second};
-    const double lats[] = {lat.first + f * (lat.second - lat.first), lat.first, lat.second};
-    for (auto [lo, la] : {std::pair{lons[0], lat.first}, std::pair{lons[0], lat.second},
-                          std::pair{lon.first, lats[0]}, std::pair{lon.second, lats[0]}}) {
+    const double lo_f = lon.first + f * (lon.second - lon.first);
+    const double la_f = lat.first + f * (lat.second - lat.first);
+    for (auto [lo, la] : {std::pair{lo_f, lat.first}, std::pair{lo_f, lat.second},
+                          std::pair{lon.first, la_f}, std::pair{lon.second, la_f}}) {
       double x, y;
       g.mapping->to_planar(lo, la, x, y);
       b.x_min = std::min(b.x_min, x);
@@ -658,7 +693,10 @@ Vec2 read_geo_point(const Reader& r, const Section& s, const std::string& k, con
   const double lat = ps.required_number("lat", "degrees north");
   const auto& g = m.geo;
   const std::string at = "(lon " + format_number(lon) + ", lat " + format_number(lat) + ")";
-  if (!(lon >= g.lon_min_deg && lon <= g.lon_max_deg && lat >= g.lat_min_deg && lat <= g.lat_max_deg))
+  double px, py;
+  g.mapping->to_planar(lon, lat, px, py);
+  if (!(lon >= g.lon_min_deg && lon <= g.lon_max_deg && lat >= g.lat_min_deg && lat <= g.lat_max_deg) ||
+      !m.domain.contains({px, py}))
     r.fail(key, at + " lies outside the domain (lon [" + format_number(g.lon_min_deg) + ", " +
                     format_number(g.lon_max_deg) + "], lat [" + format_number(g.lat_min_deg) + ", " +
                     format_number(g.lat_max_deg) + "])",

@@ -1,0 +1,276 @@
+// Geographic missions planned from forecast files: parsing, building, every mission-level bad
+// input, and planning on a file that samples the analytic jet against the jet itself.
+#include "config/geodesy.hpp"
+#include "config/mission_config.hpp"
+#include "config/netcdf_forecast.hpp"
+#include "domain/fields.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+using namespace meander;
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr double kJune1 = 1717200000.0;  // 2024-06-01T00:00:00Z
+
+/// A scratch directory with one small HYCOM-layout forecast: 1/20 degree over
+/// [-74, -73] x [39, 40], depths 0, 10, 50 m, 25 hourly times from 2024-06-01T00Z, a uniform
+/// eastward 0.1 m/s current, land west of -73.8 and the sea floor at 30 m east of -73.2.
+struct Scratch {
+  fs::path dir;
+  fs::path nc;
+  Scratch() {
+    dir = fs::temp_directory_path() / ("meander_forecast_mission_" + std::to_string(::getpid()));
+    fs::create_directories(dir);
+    nc = dir / "forecast.nc";
+    SyntheticForecastSpec s;
+    s.layout = SyntheticForecastSpec::Layout::hycom;
+    s.lon0_deg = -74.0;
+    s.lon1_deg = -73.0;
+    s.lat0_deg = 39.0;
+    s.lat1_deg = 40.0;
+    s.nlon = 21;
+    s.nlat = 21;
+    s.depths_m = {0.0, 10.0, 50.0};
+    s.ntimes = 25;
+    s.time_units = "hours since 2000-01-01 00:00:00";
+    s.start_hours = (kJune1 - 946684800.0) / 3600.0;
+    s.velocity_mps = [](double lon, double, double depth, double) {
+      if (lon > -73.2 && depth > 30.0) return std::pair<double, double>{std::nan(""), std::nan("")};
+      return std::pair<double, double>{0.1, 0.0};
+    };
+    s.is_land = [](double lon, double) { return lon < -73.8; };
+    write_synthetic_forecast(nc.string(), s);
+  }
+  ~Scratch() {
+    std::error_code ec;
+    fs::remove_all(dir, ec);
+  }
+  fs::path write_mission(const std::string& yaml) const {
+    const fs::path p = dir / "mission.yaml";
+    std::ofstream(p) << yaml;
+    return p;
+  }
+};
+
+std::string mission(const std::string& field_extra = "", const std::string& start = "{ lon: -73.6, lat: 39.5 }",
+                    const std::string& goal = "{ lon: -73.3, lat: 39.5 }",
+                    const std::string& departure = "\"2024-06-01T02:00:00Z\"",
+                    const std::string& domain = "{ lon: [-73.75, -73.05], lat: [39.2, 39.8] }") {
+  return "field: { kind: forecast, files: [forecast.nc]" + field_extra + " }\n"
+         "vehicle: { speed: 0.3 }\n"
+         "domain: " + domain + "\n"
+         "graph: { spacing: 2000, connectivity: 16 }\n"
+         "search: { algorithm: A*TVE }\n"
+         "mission: { start: " + start + ", goal: " + goal + ", departure_time: " + departure + " }\n";
+}
+
+template <class F>
+std::string error_of(F&& f) {
+  try {
+    f();
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+TEST_CASE("a geographic mission is planned in metres about its origin", "[forecast-mission]") {
+  const Scratch s;
+  const MissionConfig m = load_mission_config(s.write_mission(mission()).string());
+  REQUIRE(m.geo.enabled);
+  CHECK(m.field.forecast.files.at(0) == (s.dir / "forecast.nc").string());  // relative to the config
+  CHECK(m.geo.origin_lon_deg == Approx(-73.4));
+  CHECK(m.geo.origin_lat_deg == Approx(39.5));
+  CHECK(m.geo.depart_unix_s == kJune1 + 7200.0);
+  CHECK(m.departure_time == 0.0);
+  // Start 0.2 degrees west of the origin at 39.5 N: about 17.2 km.
+  CHECK(m.start.x() == Approx(-0.2 * 111320.0 * std::cos(39.5 * kPi / 180.0)).epsilon(0.01));
+  CHECK(std::abs(m.start.y()) < 50.0);
+  CHECK(m.domain.contains(m.start));
+  CHECK(m.domain.contains(m.goal));
+
+  const PlanningProblem p = make_problem(m);
+  REQUIRE(p.field != nullptr);
+  CHECK(p.dive_profiles.empty());
+  CHECK_FALSE(p.graph->has_land());  // the box lies east of the coast at -73.8
+  const SearchResult r = run_search(p);
+  REQUIRE(r.status == SearchStatus::found);
+  // 0.3 m/s through water plus 0.1 m/s following current between the snapped vertices.
+  const double dist = (r.path.back().position - r.path.front().position).norm();
+  CHECK(r.arrival.hi == Approx(dist / 0.4).epsilon(0.02));
+  const GeoFrame f = geo_frame(m);
+  REQUIRE(f.mapping);
+  CHECK(f.epoch_unix_s == kJune1 + 7200.0);
+}
+
+TEST_CASE("the forecast's land masks the graph", "[forecast-mission]") {
+  const Scratch s;
+  const MissionConfig m = load_mission_config(
+      s.write_mission(mission("", "{ lon: -73.6, lat: 39.5 }", "{ lon: -73.3, lat: 39.5 }",
+                              "\"2024-06-01T02:00:00Z\"", "{ lon: [-73.95, -73.05], lat: [39.2, 39.8] }"))
+          .string());
+  const PlanningProblem p = make_problem(m);
+  REQUIRE(p.graph->has_land());
+  double lon, lat;
+  for (VertexId v = 0; v < p.graph->vertex_count(); ++v) {
+    m.geo.mapping->to_geographic(p.graph->position(v).x(), p.graph->position(v).y(), lon, lat);
+    if (lon < -73.87) CHECK(p.graph->vertex_in_land(v));  // a grid cell west of the coast
+    if (lon > -73.7) CHECK_FALSE(p.graph->vertex_in_land(v));
+  }
+}
+
+TEST_CASE("a geographic box can be given in metres about an origin", "[forecast-mission]") {
+  const Scratch s;
+  const MissionConfig m = load_mission_config(
+      s.write_mission(mission("", "{ lon: -73.6, lat: 39.5 }", "{ lon: -73.3, lat: 39.5 }",
+                              "\"2024-06-01T02:00:00Z\"",
+                              "{ x: [-20000, 20000], y: [-15000, 15000], origin: [-73.45, 39.5] }"))
+          .string());
+  CHECK(m.domain.x_min == -20000.0);
+  CHECK(m.geo.lon_min_deg < -73.6);
+  CHECK(m.geo.lon_max_deg > -73.3);
+  CHECK(run_search(make_problem(m)).status == SearchStatus::found);
+}
+
+TEST_CASE("dive profiles become one field each and the route records them", "[forecast-mission]") {
+  const Scratch s;
+  const MissionConfig m =
+      load_mission_config(s.write_mission(mission(", dive_profiles: [[0, 10], [0, 50]]")).string());
+  const PlanningProblem p = make_problem(m);
+  REQUIRE(p.dive_profiles.size() == 2);
+  const SearchResult r = run_search(p);
+  REQUIRE(r.status == SearchStatus::found);
+  // The deep band has no data east of -73.2 but the route stays west of it; both bands carry the
+  // same current, so ties go to the first.
+  for (std::size_t i = 1; i < r.path.size(); ++i) CHECK(r.path[i].profile == 0);
+}
+
+TEST_CASE("mission-level bad input names the key and the forecast", "[forecast-mission]") {
+  const Scratch s;
+  auto fails = [&](const std::string& yaml) {
+    return error_of([&] { make_problem(load_mission_config(s.write_mission(yaml).string())); });
+  };
+  // Start on land (west of -73.8) inside the box.
+  std::string e = fails(mission("", "{ lon: -73.85, lat: 39.5 }", "{ lon: -73.3, lat: 39.5 }",
+                                "\"2024-06-01T02:00:00Z\"", "{ lon: [-73.95, -73.05], lat: [39.2, 39.8] }"));
+  CHECK(e.find("mission.start: lies on land") != std::string::npos);
+  CHECK(e.find("forecast.nc") != std::string::npos);
+  // Goal outside the forecast's coverage (the box reaches past the grid's east edge).
+  e = fails(mission("", "{ lon: -73.6, lat: 39.5 }", "{ lon: -72.95, lat: 39.5 }",
+                    "\"2024-06-01T02:00:00Z\"", "{ lon: [-73.75, -72.9], lat: [39.2, 39.8] }"));
+  CHECK(e.find("mission.goal: lies outside the forecast's coverage") != std::string::npos);
+  // Departure before and after the forecast.
+  e = fails(mission("", "{ lon: -73.6, lat: 39.5 }", "{ lon: -73.3, lat: 39.5 }", "\"2024-05-30T00:00:00Z\""));
+  CHECK(e.find("mission.departure_time: 2024-05-30T00:00:00Z is outside the forecast's times") !=
+        std::string::npos);
+  e = fails(mission("", "{ lon: -73.6, lat: 39.5 }", "{ lon: -73.3, lat: 39.5 }", "\"2024-06-03T00:00:00Z\""));
+  CHECK(e.find("outside the forecast's times") != std::string::npos);
+  // ... unless the last slice is held on purpose.
+  CHECK(fails(mission(", hold_last_slice: true", "{ lon: -73.6, lat: 39.5 }", "{ lon: -73.3, lat: 39.5 }",
+                      "\"2024-06-03T00:00:00Z\"")) == "");
+  // A time that is not ISO 8601.
+  e = fails(mission("", "{ lon: -73.6, lat: 39.5 }", "{ lon: -73.3, lat: 39.5 }", "\"tomorrow\""));
+  CHECK(e.find("mission.departure_time: must be a UTC time in ISO 8601") != std::string::npos);
+  // A dive profile below every depth of the file.
+  e = fails(mission(", dive_profiles: [[0, 10], [0, 500]]"));
+  CHECK(e.find("field.dive_profiles[1]") != std::string::npos);
+  // A missing forecast file.
+  e = fails("field: { kind: forecast, files: [nowhere.nc] }\n" + mission().substr(mission().find('\n') + 1));
+  CHECK(e.find("nowhere.nc") != std::string::npos);
+  // Planar keys in a geographic mission, and a start given as a list.
+  e = fails(mission("", "[-73.6, 39.5]"));
+  CHECK(e.find("mission.start") != std::string::npos);
+  e = fails(mission("", "{ lon: -73.6, lat: 39.5 }", "{ lon: -73.3, lat: 39.5 }", "\"2024-06-01T02:00:00Z\"",
+                    "{ lon: [-73.75, -73.05], y: [39.2, 39.8] }"));
+  CHECK(e.find("domain") != std::string::npos);
+  // Start outside the box.
+  e = fails(mission("", "{ lon: -73.9, lat: 39.5 }"));
+  CHECK(e.find("mission.start: (lon -73.9, lat 39.5) lies outside the domain") != std::string::npos);
+}
+
+TEST_CASE("planning on a file sampling the jet matches planning on the jet", "[forecast-mission]") {
+  // The jet in metres: length unit 10 km, velocity unit 1 m/s, time unit 1e4 s, on the tangent
+  // plane about (-73.5, 39.0) with x = 1e4 (X - 5), y = 1e4 Y. The file samples it every
+  // 0.01 degree (about 0.09 length units) and 0.3 time units.
+  const fs::path dir = fs::temp_directory_path() / ("meander_jet_file_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const auto map = std::make_shared<LocalCartesianMapping>(-73.5, 39.0);
+  const MeanderingJet jet;
+  SyntheticForecastSpec s;
+  s.layout = SyntheticForecastSpec::Layout::copernicus;
+  s.lon0_deg = -74.15;
+  s.lon1_deg = -72.85;
+  s.lat0_deg = 38.6;
+  s.lat1_deg = 39.4;
+  s.nlon = 131;
+  s.nlat = 81;
+  s.depths_m = {0.0};
+  s.ntimes = 60;
+  s.dt_hours = 3000.0 / 3600.0;
+  s.time_units = "hours since 2024-06-01 00:00:00";
+  s.velocity_mps = [&](double lon, double lat, double, double t) {
+    double x, y;
+    map->to_planar(lon, lat, x, y);
+    Vec2 c;
+    jet.velocity(x / 1e4 + 5.0, y / 1e4, (t - kJune1) / 1e4, c);
+    const double a = map->east_to_x_angle_rad(x, y);
+    return std::pair<double, double>{c.x() * std::cos(a) + c.y() * std::sin(a),
+                                     -c.x() * std::sin(a) + c.y() * std::cos(a)};
+  };
+  write_synthetic_forecast((dir / "jet.nc").string(), s);
+  double lon_s, lat_s, lon_g, lat_g;
+  map->to_geographic(-40000.0, -30000.0, lon_s, lat_s);  // SP1 (1, -3)
+  map->to_geographic(40000.0, 30000.0, lon_g, lat_g);    // goal (9, 3)
+  char yaml[1024];
+  std::snprintf(yaml, sizeof yaml,
+                "field: { kind: forecast, files: [jet.nc] }\n"
+                "vehicle: { speed: 0.5 }\n"
+                "domain: { x: [-50000, 50000], y: [-40000, 40000], origin: [-73.5, 39.0] }\n"
+                "graph: { spacing: 2000, connectivity: 16 }\n"
+                "search: { algorithm: ZA*TVE }\n"
+                "cost: { max_substep_time_fraction: 2 }\n"
+                "mission: { start: { lon: %.10f, lat: %.10f }, goal: { lon: %.10f, lat: %.10f },\n"
+                "           departure_time: \"2024-06-01T00:00:00Z\" }\n",
+                lon_s, lat_s, lon_g, lat_g);
+  std::ofstream(dir / "jet.yaml") << yaml;
+  const SearchResult file_route = run_search(make_problem(load_mission_config((dir / "jet.yaml").string())));
+
+  PlanningProblem analytic;
+  analytic.field = std::make_shared<MeanderingJet>();
+  analytic.graph = std::make_shared<GridGraph>(Rect{0, 10, -4, 4}, 0.2, 16);
+  analytic.vehicle_speed = 0.5;
+  analytic.search.algorithm = Algorithm::zastar_tve;
+  analytic.start = {1, -3};
+  analytic.goal = {9, 3};
+  const SearchResult jet_route = run_search(analytic);
+  REQUIRE(file_route.status == SearchStatus::found);
+  REQUIRE(jet_route.status == SearchStatus::found);
+  const double file_units = file_route.arrival.hi / 1e4;
+  INFO("file " << file_units << " vs jet " << jet_route.arrival.hi);
+  WARN("jet sampled in a file: travel time " << file_units << " units against " << jet_route.arrival.hi
+       << " on the analytic jet");
+  CHECK(file_units == Approx(jet_route.arrival.hi).epsilon(0.01));
+  // The same vertices, up to a couple of local swaps.
+  REQUIRE(file_route.path.size() > 10);
+  double worst = 0.0;
+  for (const auto& w : file_route.path) {
+    const Vec2 q(w.position.x() / 1e4 + 5.0, w.position.y() / 1e4);
+    double best = 1e9;
+    for (const auto& v : jet_route.path) best = std::min(best, (v.position - q).norm());
+    worst = std::max(worst, best);
+  }
+  CHECK(worst <= 0.5);
+  std::error_code ec;
+  fs::remove_all(dir, ec);
+}
