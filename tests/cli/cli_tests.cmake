@@ -147,3 +147,39 @@ meander_cli_expect(NAME cli_scan_rejects_a_reversed_window
                    ARGS scan --window 5 1
                    EXIT 2
                    STDERR "--window")
+
+# --- forecast missions (the example forecasts are written by the build: example_forecasts) -----
+meander_cli_expect(NAME cli_plan_rejects_a_forecast_file_that_is_not_netcdf
+                   ARGS plan --config ${MEANDER_CLI_SOURCE_DIR}/bad/corrupt_forecast.yaml
+                        --out ${MEANDER_CLI_BINARY_DIR}/out_corrupt
+                   EXIT 2
+                   STDERR "corrupt\\.nc: ")
+
+foreach(layout hycom copernicus)
+  set(out ${MEANDER_CLI_BINARY_DIR}/out_nj_shelf_${layout})
+  meander_cli_expect(NAME cli_plan_nj_shelf_${layout}_writes_the_operator_outputs
+                     ARGS plan --config ${PROJECT_SOURCE_DIR}/config/examples/nj_shelf_${layout}.yaml
+                          --out ${out}
+                     EXIT 0
+                     STDOUT "status +found.*arrival UTC +2024-06-0"
+                     CLEAN_DIR ${out}
+                     FILES ${out}/route.json ${out}/route.csv ${out}/plot.svg ${out}/route.geojson
+                           ${out}/goto_l10.ma ${out}/moos_points.txt)
+  set_tests_properties(cli_plan_nj_shelf_${layout}_writes_the_operator_outputs
+                       PROPERTIES FIXTURES_SETUP nj_shelf_${layout})
+endforeach()
+
+# A GeoJSON reader opens the route (GDAL's ogrinfo, when installed).
+find_program(MEANDER_OGRINFO ogrinfo)
+if(MEANDER_OGRINFO)
+  add_test(NAME cli_geojson_route_opens_in_ogrinfo
+           COMMAND ${MEANDER_OGRINFO} -ro -al -so ${MEANDER_CLI_BINARY_DIR}/out_nj_shelf_hycom/route.geojson)
+  set_tests_properties(cli_geojson_route_opens_in_ogrinfo PROPERTIES
+                       FIXTURES_REQUIRED nj_shelf_hycom LABELS cli
+                       PASS_REGULAR_EXPRESSION "using driver `GeoJSON' successful.*Feature Count: [1-9]")
+endif()
+
+meander_cli_expect(NAME cli_forecast_synth_rejects_an_unknown_layout
+                   ARGS forecast synth --layout roms --out ${MEANDER_CLI_BINARY_DIR}/roms.nc
+                   EXIT 2
+                   STDERR "layout")
