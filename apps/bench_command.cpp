@@ -1,7 +1,15 @@
 // `meander bench paper | throughput | accuracy`: prints figures; asserts nothing.
 #include "apps/commands.hpp"
+#include "config/geodesy.hpp"
+#include "config/netcdf_forecast.hpp"
 #include "domain/fields.hpp"
+#include "domain/gridded_field.hpp"
 #include "domain/search.hpp"
+
+#include <sys/resource.h>
+#include <unistd.h>
+
+#include <filesystem>
 
 #include <algorithm>
 #include <chrono>
@@ -317,6 +325,146 @@ int bench_accuracy(bool quick) {
   return kExitOk;
 }
 
+/// Resident set size now and at peak, in MiB (Linux /proc/self/status).
+std::pair<double, double> rss_mib() {
+  std::ifstream in("/proc/self/status");
+  double now = 0.0, peak = 0.0;
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind("VmRSS:", 0) == 0) now = std::stod(line.substr(6)) / 1024.0;
+    if (line.rfind("VmHWM:", 0) == 0) peak = std::stod(line.substr(6)) / 1024.0;
+  }
+  return {now, peak};
+}
+
+/// Resets the peak RSS counter (VmHWM) so that each stage's peak is its own.
+void reset_peak_rss() { std::ofstream("/proc/self/clear_refs") << "5"; }
+
+int bench_forecast(bool quick) {
+  const int nlon = quick ? 100 : 400, nlat = quick ? 100 : 400, ndepth = 40, ntime = 48;
+  std::printf("# meander bench forecast%s\n# machine: %s\n\n", quick ? " --quick" : "",
+              machine_description().c_str());
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("meander_bench_forecast_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const std::string file = (dir / "regional.nc").string();
+  SyntheticForecastSpec spec;
+  spec.layout = SyntheticForecastSpec::Layout::hycom;
+  spec.lon0_deg = 285.0;
+  spec.lon1_deg = 285.0 + 0.04 * (nlon - 1);
+  spec.lat0_deg = 36.0;
+  spec.lat1_deg = 36.0 + 0.04 * (nlat - 1);
+  spec.nlon = nlon;
+  spec.nlat = nlat;
+  spec.depths_m.clear();
+  for (int z = 0; z < ndepth; ++z) spec.depths_m.push_back(z < 10 ? 2.0 * z : 20.0 + 10.0 * (z - 10));
+  spec.ntimes = ntime;
+  spec.time_units = "hours since 2000-01-01 00:00:00";
+  spec.start_hours = (1717200000.0 - 946684800.0) / 3600.0;
+  spec.velocity_mps = [](double lon, double lat, double depth, double t) {
+    const double d = std::exp(-depth / 200.0);
+    return std::pair<double, double>{0.3 * d * std::sin(0.7 * lon + 1e-5 * t) * std::cos(0.9 * lat),
+                                     0.2 * d * std::cos(0.5 * lon) * std::sin(1.1 * lat - 2e-5 * t)};
+  };
+  spec.is_land = [](double lon, double lat) { return lon + 0.5 * lat < 285.0 + 0.5 * 36.0 + 0.3; };
+  auto t0 = Clock::now();
+  write_synthetic_forecast(file, spec);
+  const double write_s = seconds_since(t0);
+  const double raw_mib = 2.0 * nlon * nlat * ndepth * ntime * sizeof(short) / 1048576.0;
+  const double file_mib = static_cast<double>(std::filesystem::file_size(file)) / 1048576.0;
+  std::printf("regional forecast: %d x %d points, %d depths, %d times, HYCOM layout (packed shorts);\n"
+              "file %.0f MiB (velocity data %.0f MiB packed, %.0f MiB as float), written in %.1f s\n\n",
+              nlon, nlat, ndepth, ntime, file_mib, raw_mib, 2.0 * raw_mib, write_s);
+  std::printf("| stage | seconds | grid held (MiB) | peak RSS (MiB) |\n|---|---:|---:|---:|\n");
+
+  const double base = rss_mib().first;
+  reset_peak_rss();
+  t0 = Clock::now();
+  ForecastGrid all = read_forecast(file);
+  const double read_all_s = seconds_since(t0);
+  const double held_all = static_cast<double>((all.u_mps.size() + all.v_mps.size()) * sizeof(float)) / 1048576.0;
+  std::printf("| read the whole file | %.2f | %.0f | %.0f (%.0f above start) |\n", read_all_s, held_all,
+              rss_mib().second, rss_mib().second - base);
+  all = ForecastGrid{};  // free it before the next stage
+
+  ForecastReadOptions box;
+  box.lon_min_deg = 285.0 + 0.04 * nlon * 0.375;
+  box.lon_max_deg = 285.0 + 0.04 * nlon * 0.625;
+  box.lat_min_deg = 36.0 + 0.04 * nlat * 0.375;
+  box.lat_max_deg = 36.0 + 0.04 * nlat * 0.625;
+  box.depth_max_m = 100.0;
+  reset_peak_rss();
+  t0 = Clock::now();
+  const ForecastGrid sub = read_forecast(file, box);
+  const double read_box_s = seconds_since(t0);
+  const double held_box = static_cast<double>((sub.u_mps.size() + sub.v_mps.size()) * sizeof(float)) / 1048576.0;
+  std::printf("| read a mission box (1/16 of the area, depths <= 100 m) | %.2f | %.0f | %.0f |\n",
+              read_box_s, held_box, rss_mib().second);
+
+  const double lon_mid = 0.5 * (*box.lon_min_deg + *box.lon_max_deg) - 360.0;
+  const double lat_mid = 0.5 * (*box.lat_min_deg + *box.lat_max_deg);
+  const LocalCartesianMapping map(lon_mid, lat_mid);
+  const double half_m = 0.04 * nlon * 0.1 * 111000.0 * std::cos(lat_mid * kPi / 180.0);
+  const Rect bounds{-half_m, half_m, -half_m, half_m};
+  GriddedFieldOptions go;
+  go.epoch_unix_s = 1717200000.0;
+  t0 = Clock::now();
+  const GriddedField field(sub, DepthBand{0.0, 100.0}, map, bounds, go);
+  const double build_s = seconds_since(t0);
+  std::printf("| build one dive-profile field (band 0-100 m) | %.2f | %.1f | - |\n\n", build_s,
+              static_cast<double>(field.stored_bytes()) / 1048576.0);
+
+  // Interpolated current-model calls on one core: random points, and a local walk like an edge's.
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> ux(bounds.x_min, bounds.x_max), uy(bounds.y_min, bounds.y_max),
+      ut(0.0, 40.0 * 3600.0);
+  constexpr std::size_t kPts = 4096;
+  std::vector<double> xs(kPts), ys(kPts), ts(kPts);
+  for (std::size_t i = 0; i < kPts; ++i) {
+    xs[i] = ux(rng);
+    ys[i] = uy(rng);
+    ts[i] = ut(rng);
+  }
+  const std::size_t n = quick ? 1'000'000 : 10'000'000;
+  double sink = 0.0;
+  std::size_t ok = 0;
+  t0 = Clock::now();
+  for (std::size_t i = 0; i < n; ++i) {
+    Vec2 c;
+    const std::size_t k = i & (kPts - 1);
+    if (field.velocity(xs[k], ys[k], ts[k], c) == FieldStatus::ok) {
+      sink += c.x();
+      ++ok;
+    }
+  }
+  const double rnd_s = seconds_since(t0);
+  t0 = Clock::now();
+  for (std::size_t i = 0; i < n; ++i) {
+    Vec2 c;
+    const std::size_t k = (i >> 6) & (kPts - 1);
+    const double f = static_cast<double>(i & 63) * 30.0;  // 64 samples 30 m apart
+    if (field.velocity(xs[k] + f, ys[k], ts[k] + f, c) == FieldStatus::ok) sink += c.y();
+  }
+  const double walk_s = seconds_since(t0);
+  const MeanderingJet jet;
+  t0 = Clock::now();
+  for (std::size_t i = 0; i < n; ++i) {
+    Vec2 c;
+    const std::size_t k = i & (kPts - 1);
+    jet.velocity(xs[k] * 1e-4, ys[k] * 1e-4, ts[k] * 1e-4, c);
+    sink += c.x();
+  }
+  const double jet_s = seconds_since(t0);
+  std::printf("| current model, one core | calls | calls per second |\n|---|---:|---:|\n");
+  std::printf("| gridded forecast, random points (%.0f %% water) | %zu | %.3g |\n",
+              100.0 * double(ok) / double(n), n, double(n) / rnd_s);
+  std::printf("| gridded forecast, along-edge walk | %zu | %.3g |\n", n, double(n) / walk_s);
+  std::printf("| analytic jet | %zu | %.3g |\n", n, double(n) / jet_s);
+  if (sink == 12345.678) std::printf("#\n");
+  std::error_code ec;
+  std::filesystem::remove_all(dir, ec);
+  return kExitOk;
+}
+
 }  // namespace
 
 std::string machine_description() {
@@ -341,6 +489,7 @@ int run_bench(const BenchOptions& o) {
   if (o.which == "paper") return bench_paper(o.quick);
   if (o.which == "throughput") return bench_throughput(o.quick);
   if (o.which == "accuracy") return bench_accuracy(o.quick);
+  if (o.which == "forecast") return bench_forecast(o.quick);
   std::fprintf(stderr, "meander: bench: unknown benchmark '%s'\n", o.which.c_str());
   return kExitBadInput;
 }

@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Regenerates docs/benchmarks.md from `meander bench paper|throughput|accuracy`.
+# Regenerates docs/benchmarks.md from `meander bench paper|throughput|accuracy|forecast`.
+# bench forecast writes a 1.2 GB netCDF file to the temporary directory and removes it.
 # Run on a quiet machine: the figures are wall times on one thread.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -9,13 +10,14 @@ out=docs/benchmarks.md
   echo "# Benchmarks"
   echo
   echo "Produced by \`scripts/bench_report.sh\` (which runs \`$exe bench paper\`, \`bench throughput\`"
-  echo "and \`bench accuracy\`) on $(date -u +%Y-%m-%d). Machine: $(nproc) cores, $(free -g | awk '/Mem:/{print $2}') GiB;"
+  echo "\`bench accuracy\` and \`bench forecast\`) on $(date -u +%Y-%m-%d). Machine: $(nproc) cores, $(free -g | awk '/Mem:/{print $2}') GiB;"
   echo "the benchmarks use one thread. Release build (-O2). Counters are deterministic; wall times"
   echo "vary by a few per cent between runs."
   echo
   echo "Our benchmark, not the paper's (it does not publish its start positions): goal (9, 3), starts"
   echo "SP1 (1, -3), SP2 (1, 1), SP3 (4, -2), SP4 (5.5, 3), SP5 (8, -1), departure 0, domain"
   echo "[0, 10] x [-4, 4], spacing 0.1 (101 x 81 vertices), 16 neighbours, V = 0.5, jet defaults."
+  echo
   cat <<'NOTES'
 How to read it:
 
@@ -28,11 +30,15 @@ How to read it:
 - **Variance study.** The intervals widen with the variance. SP1, which must cross the jet's
   core, has a robust route up to 10 % and none at 15 % (the paper: none above 5 %); SP2 has one
   at every variance, as in the paper.
-- **Convergence.** 16 and 32 neighbours differ by 1 to 5 %: the 32-neighbour graph follows the
+- **Convergence.** 16 and 32 neighbours differ by 0.6 to 5.5 %: the 32-neighbour graph follows the
   optimal curved tracks more closely. Halving the spacing changes the 16-neighbour answer by
   0.02 % (SP1) to 2 % (SP5, whose route runs along the jet).
 - **Throughput.** "jet velocity" is the raw current model; "CMC inside wfunc" includes the
   integrator's work per sample.
+- **Forecast.** The regional file is the issue's size (400 x 400 points, 40 depths, 48 times).
+  "grid held" is the float velocity data the reader returns; a mission reads only its box, depths
+  and times, and each dive-profile field keeps only its band average (the 3-D grid is freed
+  after the fields are built).
 
 NOTES
   echo
@@ -41,6 +47,8 @@ NOTES
   "$exe" bench throughput | sed 's/^# /    /'
   echo
   "$exe" bench accuracy | sed 's/^# /    /'
+  echo
+  "$exe" bench forecast | sed 's/^# /    /'
 } > "$out.tmp"
 mv "$out.tmp" "$out"
 echo "wrote $out"

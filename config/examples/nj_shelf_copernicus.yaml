@@ -12,7 +12,7 @@ domain:      { lon: [-74.5, -72.9], lat: [38.8, 39.8] }
 graph:       { spacing: 2000, connectivity: 16 }   # metres
 search:      { algorithm: RZA*TVE, dphi_max_deg: 30 }
 # The forecast is hourly and linear in time between slices: sub-steps of up to 2 h change the
-# travel time by 0.02 % against 6-minute sub-steps at a twentieth of the work, and, the field
+# travel time by 0.02 % against 6-minute sub-steps at 1/18 of the work, and, the field
 # being FIFO, one extra start time every 2 h of departure interval is plenty (docs/forecasts.md).
 cost:        { max_substep_time_fraction: 2 }
 robust:      { start_time_spacing_fraction: 2 }
