@@ -83,19 +83,22 @@ double EdgeCostModel::travel_time(const Vec2& a, const Vec2& b, double depart,
   // dt/ds = 1 / g(s, t): slowness along the edge at arc length s and time t. False when the
   // vehicle cannot hold the track there.
   const bool with_error = q.uses_forecast_error();
+  bool past_time = false;
   auto slowness = [&](double s, double t, double& out) noexcept {
     ++cmc;
     Vec2 c;
+    FieldStatus st;
     if (with_error) {
       Vec2 err;
-      if (field.velocity_and_error(a.x() + s * e.x(), a.y() + s * e.y(), t, c, err) !=
-          FieldStatus::ok)
-        return false;
-      c = q.current(c, err);
+      st = field.velocity_and_error(a.x() + s * e.x(), a.y() + s * e.y(), t, c, err);
+      if (st == FieldStatus::ok) c = q.current(c, err);
     } else {
-      if (field.velocity(a.x() + s * e.x(), a.y() + s * e.y(), t, c) != FieldStatus::ok)
-        return false;
-      c = q.current(c);
+      st = field.velocity(a.x() + s * e.x(), a.y() + s * e.y(), t, c);
+      if (st == FieldStatus::ok) c = q.current(c);
+    }
+    if (st != FieldStatus::ok) {
+      past_time = st == FieldStatus::outside_time;
+      return false;
     }
     const double cross_track = cross(e, c);
     const double disc = V2 - cross_track * cross_track;
@@ -137,6 +140,7 @@ double EdgeCostModel::travel_time(const Vec2& a, const Vec2& b, double depart,
   bool ok = true;
   for (int i = 0; i < n && ok; ++i) ok = advance(advance, i * h, h, t, 0);
   counters.cmc += cmc;
+  if (!ok && past_time) ++counters.past_coverage;
   return ok ? t - depart : kInfinity;
 }
 

@@ -20,12 +20,16 @@ struct CostCounters {
   std::uint64_t cfc = 0;       ///< cost-function calls (wfunc)
   std::uint64_t cmc = 0;       ///< current-model calls (velocity or velocity+gradient evaluations)
   std::uint64_t expanded = 0;  ///< vertices expanded by a search
+  /// wfunc calls made infeasible by a time outside the field's coverage (the forecast ran out):
+  /// the reason a search reports when a route would need a longer forecast.
+  std::uint64_t past_coverage = 0;
 
   CostCounters& operator+=(const CostCounters& o) noexcept {
     rcfc += o.rcfc;
     cfc += o.cfc;
     cmc += o.cmc;
     expanded += o.expanded;
+    past_coverage += o.past_coverage;
     return *this;
   }
 };

@@ -278,6 +278,10 @@ bool Search::next_expansion(Expansion& out) {
                     ? " that is passable for every parameter set of the uncertainty box"
                     : "";
     if (traits_.zermelo) message_ += " within the Zermelo direction cone";
+    if (counters_.past_coverage > 0)
+      message_ += "; " + std::to_string(counters_.past_coverage) +
+                  " edge costings ran past the current field's time coverage (a longer forecast, "
+                  "or holding its last time, may give one)";
   }
   return false;
 }

@@ -12,7 +12,7 @@ target_link_libraries(domain_tests PRIVATE meander_domain Catch2::Catch2WithMain
 add_test(NAME domain_tests COMMAND domain_tests)
 
 add_executable(config_tests config_tests.cpp forecast_mission_tests.cpp)
-target_link_libraries(config_tests PRIVATE meander_config Catch2::Catch2WithMain meander_options)
+target_link_libraries(config_tests PRIVATE meander_config meander_netcdf_c Catch2::Catch2WithMain meander_options)
 add_test(NAME config_tests COMMAND config_tests)
 
 add_executable(report_tests report_tests.cpp operator_outputs_tests.cpp)

@@ -4,6 +4,9 @@
 #include "config/mission_config.hpp"
 #include "config/netcdf_forecast.hpp"
 #include "domain/fields.hpp"
+#include "domain/gridded_field.hpp"
+
+#include <netcdf.h>
 
 #include <catch2/catch.hpp>
 
@@ -12,6 +15,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <random>
 #include <string>
 
 using namespace meander;
@@ -22,7 +26,7 @@ namespace {
 constexpr double kJune1 = 1717200000.0;  // 2024-06-01T00:00:00Z
 
 /// A scratch directory with one small HYCOM-layout forecast: 1/20 degree over
-/// [-74, -73] x [39, 40], depths 0, 10, 50 m, 25 hourly times from 2024-06-01T00Z, a uniform
+/// [-74, -73] x [39, 40], depths 0, 10, 50 m, 49 hourly times from 2024-06-01T00Z, a uniform
 /// eastward 0.1 m/s current, land west of -73.8 and the sea floor at 30 m east of -73.2.
 struct Scratch {
   fs::path dir;
@@ -40,7 +44,7 @@ struct Scratch {
     s.nlon = 21;
     s.nlat = 21;
     s.depths_m = {0.0, 10.0, 50.0};
-    s.ntimes = 25;
+    s.ntimes = 49;
     s.time_units = "hours since 2000-01-01 00:00:00";
     s.start_hours = (kJune1 - 946684800.0) / 3600.0;
     s.velocity_mps = [](double lon, double, double depth, double) {
@@ -174,11 +178,11 @@ TEST_CASE("mission-level bad input names the key and the forecast", "[forecast-m
   e = fails(mission("", "{ lon: -73.6, lat: 39.5 }", "{ lon: -73.3, lat: 39.5 }", "\"2024-05-30T00:00:00Z\""));
   CHECK(e.find("mission.departure_time: 2024-05-30T00:00:00Z is outside the forecast's times") !=
         std::string::npos);
-  e = fails(mission("", "{ lon: -73.6, lat: 39.5 }", "{ lon: -73.3, lat: 39.5 }", "\"2024-06-03T00:00:00Z\""));
+  e = fails(mission("", "{ lon: -73.6, lat: 39.5 }", "{ lon: -73.3, lat: 39.5 }", "\"2024-06-04T00:00:00Z\""));
   CHECK(e.find("outside the forecast's times") != std::string::npos);
   // ... unless the last slice is held on purpose.
   CHECK(fails(mission(", hold_last_slice: true", "{ lon: -73.6, lat: 39.5 }", "{ lon: -73.3, lat: 39.5 }",
-                      "\"2024-06-03T00:00:00Z\"")) == "");
+                      "\"2024-06-04T00:00:00Z\"")) == "");
   // A time that is not ISO 8601.
   e = fails(mission("", "{ lon: -73.6, lat: 39.5 }", "{ lon: -73.3, lat: 39.5 }", "\"tomorrow\""));
   CHECK(e.find("mission.departure_time: must be a UTC time in ISO 8601") != std::string::npos);
@@ -273,4 +277,134 @@ TEST_CASE("planning on a file sampling the jet matches planning on the jet", "[f
   CHECK(worst <= 0.5);
   std::error_code ec;
   fs::remove_all(dir, ec);
+}
+
+TEST_CASE("a packed HYCOM file interpolates like an independent bilinear-linear computation",
+          "[forecast-mission]") {
+  // File: 0.05 degree grid over [-74, -73] x [39, 40] (0..360 longitudes), hourly, packed shorts
+  // (scale 0.001) with land (fill -30000) west of -73.8. Query: the planning frame about
+  // (-73.4, 39.5). Expected: unpack the four corners by hand, bilinear in lon/lat, linear in
+  // time, rotate (east, north) into the plane.
+  const Scratch s;  // writes its own file; we write another with a richer field
+  const fs::path nc = s.dir / "packed.nc";
+  auto f = [](double lon, double lat, double t) {
+    const double h = (t - kJune1) / 3600.0;
+    return std::pair<double, double>{0.2 * std::sin(3.0 * lon) + 0.05 * h, 0.1 * std::cos(4.0 * lat) - 0.01 * h};
+  };
+  SyntheticForecastSpec spec;
+  spec.layout = SyntheticForecastSpec::Layout::hycom;
+  spec.lon0_deg = 286.0;
+  spec.lon1_deg = 287.0;
+  spec.lat0_deg = 39.0;
+  spec.lat1_deg = 40.0;
+  spec.nlon = 21;
+  spec.nlat = 21;
+  spec.depths_m = {0.0};
+  spec.ntimes = 6;
+  spec.start_hours = (kJune1 - 946684800.0) / 3600.0;
+  spec.velocity_mps = [&](double lon, double lat, double, double t) { return f(lon - 360.0, lat, t); };
+  spec.is_land = [](double lon, double) { return lon - 360.0 < -73.8; };
+  write_synthetic_forecast(nc.string(), spec);
+
+  const ForecastGrid grid = read_forecast(nc.string());
+  const LocalCartesianMapping map(-73.4, 39.5);
+  GriddedFieldOptions o;
+  o.epoch_unix_s = kJune1;
+  const GriddedField field(grid, DepthBand{0, 0}, map, Rect{-40000, 40000, -50000, 50000}, o);
+  auto packed = [&](double lon, double lat, double t, int c) {
+    const auto uv = f(lon, lat, t);
+    const double v = c == 0 ? uv.first : uv.second;
+    return std::round(v / 0.001) * static_cast<double>(0.001f);
+  };
+  std::mt19937 rng(4);
+  std::uniform_real_distribution<double> ux(-30000, 30000), uy(-45000, 45000), ut(0, 5 * 3600.0);
+  for (int n = 0; n < 2000; ++n) {
+    const double x = ux(rng), y = uy(rng), t = ut(rng);
+    double lon, lat;
+    map.to_geographic(x, y, lon, lat);  // east of -73.76: every corner is water
+    const double fi = (lon + 74.0) / 0.05, fj = (lat - 39.0) / 0.05;
+    const int i = static_cast<int>(std::floor(fi)), j = static_cast<int>(std::floor(fj));
+    const double wi = fi - i, wj = fj - j;
+    const int k = static_cast<int>(std::floor(t / 3600.0));
+    const double wt = t / 3600.0 - k;
+    Vec2 c;
+    REQUIRE(field.velocity(x, y, t, c) == FieldStatus::ok);
+    double en[2];
+    for (int comp = 0; comp < 2; ++comp) {
+      auto at = [&](int tk) {
+        const double t_k = kJune1 + 3600.0 * tk;
+        const double lon0 = -74.0 + 0.05 * i, lat0 = 39.0 + 0.05 * j;
+        const double a = packed(lon0, lat0, t_k, comp), b = packed(lon0 + 0.05, lat0, t_k, comp);
+        const double cc = packed(lon0, lat0 + 0.05, t_k, comp), d = packed(lon0 + 0.05, lat0 + 0.05, t_k, comp);
+        return (1 - wj) * ((1 - wi) * a + wi * b) + wj * ((1 - wi) * cc + wi * d);
+      };
+      en[comp] = (1 - wt) * at(k) + wt * at(k + 1);
+    }
+    const double a = map.east_to_x_angle_rad(x, y);
+    CHECK(c.x() == Approx(en[0] * std::cos(a) - en[1] * std::sin(a)).margin(2e-6));
+    CHECK(c.y() == Approx(en[0] * std::sin(a) + en[1] * std::cos(a)).margin(2e-6));
+  }
+  // West of -73.8 the file holds fill values: land, never interpolated.
+  int land = 0;
+  for (double y = -40000; y <= 40000; y += 5000) {
+    Vec2 c;
+    land += field.velocity(-39000.0, y, 1800.0, c) == FieldStatus::land;
+  }
+  CHECK(land == 17);
+}
+
+TEST_CASE("forecast error variables set the robust box point by point", "[forecast-mission]") {
+  const Scratch s;
+  // Add error standard deviations (0.05 m/s everywhere) to the scratch forecast.
+  int nc = 0;
+  REQUIRE(nc_open(s.nc.c_str(), NC_WRITE, &nc) == NC_NOERR);
+  REQUIRE(nc_redef(nc) == NC_NOERR);
+  int u_id = 0, ndims = 0, dims[NC_MAX_VAR_DIMS];
+  REQUIRE(nc_inq_varid(nc, "water_u", &u_id) == NC_NOERR);
+  REQUIRE(nc_inq_varndims(nc, u_id, &ndims) == NC_NOERR);
+  REQUIRE(nc_inq_vardimid(nc, u_id, dims) == NC_NOERR);
+  int eu = 0, ev = 0;
+  REQUIRE(nc_def_var(nc, "u_std", NC_FLOAT, ndims, dims, &eu) == NC_NOERR);
+  REQUIRE(nc_def_var(nc, "v_std", NC_FLOAT, ndims, dims, &ev) == NC_NOERR);
+  for (int id : {eu, ev}) REQUIRE(nc_put_att_text(nc, id, "units", 3, "m/s") == NC_NOERR);
+  REQUIRE(nc_enddef(nc) == NC_NOERR);
+  std::size_t total = 1;
+  for (int d = 0; d < ndims; ++d) {
+    std::size_t len = 0;
+    nc_inq_dimlen(nc, dims[d], &len);
+    total *= len;
+  }
+  const std::vector<float> err(total, 0.05f);
+  REQUIRE(nc_put_var_float(nc, eu, err.data()) == NC_NOERR);
+  REQUIRE(nc_put_var_float(nc, ev, err.data()) == NC_NOERR);
+  REQUIRE(nc_close(nc) == NC_NOERR);
+
+  auto plan = [&](const std::string& field_extra, const std::string& uncertainty) {
+    std::string y = mission(field_extra);
+    y.replace(y.find("search: { algorithm: A*TVE }"), 28, "search: { algorithm: RA*TVE }\nuncertainty: " + uncertainty);
+    return run_search(make_problem(load_mission_config(s.write_mission(y).string())));
+  };
+  const SearchResult by_file = plan(", u_err_var: u_std, v_err_var: v_std", "{ current: 2, current_mode: forecast }");
+  const SearchResult fixed = plan("", "{ current: 0.1, current_mode: absolute }");
+  const SearchResult nominal = plan("", "{ current: 0 }");
+  REQUIRE(by_file.status == SearchStatus::found);
+  REQUIRE(fixed.status == SearchStatus::found);
+  // Two standard deviations of 0.05 m/s is a 0.1 m/s box; the conservative rotation into the
+  // plane (under a degree here) can only widen it a little.
+  CHECK(by_file.arrival.hi >= fixed.arrival.hi - 1e-6);
+  CHECK(by_file.arrival.hi <= fixed.arrival.hi * 1.03);
+  CHECK(by_file.arrival.lo <= nominal.arrival.hi);
+  CHECK(by_file.arrival.hi > nominal.arrival.hi);
+}
+
+TEST_CASE("a route that outlasts the forecast says so", "[forecast-mission]") {
+  const Scratch s;  // 46 h of forecast after the departure; at 0.02 m/s in a 0.1 m/s following
+                    // current the 26 km take 60 h
+  std::string y = mission("", "{ lon: -73.6, lat: 39.5 }", "{ lon: -73.3, lat: 39.5 }",
+                          "\"2024-06-01T02:00:00Z\"");
+  y.replace(y.find("vehicle: { speed: 0.3 }"), 23, "vehicle: { speed: 0.02 }");
+  const SearchResult r = run_search(make_problem(load_mission_config(s.write_mission(y).string())));
+  CHECK(r.status == SearchStatus::no_route);
+  CHECK(r.counters.past_coverage > 0);
+  CHECK(r.message.find("ran past the current field's time coverage") != std::string::npos);
 }
