@@ -1,5 +1,7 @@
 #include "gridded_field.hpp"
 
+#include "utc_time.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -110,32 +112,11 @@ std::vector<double> band_weights(const std::vector<double>& d, DepthBand band,
   return w;
 }
 
-long long floor_div(long long a, long long b) {
-  long long q = a / b;
-  if ((a % b != 0) && ((a < 0) != (b < 0))) --q;
-  return q;
-}
-
-/// "YYYY-MM-DDTHH:MMZ" for seconds since the Unix epoch (proleptic Gregorian, H. Hinnant's
-/// civil_from_days), truncated to the minute.
+/// "YYYY-MM-DDTHH:MMZ" for seconds since the Unix epoch, truncated to the minute.
 std::string format_utc(double unix_s) {
   if (!std::isfinite(unix_s) || std::abs(unix_s) > 1e14) return "?";
-  const long long minutes = static_cast<long long>(std::floor(unix_s / 60.0));
-  const long long days = floor_div(minutes, 1440);
-  const long long min_of_day = minutes - days * 1440;
-  const long long z = days + 719468;
-  const long long era = floor_div(z, 146097);
-  const long long doe = z - era * 146097;
-  const long long yoe = (doe - doe / 1460 + doe / 36524 - doe / 146096) / 365;
-  const long long doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
-  const long long mp = (5 * doy + 2) / 153;
-  const long long day = doy - (153 * mp + 2) / 5 + 1;
-  const long long month = mp < 10 ? mp + 3 : mp - 9;
-  const long long year = yoe + era * 400 + (month <= 2 ? 1 : 0);
-  char buf[128];
-  std::snprintf(buf, sizeof buf, "%04lld-%02lld-%02lldT%02lld:%02lldZ", year, month, day,
-                min_of_day / 60, min_of_day % 60);
-  return buf;
+  const std::string full = iso8601_utc(std::floor(unix_s / 60.0) * 60.0);  // ...T12:34:00Z
+  return full.substr(0, full.size() - 4) + "Z";
 }
 
 }  // namespace
