@@ -281,21 +281,31 @@ int bench_accuracy(bool quick) {
   const EdgeCostModel ref(jet, 0.5, ref_s);
   std::printf("| edge length | RK4 sub-steps | CMC per edge | median rel. error | 99th pct | max rel. error | feasibility disagrees |\n");
   std::printf("|---:|---:|---:|---:|---:|---:|---:|\n");
-  for (double len : {0.1, 0.1 * std::sqrt(5.0), 0.2 * std::sqrt(5.0), 0.5})
+  struct Edge {
+    Vec2 a, b;
+    double t;
+  };
+  for (double len : {0.1, 0.1 * std::sqrt(5.0), 0.2 * std::sqrt(5.0), 0.5}) {
+    // The same edges for every sub-step count, so the rows compare like with like.
+    std::vector<Edge> sample;
+    for (int i = 0; i < edges; ++i) {
+      const Vec2 a{ux(rng), uy(rng)};
+      const double ang = ua(rng);
+      sample.push_back({a, a + len * Vec2{std::cos(ang), std::sin(ang)}, ut(rng)});
+    }
+    std::vector<double> reference;
+    CostCounters cr;
+    for (const auto& e : sample) reference.push_back(ref.travel_time(e.a, e.b, e.t, Perturbation{}, cr));
     for (int n : {1, 2, 4}) {
       CostSettings cs;
       cs.min_substeps = n;
       const EdgeCostModel m(jet, 0.5, cs);
       std::vector<double> errs;
       int disagree = 0;
-      CostCounters c, cr;
-      for (int i = 0; i < edges; ++i) {
-        const Vec2 a{ux(rng), uy(rng)};
-        const double ang = ua(rng);
-        const Vec2 b = a + len * Vec2{std::cos(ang), std::sin(ang)};
-        const double t = ut(rng);
-        const double r = ref.travel_time(a, b, t, Perturbation{}, cr);
-        const double x = m.travel_time(a, b, t, Perturbation{}, c);
+      CostCounters c;
+      for (std::size_t i = 0; i < sample.size(); ++i) {
+        const double r = reference[i];
+        const double x = m.travel_time(sample[i].a, sample[i].b, sample[i].t, Perturbation{}, c);
         if (r < kInfinity && x < kInfinity) errs.push_back(std::abs(x - r) / r);
         if ((r < kInfinity) != (x < kInfinity)) ++disagree;
       }
@@ -307,6 +317,7 @@ int bench_accuracy(bool quick) {
       std::printf("| %.3f | %d | %.1f | %.2e | %.2e | %.2e | %d of %d |\n", len, n, cmc_per,
                   pct(0.5), pct(0.99), errs.empty() ? 0.0 : errs.back(), disagree, edges);
     }
+  }
   std::printf("\n## Route level: TVE travel time with 1 sub-step per edge against max sub-step 0.005\n\n");
   std::printf("| start | 1 sub-step | sub-steps <= 0.005 | difference |\n|---|---:|---:|---:|\n");
   for (const auto& sp : kStarts) {

@@ -91,6 +91,7 @@ std::vector<std::string> write_operator_outputs(const std::filesystem::path& dir
                                                 const GeoFrame& geo) {
   const std::vector<GeoWaypoint> route = geo_route(r, geo);
   std::vector<std::string> written;
+  if (route.size() < 2) return written;  // start and goal on one vertex: nothing to fly
   const RouteMeta meta{name(r.algorithm), to_string(r.status), geo.epoch_unix_s};
   write_file_atomic((dir / "route.geojson").string(), geojson_route(route, meta));
   written.push_back((dir / "route.geojson").string());
@@ -172,13 +173,19 @@ int run_plan(const PlanOptions& o) {
   write_file_atomic((dir / "route.json").string(), route_json(problem, r, wall_s, geo_ptr));
   write_file_atomic((dir / "route.csv").string(), route_csv(r));
   write_file_atomic((dir / "plot.svg").string(), plot_svg(problem, r, geo_ptr));
+  // Operator files from an earlier run must not outlive a run that does not produce them: a
+  // stale goto list is one upload away from the glider.
+  for (const std::string& f : {std::string("route.geojson"), m.outputs.goto_file, std::string("moos_points.txt")})
+    std::filesystem::remove(dir / f, ec);
   std::vector<std::string> extra;
   if (geo_ptr && r.status == SearchStatus::found) extra = write_operator_outputs(dir, m, r, geo);
 
   const GridGraph& g = *problem.graph;
   std::printf("meander plan: %s\n", m.source.c_str());
   std::printf("  field        %s\n", problem.field->describe().c_str());
-  std::printf("  uncertainty  %s\n", Search(problem).uncertainty().describe().c_str());
+  std::printf("  uncertainty  %s\n", traits(r.algorithm).robust
+                                          ? problem.uncertainty.describe().c_str()
+                                          : "nominal (the algorithm is not robust)");
   std::printf("  graph        %u x %u vertices, spacing %g, %d neighbours\n", g.nx(), g.ny(),
               g.spacing(), g.connectivity());
   std::printf("  algorithm    %s\n", name(r.algorithm));
@@ -225,6 +232,7 @@ int run_scan(const ScanOptions& o) {
     s.window_end = o.window[1];
   }
   if (o.steps != 0) s.steps = o.steps;
+  m.scan = s;  // a forecast mission reads the times the scan needs
   if (!(std::isfinite(s.window_begin) && std::isfinite(s.window_end)) ||
       s.window_end < s.window_begin) {
     std::cerr << "meander: --window: needs two finite times T0 <= T1\n";

@@ -272,6 +272,10 @@ const std::vector<std::string> kLinearKeys{"kind",  "u0",    "v0",    "du_dx",
 
 std::string got(double v) { return " (got " + format_number(v) + ")"; }
 
+/// `lon` shifted by whole turns to lie within 180 degrees of `ref`: compares longitudes written
+/// in different conventions (0..360 and -180..180) and across the antimeridian.
+double lon_near(double lon, double ref) { return lon + 360.0 * std::round((ref - lon) / 360.0); }
+
 /// The section `name` of the root: required sections must be non-empty maps, optional ones may
 /// be absent or empty (every key takes its default).
 Section section(const Reader& r, const YAML::Node& root, const std::string& name,
@@ -513,7 +517,7 @@ void read_domain(const Reader& r, const YAML::Node& root, MissionConfig& m) {
                           std::pair{d.x_max, ys}}) {
         double lon, lat;
         g.mapping->to_geographic(x, y, lon, lat);
-        if (o[0] > 180.0 && lon < 0.0) lon += 360.0;  // keep the origin's convention
+        lon = lon_near(lon, o[0]);  // the origin's convention, continuous across any seam
         g.lon_min_deg = std::min(g.lon_min_deg, lon);
         g.lon_max_deg = std::max(g.lon_max_deg, lon);
         g.lat_min_deg = std::min(g.lat_min_deg, lat);
@@ -631,7 +635,7 @@ void read_search(const Reader& r, const YAML::Node& root, MissionConfig& m) {
   s.check(dphi_deg > 0.0 && dphi_deg <= 180.0, "dphi_max_deg",
           "must be > 0 and <= 180 degrees" + got(dphi_deg));
   m.search.dphi_max_rad = dphi_deg * kPi / 180.0;
-  m.search.zermelo_steps = s.integer("zermelo_steps", m.search.zermelo_steps, 1);
+  m.search.zermelo_steps = s.integer("zermelo_steps", m.search.zermelo_steps, 1, 63);
   if (s.has("stop_at_goal")) m.search.stop_at_goal = r.boolean(s.find("stop_at_goal"), s.key("stop_at_goal"));
 }
 
@@ -689,9 +693,10 @@ Vec2 read_geo_point(const Reader& r, const Section& s, const std::string& k, con
   const std::string key = s.key(k);
   r.check_keys(n, key, {"lon", "lat"}, "unknown key");
   const Section ps(r, n, key);
-  const double lon = ps.required_number("lon", "degrees east");
-  const double lat = ps.required_number("lat", "degrees north");
   const auto& g = m.geo;
+  // Either longitude convention: compared in the box's own.
+  const double lon = lon_near(ps.required_number("lon", "degrees east"), 0.5 * (g.lon_min_deg + g.lon_max_deg));
+  const double lat = ps.required_number("lat", "degrees north");
   const std::string at = "(lon " + format_number(lon) + ", lat " + format_number(lat) + ")";
   double px, py;
   g.mapping->to_planar(lon, lat, px, py);
@@ -703,7 +708,7 @@ Vec2 read_geo_point(const Reader& r, const Section& s, const std::string& k, con
            &n);
   for (std::size_t i = 0; i < g.forbidden_lonlat.size(); ++i) {
     const Rect& f = g.forbidden_lonlat[i];
-    if (f.contains({lon, lat}))
+    if (f.contains({lon_near(lon, 0.5 * (f.x_min + f.x_max)), lat}))
       r.fail(key, at + " lies in the land rectangle graph.forbidden[" + std::to_string(i) + "]", &n);
   }
   double x, y;
@@ -747,7 +752,8 @@ void read_outputs(const Reader& r, const YAML::Node& root, MissionConfig& m) {
   s.check(o.goto_num_legs_to_run != 0, "goto_num_legs_to_run", "must be -2, -1 or > 0 (got 0)");
   if (s.has("goto_file")) {
     o.goto_file = r.text(s.find("goto_file"), s.key("goto_file"));
-    s.check(o.goto_file.find('/') == std::string::npos, "goto_file", "must be a file name, not a path");
+    s.check(o.goto_file.find('/') == std::string::npos && o.goto_file != "." && o.goto_file != "..",
+            "goto_file", "must be a file name, not a path");
   }
 }
 
@@ -886,7 +892,7 @@ graph:                    # required: the search grid
 search:                   # optional
   algorithm: RZA*TVE      # TVE A*TVE ZTVE ZA*TVE RTVE RA*TVE RZTVE RZA*TVE (any case)
   dphi_max_deg: 30        # Zermelo cone half-width (degrees), 0 < d <= 180
-  zermelo_steps: 2        # RK2 steps of Zermelo's heading equation per edge, >= 1
+  zermelo_steps: 2        # Heun steps of Zermelo's heading equation per edge, 1 to 63
   # stop_at_goal: true    # absent: the algorithm's own rule (TVE/RTVE search the whole graph)
 
 cost:                     # optional: how each edge's travel time is integrated
@@ -970,6 +976,7 @@ void make_forecast_problem(const MissionConfig& m, PlanningProblem& p) {
     for (double y : {m.domain.y_min, m.domain.y_max}) {
       double lon, lat;
       g.mapping->to_geographic(x, y, lon, lat);
+      lon = lon_near(lon, 0.5 * (g.lon_min_deg + g.lon_max_deg));
       lon_lo = std::min(lon_lo, lon);
       lon_hi = std::max(lon_hi, lon);
       lat_lo = std::min(lat_lo, lat);
@@ -982,16 +989,19 @@ void make_forecast_problem(const MissionConfig& m, PlanningProblem& p) {
   double depth_max = 0.0;
   for (const auto& b : fc.dive_profiles) depth_max = std::max(depth_max, b.bottom_m);
   o.depth_max_m = depth_max;
-  o.time_min_s = g.depart_unix_s;
+  // From the earliest departure a scan may ask for (scan.window is relative to the departure).
+  o.time_min_s = g.depart_unix_s + std::min(0.0, m.scan.window_begin);
   const ForecastGrid grid = read_forecast_series(fc.files, o);
 
   const std::string files = files_text(fc.files);
+  // A departure at (or after) the last forecast time could not leave: the forecast must cover
+  // some time after it, unless the last slice is held on purpose.
   if (!fc.hold_last_slice &&
-      (g.depart_unix_s < grid.time_s.front() || g.depart_unix_s > grid.time_s.back()))
+      (g.depart_unix_s < grid.time_s.front() || !(g.depart_unix_s < grid.time_s.back())))
     throw ConfigError(m.source, "mission.departure_time",
                       iso8601_utc(g.depart_unix_s) + " is outside the forecast's times [" +
                           iso8601_utc(grid.time_s.front()) + ", " + iso8601_utc(grid.time_s.back()) +
-                          "] in " + files + " (field.hold_last_slice holds the last forecast)");
+                          ") in " + files + " (field.hold_last_slice holds the first and last times)");
 
   GriddedFieldOptions go;
   go.epoch_unix_s = g.depart_unix_s;
@@ -1012,25 +1022,39 @@ void make_forecast_problem(const MissionConfig& m, PlanningProblem& p) {
   p.field = first;
   if (profiles.size() > 1) p.dive_profiles = profiles;
 
+  // Water is water in any dive profile (a shallow band may fit where a deep one does not).
+  auto land_everywhere = [&](double x, double y) {
+    return std::all_of(profiles.begin(), profiles.end(), [&](const auto& f) {
+      return static_cast<const GriddedField&>(*f).is_land(x, y);
+    });
+  };
   // Start and goal must be in the forecast's water.
   for (const auto& [key, xy] : {std::pair<const char*, Vec2>{"mission.start", m.start},
                                 std::pair<const char*, Vec2>{"mission.goal", m.goal}}) {
-    Vec2 c;
-    const FieldStatus st = first->velocity(xy.x(), xy.y(), 0.0, c);
-    if (st == FieldStatus::outside_space)
+    bool covered = false, water = false;
+    for (const auto& f : profiles) {
+      Vec2 c;
+      const FieldStatus st = f->velocity(xy.x(), xy.y(), 0.0, c);
+      covered = covered || st != FieldStatus::outside_space;
+      water = water || st == FieldStatus::ok;
+    }
+    if (!covered)
       throw ConfigError(m.source, key, "lies outside the forecast's coverage in " + files);
-    if (st == FieldStatus::land || first->is_land(xy.x(), xy.y()))
-      throw ConfigError(m.source, key, "lies on land (or missing data) in the forecast " + files);
+    if (!water || land_everywhere(xy.x(), xy.y()))
+      throw ConfigError(m.source, key,
+                        "lies on land (or missing data) in every dive profile of the forecast " + files);
   }
 
   auto graph = std::make_shared<GridGraph>(m.domain, m.spacing, m.connectivity);
   graph->mark_land([&](const Vec2& centre) {
-    if (first->is_land(centre.x(), centre.y())) return true;
+    if (land_everywhere(centre.x(), centre.y())) return true;
     if (g.forbidden_lonlat.empty()) return false;
     double lon, lat;
     g.mapping->to_geographic(centre.x(), centre.y(), lon, lat);
     return std::any_of(g.forbidden_lonlat.begin(), g.forbidden_lonlat.end(),
-                       [&](const Rect& r) { return r.contains({lon, lat}); });
+                       [&](const Rect& r) {
+                         return r.contains({lon_near(lon, 0.5 * (r.x_min + r.x_max)), lat});
+                       });
   });
   p.graph = std::move(graph);
 }

@@ -118,8 +118,9 @@ bool GridGraph::vertex_in_land(VertexId v) const noexcept {
 
 bool GridGraph::edge_blocked(std::uint32_t i, std::uint32_t j, int k) const noexcept {
   const auto& cells = crossed_[k];
-  if (axis_[k]) return land_cell(i + cells[0].cx, j + cells[0].cy) &&
-                       land_cell(i + cells[1].cx, j + cells[1].cy);
+  if (axis_[k])
+    return land_cell(std::int64_t(i) + cells[0].cx, std::int64_t(j) + cells[0].cy) &&
+           land_cell(std::int64_t(i) + cells[1].cx, std::int64_t(j) + cells[1].cy);
   for (const auto& c : cells)
     if (land_cell(std::int64_t(i) + c.cx, std::int64_t(j) + c.cy)) return true;
   return false;

@@ -117,7 +117,8 @@ Search::Search(PlanningProblem problem)
   const auto& s = problem_.search;
   if (!(std::isfinite(s.dphi_max_rad) && s.dphi_max_rad > 0.0 && s.dphi_max_rad <= kPi))
     throw std::invalid_argument("search: dphi_max must lie in (0, 180] degrees");
-  if (s.zermelo_steps < 1) throw std::invalid_argument("search: zermelo_steps must be >= 1");
+  if (s.zermelo_steps < 1 || s.zermelo_steps > 63)
+    throw std::invalid_argument("search: zermelo_steps must be between 1 and 63");
   if (!std::isfinite(problem_.depart_time))
     throw std::invalid_argument("search: departure time must be finite");
 
@@ -192,7 +193,7 @@ void Search::predicted_directions(VertexId u, std::vector<double>& dirs) {
     FlowGradient grad;
   };
   Node nodes[64];
-  const int m = std::min(n, 63);
+  const int m = n;  // 1..63, checked in the constructor
   unsigned long long evals = 0;
   auto run_end = [&](double t0, double t1) {
     for (int k = 0; k <= m; ++k) {
@@ -246,7 +247,8 @@ bool Search::next_expansion(Expansion& out) {
       return false;
     }
     ++counters_.expanded;
-    const bool prune = traits_.zermelo && u != start_;
+    // A cone of half-width 180 degrees keeps every edge.
+    const bool prune = traits_.zermelo && u != start_ && problem_.search.dphi_max_rad < kPi;
     if (prune) predicted_directions(u, dirs_);
     out.from = u;
     out.from_position = g.position(u);

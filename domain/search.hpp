@@ -48,7 +48,7 @@ struct SearchSettings {
   Algorithm algorithm = Algorithm::rzastar_tve;
   /// Half-width of the cone of successor edges kept around a predicted track direction (rad).
   double dphi_max_rad = 30.0 * kPi / 180.0;
-  /// RK2 steps of Zermelo's heading equation along the incoming edge (>= 1).
+  /// Heun steps of Zermelo's heading equation along the incoming edge (1 to 63).
   int zermelo_steps = 2;
   /// Overrides the algorithm's default goal test when set.
   std::optional<bool> stop_at_goal;

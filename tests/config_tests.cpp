@@ -579,7 +579,8 @@ TEST_CASE("values out of range are rejected with the range and the value") {
                 "must be > 0 and <= 180");
   require_error(mission_yaml({{"search", "{ dphi_max_deg: 181 }"}}), "search.dphi_max_deg",
                 "must be > 0 and <= 180");
-  require_error(mission_yaml({{"search", "{ zermelo_steps: 0 }"}}), "search.zermelo_steps", "must be >= 1");
+  require_error(mission_yaml({{"search", "{ zermelo_steps: 0 }"}}), "search.zermelo_steps", "must be between 1 and 63");
+  require_error(mission_yaml({{"search", "{ zermelo_steps: 64 }"}}), "search.zermelo_steps", "must be between 1 and 63");
   require_error(mission_yaml({{"cost", "{ max_substep_length: -1 }"}}), "cost.max_substep_length",
                 "must be >= 0");
   require_error(mission_yaml({{"cost", "{ min_substeps: 0 }"}}), "cost.min_substeps", "must be >= 1");

@@ -408,3 +408,39 @@ TEST_CASE("a route that outlasts the forecast says so", "[forecast-mission]") {
   CHECK(r.counters.past_coverage > 0);
   CHECK(r.message.find("ran past the current field's time coverage") != std::string::npos);
 }
+
+TEST_CASE("longitudes may be written in either convention", "[forecast-mission]") {
+  const Scratch s;  // the file is -180..180
+  // A 0..360 box, a -180..180 start, a 0..360 goal and a 0..360 land rectangle on the way.
+  const std::string base = mission("", "{ lon: -73.6, lat: 39.5 }", "{ lon: 286.7, lat: 39.5 }",
+                                   "\"2024-06-01T02:00:00Z\"", "{ lon: [286.25, 286.95], lat: [39.2, 39.8] }");
+  const MissionConfig open = load_mission_config(s.write_mission(base).string());
+  const PlanningProblem p_open = make_problem(open);
+  CHECK(p_open.graph->nx() < 40);  // the reader kept the box, not the whole axis
+  const SearchResult r_open = run_search(p_open);
+  REQUIRE(r_open.status == SearchStatus::found);
+  std::string walled = base;
+  walled.replace(walled.find("graph: { spacing: 2000, connectivity: 16 }"), 42,
+                 "graph: { spacing: 2000, connectivity: 16, forbidden: [{ lon: [286.5, 286.55], lat: [39.2, 39.8] }] }");
+  const SearchResult r_walled = run_search(make_problem(load_mission_config(s.write_mission(walled).string())));
+  CHECK(r_walled.status == SearchStatus::no_route);
+}
+
+TEST_CASE("water in any dive profile is water, whatever the profiles' order", "[forecast-mission]") {
+  const Scratch s;  // the sea floor lies at 30 m east of -73.2: the 0-50 m band is missing there
+  const std::string y = mission(", dive_profiles: [[0, 50], [0, 10]]", "{ lon: -73.15, lat: 39.5 }",
+                                "{ lon: -73.4, lat: 39.5 }");
+  const PlanningProblem p = make_problem(load_mission_config(s.write_mission(y).string()));
+  const SearchResult r = run_search(p);
+  REQUIRE(r.status == SearchStatus::found);
+  CHECK(r.path[1].profile == 1);  // the first leg, east of -73.2, can only fly the shallow band
+}
+
+TEST_CASE("a departure at the forecast's last time is refused", "[forecast-mission]") {
+  const Scratch s;  // hourly times up to 2024-06-03T00:00Z
+  const std::string y = mission("", "{ lon: -73.6, lat: 39.5 }", "{ lon: -73.3, lat: 39.5 }",
+                                "\"2024-06-03T00:00:00Z\"");
+  const std::string e = error_of([&] { make_problem(load_mission_config(s.write_mission(y).string())); });
+  CHECK(e.find("mission.departure_time: 2024-06-03T00:00:00Z is outside the forecast's times") !=
+        std::string::npos);
+}
