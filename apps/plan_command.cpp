@@ -105,6 +105,11 @@ std::vector<std::string> write_operator_outputs(const std::filesystem::path& dir
     goto_points.push_back(route[keep[k]]);
     moos.push_back(xy[keep[k]]);
   }
+  // The route ends at the grid vertex nearest the goal (within spacing / sqrt 2); the glider is
+  // sent to the goal itself.
+  goto_points.back().lon_deg = m.geo.goal_lonlat.x();
+  goto_points.back().lat_deg = m.geo.goal_lonlat.y();
+  moos.back() = m.goal;
   if (!goto_points.empty()) {
     GotoOptions o;
     o.max_waypoints = static_cast<std::size_t>(m.outputs.goto_max_waypoints);
@@ -115,7 +120,7 @@ std::vector<std::string> write_operator_outputs(const std::filesystem::path& dir
         std::string("meander ") + name(r.algorithm) + " route, departing " +
         iso8601_utc(geo.epoch_unix_s) + ", arrival " + iso8601_utc(route.back().t_min_unix_s) +
         " .. " + iso8601_utc(route.back().t_max_unix_s) + "\n" + std::to_string(goto_points.size()) +
-        " of " + std::to_string(route.size() - 1) + " route waypoints (shape-preserving thinning)";
+        " of " + std::to_string(route.size() - 1) + " route waypoints (shape-preserving thinning); the last is the mission goal";
     write_file_atomic((dir / m.outputs.goto_file).string(), slocum_goto(goto_points, o, comment));
     written.push_back((dir / m.outputs.goto_file).string());
   }

@@ -585,6 +585,11 @@ void read_graph(const Reader& r, const YAML::Node& root, MissionConfig& m) {
   s.check(nx * ny <= 2147483648.0, "spacing",
           format_number(m.spacing) + " is too small for the domain: it gives " + grid +
               ", more than the 2^31 supported");
+  // A search keeps 29 bytes of labels per vertex; refuse what cannot fit in memory here.
+  s.check(nx * ny * 29.0 <= 8.0 * 1073741824.0, "spacing",
+          format_number(m.spacing) + " gives " + grid + ", whose search labels would need " +
+              format_number(std::round(nx * ny * 29.0 / 1073741824.0)) +
+              " GiB (at most 8 GiB; use a coarser spacing)");
 
   const double connectivity = s.number("connectivity", 16.0);
   s.check(connectivity == 8.0 || connectivity == 16.0 || connectivity == 32.0, "connectivity",

@@ -552,6 +552,7 @@ TEST_CASE("values out of range are rejected with the range and the value") {
   require_error(mission_yaml({{"graph", "{ spacing: 0 }"}}), "graph.spacing", "must be > 0");
   require_error(mission_yaml({{"graph", "{ spacing: 20 }"}}), "graph.spacing", "20 is too large for the domain");
   require_error(mission_yaml({{"graph", "{ spacing: 1e-5 }"}}), "graph.spacing", "too small for the domain");
+  require_error(mission_yaml({{"graph", "{ spacing: 0.0003 }"}}), "graph.spacing", "whose search labels would need");
   require_error(mission_yaml({{"domain", "{ x: [10, 0], y: [-4, 4] }"}}), "domain.x",
                 "max > min (got [10, 0])");
   require_error(mission_yaml({{"domain", "{ x: [0, 10], y: [4, 4] }"}}), "domain.y", "max > min");
