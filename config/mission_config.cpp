@@ -920,6 +920,25 @@ scan:                     # optional: departure-time scan (`meander scan`)
   steps: 9                # departures spread over the window, >= 1 (>= 2 for a wide window)
   refine_levels: 2        # refinement rounds around the best departure, >= 0
   refine_steps: 4         # new departures per refinement round, >= 1
+
+# --- A geographic mission plans from forecast files (docs/config.md, docs/forecasts.md). Then:
+# field:
+#   kind: forecast
+#   files: [forecasts/hycom_run1.nc, forecasts/hycom_run2.nc]  # relative to this file
+#   # u_var: water_u, v_var: water_v       # overrides; default: discovered
+#   # u_err_var: u_std, v_err_var: v_std   # error std-dev variables (current_mode: forecast)
+#   hold_last_slice: false                 # outside the forecast's times: refuse (default)
+#   dive_profiles: [[0, 50], [0, 100]]     # depth bands (m); each leg flies the fastest
+#   table_spacing_m: 500
+# vehicle:  { speed: 0.3 }                 # m/s
+# domain:   { lon: [-74.5, -72.9], lat: [38.8, 39.8] }   # or { x: [..], y: [..], origin: [lon, lat] } in m
+# graph:    { spacing: 2000, connectivity: 16 }          # metres
+# mission:
+#   start: { lon: -74.15, lat: 39.45 }
+#   goal:  { lon: -73.35, lat: 39.30 }
+#   departure_time: "2024-06-01T06:00:00Z"               # UTC, ISO 8601
+# outputs:  { goto_max_waypoints: 8, goto_wpt_dist_m: 100, goto_initial_wpt: 0,
+#             goto_num_legs_to_run: -2, goto_file: goto_l10.ma }
 )";
   return text;
 }
