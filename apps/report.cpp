@@ -25,6 +25,24 @@ namespace meander {
 
 namespace {
 
+/// Calls f(ci, ce, cj) for every run of land cells [ci, ce) along grid row cj.
+template <class F>
+void for_each_land_run(const GridGraph& g, F&& f) {
+  for (std::uint32_t cj = 0; cj + 1 < g.ny(); ++cj) {
+    std::uint32_t ci = 0;
+    while (ci + 1 < g.nx()) {
+      if (!g.land_cell(ci, cj)) {
+        ++ci;
+        continue;
+      }
+      std::uint32_t ce = ci + 1;
+      while (ce + 1 < g.nx() && g.land_cell(ce, cj)) ++ce;
+      f(ci, ce, cj);
+      ci = ce;
+    }
+  }
+}
+
 using Json = nlohmann::ordered_json;
 
 // ---------------------------------------------------------------------------------------------
@@ -734,23 +752,13 @@ std::string plot_svg(const PlanningProblem& problem, const SearchResult& result,
     const GridGraph& g = *problem.graph;
     const double h = g.spacing();
     o << "<g id=\"land\" clip-path=\"url(#map-clip)\" shape-rendering=\"crispEdges\">\n";
-    for (std::uint32_t cj = 0; cj + 1 < g.ny(); ++cj) {
-      std::uint32_t ci = 0;
-      while (ci + 1 < g.nx()) {
-        if (!g.land_cell(ci, cj)) {
-          ++ci;
-          continue;
-        }
-        std::uint32_t ce = ci + 1;
-        while (ce + 1 < g.nx() && g.land_cell(ce, cj)) ++ce;
-        const double x0 = ax(g.domain().x_min + ci * h);
-        const double x1 = ax(g.domain().x_min + ce * h);
-        const double y0 = ay(g.domain().y_min + (cj + 1) * h);
-        const double y1 = ay(g.domain().y_min + cj * h);
-        svg.rect(x0, y0, x1 - x0 + 0.3, y1 - y0 + 0.3, kLandGrey);
-        ci = ce;
-      }
-    }
+    for_each_land_run(g, [&](std::uint32_t ci, std::uint32_t ce, std::uint32_t cj) {
+      const double x0 = ax(g.domain().x_min + ci * h);
+      const double x1 = ax(g.domain().x_min + ce * h);
+      const double y0 = ay(g.domain().y_min + (cj + 1) * h);
+      const double y1 = ay(g.domain().y_min + cj * h);
+      svg.rect(x0, y0, x1 - x0 + 0.3, y1 - y0 + 0.3, kLandGrey);
+    });
     o << "</g>\n";
   }
 
@@ -785,31 +793,21 @@ std::string plot_svg(const PlanningProblem& problem, const SearchResult& result,
         const Rect& gd = g.domain();
         // a hairline of the fill hides the anti-aliased seams between neighbouring rows
         o << "<g stroke=\"" << kLandGrey << "\" stroke-width=\"0.5\" stroke-linejoin=\"round\">\n";
-        for (std::uint32_t cj = 0; cj + 1 < g.ny(); ++cj) {
-          std::uint32_t ci = 0;
-          while (ci + 1 < g.nx()) {
-            if (!g.land_cell(ci, cj)) {
-              ++ci;
-              continue;
+        for_each_land_run(g, [&](std::uint32_t ci, std::uint32_t ce, std::uint32_t cj) {
+          // lower edge west to east, upper edge back, through every cell corner
+          std::vector<std::pair<double, double>> pts;
+          bool ok = true;
+          for (int side = 0; side < 2 && ok; ++side) {
+            const double y = gd.y_min + (cj + side) * h;
+            for (std::uint32_t k = 0; k <= ce - ci && ok; ++k) {
+              const std::uint32_t ck = side == 0 ? ci + k : ce - k;
+              double u = 0.0, w = 0.0;
+              ok = view.to_map(Vec2{gd.x_min + ck * h, y}, u, w);
+              pts.emplace_back(ax(u), ay(w));
             }
-            std::uint32_t ce = ci + 1;
-            while (ce + 1 < g.nx() && g.land_cell(ce, cj)) ++ce;
-            // lower edge west to east, upper edge back, through every cell corner
-            std::vector<std::pair<double, double>> pts;
-            bool ok = true;
-            for (int side = 0; side < 2 && ok; ++side) {
-              const double y = gd.y_min + (cj + side) * h;
-              for (std::uint32_t k = 0; k <= ce - ci && ok; ++k) {
-                const std::uint32_t ck = side == 0 ? ci + k : ce - k;
-                double u = 0.0, w = 0.0;
-                ok = view.to_map(Vec2{gd.x_min + ck * h, y}, u, w);
-                pts.emplace_back(ax(u), ay(w));
-              }
-            }
-            if (ok) o << "<polygon points=\"" << points_attr(pts) << "\"/>\n";
-            ci = ce;
           }
-        }
+          if (ok) o << "<polygon points=\"" << points_attr(pts) << "\"/>\n";
+        });
         o << "</g>\n";
       }
       o << "</g>\n";
