@@ -1,1 +1,18 @@
-# The CAF actor runtime arrives with the actor-runtime issue; nothing is built here yet.
+# The CAF actor runtime (actor-runtime issue). CAF 0.17.6 on Debian bookworm ships neither a
+# CMake package nor a pkg-config file: find it by hand behind one imported target.
+find_path(MEANDER_CAF_INCLUDE_DIR caf/all.hpp)
+find_library(MEANDER_CAF_CORE_LIBRARY caf_core)
+if(NOT MEANDER_CAF_INCLUDE_DIR OR NOT MEANDER_CAF_CORE_LIBRARY)
+  message(FATAL_ERROR "CAF 0.17 not found (caf/all.hpp, libcaf_core): apt-get install libcaf-dev")
+endif()
+add_library(meander_caf INTERFACE IMPORTED GLOBAL)
+target_include_directories(meander_caf SYSTEM INTERFACE ${MEANDER_CAF_INCLUDE_DIR})
+target_link_libraries(meander_caf INTERFACE ${MEANDER_CAF_CORE_LIBRARY} Threads::Threads)
+
+# Only these translation units include CAF headers (they compile slowly).
+add_library(meander_actors STATIC
+  costing.cpp
+  search_coordinator.cpp
+)
+target_include_directories(meander_actors PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(meander_actors PUBLIC meander_domain meander_caf PRIVATE meander_options)

@@ -1,0 +1,131 @@
+// The costing worker and pool, the shared costing context, and the type announcements.
+
+#include "actors/costing_pool.hpp"
+
+#include <caf/actor_system.hpp>
+#include <caf/actor_system_config.hpp>
+#include <caf/event_based_actor.hpp>
+#include <caf/stateful_actor.hpp>
+#include <caf/send.hpp>
+#include <caf/typed_event_based_actor.hpp>
+
+#include <algorithm>
+#include <stdexcept>
+#include <utility>
+
+namespace meander::actors {
+
+namespace {
+
+// Search builds its model from the dive profiles when there are any, else from `field`, and
+// costs with the nominal uncertainty model for nominal algorithms; this must stay in step
+// with Search's constructor (the actor tests compare against run_search to catch a drift).
+std::vector<const CurrentField*> cost_profiles(const PlanningProblem& p) {
+  std::vector<const CurrentField*> out;
+  if (p.dive_profiles.empty()) {
+    if (!p.field) throw std::invalid_argument("cost context: problem has no current field");
+    out.push_back(p.field.get());
+    return out;
+  }
+  for (const auto& f : p.dive_profiles) {
+    if (!f) throw std::invalid_argument("cost context: a dive profile has no current field");
+    out.push_back(f.get());
+  }
+  return out;
+}
+
+}  // namespace
+
+CostContext::CostContext(PlanningProblem p)
+    : problem(std::move(p)),
+      uncertainty(traits(problem.search.algorithm).robust ? problem.uncertainty
+                                                          : UncertaintyModel()),
+      model(cost_profiles(problem), problem.vehicle_speed, problem.cost, problem.robust) {}
+
+std::shared_ptr<const CostContext> make_cost_context(const PlanningProblem& p) {
+  return std::make_shared<const CostContext>(p);
+}
+
+void register_meander_types(caf::actor_system_config& cfg) {
+  cfg.add_message_types<caf::id_block::meander>();
+}
+
+namespace {
+
+costing_worker_actor::behavior_type costing_worker(costing_worker_actor::pointer) {
+  return {
+      [](const cost_request& r) -> caf::result<cost_reply> {
+        if (!r.context || !r.expansion || r.begin > r.end || r.end > r.expansion->edges.size())
+          return caf::make_error(caf::sec::invalid_argument);
+        cost_reply out;
+        out.generation = r.generation;
+        out.begin = r.begin;
+        // cost_expansion writes costs[begin, end): size the buffer to `end` and drop the
+        // unused head rather than offsetting a pointer before the buffer.
+        out.costs.resize(r.end);
+        cost_expansion(r.context->model, r.context->uncertainty, *r.expansion, r.begin, r.end,
+                       out.costs.data(), out.counters);
+        out.costs.erase(out.costs.begin(),
+                        out.costs.begin() + static_cast<std::ptrdiff_t>(r.begin));
+        return out;
+      },
+  };
+}
+
+struct pool_state {
+  pool_state() = default;
+  pool_state(const pool_state&) = delete;
+  pool_state& operator=(const pool_state&) = delete;
+  // Workers are monitored, not linked (a link would take the pool down with a killed worker):
+  // stop them here, when the pool's state goes, or ~actor_system waits for them forever.
+  ~pool_state() {
+    for (auto& w : workers) caf::anon_send_exit(w, caf::exit_reason::user_shutdown);
+  }
+  std::vector<costing_worker_actor> workers;
+  std::size_t next = 0;
+  std::uint64_t respawned = 0;
+  static inline const char* name = "meander.costing_pool";
+};
+
+using pool_pointer = costing_pool_actor::stateful_pointer<pool_state>;
+
+costing_worker_actor spawn_monitored_worker(pool_pointer self) {
+  auto w = self->spawn(costing_worker);
+  self->monitor(w);
+  return w;
+}
+
+costing_pool_actor::behavior_type costing_pool(pool_pointer self, std::size_t n) {
+  for (std::size_t i = 0; i < n; ++i) self->state.workers.push_back(spawn_monitored_worker(self));
+  self->set_down_handler([self](const caf::down_msg& dm) {
+    auto& ws = self->state.workers;
+    auto it = std::find_if(ws.begin(), ws.end(),
+                           [&](const costing_worker_actor& w) { return w.address() == dm.source; });
+    if (it == ws.end()) return;
+    *it = spawn_monitored_worker(self);
+    ++self->state.respawned;
+  });
+  return {
+      [self](cost_request& r) -> caf::delegated<cost_reply> {
+        auto& ws = self->state.workers;
+        const auto& w = ws[self->state.next++ % ws.size()];
+        return self->delegate(w, std::move(r));
+      },
+      [self](get_atom) -> pool_status {
+        return {self->state.workers, self->state.respawned};
+      },
+  };
+}
+
+}  // namespace
+
+costing_worker_actor spawn_costing_worker(caf::actor_system& sys) {
+  return sys.spawn(costing_worker);
+}
+
+costing_pool_actor spawn_costing_pool(caf::actor_system& sys, std::size_t workers) {
+  if (workers == 0) throw std::invalid_argument("costing pool: needs at least one worker");
+  return sys.spawn(costing_pool, workers);
+}
+
+}  // namespace meander::actors

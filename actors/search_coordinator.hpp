@@ -1,0 +1,32 @@
+#pragma once
+/// The search coordinator: one search at a time, driven in bounded slices over the costing pool,
+/// preempted and restarted from the latest state when new data arrives.
+///
+/// Behaviour:
+/// - `plan_request` replaces the whole problem; `forecast_update` (newer version only),
+///   `position_update` and `goal_update` change part of it (before the first `plan_request`
+///   they are ignored: there is nothing to change). Each abandons the running search at
+///   once (its generation number is bumped, so cost replies still in flight are dropped) and
+///   schedules one `restart_atom` through the mailbox: every update that arrives before that
+///   restart is handled folds into the same new search, so a burst gives one search, on the
+///   newest data.
+/// - Per expansion: `Search::next_expansion`, the edges split into `ranges` requests of
+///   ceil(edges / ranges) to the pool, the replies gathered by index, then
+///   `Search::complete_expansion` in the original edge order. After `slice_expansions`
+///   expansions the coordinator sends itself `continue_atom` with the generation.
+/// - A finished search is published as `plan_result` to the subscriber. Only the search of the
+///   current generation can publish, so no plan built on superseded data is ever sent.
+/// - A failed cost request (worker went down) is resent up to `max_costing_retries` times; after
+///   that the search is given up and published with status `cancelled` and the reason.
+
+#include "actors/protocol.hpp"
+
+namespace meander::actors {
+
+/// Throws std::invalid_argument when slice_expansions or ranges is 0.
+search_coordinator_actor spawn_search_coordinator(caf::actor_system& sys,
+                                                  const CoordinatorSettings& settings,
+                                                  costing_pool_actor pool,
+                                                  plan_subscriber_actor subscriber);
+
+}  // namespace meander::actors

@@ -1,0 +1,316 @@
+// Deterministic tests of the actor runtime on CAF's test scheduler: every message is run by
+// the test thread, one job at a time, so preemption points are reproducible.
+
+#include "actors/costing_pool.hpp"
+#include "actors/search_coordinator.hpp"
+#include "domain/fields.hpp"
+
+#include <caf/all.hpp>
+#include <caf/scheduler/test_coordinator.hpp>
+
+#include <catch2/catch.hpp>
+
+#include <chrono>
+#include <memory>
+#include <vector>
+
+using namespace meander;
+using namespace meander::actors;
+
+namespace {
+
+/// The small jet problem of tests/domain_search_tests.cpp, RZA*TVE with 5 % bounds.
+PlanningProblem small_jet_problem(double b0 = 1.2) {
+  PlanningProblem p;
+  MeanderingJetParams jp;
+  jp.B0 = b0;
+  p.field = std::make_shared<MeanderingJet>(jp);
+  p.graph = std::make_shared<GridGraph>(Rect{0, 10, -4, 4}, 0.5, 16);
+  p.vehicle_speed = 0.5;
+  ErrorBounds b;
+  b.current_u = b.current_v = b.speed = 0.05;
+  p.uncertainty = UncertaintyModel(b, {});
+  p.search.algorithm = Algorithm::rzastar_tve;
+  p.start = {1, -3};
+  p.goal = {9, 3};
+  return p;
+}
+
+/// The forecast of version `v`: the jet's mean amplitude moves with the version.
+std::shared_ptr<const CurrentField> jet_version(std::uint64_t v) {
+  MeanderingJetParams jp;
+  jp.B0 = 1.2 + 0.1 * static_cast<double>(v - 1);
+  return std::make_shared<MeanderingJet>(jp);
+}
+
+PlanningProblem problem_version(std::uint64_t v) {
+  PlanningProblem p = small_jet_problem();
+  p.field = jet_version(v);
+  return p;
+}
+
+struct test_config : caf::actor_system_config {
+  test_config() {
+    set("scheduler.policy", caf::atom("testing"));
+    register_meander_types(*this);
+  }
+};
+
+plan_subscriber_actor::behavior_type collector(plan_subscriber_actor::pointer,
+                                               std::shared_ptr<std::vector<plan_result>> out) {
+  return {[out](plan_result& r) { out->push_back(std::move(r)); }};
+}
+
+/// One actor system on the test scheduler with a pool, a coordinator and a plan collector.
+struct fixture {
+  explicit fixture(std::size_t workers = 2, std::size_t slice = 8)
+      : sys(cfg),
+        sched(dynamic_cast<caf::scheduler::test_coordinator&>(sys.scheduler())),
+        plans(std::make_shared<std::vector<plan_result>>()) {
+    pool = spawn_costing_pool(sys, workers);
+    CoordinatorSettings s;
+    s.slice_expansions = slice;
+    s.ranges = workers;
+    coordinator = spawn_search_coordinator(sys, s, pool, sys.spawn(collector, plans));
+    sched.run();
+  }
+  ~fixture() {
+    caf::anon_send_exit(coordinator, caf::exit_reason::user_shutdown);
+    caf::anon_send_exit(pool, caf::exit_reason::user_shutdown);
+    sched.run();
+  }
+
+  coordinator_status status() {
+    caf::scoped_actor self{sys};
+    self->send(coordinator, get_atom::value);
+    sched.run();
+    coordinator_status out;
+    bool got = false;
+    self->receive([&](const coordinator_status& s) { out = s, got = true; },
+                  caf::after(std::chrono::seconds(0)) >> [] {});
+    REQUIRE(got);
+    return out;
+  }
+
+  pool_status pool_state() {
+    caf::scoped_actor self{sys};
+    self->send(pool, get_atom::value);
+    sched.run();
+    pool_status out;
+    bool got = false;
+    self->receive([&](const pool_status& s) { out = s, got = true; },
+                  caf::after(std::chrono::seconds(0)) >> [] {});
+    REQUIRE(got);
+    return out;
+  }
+
+  /// Runs at most n jobs; returns how many ran.
+  std::size_t run_steps(std::size_t n) {
+    std::size_t k = 0;
+    while (k < n && sched.try_run_once()) ++k;
+    return k;
+  }
+
+  test_config cfg;
+  caf::actor_system sys;
+  caf::scheduler::test_coordinator& sched;
+  std::shared_ptr<std::vector<plan_result>> plans;
+  costing_pool_actor pool;
+  search_coordinator_actor coordinator;
+};
+
+void require_same(const SearchResult& a, const SearchResult& b) {
+  REQUIRE(a.status == b.status);
+  CHECK(a.algorithm == b.algorithm);
+  CHECK(a.depart_time == b.depart_time);
+  CHECK(a.arrival.lo == b.arrival.lo);
+  CHECK(a.arrival.hi == b.arrival.hi);
+  REQUIRE(a.path.size() == b.path.size());
+  for (std::size_t i = 0; i < a.path.size(); ++i) {
+    CHECK(a.path[i].vertex == b.path[i].vertex);
+    CHECK(a.path[i].arrival.lo == b.path[i].arrival.lo);
+    CHECK(a.path[i].arrival.hi == b.path[i].arrival.hi);
+    CHECK(a.path[i].profile == b.path[i].profile);
+  }
+  CHECK(a.counters.rcfc == b.counters.rcfc);
+  CHECK(a.counters.cfc == b.counters.cfc);
+  CHECK(a.counters.cmc == b.counters.cmc);
+  CHECK(a.counters.expanded == b.counters.expanded);
+  CHECK(a.counters.past_coverage == b.counters.past_coverage);
+  CHECK(a.message == b.message);
+}
+
+}  // namespace
+
+TEST_CASE("a costing worker returns the costs of its range as cost_expansion does", "[actors]") {
+  fixture f(1);
+  const PlanningProblem p = small_jet_problem();
+  Search s(p);
+  auto x = std::make_shared<Expansion>();
+  REQUIRE(s.next_expansion(*x));
+  REQUIRE(x->edges.size() > 4);
+  std::vector<EdgeCost> want(x->edges.size());
+  CostCounters want_work;
+  cost_expansion(s.cost_model(), s.uncertainty(), *x, 2, 5, want.data(), want_work);
+
+  auto worker = spawn_costing_worker(f.sys);
+  caf::scoped_actor self{f.sys};
+  self->send(worker, cost_request{7, make_cost_context(p), x, 2, 5});
+  f.sched.run();
+  bool got = false;
+  self->receive(
+      [&](const cost_reply& r) {
+        got = true;
+        CHECK(r.generation == 7);
+        CHECK(r.begin == 2);
+        REQUIRE(r.costs.size() == 3);
+        for (std::size_t i = 0; i < 3; ++i) {
+          CHECK(r.costs[i].arrival.lo == want[2 + i].arrival.lo);
+          CHECK(r.costs[i].arrival.hi == want[2 + i].arrival.hi);
+        }
+        CHECK(r.counters.rcfc == want_work.rcfc);
+        CHECK(r.counters.cmc == want_work.cmc);
+      },
+      caf::after(std::chrono::seconds(0)) >> [] {});
+  REQUIRE(got);
+  caf::anon_send_exit(worker, caf::exit_reason::user_shutdown);
+}
+
+TEST_CASE("a plan through the coordinator and a two-worker pool equals run_search", "[actors]") {
+  fixture f(2);
+  const PlanningProblem p = problem_version(1);
+  const SearchResult want = run_search(p);
+  REQUIRE(want.status == SearchStatus::found);
+
+  caf::anon_send(f.coordinator, plan_request{1, p});
+  f.sched.run();
+
+  REQUIRE(f.plans->size() == 1);
+  CHECK(f.plans->front().forecast_version == 1);
+  require_same(f.plans->front().result, want);
+  const auto st = f.status();
+  CHECK(st.searches_started == 1);
+  CHECK(st.searches_abandoned == 0);
+  CHECK(st.plans_published == 1);
+  CHECK_FALSE(st.running);
+}
+
+TEST_CASE("slicing and splitting do not change the plan", "[actors]") {
+  const PlanningProblem p = problem_version(1);
+  const SearchResult want = run_search(p);
+  for (std::size_t workers : {1u, 3u}) {
+    for (std::size_t slice : {1u, 1000u}) {
+      fixture f(workers, slice);
+      caf::anon_send(f.coordinator, plan_request{1, p});
+      f.sched.run();
+      REQUIRE(f.plans->size() == 1);
+      require_same(f.plans->front().result, want);
+    }
+  }
+}
+
+TEST_CASE("a new forecast mid-search preempts it and the one plan carries the new version",
+          "[actors]") {
+  fixture f(2);
+  const SearchResult old_plan = run_search(problem_version(1));
+  const SearchResult want = run_search(problem_version(2));
+  REQUIRE(want.status == SearchStatus::found);
+  REQUIRE(old_plan.arrival.hi != want.arrival.hi);  // the versions are told apart
+
+  caf::anon_send(f.coordinator, plan_request{1, problem_version(1)});
+  REQUIRE(f.run_steps(40) == 40);  // well into the search
+  REQUIRE(f.plans->empty());
+  caf::anon_send(f.coordinator, forecast_update{2, jet_version(2), {}});
+  f.sched.run();
+
+  REQUIRE(f.plans->size() == 1);
+  CHECK(f.plans->front().forecast_version == 2);
+  require_same(f.plans->front().result, want);
+  const auto st = f.status();
+  CHECK(st.searches_started == 2);
+  CHECK(st.searches_abandoned == 1);
+  CHECK(st.stale_replies > 0);  // the abandoned search had costing in flight
+  CHECK(st.forecast_version == 2);
+}
+
+TEST_CASE("a burst of five forecasts gives one search, on the newest", "[actors]") {
+  fixture f(2);
+  const SearchResult want = run_search(problem_version(6));
+  REQUIRE(want.status == SearchStatus::found);
+
+  caf::anon_send(f.coordinator, plan_request{1, problem_version(1)});
+  REQUIRE(f.run_steps(40) == 40);
+  for (std::uint64_t v = 2; v <= 6; ++v)
+    caf::anon_send(f.coordinator, forecast_update{v, jet_version(v), {}});
+  f.sched.run();
+
+  REQUIRE(f.plans->size() == 1);
+  CHECK(f.plans->front().forecast_version == 6);
+  require_same(f.plans->front().result, want);
+  const auto st = f.status();
+  CHECK(st.searches_started == 2);  // the preempted one and one for the whole burst
+  CHECK(st.searches_abandoned == 1);
+}
+
+TEST_CASE("an old forecast version does not restart the search", "[actors]") {
+  fixture f(2);
+  caf::anon_send(f.coordinator, plan_request{3, problem_version(3)});
+  f.sched.run();
+  caf::anon_send(f.coordinator, forecast_update{2, jet_version(2), {}});
+  caf::anon_send(f.coordinator, forecast_update{3, jet_version(3), {}});
+  f.sched.run();
+  REQUIRE(f.plans->size() == 1);
+  CHECK(f.status().searches_started == 1);
+}
+
+TEST_CASE("position and goal updates replan from the latest state", "[actors]") {
+  fixture f(2);
+  PlanningProblem p = problem_version(1);
+  caf::anon_send(f.coordinator, plan_request{1, p});
+  f.run_steps(10);
+  caf::anon_send(f.coordinator, position_update{0.5, Vec2{2.0, -3.0}});
+  caf::anon_send(f.coordinator, goal_update{Vec2{8.0, 2.0}});
+  f.sched.run();
+  p.start = {2.0, -3.0};
+  p.depart_time = 0.5;
+  p.goal = {8.0, 2.0};
+  REQUIRE(f.plans->size() == 1);
+  require_same(f.plans->front().result, run_search(p));
+}
+
+TEST_CASE("a killed costing worker is replaced and the plan still completes", "[actors]") {
+  const PlanningProblem p = problem_version(1);
+  const SearchResult want = run_search(p);
+  std::uint64_t retries = 0;
+  // Kill at many points of the search so that some kills catch a request in the worker.
+  for (std::size_t steps = 5; steps <= 60; steps += 5) {
+    fixture f(2);
+    const auto before = f.pool_state();
+    REQUIRE(before.workers.size() == 2);
+    caf::anon_send(f.coordinator, plan_request{1, p});
+    f.run_steps(steps);
+    caf::anon_send_exit(before.workers[steps % 2], caf::exit_reason::kill);
+    f.sched.run();
+
+    REQUIRE(f.plans->size() == 1);
+    require_same(f.plans->front().result, want);
+    const auto after = f.pool_state();
+    CHECK(after.respawned == 1);
+    REQUIRE(after.workers.size() == 2);
+    CHECK(after.workers[steps % 2] != before.workers[steps % 2]);
+    CHECK(after.workers[1 - steps % 2] == before.workers[1 - steps % 2]);
+    retries += f.status().costing_retries;
+  }
+  CHECK(retries > 0);  // at least one kill caught a request, which was resent
+}
+
+TEST_CASE("a malformed problem is published as cancelled with the reason", "[actors]") {
+  fixture f(1);
+  PlanningProblem p = problem_version(1);
+  p.vehicle_speed = -1.0;
+  caf::anon_send(f.coordinator, plan_request{1, p});
+  f.sched.run();
+  REQUIRE(f.plans->size() == 1);
+  CHECK(f.plans->front().result.status == SearchStatus::cancelled);
+  CHECK(f.plans->front().result.message.rfind("invalid problem: ", 0) == 0);
+}
