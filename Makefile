@@ -27,6 +27,7 @@ bench: build
 	$(BUILD)/bin/meander bench paper
 	$(BUILD)/bin/meander bench throughput
 	$(BUILD)/bin/meander bench accuracy
+	$(BUILD)/bin/meander bench forecast
 
 clean:
 	rm -rf $(BUILD) out
