@@ -13,11 +13,8 @@ target_link_libraries(meander_caf INTERFACE ${MEANDER_CAF_CORE_LIBRARY} Threads:
 add_library(meander_actors STATIC
   costing.cpp
   search_coordinator.cpp
+  departure_scanner.cpp
+  battery_monitor.cpp
 )
 target_include_directories(meander_actors PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(meander_actors PUBLIC meander_domain meander_caf PRIVATE meander_options)
-
-# Further actors, each in its own fragment (target_sources into meander_actors) while they are
-# being built: the departure-time scanner and the battery monitor.
-include(${CMAKE_CURRENT_SOURCE_DIR}/scanner.cmake OPTIONAL)
-include(${CMAKE_CURRENT_SOURCE_DIR}/battery.cmake OPTIONAL)

@@ -9,6 +9,7 @@ add_library(meander_domain STATIC
   departure_scan.cpp
   gridded_field.cpp
   utc_time.cpp
+  energy_model.cpp
 )
 target_include_directories(meander_domain PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(meander_domain PUBLIC Eigen3::Eigen PRIVATE meander_options)
