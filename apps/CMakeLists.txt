@@ -11,8 +11,9 @@ add_executable(meander
   plan_command.cpp
   bench_command.cpp
   forecast_command.cpp
+  bench_actors.cpp
 )
-target_link_libraries(meander PRIVATE meander_config meander_netcdf meander_geodesy meander_report
+target_link_libraries(meander PRIVATE meander_actors meander_config meander_netcdf meander_geodesy meander_report
                       meander_domain CLI11::CLI11
                       nlohmann_json::nlohmann_json meander_options)
 

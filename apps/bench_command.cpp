@@ -501,6 +501,7 @@ int run_bench(const BenchOptions& o) {
   if (o.which == "throughput") return bench_throughput(o.quick);
   if (o.which == "accuracy") return bench_accuracy(o.quick);
   if (o.which == "forecast") return bench_forecast(o.quick);
+  if (o.which == "actors") return bench_actors(o.quick);
   std::fprintf(stderr, "meander: bench: unknown benchmark '%s'\n", o.which.c_str());
   return kExitBadInput;
 }

@@ -35,6 +35,9 @@ struct BenchOptions {
 };
 int run_bench(const BenchOptions& o);
 
+/// `meander bench actors`: the actor runtime's speed-ups and preemption latency (bench_actors.cpp).
+int bench_actors(bool quick);
+
 struct ForecastSynthOptions {
   std::string kind = "nj-shelf";  ///< nj-shelf | jet
   std::string layout = "hycom";   ///< hycom | copernicus

@@ -46,9 +46,9 @@ int main(int argc, char** argv) {
 
   BenchOptions bench;
   auto* b = app.add_subcommand("bench", "print benchmark figures");
-  b->add_option("which", bench.which, "paper | throughput | accuracy | forecast")
+  b->add_option("which", bench.which, "paper | throughput | accuracy | forecast | actors")
       ->required()
-      ->check(CLI::IsMember({"paper", "throughput", "accuracy", "forecast"}));
+      ->check(CLI::IsMember({"paper", "throughput", "accuracy", "forecast", "actors"}));
   b->add_flag("--quick", bench.quick, "fewer repetitions (smoke test; figures less stable)");
 
   try {

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Regenerates docs/benchmarks.md from `meander bench paper|throughput|accuracy|forecast`.
+# Regenerates docs/benchmarks.md from `meander bench paper|throughput|accuracy|forecast|actors`.
 # bench forecast writes a 1.2 GB netCDF file to the temporary directory and removes it.
 # Run on a quiet machine: the figures are wall times on one thread.
 set -euo pipefail
@@ -10,8 +10,8 @@ out=docs/benchmarks.md
   echo "# Benchmarks"
   echo
   echo "Produced by \`scripts/bench_report.sh\` (which runs \`$exe bench paper\`, \`bench throughput\`"
-  echo "\`bench accuracy\` and \`bench forecast\`) on $(date -u +%Y-%m-%d). Machine: $(nproc) cores, $(free -g | awk '/Mem:/{print $2}') GiB;"
-  echo "the benchmarks use one thread. Release build (-O2). Counters are deterministic; wall times"
+  echo "\`bench accuracy\`, \`bench forecast\` and \`bench actors\`) on $(date -u +%Y-%m-%d). Machine: $(nproc) cores, $(free -g | awk '/Mem:/{print $2}') GiB;"
+  echo "the benchmarks use one thread except \`bench actors\`. Release build (-O2). Counters are deterministic; wall times"
   echo "vary by a few per cent between runs."
   echo
   echo "Our benchmark, not the paper's (it does not publish its start positions): goal (9, 3), starts"
@@ -35,6 +35,9 @@ How to read it:
   0.02 % (SP1) to 2 % (SP5, whose route runs along the jet).
 - **Throughput.** "jet velocity" is the raw current model; "CMC inside wfunc" includes the
   integrator's work per sample.
+- **Actors.** The only benchmark with two threads. The departure scanner parallelises whole
+  searches and pays; the costing pool splits one expansion (about 70 us of work) per message
+  round trip and does not yet: the coordinator must send several expansions' edges at once.
 - **Forecast.** The regional file is the issue's size (400 x 400 points, 40 depths, 48 times).
   "grid held" is the float velocity data the reader returns; a mission reads only its box, depths
   and times, and each dive-profile field keeps only its band average (the 3-D grid is freed
@@ -49,6 +52,8 @@ NOTES
   "$exe" bench accuracy | sed 's/^# /    /'
   echo
   "$exe" bench forecast | sed 's/^# /    /'
+  echo
+  "$exe" bench actors | sed 's/^# /    /'
 } > "$out.tmp"
 mv "$out.tmp" "$out"
 echo "wrote $out"
