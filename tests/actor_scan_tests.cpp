@@ -8,6 +8,8 @@
 #include <caf/all.hpp>
 #include <caf/scheduler/test_coordinator.hpp>
 
+#include "tests/actor_test_support.hpp"
+
 #include <catch2/catch.hpp>
 
 #include <chrono>
@@ -21,20 +23,7 @@ using namespace meander::actors;
 
 namespace {
 
-/// The small jet problem of tests/actor_tests.cpp with algorithm `a` and 5 % bounds.
-PlanningProblem small_jet_problem(Algorithm a) {
-  PlanningProblem p;
-  p.field = std::make_shared<MeanderingJet>(MeanderingJetParams{});
-  p.graph = std::make_shared<GridGraph>(Rect{0, 10, -4, 4}, 0.5, 16);
-  p.vehicle_speed = 0.5;
-  ErrorBounds b;
-  b.current_u = b.current_v = b.speed = 0.05;
-  p.uncertainty = UncertaintyModel(b, {});
-  p.search.algorithm = a;
-  p.start = {1, -3};
-  p.goal = {9, 3};
-  return p;
-}
+PlanningProblem small_jet_problem(Algorithm a) { return test::small_jet_problem(a); }
 
 ScanSettings small_scan() {
   ScanSettings s;
@@ -87,24 +76,9 @@ struct fixture {
     return out;
   }
 
-  scanner_status status() {
-    caf::scoped_actor self{sys};
-    self->send(scanner, caf::get_atom::value);
-    sched.run();
-    scanner_status out;
-    bool got = false;
-    self->receive([&](const scanner_status& s) { out = s, got = true; },
-                  caf::after(std::chrono::seconds(0)) >> [] {});
-    REQUIRE(got);
-    return out;
-  }
+  scanner_status status() { return test::query_status<scanner_status>(sys, sched, scanner); }
 
-  /// Runs at most n jobs; returns how many ran.
-  std::size_t run_steps(std::size_t n) {
-    std::size_t k = 0;
-    while (k < n && sched.try_run_once()) ++k;
-    return k;
-  }
+  std::size_t run_steps(std::size_t n) { return test::run_steps(sched, n); }
 
   test_config cfg;
   caf::actor_system sys;

@@ -8,6 +8,8 @@
 #include <caf/all.hpp>
 #include <caf/scheduler/test_coordinator.hpp>
 
+#include "tests/actor_test_support.hpp"
+
 #include <catch2/catch.hpp>
 
 #include <chrono>
@@ -19,22 +21,7 @@ using namespace meander::actors;
 
 namespace {
 
-/// The small jet problem of tests/domain_search_tests.cpp, RZA*TVE with 5 % bounds.
-PlanningProblem small_jet_problem(double b0 = 1.2) {
-  PlanningProblem p;
-  MeanderingJetParams jp;
-  jp.B0 = b0;
-  p.field = std::make_shared<MeanderingJet>(jp);
-  p.graph = std::make_shared<GridGraph>(Rect{0, 10, -4, 4}, 0.5, 16);
-  p.vehicle_speed = 0.5;
-  ErrorBounds b;
-  b.current_u = b.current_v = b.speed = 0.05;
-  p.uncertainty = UncertaintyModel(b, {});
-  p.search.algorithm = Algorithm::rzastar_tve;
-  p.start = {1, -3};
-  p.goal = {9, 3};
-  return p;
-}
+PlanningProblem small_jet_problem() { return test::small_jet_problem(); }
 
 /// The forecast of version `v`: the jet's mean amplitude moves with the version.
 std::shared_ptr<const CurrentField> jet_version(std::uint64_t v) {
@@ -80,36 +67,11 @@ struct fixture {
     sched.run();
   }
 
-  coordinator_status status() {
-    caf::scoped_actor self{sys};
-    self->send(coordinator, get_atom::value);
-    sched.run();
-    coordinator_status out;
-    bool got = false;
-    self->receive([&](const coordinator_status& s) { out = s, got = true; },
-                  caf::after(std::chrono::seconds(0)) >> [] {});
-    REQUIRE(got);
-    return out;
-  }
+  coordinator_status status() { return test::query_status<coordinator_status>(sys, sched, coordinator); }
 
-  pool_status pool_state() {
-    caf::scoped_actor self{sys};
-    self->send(pool, get_atom::value);
-    sched.run();
-    pool_status out;
-    bool got = false;
-    self->receive([&](const pool_status& s) { out = s, got = true; },
-                  caf::after(std::chrono::seconds(0)) >> [] {});
-    REQUIRE(got);
-    return out;
-  }
+  pool_status pool_state() { return test::query_status<pool_status>(sys, sched, pool); }
 
-  /// Runs at most n jobs; returns how many ran.
-  std::size_t run_steps(std::size_t n) {
-    std::size_t k = 0;
-    while (k < n && sched.try_run_once()) ++k;
-    return k;
-  }
+  std::size_t run_steps(std::size_t n) { return test::run_steps(sched, n); }
 
   test_config cfg;
   caf::actor_system sys;

@@ -7,6 +7,8 @@
 #include <caf/all.hpp>
 #include <caf/scheduler/test_coordinator.hpp>
 
+#include "tests/actor_test_support.hpp"
+
 #include <catch2/catch.hpp>
 
 #include <chrono>
@@ -223,17 +225,7 @@ struct fixture {
     sched.run();
   }
 
-  battery_status status() {
-    caf::scoped_actor self{sys};
-    self->send(monitor, get_atom::value);
-    sched.run();
-    battery_status out;
-    bool got = false;
-    self->receive([&](const battery_status& s) { out = s, got = true; },
-                  caf::after(std::chrono::seconds(0)) >> [] {});
-    REQUIRE(got);
-    return out;
-  }
+  battery_status status() { return test::query_status<battery_status>(sys, sched, monitor); }
 
   test_config cfg;
   caf::actor_system sys;
