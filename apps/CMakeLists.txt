@@ -6,6 +6,17 @@ add_library(meander_report STATIC
 target_include_directories(meander_report PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(meander_report PUBLIC meander_domain PRIVATE nlohmann_json::nlohmann_json meander_options)
 
+# The daemon's pieces that tests check without the actor runtime (telemetry, status.json,
+# inputs), and the operator files shared by `plan` and `daemon`.
+add_library(meander_daemon STATIC
+  daemon_io.cpp
+  daemon_inputs.cpp
+  plan_outputs.cpp
+)
+target_include_directories(meander_daemon PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(meander_daemon PUBLIC meander_config meander_report meander_domain
+                      PRIVATE nlohmann_json::nlohmann_json meander_options)
+
 add_executable(meander
   main.cpp
   plan_command.cpp
@@ -13,7 +24,7 @@ add_executable(meander
   forecast_command.cpp
   bench_actors.cpp
 )
-target_link_libraries(meander PRIVATE meander_actors meander_config meander_netcdf meander_geodesy meander_report
+target_link_libraries(meander PRIVATE meander_daemon meander_actors meander_config meander_netcdf meander_geodesy meander_report
                       meander_domain CLI11::CLI11
                       nlohmann_json::nlohmann_json meander_options)
 

@@ -46,6 +46,14 @@ struct ForecastSynthOptions {
 };
 int run_forecast_synth(const ForecastSynthOptions& o);
 
+/// `meander daemon --config FILE [--check-config]` (daemon_command.cpp, docs/daemon.md): runs
+/// until SIGTERM/SIGINT (exit 0); 2 for a bad configuration, 1 when an input cannot be opened.
+struct DaemonOptions {
+  std::string config_path;   ///< mission YAML with a `daemon:` section
+  bool check_config = false; ///< validate the mission and daemon sections and exit (0 or 2)
+};
+int run_daemon(const DaemonOptions& o);
+
 /// "model, cores, compiler, build type" of this machine and binary, for benchmark headers.
 std::string machine_description();
 

@@ -1,6 +1,8 @@
 # YAML mission configuration -> domain values.
 add_library(meander_config STATIC
   mission_config.cpp
+  daemon_config.cpp
+  scenario_config.cpp
 )
 target_include_directories(meander_config PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(meander_config PUBLIC meander_domain meander_geodesy meander_netcdf

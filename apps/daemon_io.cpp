@@ -1,0 +1,410 @@
+// Telemetry parsing, line framing, status.json and the daemon log.
+#include "apps/daemon_io.hpp"
+
+#include "domain/utc_time.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <unistd.h>
+
+#include <cerrno>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <stdexcept>
+
+namespace meander::daemon {
+
+namespace {
+
+using Json = nlohmann::ordered_json;
+
+std::string fmt(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.10g", v);
+  return buf;
+}
+
+Json number(double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); }
+
+Json utc(const GeoFrame& f, double planning_time) {
+  if (!f.mapping || !std::isfinite(planning_time)) return nullptr;
+  return iso8601_utc(f.epoch_unix_s + planning_time);
+}
+
+Json point(const GeoFrame& f, const Vec2& p) {
+  Json j;
+  j["x"] = number(p.x());
+  j["y"] = number(p.y());
+  if (f.mapping) {
+    double lon = 0.0, lat = 0.0;
+    f.mapping->to_geographic(p.x(), p.y(), lon, lat);
+    j["lon"] = number(lon);
+    j["lat"] = number(lat);
+  }
+  return j;
+}
+
+/// A finite JSON number at `key` of `j`, or the reason it is not one.
+std::optional<std::string> get_number(const Json& j, const char* key, double& out) {
+  const auto it = j.find(key);
+  if (it == j.end()) return std::string(key) + ": missing";
+  if (!it->is_number()) return std::string(key) + ": must be a number (got " + it->dump() + ")";
+  out = it->get<double>();
+  if (!std::isfinite(out)) return std::string(key) + ": must be finite";
+  return std::nullopt;
+}
+
+Json plan_json(const DaemonStatus::Plan& p, const GeoFrame& f) {
+  Json j;
+  j["published_utc"] = iso8601_utc(p.published_unix_s);
+  j["status"] = p.status;
+  if (!p.message.empty()) j["message"] = p.message;
+  j["forecast_version"] = p.forecast_version;
+  j["departure_time"] = number(p.depart_time);
+  if (f.mapping) j["departure_utc"] = utc(f, p.depart_time);
+  Json a;
+  a["min"] = number(p.arrival_min_time);
+  a["max"] = number(p.arrival_max_time);
+  if (f.mapping) {
+    a["min_utc"] = utc(f, p.arrival_min_time);
+    a["max_utc"] = utc(f, p.arrival_max_time);
+  }
+  j["arrival"] = a;
+  j["waypoints"] = p.waypoints;
+  j["to_fallback"] = p.to_fallback;
+  j["goal"] = point(f, p.goal);
+  j["route_files_written"] = p.written;
+  return j;
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------------
+// Telemetry
+
+bool is_blank(const std::string& line) {
+  for (const char c : line)
+    if (c != ' ' && c != '\t' && c != '\r' && c != '\n') return false;
+  return true;
+}
+
+std::optional<std::string> parse_telemetry_line(const std::string& line, const GeoFrame& frame,
+                                                TelemetryRecord& out) {
+  Json j;
+  try {
+    j = Json::parse(line);
+  } catch (const Json::parse_error& e) {
+    return std::string("not JSON: ") + e.what();
+  }
+  if (!j.is_object()) return "not a JSON object (got " + std::string(j.type_name()) + ")";
+  static const char* const kKeys[] = {"time", "lon", "lat", "x", "y", "battery_wh"};
+  for (auto it = j.begin(); it != j.end(); ++it) {
+    bool known = false;
+    for (const char* k : kKeys) known = known || it.key() == k;
+    if (!known)
+      return it.key() + ": unknown key (valid keys: time, lon, lat, x, y, battery_wh)";
+  }
+  const bool geographic = frame.mapping != nullptr;
+  TelemetryRecord r;
+  const auto t = j.find("time");
+  if (t == j.end()) return std::string("time: missing (UTC text or planning time units)");
+  if (t->is_string()) {
+    if (!geographic)
+      return "time: a UTC time needs a geographic mission; this one is planar, give its time units as a number";
+    try {
+      r.time = parse_utc(t->get<std::string>()) - frame.epoch_unix_s;
+    } catch (const std::invalid_argument& e) {
+      return "time: " + std::string(e.what());
+    }
+  } else if (t->is_number()) {
+    r.time = t->get<double>();
+    if (!std::isfinite(r.time)) return std::string("time: must be finite");
+  } else {
+    return "time: must be a UTC text or a number (got " + t->dump() + ")";
+  }
+
+  const bool has_lon = j.contains("lon"), has_lat = j.contains("lat");
+  const bool has_x = j.contains("x"), has_y = j.contains("y");
+  if (has_lon != has_lat) return std::string(has_lon ? "lat" : "lon") + ": missing (lon and lat come together)";
+  if (has_x != has_y) return std::string(has_x ? "y" : "x") + ": missing (x and y come together)";
+  if (has_lon && has_x) return std::string("lon: give the position as lon/lat or as x/y, not both");
+  if (has_lon) {
+    if (!geographic) return std::string("lon: this mission is planar; give the position as x, y");
+    double lon = 0.0, lat = 0.0;
+    if (auto e = get_number(j, "lon", lon)) return e;
+    if (auto e = get_number(j, "lat", lat)) return e;
+    if (lon < -180.0 || lon > 360.0) return "lon: must be within [-180, 360] degrees (got " + fmt(lon) + ")";
+    if (lat < -90.0 || lat > 90.0) return "lat: must be within [-90, 90] degrees (got " + fmt(lat) + ")";
+    if (lon > 180.0) lon -= 360.0;
+    double x = 0.0, y = 0.0;
+    frame.mapping->to_planar(lon, lat, x, y);
+    if (!std::isfinite(x) || !std::isfinite(y))
+      return "lon: (" + fmt(lon) + ", " + fmt(lat) + ") cannot be mapped to the planning frame";
+    r.position = Vec2(x, y);
+  } else if (has_x) {
+    double x = 0.0, y = 0.0;
+    if (auto e = get_number(j, "x", x)) return e;
+    if (auto e = get_number(j, "y", y)) return e;
+    r.position = Vec2(x, y);
+  }
+  if (j.contains("battery_wh")) {
+    double wh = 0.0;
+    if (auto e = get_number(j, "battery_wh", wh)) return e;
+    if (wh < 0.0) return "battery_wh: must be >= 0 (got " + fmt(wh) + ")";
+    r.battery_wh = wh;
+  }
+  if (!r.position && !r.battery_wh)
+    return std::string("holds neither a position (lon/lat or x/y) nor battery_wh");
+  out = r;
+  return std::nullopt;
+}
+
+void LineBuffer::feed(const char* data, std::size_t size, std::vector<std::string>& lines,
+                      std::vector<std::string>& errors) {
+  for (std::size_t i = 0; i < size; ++i) {
+    const char c = data[i];
+    if (c == '\n') {
+      if (!discarding_) {
+        if (!pending_.empty() && pending_.back() == '\r') pending_.pop_back();
+        lines.push_back(std::move(pending_));
+      }
+      pending_.clear();
+      discarding_ = false;
+      continue;
+    }
+    if (discarding_) continue;
+    if (pending_.size() >= max_) {
+      errors.push_back("line longer than " + std::to_string(max_) + " bytes; discarded");
+      pending_.clear();
+      discarding_ = true;
+      continue;
+    }
+    pending_.push_back(c);
+  }
+}
+
+std::string LineBuffer::take_rest() {
+  std::string rest = discarding_ ? std::string() : std::move(pending_);
+  pending_.clear();
+  discarding_ = false;
+  if (!rest.empty() && rest.back() == '\r') rest.pop_back();
+  return rest;
+}
+
+// ---------------------------------------------------------------------------------------------
+// status.json
+
+std::string status_json(const DaemonStatus& s, double now, const GeoFrame& f) {
+  Json j;
+  j["pid"] = s.pid;
+  j["state"] = s.state;
+  j["updated_utc"] = iso8601_utc(now);
+  j["updated_unix_s"] = now;
+  j["started_utc"] = iso8601_utc(s.started_unix_s);
+  j["config"] = s.config_path;
+  j["frame"] = f.mapping ? "geographic" : "planar";
+  if (f.mapping) j["epoch_utc"] = iso8601_utc(f.epoch_unix_s);
+  j["telemetry"] = s.telemetry;
+
+  if (s.last_forecast) {
+    Json fc;
+    fc["label"] = s.last_forecast->label;
+    fc["files"] = s.last_forecast->files;
+    fc["version"] = s.last_forecast->version;
+    fc["loaded_utc"] = iso8601_utc(s.last_forecast->loaded_unix_s);
+    j["last_forecast"] = fc;
+  } else {
+    j["last_forecast"] = nullptr;
+  }
+  if (s.last_rejected) {
+    Json r;
+    r["label"] = s.last_rejected->label;
+    r["message"] = s.last_rejected->message;
+    r["at_utc"] = iso8601_utc(s.last_rejected->at_unix_s);
+    j["last_rejected_forecast"] = r;
+  } else {
+    j["last_rejected_forecast"] = nullptr;
+  }
+  j["last_plan"] = s.last_plan ? plan_json(*s.last_plan, f) : Json(nullptr);
+  j["last_good_plan"] = s.last_good_plan ? plan_json(*s.last_good_plan, f) : Json(nullptr);
+  j["plan_age_s"] = s.last_good_plan ? Json(now - s.last_good_plan->published_unix_s) : Json(nullptr);
+
+  if (s.position) {
+    Json p = point(f, s.position->position);
+    p["time"] = number(s.position->time);
+    if (f.mapping) p["time_utc"] = utc(f, s.position->time);
+    j["position"] = p;
+  } else {
+    j["position"] = nullptr;
+  }
+  if (s.battery) {
+    Json b;
+    b["time"] = number(s.battery->time);
+    if (f.mapping) b["time_utc"] = utc(f, s.battery->time);
+    b["remaining_wh"] = number(s.battery->remaining_wh);
+    j["battery"] = b;
+  } else {
+    j["battery"] = nullptr;
+  }
+  j["battery_margin_wh"] = s.has_energy ? number(s.energy_margin_wh) : Json(nullptr);
+  if (s.has_energy) {
+    Json e;
+    e["remaining_wh"] = number(s.energy_remaining_wh);
+    e["needed_wh"] = number(s.energy_needed_wh);
+    e["margin_wh"] = number(s.energy_margin_wh);
+    e["sufficient"] = s.energy_sufficient;
+    j["energy"] = e;
+  } else {
+    j["energy"] = nullptr;
+  }
+  j["fallback_active"] = s.fallback_active;
+  j["fallback_goal"] = s.fallback_active ? point(f, s.fallback_goal) : Json(nullptr);
+
+  Json c = Json::object();
+  for (const auto& [k, v] : s.runtime_counters) c[k] = v;
+  c["busy"] = s.busy;
+  j["counters"] = c;
+  Json dc = Json::object();
+  for (const auto& [k, v] : s.daemon_counters) dc[k] = v;
+  j["daemon_counters"] = dc;
+  if (s.last_error) {
+    Json e;
+    e["message"] = *s.last_error;
+    e["at_utc"] = iso8601_utc(s.last_error_unix_s);
+    j["last_error"] = e;
+  } else {
+    j["last_error"] = nullptr;
+  }
+  return j.dump(2, ' ', false, Json::error_handler_t::replace) + "\n";
+}
+
+std::optional<std::string> parse_resume_state(const std::string& text, const GeoFrame& f,
+                                              ResumeState& out) {
+  Json j;
+  try {
+    j = Json::parse(text);
+  } catch (const Json::parse_error& e) {
+    return std::string("not JSON: ") + e.what();
+  }
+  if (!j.is_object()) return std::string("not a JSON object");
+  ResumeState r;
+  const bool geographic = f.mapping != nullptr;
+  if (const auto it = j.find("frame"); it == j.end() || !it->is_string() ||
+                                         it->get<std::string>() != (geographic ? "geographic" : "planar"))
+    return std::string("frame: written for a ") +
+           (it != j.end() && it->is_string() ? it->get<std::string>() : std::string("unknown")) +
+           " mission, this one is " + (geographic ? "geographic" : "planar");
+
+  // A planning time: from its UTC text when geographic (the epoch may have moved), else plain.
+  auto read_time = [&](const Json& o, double& t) -> std::optional<std::string> {
+    if (geographic) {
+      const auto u = o.find("time_utc");
+      if (u == o.end() || !u->is_string()) return std::string("time_utc: missing");
+      try {
+        t = parse_utc(u->get<std::string>()) - f.epoch_unix_s;
+      } catch (const std::invalid_argument& e) {
+        return std::string("time_utc: ") + e.what();
+      }
+      return std::nullopt;
+    }
+    return get_number(o, "time", t);
+  };
+  auto read_point = [&](const Json& o, Vec2& p) -> std::optional<std::string> {
+    if (geographic) {
+      double lon = 0.0, lat = 0.0;
+      if (auto e = get_number(o, "lon", lon)) return e;
+      if (auto e = get_number(o, "lat", lat)) return e;
+      double x = 0.0, y = 0.0;
+      f.mapping->to_planar(lon, lat, x, y);
+      if (!std::isfinite(x) || !std::isfinite(y)) return std::string("lon/lat: cannot be mapped");
+      p = Vec2(x, y);
+      return std::nullopt;
+    }
+    double x = 0.0, y = 0.0;
+    if (auto e = get_number(o, "x", x)) return e;
+    if (auto e = get_number(o, "y", y)) return e;
+    p = Vec2(x, y);
+    return std::nullopt;
+  };
+
+  if (const auto fc = j.find("last_forecast"); fc != j.end() && fc->is_object()) {
+    const auto files = fc->find("files");
+    if (files == fc->end() || !files->is_array()) return std::string("last_forecast.files: missing");
+    for (const auto& x : *files) {
+      if (!x.is_string()) return std::string("last_forecast.files: must be file names");
+      r.forecast_files.push_back(x.get<std::string>());
+    }
+  }
+  if (const auto p = j.find("position"); p != j.end() && p->is_object()) {
+    DaemonStatus::Fix fix;
+    if (auto e = read_time(*p, fix.time)) return "position." + *e;
+    if (auto e = read_point(*p, fix.position)) return "position." + *e;
+    r.position = fix;
+  }
+  if (const auto b = j.find("battery"); b != j.end() && b->is_object()) {
+    DaemonStatus::Battery bat;
+    if (auto e = read_time(*b, bat.time)) return "battery." + *e;
+    if (auto e = get_number(*b, "remaining_wh", bat.remaining_wh)) return "battery." + *e;
+    r.battery = bat;
+  }
+  if (const auto fa = j.find("fallback_active"); fa != j.end() && fa->is_boolean() && fa->get<bool>()) {
+    const auto g = j.find("fallback_goal");
+    if (g == j.end() || !g->is_object()) return std::string("fallback_goal: missing while fallback_active");
+    if (auto e = read_point(*g, r.fallback_goal)) return "fallback_goal." + *e;
+    r.fallback_active = true;
+  }
+  out = std::move(r);
+  return std::nullopt;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Log
+
+double now_unix_s() {
+  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+}
+
+Log::~Log() {
+  if (file_ != nullptr && file_ != stderr) std::fclose(file_);
+}
+
+void Log::open(const std::string& path) {
+  std::FILE* f = stderr;
+  if (!path.empty()) {
+    f = std::fopen(path.c_str(), "a");
+    if (f == nullptr)
+      throw std::runtime_error(path + ": cannot open the log file: " + std::strerror(errno));
+  }
+  if (file_ != nullptr && file_ != stderr) std::fclose(file_);
+  file_ = f;
+  path_ = path;
+}
+
+void Log::info(const std::string& e, const std::string& t, const std::string& k) { write("INFO", e, t, k); }
+void Log::warn(const std::string& e, const std::string& t, const std::string& k) { write("WARN", e, t, k); }
+void Log::error(const std::string& e, const std::string& t, const std::string& k) { write("ERROR", e, t, k); }
+
+void Log::write(const char* level, const std::string& event, const std::string& text,
+                const std::string& rate_key) {
+  std::FILE* f = file_ != nullptr ? file_ : stderr;
+  const double now = now_unix_s();
+  std::string suffix;
+  if (!rate_key.empty()) {
+    Window& w = windows_[rate_key];
+    if (now - w.start_s >= 60.0) {
+      if (w.suppressed > 0) suffix = " (" + std::to_string(w.suppressed) + " similar messages suppressed)";
+      w = Window{now, 0, 0};
+    }
+    if (w.count >= burst_) {
+      ++w.suppressed;
+      return;
+    }
+    ++w.count;
+  }
+  std::fprintf(f, "%s meander-daemon[%ld] %s %s: %s%s\n", iso8601_utc(now).c_str(),
+               static_cast<long>(getpid()), level, event.c_str(), text.c_str(), suffix.c_str());
+  std::fflush(f);
+}
+
+}  // namespace meander::daemon

@@ -1,0 +1,373 @@
+// The `daemon:` section: strict reading (unknown keys, wrong types and ranges are errors that
+// name the key and its line), paths made absolute against the config file's folder.
+#include "config/daemon_config.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <arpa/inet.h>
+#include <fnmatch.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace meander {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+const char* const kPrefix = "daemon";
+
+std::string key_of(const std::string& k) { return std::string(kPrefix) + "." + k; }
+
+std::string describe(const YAML::Node& n) {
+  switch (n.Type()) {
+    case YAML::NodeType::Null: return "nothing";
+    case YAML::NodeType::Sequence: return "a list";
+    case YAML::NodeType::Map: return "a map";
+    case YAML::NodeType::Scalar: return "'" + n.Scalar() + "'";
+    default: return "nothing";
+  }
+}
+
+std::string join(const std::vector<std::string>& v) {
+  std::string out;
+  for (const auto& s : v) out += (out.empty() ? "" : ", ") + s;
+  return out;
+}
+
+class Reader {
+ public:
+  explicit Reader(std::string file) : file_(std::move(file)) {}
+
+  [[noreturn]] void fail(const std::string& key, std::string reason,
+                         const YAML::Node* at = nullptr) const {
+    if (at != nullptr && at->IsDefined()) {
+      const YAML::Mark mark = at->Mark();
+      if (!mark.is_null() && mark.line >= 0) reason += " (line " + std::to_string(mark.line + 1) + ")";
+    }
+    throw ConfigError(file_, key, reason);
+  }
+
+  void check_keys(const YAML::Node& n, const std::string& prefix,
+                  const std::vector<std::string>& allowed) const {
+    if (!n.IsMap()) fail(prefix, "must be a map of keys (" + join(allowed) + "), got " + describe(n), &n);
+    std::vector<std::string> seen;
+    for (const auto& entry : n) {
+      const YAML::Node& k = entry.first;
+      if (!k.IsScalar()) fail(prefix + ".?", "keys must be plain names (got " + describe(k) + ")", &k);
+      const std::string name = k.Scalar();
+      if (std::find(seen.begin(), seen.end(), name) != seen.end())
+        fail(prefix + "." + name, "appears more than once in " + prefix, &k);
+      seen.push_back(name);
+      if (std::find(allowed.begin(), allowed.end(), name) == allowed.end())
+        fail(prefix + "." + name, "unknown key (valid keys: " + join(allowed) + ")", &k);
+    }
+  }
+
+  double number(const YAML::Node& n, const std::string& key, double lo, double hi) const {
+    if (!n.IsScalar() || n.Tag() == "!")
+      fail(key, "must be a number (got " + describe(n) + ")", &n);
+    double v = 0.0;
+    try {
+      v = n.as<double>();
+    } catch (const YAML::Exception&) {
+      fail(key, "must be a number (got " + describe(n) + ")", &n);
+    }
+    if (!std::isfinite(v)) fail(key, "must be a finite number (got " + describe(n) + ")", &n);
+    if (v < lo || v > hi) {
+      char buf[160];
+      std::snprintf(buf, sizeof buf, "must be between %g and %g (got %s)", lo, hi, n.Scalar().c_str());
+      fail(key, buf, &n);
+    }
+    return v;
+  }
+
+  int integer(const YAML::Node& n, const std::string& key, int lo, int hi) const {
+    const double v = number(n, key, lo, hi);
+    if (v != std::floor(v)) fail(key, "must be a whole number (got " + describe(n) + ")", &n);
+    return static_cast<int>(v);
+  }
+
+  bool boolean(const YAML::Node& n, const std::string& key) const {
+    if (!n.IsScalar() || n.Tag() == "!") fail(key, "must be true or false (got " + describe(n) + ")", &n);
+    try {
+      return n.as<bool>();
+    } catch (const YAML::Exception&) {
+      fail(key, "must be true or false (got " + describe(n) + ")", &n);
+    }
+  }
+
+  std::string text(const YAML::Node& n, const std::string& key) const {
+    if (!n.IsScalar() || n.Scalar().empty())
+      fail(key, "must be a non-empty text (got " + describe(n) + ")", &n);
+    return n.Scalar();
+  }
+
+  const std::string& file() const { return file_; }
+
+ private:
+  std::string file_;
+};
+
+/// Parses one YAML document; syntax errors and several documents are file-level errors.
+YAML::Node parse_document(const std::string& text, const std::string& source) {
+  std::vector<YAML::Node> docs;
+  try {
+    docs = YAML::LoadAll(text);
+  } catch (const YAML::Exception& e) {
+    std::string where;
+    if (!e.mark.is_null() && e.mark.line >= 0)
+      where = " at line " + std::to_string(e.mark.line + 1) + ", column " + std::to_string(e.mark.column + 1);
+    throw ConfigError(source, "", "YAML syntax error" + where + ": " + e.msg);
+  }
+  if (docs.size() > 1)
+    throw ConfigError(source, "", "holds " + std::to_string(docs.size()) + " YAML documents; expected one");
+  if (docs.empty() || docs[0].IsNull()) throw ConfigError(source, "", "is empty");
+  if (!docs[0].IsMap()) throw ConfigError(source, "", "the top level must be a map of sections");
+  return docs[0];
+}
+
+std::string read_text(const std::string& path, const char* what) {
+  std::error_code ec;
+  if (fs::is_directory(path, ec))
+    throw ConfigError(path, "", std::string("cannot read the ") + what + ": it is a directory, not a file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    const int err = errno;
+    throw ConfigError(path, "", std::string("cannot read the ") + what + ": " +
+                                    (err != 0 ? std::strerror(err) : "open failed"));
+  }
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) throw ConfigError(path, "", std::string("cannot read the ") + what + ": read error");
+  return text.str();
+}
+
+std::string absolute_path(const std::string& p, const std::string& base_dir) {
+  fs::path path(p);
+  if (path.is_relative()) path = fs::path(base_dir) / path;
+  return path.lexically_normal().string();
+}
+
+bool is_loopback(const std::string& address) {
+  in_addr a{};
+  if (inet_pton(AF_INET, address.c_str(), &a) != 1) return false;
+  return (ntohl(a.s_addr) >> 24) == 127u;
+}
+
+void read_telemetry(const Reader& r, const YAML::Node& n, const std::string& base_dir,
+                    TelemetryConfig& t) {
+  const std::string key = key_of("telemetry");
+  r.check_keys(n, key, {"fifo", "socket"});
+  const bool has_fifo = n["fifo"].IsDefined(), has_socket = n["socket"].IsDefined();
+  if (has_fifo == has_socket)
+    r.fail(key, "needs exactly one of fifo (a path) or socket ({port: N, bind: 127.0.0.1})", &n);
+  if (has_fifo) {
+    t.kind = TelemetryConfig::Kind::fifo;
+    t.fifo_path = absolute_path(r.text(n["fifo"], key + ".fifo"), base_dir);
+    return;
+  }
+  t.kind = TelemetryConfig::Kind::socket;
+  const YAML::Node s = n["socket"];
+  const std::string sk = key + ".socket";
+  r.check_keys(s, sk, {"port", "bind", "allow_remote", "max_clients"});
+  if (!s["port"].IsDefined()) r.fail(sk + ".port", "required key is missing (TCP port, 0 = any free port)", &s);
+  t.port = r.integer(s["port"], sk + ".port", 0, 65535);
+  if (s["allow_remote"].IsDefined()) t.allow_remote = r.boolean(s["allow_remote"], sk + ".allow_remote");
+  if (s["max_clients"].IsDefined()) t.max_clients = r.integer(s["max_clients"], sk + ".max_clients", 1, 64);
+  if (s["bind"].IsDefined()) {
+    const YAML::Node b = s["bind"];
+    std::string address = r.text(b, sk + ".bind");
+    if (address == "localhost") address = "127.0.0.1";
+    in_addr a{};
+    if (inet_pton(AF_INET, address.c_str(), &a) != 1)
+      r.fail(sk + ".bind", "must be an IPv4 address such as 127.0.0.1 (got '" + address + "')", &b);
+    if (!is_loopback(address) && !t.allow_remote)
+      r.fail(sk + ".bind",
+             "'" + address + "' is not a loopback address; the telemetry socket has no "
+             "authentication, so a remote bind needs an explicit allow_remote: true",
+             &b);
+    t.bind_address = address;
+  }
+}
+
+}  // namespace
+
+DaemonConfig parse_daemon_config(const std::string& yaml_text, const std::string& source_name,
+                                 const std::string& base_dir) {
+  const Reader r(source_name);
+  const YAML::Node root = parse_document(yaml_text, source_name);
+  const YAML::Node d = root[kPrefix];
+  if (!d.IsDefined())
+    throw ConfigError(source_name, kPrefix,
+                      "required section is missing (forecast_dir, output_dir, telemetry, ...; see docs/daemon.md)");
+  const std::vector<std::string> keys{"forecast_dir", "output_dir", "forecast_patterns",
+                                      "forecast_watch", "telemetry", "heartbeat_s", "poll_ms", "log"};
+  r.check_keys(d, kPrefix, keys);
+
+  DaemonConfig c;
+  c.source = source_name;
+  auto require = [&](const char* k, const char* what) {
+    const YAML::Node n = d[k];
+    if (!n.IsDefined()) r.fail(key_of(k), std::string("required key is missing (") + what + ")", &d);
+    return n;
+  };
+  c.forecast_dir = absolute_path(r.text(require("forecast_dir", "the watched forecast folder"),
+                                        key_of("forecast_dir")), base_dir);
+  c.output_dir = absolute_path(r.text(require("output_dir", "where plans and status.json go"),
+                                      key_of("output_dir")), base_dir);
+  if (c.forecast_dir == c.output_dir)
+    r.fail(key_of("output_dir"), "must differ from daemon.forecast_dir", &d);
+  if (const YAML::Node n = d["forecast_patterns"]; n.IsDefined()) {
+    const std::string k = key_of("forecast_patterns");
+    c.forecast_patterns.clear();
+    if (n.IsScalar()) {
+      c.forecast_patterns.push_back(r.text(n, k));
+    } else if (n.IsSequence() && n.size() > 0) {
+      for (std::size_t i = 0; i < n.size(); ++i)
+        c.forecast_patterns.push_back(r.text(n[i], k + "[" + std::to_string(i) + "]"));
+    } else {
+      r.fail(k, "must be a glob such as \"*.nc\" or a non-empty list of globs (got " + describe(n) + ")", &n);
+    }
+    for (std::size_t i = 0; i < c.forecast_patterns.size(); ++i)
+      if (c.forecast_patterns[i].find('/') != std::string::npos)
+        r.fail(k, "a pattern matches file names, it cannot hold '/' (got '" + c.forecast_patterns[i] + "')", &n);
+  }
+  if (const YAML::Node n = d["forecast_watch"]; n.IsDefined()) {
+    const std::string w = r.text(n, key_of("forecast_watch"));
+    if (w == "inotify")
+      c.watch = DaemonConfig::Watch::inotify;
+    else if (w == "poll")
+      c.watch = DaemonConfig::Watch::poll;
+    else
+      r.fail(key_of("forecast_watch"), "must be inotify or poll (got '" + w + "')", &n);
+  }
+  read_telemetry(r, require("telemetry", "{fifo: PATH} or {socket: {port: N}}"), base_dir, c.telemetry);
+  if (const YAML::Node n = d["heartbeat_s"]; n.IsDefined())
+    c.heartbeat_s = r.number(n, key_of("heartbeat_s"), 0.1, 3600.0);
+  if (const YAML::Node n = d["poll_ms"]; n.IsDefined())
+    c.poll_ms = r.integer(n, key_of("poll_ms"), 10, 5000);
+  if (const YAML::Node n = d["log"]; n.IsDefined()) {
+    const std::string l = r.text(n, key_of("log"));
+    c.log_path = l == "stderr" ? std::string() : absolute_path(l, base_dir);
+  }
+  return c;
+}
+
+DaemonConfig load_daemon_config(const std::string& path) {
+  const std::string text = read_text(path, "configuration");
+  std::string base = fs::path(path).parent_path().string();
+  if (base.empty()) base = ".";
+  std::error_code ec;
+  const fs::path abs_base = fs::absolute(base, ec);
+  return parse_daemon_config(text, path, ec ? base : abs_base.string());
+}
+
+void prepare_daemon_paths(const DaemonConfig& d, bool create) {
+  std::error_code ec;
+  if (!fs::exists(d.forecast_dir, ec))
+    throw ConfigError(d.source, key_of("forecast_dir"), "'" + d.forecast_dir + "' does not exist");
+  if (!fs::is_directory(d.forecast_dir, ec))
+    throw ConfigError(d.source, key_of("forecast_dir"), "'" + d.forecast_dir + "' is not a directory");
+  if (access(d.forecast_dir.c_str(), R_OK | X_OK) != 0)
+    throw ConfigError(d.source, key_of("forecast_dir"),
+                      "'" + d.forecast_dir + "' cannot be read: " + std::strerror(errno));
+  auto make_dir = [&](const std::string& dir, const std::string& key) {
+    std::error_code e;
+    if (!create) {
+      fs::path p(dir);
+      while (!p.empty() && !fs::exists(p, e) && p != p.parent_path()) p = p.parent_path();
+      if (!fs::is_directory(p, e))
+        throw ConfigError(d.source, key, "cannot create the directory '" + dir + "': '" +
+                                             p.string() + "' is not a directory");
+      if (access(p.c_str(), W_OK | X_OK) != 0)
+        throw ConfigError(d.source, key, "cannot create the directory '" + dir + "': '" +
+                                             p.string() + "' is not writable: " + std::strerror(errno));
+      return;
+    }
+    fs::create_directories(dir, e);
+    if (e || !fs::is_directory(dir, e))
+      throw ConfigError(d.source, key, "cannot create the directory '" + dir + "'" +
+                                           (e ? ": " + e.message() : std::string()));
+    if (access(dir.c_str(), W_OK | X_OK) != 0)
+      throw ConfigError(d.source, key, "'" + dir + "' is not writable: " + std::strerror(errno));
+  };
+  make_dir(d.output_dir, key_of("output_dir"));
+  if (!d.log_path.empty()) {
+    const std::string parent = fs::path(d.log_path).parent_path().string();
+    if (!parent.empty()) make_dir(parent, key_of("log"));
+    if (fs::is_directory(d.log_path, ec))
+      throw ConfigError(d.source, key_of("log"), "'" + d.log_path + "' is a directory, not a file");
+  }
+  if (d.telemetry.kind == TelemetryConfig::Kind::fifo) {
+    struct stat st {};
+    const std::string& p = d.telemetry.fifo_path;
+    if (stat(p.c_str(), &st) == 0) {
+      if (!S_ISFIFO(st.st_mode))
+        throw ConfigError(d.source, key_of("telemetry.fifo"),
+                          "'" + p + "' exists and is not a FIFO (named pipe)");
+    } else {
+      const std::string parent = fs::path(p).parent_path().string();
+      if (!parent.empty()) make_dir(parent, key_of("telemetry.fifo"));
+    }
+  }
+}
+
+bool is_forecast_name(const DaemonConfig& d, const std::string& name) {
+  if (name.empty() || name[0] == '.') return false;
+  auto ends_with = [&](const char* suffix) {
+    const std::size_t n = std::strlen(suffix);
+    return name.size() >= n && name.compare(name.size() - n, n, suffix) == 0;
+  };
+  for (const char* s : {".tmp", ".part", ".partial", ".swp", "~"})
+    if (ends_with(s)) return false;
+  for (const auto& p : d.forecast_patterns)
+    if (fnmatch(p.c_str(), name.c_str(), FNM_PERIOD) == 0) return true;
+  return false;
+}
+
+bool is_analytic_forecast_name(const std::string& name) {
+  auto ends_with = [&](const char* suffix) {
+    const std::size_t n = std::strlen(suffix);
+    return name.size() >= n && name.compare(name.size() - n, n, suffix) == 0;
+  };
+  return ends_with(".yaml") || ends_with(".yml");
+}
+
+FieldConfig load_analytic_forecast(const std::string& path, const MissionConfig& mission) {
+  const std::string text = read_text(path, "analytic forecast");
+  const Reader r(path);
+  const YAML::Node root = parse_document(text, path);
+  r.check_keys(root, "", {"field"});
+  const YAML::Node f = root["field"];
+  if (!f.IsDefined()) throw ConfigError(path, "field", "required section is missing");
+  if (!f.IsMap()) r.fail("field", "must be a map (kind: meandering_jet, uniform or linear, ...)", &f);
+  if (const YAML::Node k = f["kind"]; k.IsDefined() && k.IsScalar() && k.Scalar() == "forecast")
+    r.fail("field.kind", "an analytic forecast file cannot be of kind forecast (drop the netCDF file itself into the folder)", &k);
+  if (mission.geo.enabled)
+    throw ConfigError(path, "", "an analytic forecast needs a planar mission; " + mission.source +
+                                    " is geographic (give it netCDF forecast files)");
+  // The mission parser reads the field exactly as in a mission file: the file's own text comes
+  // first, so its messages and line numbers point into it, followed by the mission's frame.
+  char tail[1024];
+  std::snprintf(tail, sizeof tail,
+                "\nvehicle: {speed: %.17g}\ndomain: {x: [%.17g, %.17g], y: [%.17g, %.17g]}\n"
+                "graph: {spacing: %.17g, connectivity: %d}\n"
+                "mission: {start: [%.17g, %.17g], goal: [%.17g, %.17g], departure_time: %.17g}\n",
+                mission.vehicle_speed, mission.domain.x_min, mission.domain.x_max,
+                mission.domain.y_min, mission.domain.y_max, mission.spacing, mission.connectivity,
+                mission.start.x(), mission.start.y(), mission.goal.x(), mission.goal.y(),
+                mission.departure_time);
+  return parse_mission_config(text + tail, path).field;
+}
+
+}  // namespace meander
