@@ -10,6 +10,7 @@ add_library(meander_domain STATIC
   gridded_field.cpp
   utc_time.cpp
   energy_model.cpp
+  glider_sim.cpp
 )
 target_include_directories(meander_domain PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(meander_domain PUBLIC Eigen3::Eigen PRIVATE meander_options)

@@ -1,0 +1,677 @@
+// The scenario file format of `meander scenario` (see scenario_config.hpp, docs/scenarios.md).
+//
+// The mission inside a scenario is read by the mission parser itself (load_mission_config /
+// parse_mission_config): `mission.override` is merged over the mission file's YAML and the
+// result parsed again, and an analytic forecast is the mission with its `field` replaced. Errors
+// from those parses are mapped back to the scenario's own keys and lines.
+
+#include "config/scenario_config.hpp"
+
+#include "domain/glider_sim.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
+#include <utility>
+
+namespace meander {
+
+const char* to_string(ScenarioEvent::Kind k) noexcept {
+  switch (k) {
+    case ScenarioEvent::Kind::forecast: return "forecast";
+    case ScenarioEvent::Kind::position: return "position";
+    case ScenarioEvent::Kind::battery: return "battery";
+    case ScenarioEvent::Kind::goal: return "goal";
+  }
+  return "?";
+}
+
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string format_number(double v) {
+  std::ostringstream os;
+  os.precision(12);
+  os << v;
+  return os.str();
+}
+
+std::string join(const std::vector<std::string>& items) {
+  std::string out;
+  for (std::size_t i = 0; i < items.size(); ++i) out += (i > 0 ? ", " : "") + items[i];
+  return out;
+}
+
+std::string describe(const YAML::Node& n) {
+  if (!n.IsDefined() || n.IsNull()) return "nothing";
+  if (n.IsSequence()) return "a list of " + std::to_string(n.size()) + (n.size() == 1 ? " element" : " elements");
+  if (n.IsMap()) return "a map";
+  return "'" + n.Scalar() + "'";
+}
+
+std::string child(const std::string& prefix, const std::string& key) {
+  return prefix.empty() ? key : prefix + "." + key;
+}
+std::string index_key(const std::string& key, std::size_t i) { return key + "[" + std::to_string(i) + "]"; }
+
+int line_of(const YAML::Node& n) {
+  if (!n.IsDefined()) return 0;
+  const YAML::Mark m = n.Mark();
+  return m.is_null() || m.line < 0 ? 0 : m.line + 1;
+}
+
+/// The reason of a ConfigError without its "<file>: <key>: " prefix and "(line N)" suffix (the
+/// line of a re-parsed, merged text means nothing to the operator).
+std::string bare_reason(const ConfigError& e) {
+  std::string s = e.what();
+  const std::size_t prefix = e.file().size() + 2 + (e.key().empty() ? 0 : e.key().size() + 2);
+  s = prefix <= s.size() ? s.substr(prefix) : s;
+  static const std::regex line_suffix(" \\(line [0-9]+\\)$");
+  return std::regex_replace(s, line_suffix, "");
+}
+
+/// The node at a dotted key ("graph.forbidden[0].x") below `root`, or the deepest ancestor that
+/// exists; `exact` says which.
+YAML::Node find_path(const YAML::Node& root, const std::string& dotted, bool& exact) {
+  exact = false;
+  YAML::Node cur = root;
+  if (!cur.IsDefined() || dotted.empty()) return cur;
+  std::size_t pos = 0;
+  while (pos < dotted.size()) {
+    std::size_t end = dotted.find_first_of(".[", pos);
+    std::string name = dotted.substr(pos, end == std::string::npos ? std::string::npos : end - pos);
+    if (!name.empty()) {
+      if (!cur.IsMap()) return cur;
+      const YAML::Node& c = cur;
+      const YAML::Node next = c[name];
+      if (!next.IsDefined()) return cur;
+      cur.reset(next);  // rebinds; `cur = next` would overwrite the node in the document
+    }
+    if (end == std::string::npos) break;
+    if (dotted[end] == '[') {
+      const std::size_t close = dotted.find(']', end);
+      if (close == std::string::npos) return cur;
+      const std::size_t i = std::stoul(dotted.substr(end + 1, close - end - 1));
+      if (!cur.IsSequence() || i >= cur.size()) return cur;
+      const YAML::Node item = cur[i];
+      cur.reset(item);
+      pos = close + 1;
+      if (pos < dotted.size() && dotted[pos] == '.') ++pos;
+    } else {
+      pos = end + 1;
+    }
+  }
+  exact = true;
+  return cur;
+}
+
+/// `over` merged into a copy of `base`: maps key by key (recursively), anything else replaced.
+/// A `field` map whose `kind` differs from the base's replaces the base's field whole.
+YAML::Node merge(const YAML::Node& base, const YAML::Node& over) {
+  if (!over.IsMap() || !base.IsMap()) return YAML::Clone(over);
+  YAML::Node out = YAML::Clone(base);
+  for (const auto& entry : over) {
+    const std::string k = entry.first.Scalar();
+    const YAML::Node& b = base;
+    const YAML::Node bv = b[k];
+    bool replace = !bv.IsDefined() || !bv.IsMap() || !entry.second.IsMap();
+    if (!replace && k == "field" && entry.second["kind"].IsDefined() && bv["kind"].IsDefined() &&
+        entry.second["kind"].Scalar() != bv["kind"].Scalar())
+      replace = true;
+    out[k] = replace ? YAML::Clone(entry.second) : merge(bv, entry.second);
+  }
+  return out;
+}
+
+std::string emit(const YAML::Node& n) {
+  YAML::Emitter e;
+  e << n;
+  return e.c_str();
+}
+
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diagonal = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t above = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diagonal = above;
+    }
+  }
+  return row[b.size()];
+}
+
+/// A near miss among `valid` ("sped" -> "step"), for "did you mean" hints.
+std::string closest(const std::string& key, const std::vector<std::string>& valid) {
+  std::string best;
+  std::size_t best_distance = 3;
+  for (const auto& v : valid) {
+    const std::size_t d = edit_distance(key, v);
+    if (d < best_distance && d < key.size() && d < v.size()) {
+      best_distance = d;
+      best = v;
+    }
+  }
+  return best;
+}
+
+class Reader {
+ public:
+  explicit Reader(std::string file) : file_(std::move(file)) {}
+  const std::string& file() const noexcept { return file_; }
+
+  [[noreturn]] void fail(const std::string& key, std::string reason, const YAML::Node* at = nullptr) const {
+    if (at != nullptr) {
+      const int line = line_of(*at);
+      if (line > 0) reason += " (line " + std::to_string(line) + ")";
+    }
+    throw ConfigError(file_, key, reason);
+  }
+
+  double number(const YAML::Node& n, const std::string& key) const {
+    if (!n.IsScalar()) fail(key, "must be a number (got " + describe(n) + ")", &n);
+    if (n.Tag() == "!") fail(key, "must be a number, not the quoted text " + describe(n), &n);
+    double v = 0.0;
+    try {
+      v = n.as<double>();
+    } catch (const YAML::Exception&) {
+      fail(key, "must be a number (got " + describe(n) + ")", &n);
+    }
+    if (!std::isfinite(v)) fail(key, "must be a finite number (got " + describe(n) + ")", &n);
+    return v;
+  }
+
+  std::string text(const YAML::Node& n, const std::string& key) const {
+    if (!n.IsScalar() || n.Scalar().empty()) fail(key, "must be text (got " + describe(n) + ")", &n);
+    return n.Scalar();
+  }
+
+  std::vector<double> numbers(const YAML::Node& n, const std::string& key, std::size_t count,
+                              const std::string& shape) const {
+    if (!n.IsSequence() || n.size() != count)
+      fail(key, "must be a list " + shape + " of " + std::to_string(count) + " numbers (got " + describe(n) + ")",
+           &n);
+    std::vector<double> out;
+    for (std::size_t i = 0; i < count; ++i) out.push_back(number(n[i], index_key(key, i)));
+    return out;
+  }
+
+  void check_keys(const YAML::Node& n, const std::string& prefix, const std::vector<std::string>& allowed) const {
+    if (!n.IsMap())
+      fail(prefix.empty() ? std::string() : prefix,
+           std::string(prefix.empty() ? "the top level " : "") + "must be a map of keys (" + join(allowed) +
+               "), got " + describe(n),
+           &n);
+    std::vector<std::string> seen;
+    for (const auto& entry : n) {
+      const YAML::Node& k = entry.first;
+      if (!k.IsScalar()) fail(child(prefix, "?"), "keys must be plain names (got " + describe(k) + ")", &k);
+      const std::string name = k.Scalar();
+      if (std::find(seen.begin(), seen.end(), name) != seen.end())
+        fail(child(prefix, name), "appears more than once", &k);
+      seen.push_back(name);
+      if (std::find(allowed.begin(), allowed.end(), name) == allowed.end()) {
+        std::string reason = "unknown key (valid keys: " + join(allowed) + ")";
+        const std::string hint = closest(name, allowed);
+        if (!hint.empty()) reason += "; did you mean '" + hint + "'?";
+        fail(child(prefix, name), reason, &k);
+      }
+    }
+  }
+
+ private:
+  std::string file_;
+};
+
+/// The value of `k` in `map`, or an undefined node. (yaml-cpp's own lookup of a missing key
+/// gives an invalid node that throws when assigned; these are safe to copy around.)
+YAML::Node get(const YAML::Node& map, const std::string& k) {
+  if (!map.IsDefined() || !map.IsMap()) return YAML::Node(YAML::NodeType::Undefined);
+  const YAML::Node& c = map;
+  const YAML::Node v = c[k];
+  if (!v.IsDefined()) return YAML::Node(YAML::NodeType::Undefined);
+  return v;
+}
+
+fs::path resolve(const std::string& source, const std::string& name) {
+  const fs::path p(name);
+  const fs::path base = fs::path(source).parent_path();
+  return p.is_absolute() || base.empty() ? p : base / p;
+}
+
+/// Everything the scenario parser needs while reading.
+struct Context {
+  const Reader& r;
+  ScenarioConfig& s;
+  YAML::Node mission_root;     ///< the mission's YAML after the override (for re-parsing)
+  std::string mission_source;  ///< the name the mission was parsed under
+};
+
+// ---------------------------------------------------------------------------------------------
+// mission
+
+void read_mission(Context& c, const YAML::Node& node) {
+  const Reader& r = c.r;
+  ScenarioConfig& s = c.s;
+  if (node.IsMap()) r.check_keys(node, "mission", {"file", "override"});
+  const YAML::Node file_node = node.IsScalar() ? node : get(node, "file");
+  const YAML::Node over = get(node, "override");
+  if (!node.IsScalar() && !node.IsMap()) {
+    r.fail("mission", "must be a mission file name, or a map {file, override} (got " + describe(node) + ")",
+           &node);
+  }
+  if (!file_node.IsDefined() && !over.IsDefined())
+    r.fail("mission", "needs `file` (a mission YAML), `override` (mission sections), or both", &node);
+  const std::string file_key = node.IsScalar() ? "mission" : "mission.file";
+
+  if (file_node.IsDefined()) {
+    const std::string given = r.text(file_node, file_key);
+    const fs::path path = resolve(r.file(), given);
+    std::error_code ec;
+    if (!fs::is_regular_file(path, ec))
+      r.fail(file_key,
+             "cannot read the mission file '" + given + "' (" + path.string() + "): " +
+                 (fs::exists(path, ec) ? "not a regular file" : "no such file"),
+             &file_node);
+    s.mission_file = path.string();
+    c.mission_source = s.mission_file;
+    try {
+      s.mission = load_mission_config(s.mission_file);
+    } catch (const ConfigError& e) {
+      r.fail(file_key, std::string("the mission does not load: ") + e.what(), &file_node);
+    }
+    if (!over.IsDefined()) {
+      c.mission_root.reset(YAML::LoadFile(s.mission_file));
+      return;
+    }
+    c.mission_root.reset(merge(YAML::LoadFile(s.mission_file), over));
+  } else {
+    c.mission_source = r.file();
+    c.mission_root.reset(YAML::Clone(over));
+  }
+  if (!over.IsMap()) r.fail("mission.override", "must be a map of mission sections (got " + describe(over) + ")", &over);
+  try {
+    s.mission = parse_mission_config(emit(c.mission_root), c.mission_source);
+  } catch (const ConfigError& e) {
+    bool exact = false;
+    const YAML::Node at = find_path(over, e.key(), exact);
+    if (e.key().empty()) r.fail("mission.override", bare_reason(e), &over);
+    // Inline missions: every key is the override's. With a file: the override's key if it set it.
+    if (s.mission_file.empty() || exact) r.fail("mission.override." + e.key(), bare_reason(e), &at);
+    r.fail("mission.override",
+           "with it, the mission file's " + e.key() + " fails: " + bare_reason(e), &over);
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// fields: forecasts and the truth
+
+/// Parses `node` (the scalar `mission` or a field map) at scenario key `key`.
+ScenarioField read_field(Context& c, const YAML::Node& node, const std::string& key) {
+  const Reader& r = c.r;
+  const MissionConfig& m = c.s.mission;
+  const bool geo = m.geo.enabled;
+  ScenarioField f;
+  if (node.IsScalar()) {
+    const std::string v = node.Scalar();
+    if (v != "mission")
+      r.fail(key, "must be `mission` (the mission's own field) or a field map (got " + describe(node) + ")", &node);
+    if (geo) {
+      f.files = m.field.forecast.files;
+      f.description = "the mission's forecast files";
+    } else {
+      f.analytic = m.field;
+      f.description = "the mission's field";
+    }
+    return f;
+  }
+  if (!node.IsMap())
+    r.fail(key, "must be `mission` or a map: {files: [...]} or analytic field keys (got " + describe(node) + ")",
+           &node);
+  if (get(node, "files").IsDefined()) {
+    r.check_keys(node, key, {"files"});
+    if (!geo)
+      r.fail(child(key, "files"),
+             "netCDF forecasts need a geographic mission (field kind forecast); this mission's field is analytic",
+             &node);
+    const YAML::Node files = get(node, "files");
+    std::vector<YAML::Node> items;
+    if (files.IsScalar()) {
+      items.push_back(files);
+    } else if (files.IsSequence() && files.size() > 0) {
+      for (std::size_t i = 0; i < files.size(); ++i) items.push_back(files[i]);
+    } else {
+      r.fail(child(key, "files"), "must be a file name or a non-empty list of them (got " + describe(files) + ")",
+             &files);
+    }
+    for (std::size_t i = 0; i < items.size(); ++i) {
+      const std::string k = files.IsScalar() ? child(key, "files") : index_key(child(key, "files"), i);
+      f.files.push_back(resolve(r.file(), r.text(items[i], k)).string());
+    }
+    std::string names;
+    for (const auto& p : f.files) names += (names.empty() ? "" : ", ") + fs::path(p).filename().string();
+    f.description = names;
+    return f;
+  }
+  if (geo)
+    r.fail(key, "a geographic mission takes forecasts as netCDF files ({files: [...]}) or `mission`", &node);
+  // Analytic: the mission with its field replaced (same kind: merged key by key).
+  YAML::Node root = YAML::Clone(c.mission_root);
+  root["field"] = merge(get(c.mission_root, "field"), node);
+  try {
+    const MissionConfig fm = parse_mission_config(emit(root), c.mission_source);
+    f.analytic = fm.field;
+  } catch (const ConfigError& e) {
+    const std::string k = e.key();
+    if (k.rfind("field.", 0) == 0) {
+      bool exact = false;
+      const YAML::Node at = find_path(node, k.substr(6), exact);
+      r.fail(child(key, k.substr(6)), bare_reason(e), &at);
+    }
+    if (k == "field") r.fail(key, bare_reason(e), &node);
+    r.fail(key, "with this field the mission fails: " + k + ": " + bare_reason(e), &node);
+  }
+  std::ostringstream os;
+  os.precision(6);
+  const FieldConfig& a = *f.analytic;
+  switch (a.kind) {
+    case FieldConfig::Kind::meandering_jet:
+      os << "meandering jet (B0=" << a.jet.B0 << ", epsilon=" << a.jet.epsilon << ", omega=" << a.jet.omega
+         << ", theta=" << a.jet.theta << ", k=" << a.jet.k << ", c=" << a.jet.c << ")";
+      break;
+    case FieldConfig::Kind::uniform:
+      os << "uniform (u=" << a.velocity.x() << ", v=" << a.velocity.y() << ")";
+      break;
+    case FieldConfig::Kind::linear:
+      os << "linear (u0=" << a.velocity.x() << ", v0=" << a.velocity.y() << ")";
+      break;
+    case FieldConfig::Kind::forecast:
+      os << "forecast";
+      break;
+  }
+  f.description = os.str();
+  return f;
+}
+
+void read_truth(Context& c, const YAML::Node& node) {
+  const Reader& r = c.r;
+  ScenarioTruth& t = c.s.truth;
+  t = ScenarioTruth{};
+  if (!node.IsDefined() || node.IsNull()) {
+    t.field = read_field(c, YAML::Node("mission"), "truth.field");
+    return;
+  }
+  r.check_keys(node, "truth", {"field", "scale", "offset"});
+  const YAML::Node f = get(node, "field");
+  t.field = read_field(c, f.IsDefined() ? f : YAML::Node("mission"), "truth.field");
+  if (get(node, "scale").IsDefined()) t.scale = r.number(get(node, "scale"), "truth.scale");
+  if (get(node, "offset").IsDefined()) {
+    const auto o = r.numbers(get(node, "offset"), "truth.offset", 2, "[u, v]");
+    t.offset = Vec2(o[0], o[1]);
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// times and points
+
+/// A time: a number (planning time units), or for a geographic mission UTC text.
+double read_time(const Context& c, const YAML::Node& n, const std::string& key) {
+  const MissionConfig& m = c.s.mission;
+  if (!m.geo.enabled || !n.IsScalar()) return c.r.number(n, key);
+  if (n.Tag() != "!") {
+    try {
+      (void)n.as<double>();
+      return c.r.number(n, key);
+    } catch (const YAML::Exception&) {
+      // not a number: UTC text
+    }
+  }
+  try {
+    return parse_utc(n.Scalar()) - m.geo.depart_unix_s;
+  } catch (const std::invalid_argument& e) {
+    c.r.fail(key, std::string("must be seconds after mission.departure_time or a UTC time in ISO 8601 (") +
+                      e.what() + ")",
+             &n);
+  }
+}
+
+std::string rect_text(const Rect& b) {
+  return "x [" + format_number(b.x_min) + ", " + format_number(b.x_max) + "], y [" + format_number(b.y_min) +
+         ", " + format_number(b.y_max) + "]";
+}
+
+/// A point in the mission's frame: [x, y], or {lon, lat} in a geographic mission. Inside the
+/// domain and not on a land rectangle.
+Vec2 read_point(const Context& c, const YAML::Node& n, const std::string& key, Vec2* lonlat) {
+  const Reader& r = c.r;
+  const MissionConfig& m = c.s.mission;
+  Vec2 p;
+  std::string at;
+  if (m.geo.enabled) {
+    r.check_keys(n, key, {"lon", "lat"});
+    if (!get(n, "lon").IsDefined() || !get(n, "lat").IsDefined())
+      r.fail(key, "must be {lon: degrees east, lat: degrees north}", &n);
+    const double lon = r.number(get(n, "lon"), child(key, "lon"));
+    const double lat = r.number(get(n, "lat"), child(key, "lat"));
+    if (!(lat > -89.0 && lat < 89.0)) r.fail(child(key, "lat"), "must lie within (-89, 89) degrees", &n);
+    double x = 0.0, y = 0.0;
+    m.geo.mapping->to_planar(lon, lat, x, y);
+    p = Vec2(x, y);
+    if (lonlat != nullptr) *lonlat = Vec2(lon, lat);
+    at = "(lon " + format_number(lon) + ", lat " + format_number(lat) + ")";
+  } else {
+    const auto v = r.numbers(n, key, 2, "[x, y]");
+    p = Vec2(v[0], v[1]);
+    at = "[" + format_number(v[0]) + ", " + format_number(v[1]) + "]";
+  }
+  if (!m.domain.contains(p)) r.fail(key, at + " lies outside the mission's domain (" + rect_text(m.domain) + ")", &n);
+  for (std::size_t i = 0; i < m.forbidden.size(); ++i)
+    if (m.forbidden[i].contains(p))
+      r.fail(key, at + " lies in the land rectangle graph.forbidden[" + std::to_string(i) + "]", &n);
+  return p;
+}
+
+// ---------------------------------------------------------------------------------------------
+
+void read_simulation(Context& c, const YAML::Node& node) {
+  const Reader& r = c.r;
+  const MissionConfig& m = c.s.mission;
+  ScenarioSimulation& sim = c.s.simulation;
+  if (!node.IsDefined() || node.IsNull())
+    r.fail("simulation", "required section is missing (keys: step, end_time, arrival_tolerance, surface_period, battery_wh)");
+  r.check_keys(node, "simulation", {"step", "end_time", "arrival_tolerance", "surface_period", "battery_wh"});
+  auto required = [&](const char* k, const char* what) {
+    const YAML::Node n = get(node, k);
+    if (!n.IsDefined()) r.fail(std::string("simulation.") + k, std::string("required key is missing (") + what + ")", &node);
+    return n;
+  };
+  const YAML::Node step = required("step", "longest integration step, time units, > 0");
+  sim.step = r.number(step, "simulation.step");
+  if (!(sim.step > 0.0)) r.fail("simulation.step", "must be > 0 (got " + format_number(sim.step) + ")", &step);
+  const YAML::Node end = required("end_time", "when the scenario stops at the latest, mission time");
+  sim.end_time = read_time(c, end, "simulation.end_time");
+  if (!(sim.end_time > c.s.start_time()))
+    r.fail("simulation.end_time",
+           "must be after the mission's departure time " + format_number(c.s.start_time()) + " (got " +
+               format_number(sim.end_time) + ")",
+           &end);
+  if ((sim.end_time - c.s.start_time()) / sim.step > 1e7)
+    r.fail("simulation.step",
+           "is too small for the scenario's length: more than 10 million steps (got " + format_number(sim.step) + ")",
+           &step);
+  sim.arrival_tolerance = 0.5 * m.spacing;
+  if (const YAML::Node n = get(node, "arrival_tolerance"); n.IsDefined()) {
+    sim.arrival_tolerance = r.number(n, "simulation.arrival_tolerance");
+    if (!(sim.arrival_tolerance > 0.0))
+      r.fail("simulation.arrival_tolerance", "must be > 0 (got " + format_number(sim.arrival_tolerance) + ")", &n);
+  }
+  if (const YAML::Node n = get(node, "surface_period"); n.IsDefined()) {
+    sim.surface_period = r.number(n, "simulation.surface_period");
+    if (!(sim.surface_period >= 0.0))
+      r.fail("simulation.surface_period", "must be >= 0 (0: only at timeline events; got " +
+                                              format_number(sim.surface_period) + ")", &n);
+    if (sim.surface_period > 0.0 && (sim.end_time - c.s.start_time()) / sim.surface_period > 100000.0)
+      r.fail("simulation.surface_period", "gives more than 100000 surfacings before end_time", &n);
+  }
+  const YAML::Node b = get(node, "battery_wh");
+  if (m.energy.enabled) {
+    if (!b.IsDefined())
+      r.fail("simulation.battery_wh", "required key is missing (battery energy at the start, Wh: the mission has an energy section)",
+             &node);
+    sim.battery_wh = r.number(b, "simulation.battery_wh");
+    if (!(*sim.battery_wh >= 0.0))
+      r.fail("simulation.battery_wh", "must be >= 0 (got " + format_number(*sim.battery_wh) + ")", &b);
+  } else if (b.IsDefined()) {
+    r.fail("simulation.battery_wh", "the mission has no energy section, so there is no battery to simulate", &b);
+  }
+}
+
+void read_timeline(Context& c, const YAML::Node& node) {
+  const Reader& r = c.r;
+  ScenarioConfig& s = c.s;
+  if (!node.IsDefined() || node.IsNull())
+    r.fail("timeline", "required key is missing (a list of events: {at, forecast | position | battery | goal})");
+  if (!node.IsSequence() || node.size() == 0)
+    r.fail("timeline", "must be a non-empty list of events {at, forecast | position | battery | goal} (got " +
+                           describe(node) + ")",
+           &node);
+  bool any_forecast = false;
+  for (std::size_t i = 0; i < node.size(); ++i) {
+    const std::string key = index_key("timeline", i);
+    const YAML::Node item = node[i];
+    r.check_keys(item, key, {"at", "forecast", "position", "battery", "goal", "label"});
+    ScenarioEvent e;
+    e.index = i;
+    e.line = line_of(item);
+    const YAML::Node at = get(item, "at");
+    if (!at.IsDefined()) r.fail(key + ".at", "required key is missing (the event's mission time)", &item);
+    e.time = read_time(c, at, key + ".at");
+    std::vector<std::string> kinds;
+    for (const char* k : {"forecast", "position", "battery", "goal"})
+      if (get(item, k).IsDefined()) kinds.emplace_back(k);
+    if (kinds.size() != 1)
+      r.fail(key, "needs exactly one of forecast, position, battery, goal (got " +
+                      (kinds.empty() ? std::string("none") : join(kinds)) + ")",
+             &item);
+    const std::string what = kinds[0];
+    const YAML::Node v = get(item, what);
+    const std::string vkey = key + "." + what;
+    if (get(item, "label").IsDefined() && what != "forecast")
+      r.fail(key + ".label", "only forecast events take a label", &item);
+    if (what == "forecast") {
+      e.kind = ScenarioEvent::Kind::forecast;
+      e.forecast = read_field(c, v, vkey);
+      if (const YAML::Node l = get(item, "label"); l.IsDefined()) e.forecast.label = r.text(l, key + ".label");
+      any_forecast = true;
+    } else if (what == "position") {
+      e.kind = ScenarioEvent::Kind::position;
+      if (!(v.IsNull() || (v.IsScalar() && v.Scalar() == "simulated"))) e.position = read_point(c, v, vkey, &e.lonlat);
+    } else if (what == "battery") {
+      e.kind = ScenarioEvent::Kind::battery;
+      if (!s.mission.energy.enabled)
+        r.fail(vkey, "the mission has no energy section: battery readings need its energy model", &v);
+      e.battery_wh = r.number(v, vkey);
+      if (!(e.battery_wh >= 0.0)) r.fail(vkey, "must be >= 0 Wh (got " + format_number(e.battery_wh) + ")", &v);
+    } else {
+      e.kind = ScenarioEvent::Kind::goal;
+      e.goal = read_point(c, v, vkey, &e.lonlat);
+    }
+    // Times: from the departure to the end, strictly increasing.
+    if (e.time < s.start_time())
+      r.fail(key + ".at", "is before the mission's departure time " + format_number(s.start_time()) + " (got " +
+                              format_number(e.time) + ")",
+             &at);
+    if (e.time > s.simulation.end_time)
+      r.fail(key + ".at", "is after simulation.end_time " + format_number(s.simulation.end_time) + " (got " +
+                              format_number(e.time) + ")",
+             &at);
+    if (!s.timeline.empty() && !(e.time > s.timeline.back().time))
+      r.fail(key + ".at", "must be later than timeline[" + std::to_string(i - 1) + "].at (" +
+                              format_number(s.timeline.back().time) + "): times must increase (got " +
+                              format_number(e.time) + ")",
+             &at);
+    s.timeline.push_back(std::move(e));
+  }
+  if (!any_forecast)
+    r.fail("timeline", "has no forecast event: the planner plans nothing until it has a forecast", &node);
+}
+
+}  // namespace
+
+ScenarioConfig parse_scenario_config(const std::string& yaml_text, const std::string& source_name) {
+  const Reader r(source_name);
+  std::vector<YAML::Node> docs;
+  try {
+    docs = YAML::LoadAll(yaml_text);
+  } catch (const YAML::Exception& e) {
+    std::string where;
+    if (!e.mark.is_null() && e.mark.line >= 0)
+      where = " at line " + std::to_string(e.mark.line + 1) + ", column " + std::to_string(e.mark.column + 1);
+    throw ConfigError(source_name, "", "YAML syntax error" + where + ": " + e.msg);
+  }
+  if (docs.size() > 1)
+    throw ConfigError(source_name, "", "holds " + std::to_string(docs.size()) + " YAML documents; a scenario is one");
+  if (docs.empty() || docs[0].IsNull())
+    throw ConfigError(source_name, "", "is empty: a scenario needs mission, simulation and timeline");
+  const YAML::Node& root = docs[0];
+  r.check_keys(root, "", {"name", "mission", "truth", "simulation", "timeline"});
+
+  ScenarioConfig s;
+  s.source = source_name;
+  s.name = fs::path(source_name).stem().string();
+  if (const YAML::Node n = get(root, "name"); n.IsDefined()) s.name = r.text(n, "name");
+  Context c{r, s, YAML::Node(), ""};
+  const YAML::Node mission = get(root, "mission");
+  if (!mission.IsDefined() || mission.IsNull())
+    r.fail("mission", "required key is missing (a mission file, or {file, override})");
+  read_mission(c, mission);
+  read_truth(c, get(root, "truth"));
+  read_simulation(c, get(root, "simulation"));
+  read_timeline(c, get(root, "timeline"));
+  return s;
+}
+
+ScenarioConfig load_scenario_config(const std::string& path) {
+  std::error_code ec;
+  if (fs::is_directory(path, ec)) throw ConfigError(path, "", "cannot read the scenario: it is a directory");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ConfigError(path, "", "cannot read the scenario: no such file or not readable");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return parse_scenario_config(text.str(), path);
+}
+
+std::vector<std::shared_ptr<const CurrentField>> make_truth_fields(const ScenarioConfig& s) {
+  const ScenarioTruth& t = s.truth;
+  std::vector<std::shared_ptr<const CurrentField>> fields;
+  if (!t.field.files.empty()) {
+    MissionConfig m = s.mission;
+    m.field.forecast.files = t.field.files;
+    const PlanningProblem p = make_problem(m);
+    if (p.dive_profiles.empty())
+      fields.push_back(p.field);
+    else
+      fields = p.dive_profiles;
+  } else if (t.field.analytic) {
+    FieldConfig f = *t.field.analytic;
+    f.bounds = s.mission.domain;
+    fields.push_back(make_field(f));
+  } else {
+    throw std::invalid_argument("make_truth_fields: the truth has neither files nor an analytic field");
+  }
+  if (t.scale != 1.0 || t.offset != Vec2(0.0, 0.0))
+    for (auto& f : fields) f = std::make_shared<PerturbedField>(f, t.scale, t.offset);
+  return fields;
+}
+
+}  // namespace meander

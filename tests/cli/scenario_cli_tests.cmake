@@ -1,0 +1,4 @@
+# Command-line tests of `meander scenario` (included from tests/scenario_tests.cmake).
+if(NOT TARGET meander)
+  return()
+endif()
