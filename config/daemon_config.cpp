@@ -65,11 +65,12 @@ class Reader {
       const YAML::Node& k = entry.first;
       if (!k.IsScalar()) fail(prefix + ".?", "keys must be plain names (got " + describe(k) + ")", &k);
       const std::string name = k.Scalar();
+      const std::string full = prefix.empty() ? name : prefix + "." + name;
       if (std::find(seen.begin(), seen.end(), name) != seen.end())
-        fail(prefix + "." + name, "appears more than once in " + prefix, &k);
+        fail(full, "appears more than once in " + (prefix.empty() ? std::string("the top level") : prefix), &k);
       seen.push_back(name);
       if (std::find(allowed.begin(), allowed.end(), name) == allowed.end())
-        fail(prefix + "." + name, "unknown key (valid keys: " + join(allowed) + ")", &k);
+        fail(full, "unknown key (valid keys: " + join(allowed) + ")", &k);
     }
   }
 
