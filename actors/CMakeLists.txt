@@ -15,6 +15,9 @@ add_library(meander_actors STATIC
   search_coordinator.cpp
   departure_scanner.cpp
   battery_monitor.cpp
+  forecast_ingest.cpp
+  current_interpolation.cpp
+  runtime.cpp
 )
 target_include_directories(meander_actors PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(meander_actors PUBLIC meander_domain meander_caf PRIVATE meander_options)
+target_link_libraries(meander_actors PUBLIC meander_domain meander_config meander_caf PRIVATE meander_options)

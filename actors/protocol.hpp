@@ -1,11 +1,18 @@
 #pragma once
-/// The messages, atoms and typed actor handles of Meander's actor runtime (CAF 0.17.6).
+/// The messages, atoms, settings and typed actor handles of Meander's actor runtime (CAF 0.17.6):
+/// the one header that declares every message of every actor. The actors' headers
+/// (costing_pool.hpp, search_coordinator.hpp, departure_scanner.hpp, battery_monitor.hpp,
+/// forecast_ingest.hpp, current_interpolation.hpp) hold only their spawn functions and the
+/// behaviour; docs/protocol.md has the same table with more words.
 ///
-/// Every payload of this slice is local-only: it carries `shared_ptr`s to immutable domain
-/// values (fields, graph, expansions) and is allowed with `CAF_ALLOW_UNSAFE_MESSAGE_TYPE`. None
-/// of them may cross the network; a payload that must would need an `inspect` overload.
+/// Every payload is local-only: it carries `shared_ptr`s to immutable domain values (fields,
+/// graph, expansions, snapshots) and is allowed with `CAF_ALLOW_UNSAFE_MESSAGE_TYPE`. None of
+/// them may cross the network; a payload that must would need an `inspect` overload.
 ///
-/// Per actor (docs/protocol.md will carry the same table):
+/// Four type-ID blocks, one per section below, all announced by register_all_meander_types:
+/// `meander` (caf::first_custom_type_id: costing and coordination), `meander_scan` (+ 100:
+/// departure scanning), `meander_battery` (+ 200: battery monitoring), `meander_runtime`
+/// (+ 300: forecast ingestion, interpolation and the runtime's relay).
 ///
 /// | Actor | Receives | Replies / sends |
 /// |---|---|---|
@@ -13,7 +20,16 @@
 /// | costing pool | `cost_request` (delegated to a worker), `get_atom` | `cost_reply` (from the worker), `pool_status` |
 /// | search coordinator | `plan_request`, `forecast_update`, `position_update`, `goal_update`, `get_atom`; internal `continue_atom`, `restart_atom` | sends `plan_result` to its subscriber; replies `coordinator_status` |
 /// | plan subscriber | `plan_result` | — |
+/// | departure scanner | `scan_request`, `get_atom` | replies `meander::ScanResult` (or an error), `scanner_status` |
+/// | search worker | `departure_request`; internal `worker_slice` | replies `meander::ScanPoint` (or an error) |
+/// | battery monitor | `battery_reading`, `plan_published`, `rearm_atom`, `get_atom` | sends `goal_update` to the coordinator and `fallback_triggered` to its subscriber; replies `battery_status` |
+/// | forecast ingestion | `forecast_load`, `get_atom`, `idle_atom` | sends `forecast_snapshot` (versions 1, 2, ...) to the interpolation actor, `forecast_rejected` to its subscriber; replies `ingest_status`, `true` |
+/// | current interpolation | `forecast_snapshot`, `current_query`, `get_atom`, `idle_atom` | sends `forecast_update` to the coordinator and `forecast_snapshot` to its subscriber (newer versions only); replies `current_samples`, the current `forecast_snapshot`, `true` |
+/// | runtime relay (actors/runtime.cpp) | `forecast_snapshot`, `forecast_rejected`, `plan_result`, `fallback_triggered`, `position_update`, `goal_update`, `battery_reading`, `idle_atom` | sends `plan_request` / `forecast_update` / `position_update` / `goal_update` to the coordinator, `plan_published` to the battery monitor; replies whether the runtime is idle |
 
+#include "config/mission_config.hpp"
+#include "domain/departure_scan.hpp"
+#include "domain/energy_model.hpp"
 #include "domain/search.hpp"
 
 #include <caf/allowed_unsafe_message_type.hpp>
@@ -26,9 +42,14 @@
 #include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <optional>
+#include <string>
 #include <vector>
 
 namespace meander::actors {
+
+// =============================================================================================
+// Costing and search coordination (type-ID block `meander`)
 
 /// What a costing worker needs besides the expansion: the edge-cost model and the uncertainty
 /// model of one search, built once per search and shared immutably by every worker.
@@ -85,6 +106,9 @@ struct forecast_update {
   std::shared_ptr<const CurrentField> field;
   /// When non-empty, one field per dive profile (see PlanningProblem::dive_profiles).
   std::vector<std::shared_ptr<const CurrentField>> dive_profiles;
+  /// When non-null, the graph masked with this forecast's land: it replaces the problem's
+  /// graph. Null: the graph stays (analytic fields, or a sender that does not know).
+  std::shared_ptr<const GridGraph> graph;
 };
 
 /// A position fix: plan from `position` (planning frame) leaving at `time` (field time units).
@@ -129,6 +153,12 @@ struct CoordinatorSettings {
   std::size_t ranges = 1;
   /// Times one range is resent after a costing error before the search is given up.
   int max_costing_retries = 3;
+  /// Speculative look-ahead: besides the expansion at the head of the queue, the edges of up to
+  /// this many further queued vertices are costed in the same round (0: off). Their costs are
+  /// used only if the vertex is later expanded with exactly the label and edges they were
+  /// costed for, so the search is the same as without look-ahead; it only pays when there are
+  /// idle threads.
+  std::size_t lookahead_expansions = 0;
 };
 
 }  // namespace meander::actors
@@ -182,5 +212,296 @@ using search_coordinator_actor =
 /// Announces every type of the block above (names for logs and `to_string`). Call once per
 /// actor_system_config before constructing the system.
 void register_meander_types(caf::actor_system_config& cfg);
+
+}  // namespace meander::actors
+
+// =============================================================================================
+// Departure-time scanning (type-ID block `meander_scan`, from caf::first_custom_type_id + 100).
+// Behaviour: actors/departure_scanner.hpp.
+
+namespace meander::actors {
+
+/// Scans `settings`' window of departures with searches of `base` (its depart_time is replaced
+/// by each departure), exactly as meander::scan_departures does.
+struct scan_request {
+  PlanningProblem base;
+  ScanSettings settings;
+};
+
+/// One whole search: `*base` leaving at `depart` (field time units). One message per departure.
+struct departure_request {
+  std::shared_ptr<const PlanningProblem> base;
+  double depart = 0.0;
+};
+
+/// Internal to a search worker: run the next slice of its current search.
+struct worker_slice {};
+
+/// Runs one whole search per departure_request, in slices (see ScannerSettings).
+using search_worker_actor =
+    caf::typed_actor<caf::replies_to<departure_request>::with<ScanPoint>,
+                     caf::reacts_to<worker_slice>>;
+
+/// What the scanner reports about itself (for supervision tests and status).
+struct scanner_status {
+  std::vector<search_worker_actor> workers;
+  std::uint64_t respawned = 0;      ///< workers replaced after they went down
+  std::uint64_t resent = 0;         ///< departures resent after their worker went down
+  std::uint64_t scans_done = 0;     ///< scans replied with a ScanResult
+  std::uint64_t scans_failed = 0;   ///< scans replied with an error
+  std::uint64_t searches = 0;       ///< departure searches completed
+};
+
+/// Sizes of the scanner.
+struct ScannerSettings {
+  /// Search workers (>= 1). Each runs one departure at a time; the scanner hands a worker its
+  /// next departure when it replies, so uneven searches balance themselves.
+  std::size_t workers = 1;
+  /// Expansions per slice of a worker's search; between slices the worker handles other
+  /// messages (an exit, a shutdown). 0: the whole search in one handler.
+  std::size_t slice_expansions = 256;
+};
+
+}  // namespace meander::actors
+
+CAF_ALLOW_UNSAFE_MESSAGE_TYPE(meander::actors::scan_request)
+CAF_ALLOW_UNSAFE_MESSAGE_TYPE(meander::actors::departure_request)
+CAF_ALLOW_UNSAFE_MESSAGE_TYPE(meander::actors::worker_slice)
+CAF_ALLOW_UNSAFE_MESSAGE_TYPE(meander::actors::scanner_status)
+CAF_ALLOW_UNSAFE_MESSAGE_TYPE(meander::ScanPoint)
+CAF_ALLOW_UNSAFE_MESSAGE_TYPE(meander::ScanResult)
+
+CAF_BEGIN_TYPE_ID_BLOCK(meander_scan, caf::first_custom_type_id + 100)
+  CAF_ADD_TYPE_ID(meander_scan, (meander::actors::scan_request))
+  CAF_ADD_TYPE_ID(meander_scan, (meander::actors::departure_request))
+  CAF_ADD_TYPE_ID(meander_scan, (meander::actors::worker_slice))
+  CAF_ADD_TYPE_ID(meander_scan, (meander::actors::scanner_status))
+  CAF_ADD_TYPE_ID(meander_scan, (meander::ScanPoint))
+  CAF_ADD_TYPE_ID(meander_scan, (meander::ScanResult))
+CAF_END_TYPE_ID_BLOCK(meander_scan)
+
+namespace meander::actors {
+
+/// Scans departure windows over its search workers; see spawn_departure_scanner.
+using departure_scanner_actor =
+    caf::typed_actor<caf::replies_to<scan_request>::with<ScanResult>,
+                     caf::replies_to<caf::get_atom>::with<scanner_status>>;
+
+/// Announces the `meander_scan` block (defined in departure_scanner.cpp).
+void register_scanner_types(caf::actor_system_config& cfg);
+
+}  // namespace meander::actors
+
+// =============================================================================================
+// Battery monitoring (type-ID block `meander_battery`, from caf::first_custom_type_id + 200).
+// Behaviour: actors/battery_monitor.hpp; the energy model: docs/energy.md.
+
+namespace meander::actors {
+
+/// A battery reading: `remaining_wh` left in the battery at mission time `time_s` (planning
+/// time units: seconds for geographic missions).
+struct battery_reading {
+  double time_s = 0.0;
+  double remaining_wh = 0.0;
+};
+
+/// A plan that the vehicle now follows. `to_fallback` says whether it leads to the fallback
+/// goal (set by whoever forwards the coordinator's plans; the coordinator does not know).
+struct plan_published {
+  SearchResult plan;
+  bool to_fallback = false;
+};
+
+/// The monitor's decision to divert to the fallback goal, sent once per decision.
+struct fallback_triggered {
+  double time_s = 0.0;        ///< of the reading the decision was made on
+  double margin_wh = 0.0;     ///< remaining - reserve - needed (< 0)
+  double remaining_wh = 0.0;  ///< as read
+  double needed_wh = 0.0;     ///< worst-case energy of the plan that no longer fits
+  Vec2 fallback_goal{0.0, 0.0};  ///< planning frame
+};
+
+/// What the monitor knows (for status, heartbeats and tests).
+struct battery_status {
+  bool has_check = false;       ///< `check` holds a result (a reading and a route were known)
+  EnergyCheck check;            ///< the last check made
+  bool has_plan = false;        ///< a route is current (the last plan accepted was found)
+  bool plan_to_fallback = false;  ///< the current plan leads to the fallback goal
+  bool fallback_active = false;   ///< the fallback decision has been made (until rearm_atom)
+  std::uint64_t readings = 0;         ///< readings accepted
+  std::uint64_t stale_readings = 0;   ///< older than the latest accepted one, dropped
+  std::uint64_t rejected_readings = 0;  ///< negative or non-finite energy, dropped
+  std::uint64_t plans = 0;            ///< plans accepted
+  std::uint64_t stale_plans = 0;      ///< plans to the primary goal after the fallback decision
+  std::uint64_t triggers = 0;         ///< fallback decisions made
+};
+
+/// The monitor's configuration.
+struct BatteryMonitorSettings {
+  GliderEnergyModel model;
+  Vec2 fallback_goal{0.0, 0.0};  ///< the recovery point, planning frame
+};
+
+}  // namespace meander::actors
+
+CAF_ALLOW_UNSAFE_MESSAGE_TYPE(meander::actors::battery_reading)
+CAF_ALLOW_UNSAFE_MESSAGE_TYPE(meander::actors::plan_published)
+CAF_ALLOW_UNSAFE_MESSAGE_TYPE(meander::actors::fallback_triggered)
+CAF_ALLOW_UNSAFE_MESSAGE_TYPE(meander::actors::battery_status)
+
+CAF_BEGIN_TYPE_ID_BLOCK(meander_battery, caf::first_custom_type_id + 200)
+  CAF_ADD_TYPE_ID(meander_battery, (meander::actors::battery_reading))
+  CAF_ADD_TYPE_ID(meander_battery, (meander::actors::plan_published))
+  CAF_ADD_TYPE_ID(meander_battery, (meander::actors::fallback_triggered))
+  CAF_ADD_TYPE_ID(meander_battery, (meander::actors::battery_status))
+  /// The operator set a new mission goal: a later shortfall may trigger a new fallback decision.
+  CAF_ADD_ATOM(meander_battery, meander::actors, rearm_atom, "batt_rearm")
+CAF_END_TYPE_ID_BLOCK(meander_battery)
+
+namespace meander::actors {
+
+/// Where the monitor sends the fallback goal: the search coordinator (any actor that accepts
+/// `goal_update`; a search_coordinator_actor converts to it).
+using goal_sink_actor = caf::typed_actor<caf::reacts_to<goal_update>>;
+
+/// Receives every fallback decision.
+using fallback_subscriber_actor = caf::typed_actor<caf::reacts_to<fallback_triggered>>;
+
+/// Checks battery readings against the current plan; see spawn_battery_monitor.
+using battery_monitor_actor =
+    caf::typed_actor<caf::reacts_to<battery_reading>, caf::reacts_to<plan_published>,
+                     caf::reacts_to<rearm_atom>,
+                     caf::replies_to<get_atom>::with<battery_status>>;
+
+/// Announces the `meander_battery` block (defined in battery_monitor.cpp).
+void register_battery_types(caf::actor_system_config& cfg);
+
+}  // namespace meander::actors
+
+// =============================================================================================
+// Forecast ingestion, current interpolation and the runtime's relay (type-ID block
+// `meander_runtime`, from caf::first_custom_type_id + 300). Behaviour:
+// actors/forecast_ingest.hpp, actors/current_interpolation.hpp, actors/runtime.cpp.
+
+namespace meander::actors {
+
+/// Load a forecast: netCDF `files` (read with the mission's `field` settings) or, when `files`
+/// is empty, the analytic field `analytic` (planar missions). One message per forecast.
+struct forecast_load {
+  std::vector<std::string> files;
+  std::optional<FieldConfig> analytic;
+  std::string label;             ///< names the forecast in events; "": the files or the field kind
+  /// Files only: the forecast must cover this planning time (the vehicle's latest time, s
+  /// after the mission's departure). See make_forecast_snapshot.
+  double coverage_time_s = 0.0;
+};
+
+/// An immutable, versioned forecast snapshot. Versions are 1, 2, 3, ... in the order the
+/// ingestion actor accepted them; version 0 with a null snapshot means "none yet".
+struct forecast_snapshot {
+  std::uint64_t version = 0;
+  std::shared_ptr<const ForecastSnapshot> snapshot;
+};
+
+/// A forecast that could not be used; nothing changed. `message` names the file (or key) and
+/// why (a ForecastError's or ConfigError's what()).
+struct forecast_rejected {
+  std::string label;               ///< as requested, else the file names or the field kind
+  std::vector<std::string> files;  ///< as requested (empty for an analytic field)
+  std::string message;
+};
+
+/// What the ingestion actor has done (for status and tests).
+struct ingest_status {
+  std::uint64_t loaded = 0;    ///< snapshots published (the last one has version `loaded`)
+  std::uint64_t rejected = 0;  ///< forecasts rejected
+};
+
+/// One point of a batched current query: planning-frame position and time.
+struct current_point {
+  double x = 0.0;
+  double y = 0.0;
+  double t = 0.0;
+};
+
+/// Velocities at many points of the current snapshot, in one message (never one per sample).
+struct current_query {
+  std::vector<current_point> points;
+  /// Which field: -1 the snapshot's `field`; 0..n-1 its dive profile i (an index beyond the
+  /// profiles answers every point with FieldStatus::outside_space).
+  int profile = -1;
+};
+
+/// The answer to a current_query: one velocity and one status per point, in order. Without a
+/// snapshot (version 0) every status is FieldStatus::outside_space and every velocity 0.
+struct current_samples {
+  std::uint64_t version = 0;  ///< of the snapshot the samples come from
+  std::vector<Vec2> velocities;
+  std::vector<FieldStatus> statuses;
+};
+
+}  // namespace meander::actors
+
+CAF_ALLOW_UNSAFE_MESSAGE_TYPE(meander::actors::forecast_load)
+CAF_ALLOW_UNSAFE_MESSAGE_TYPE(meander::actors::forecast_snapshot)
+CAF_ALLOW_UNSAFE_MESSAGE_TYPE(meander::actors::forecast_rejected)
+CAF_ALLOW_UNSAFE_MESSAGE_TYPE(meander::actors::ingest_status)
+CAF_ALLOW_UNSAFE_MESSAGE_TYPE(meander::actors::current_query)
+CAF_ALLOW_UNSAFE_MESSAGE_TYPE(meander::actors::current_samples)
+
+CAF_BEGIN_TYPE_ID_BLOCK(meander_runtime, caf::first_custom_type_id + 300)
+  CAF_ADD_TYPE_ID(meander_runtime, (meander::actors::forecast_load))
+  CAF_ADD_TYPE_ID(meander_runtime, (meander::actors::forecast_snapshot))
+  CAF_ADD_TYPE_ID(meander_runtime, (meander::actors::forecast_rejected))
+  CAF_ADD_TYPE_ID(meander_runtime, (meander::actors::ingest_status))
+  CAF_ADD_TYPE_ID(meander_runtime, (meander::actors::current_query))
+  CAF_ADD_TYPE_ID(meander_runtime, (meander::actors::current_samples))
+  /// "Have you handled everything sent to you before this?": answered `true` once every
+  /// earlier message is handled (the relay answers whether the whole runtime is idle).
+  CAF_ADD_ATOM(meander_runtime, meander::actors, idle_atom, "idle_probe")
+CAF_END_TYPE_ID_BLOCK(meander_runtime)
+
+namespace meander::actors {
+
+/// Receives versioned snapshots (the interpolation actor from ingestion, the relay from
+/// interpolation).
+using forecast_snapshot_sink_actor = caf::typed_actor<caf::reacts_to<forecast_snapshot>>;
+
+/// Receives rejected forecasts.
+using forecast_rejected_sink_actor = caf::typed_actor<caf::reacts_to<forecast_rejected>>;
+
+/// Receives forecast updates: the search coordinator (a search_coordinator_actor converts).
+using forecast_update_sink_actor = caf::typed_actor<caf::reacts_to<forecast_update>>;
+
+/// Loads forecasts off the hot path; see spawn_forecast_ingest.
+using forecast_ingest_actor =
+    caf::typed_actor<caf::reacts_to<forecast_load>, caf::replies_to<get_atom>::with<ingest_status>,
+                     caf::replies_to<idle_atom>::with<bool>>;
+
+/// Owns the current snapshot and serves it; see spawn_current_interpolation.
+using current_interpolation_actor =
+    caf::typed_actor<caf::reacts_to<forecast_snapshot>,
+                     caf::replies_to<current_query>::with<current_samples>,
+                     caf::replies_to<get_atom>::with<forecast_snapshot>,
+                     caf::replies_to<idle_atom>::with<bool>>;
+
+/// PlannerRuntime's hub (internal to actors/runtime.cpp): turns the actors' output into
+/// RuntimeEvents and is the single sender of mission changes to the coordinator.
+using runtime_relay_actor =
+    caf::typed_actor<caf::reacts_to<forecast_snapshot>, caf::reacts_to<forecast_rejected>,
+                     caf::reacts_to<plan_result>, caf::reacts_to<fallback_triggered>,
+                     caf::reacts_to<position_update>, caf::reacts_to<goal_update>,
+                     caf::reacts_to<battery_reading>, caf::replies_to<idle_atom>::with<bool>>;
+
+/// Announces the `meander_runtime` block (defined in forecast_ingest.cpp).
+void register_runtime_types(caf::actor_system_config& cfg);
+
+/// Announces all four blocks. Call once per actor_system_config before constructing the system.
+inline void register_all_meander_types(caf::actor_system_config& cfg) {
+  register_meander_types(cfg);
+  register_scanner_types(cfg);
+  register_battery_types(cfg);
+  register_runtime_types(cfg);
+}
 
 }  // namespace meander::actors

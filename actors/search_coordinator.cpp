@@ -198,6 +198,7 @@ search_coordinator_actor::behavior_type coordinator(coordinator_pointer self,
         s.forecast_version = f.version;
         s.problem->field = std::move(f.field);
         s.problem->dive_profiles = std::move(f.dive_profiles);
+        if (f.graph) s.problem->graph = std::move(f.graph);  // this forecast's land mask
         invalidate(self);
       },
       [self](const position_update& p) {

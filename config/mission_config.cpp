@@ -261,7 +261,8 @@ class Section {
 
 const std::vector<std::string> kSections{"field",  "vehicle", "uncertainty", "domain",
                                          "graph",  "search",  "cost",        "robust",
-                                         "mission", "scan",   "outputs"};
+                                         "mission", "scan",   "outputs",     "runtime",
+                                         "energy",  "daemon"};
 const std::vector<std::string> kForecastKeys{"kind",      "files",           "u_var",
                                              "v_var",     "u_err_var",       "v_err_var",
                                              "hold_last_slice", "dive_profiles", "table_spacing_m"};
@@ -777,6 +778,83 @@ void read_scan(const Reader& r, const YAML::Node& root, MissionConfig& m) {
   m.scan.refine_steps = s.integer("refine_steps", m.scan.refine_steps, 1);
 }
 
+void read_runtime(const Reader& r, const YAML::Node& root, MissionConfig& m) {
+  const Section s = section(r, root, "runtime",
+                            {"threads", "costing_workers", "slice_expansions", "lookahead_expansions"},
+                            false);
+  RuntimeConfig& c = m.runtime;
+  c = RuntimeConfig{};
+  c.threads = s.integer("threads", c.threads, 1, 64);
+  c.costing_workers = s.integer("costing_workers", c.costing_workers, 0, 256);
+  c.slice_expansions = s.integer("slice_expansions", c.slice_expansions, 1, 100000);
+  c.lookahead_expansions = s.integer("lookahead_expansions", c.lookahead_expansions, -1, 1024);
+}
+
+void read_energy(const Reader& r, const YAML::Node& root, MissionConfig& m) {
+  const Section s = section(r, root, "energy",
+                            {"enabled", "hotel_w", "pump_j_per_dive", "dive_depth_m",
+                             "vertical_speed_mps", "reserve_wh", "seconds_per_time_unit", "fallback"},
+                            false);
+  EnergyConfig& e = m.energy;
+  e = EnergyConfig{};
+  if (!s.node().IsDefined()) return;  // absent or empty: no battery monitoring
+  e.enabled = s.has("enabled") ? r.boolean(s.find("enabled"), s.key("enabled")) : true;
+  GliderEnergyModel& g = e.model;
+  const auto at_least = [&](const char* k, double fallback, bool strict) {
+    const double v = s.number(k, fallback);
+    s.check(strict ? v > 0.0 : v >= 0.0, k, std::string(strict ? "must be > 0" : "must be >= 0") + got(v));
+    return v;
+  };
+  g.hotel_w = at_least("hotel_w", g.hotel_w, false);
+  g.pump_j_per_dive = at_least("pump_j_per_dive", g.pump_j_per_dive, false);
+  g.dive_depth_m = at_least("dive_depth_m", g.dive_depth_m, true);
+  g.vertical_speed_mps = at_least("vertical_speed_mps", g.vertical_speed_mps, true);
+  g.reserve_wh = at_least("reserve_wh", g.reserve_wh, false);
+  g.seconds_per_time_unit = at_least("seconds_per_time_unit", g.seconds_per_time_unit, true);
+  if (m.geo.enabled)
+    s.check(g.seconds_per_time_unit == 1.0, "seconds_per_time_unit",
+            "must be 1 in a geographic mission: its planning time is in seconds" +
+                got(g.seconds_per_time_unit));
+  // The model's own checks, mapped back to their keys (the checks above should already have
+  // caught everything; this keeps the two in step).
+  try {
+    g.validate();
+  } catch (const std::invalid_argument& ex) {
+    const std::string what = ex.what();
+    for (const char* k : {"hotel_w", "pump_j_per_dive", "dive_depth_m", "vertical_speed_mps",
+                          "reserve_wh", "seconds_per_time_unit"})
+      if (what.find(k) != std::string::npos) s.check(false, k, what);
+    r.fail("energy", what, &s.node());
+  }
+
+  if (!e.enabled && !s.has("fallback")) return;
+  if (m.geo.enabled) {
+    e.fallback_lonlat = read_geo_point(r, s, "fallback", m, e.fallback);
+    return;
+  }
+  const YAML::Node n = s.require("fallback", "the recovery point {x, y}, planning frame");
+  const std::string key = s.key("fallback");
+  if (n.IsSequence()) {
+    e.fallback = read_point(r, s, "fallback", m);
+  } else {
+    r.check_keys(n, key, {"x", "y"}, "unknown key (a planar mission's fallback is {x, y})");
+    const Section ps(r, n, key);
+    const Vec2 v(ps.required_number("x", "length units"), ps.required_number("y", "length units"));
+    const std::string at = "(x " + format_number(v.x()) + ", y " + format_number(v.y()) + ")";
+    if (!m.domain.contains(v))
+      r.fail(key, at + " lies outside the domain (" + rect_text(m.domain) + ")", &n);
+    for (std::size_t i = 0; i < m.forbidden.size(); ++i)
+      if (m.forbidden[i].contains(v))
+        r.fail(key, at + " lies in the land rectangle graph.forbidden[" + std::to_string(i) + "] (" +
+                        rect_text(m.forbidden[i]) + ")",
+               &n);
+    e.fallback = v;
+  }
+}
+
+/// Section `daemon` belongs to `meander daemon` (config/daemon_config.cpp, docs/daemon.md): the
+/// mission parser only accepts it (any content), so one file can serve both.
+
 }  // namespace
 
 // ---------------------------------------------------------------------------------------------
@@ -820,6 +898,8 @@ MissionConfig parse_mission_config(const std::string& yaml_text, const std::stri
   read_mission(r, root, m);
   read_scan(r, root, m);
   read_outputs(r, root, m);
+  read_runtime(r, root, m);
+  read_energy(r, root, m);
   return m;
 }
 
@@ -984,8 +1064,18 @@ std::string files_text(const std::vector<std::string>& files) {
   return files.size() == 1 ? files[0] : join(files);
 }
 
+/// What the forecast part of a problem is built for: the mission's own first plan
+/// (make_problem: the departure must be covered, start and goal checked, errors name the
+/// mission file) or a new forecast for a mission under way (make_forecast_snapshot: the
+/// vehicle's latest time must be covered, the goal and fallback checked, errors name the files).
+struct ForecastUse {
+  bool snapshot = false;
+  double coverage_time_s = 0.0;  // snapshot only: planning seconds after the departure
+};
+
 /// The forecast mission's fields, one per dive profile, and its land-masked graph.
-void make_forecast_problem(const MissionConfig& m, PlanningProblem& p) {
+ForecastSnapshot make_forecast_parts(const MissionConfig& m, const std::vector<std::string>& in_files,
+                                     const ForecastUse& use) {
   const ForecastFieldConfig& fc = m.field.forecast;
   const GeoMissionConfig& g = m.geo;
   ForecastReadOptions o;
@@ -1013,19 +1103,34 @@ void make_forecast_problem(const MissionConfig& m, PlanningProblem& p) {
   double depth_max = 0.0;
   for (const auto& b : fc.dive_profiles) depth_max = std::max(depth_max, b.bottom_m);
   o.depth_max_m = depth_max;
-  // From the earliest departure a scan may ask for (scan.window is relative to the departure).
-  o.time_min_s = g.depart_unix_s + std::min(0.0, m.scan.window_begin);
-  const ForecastGrid grid = read_forecast_series(fc.files, o);
+  // The mission's own plan: from the earliest departure a scan may ask for (scan.window is
+  // relative to the departure). A snapshot: from the vehicle's latest time on.
+  const double from_unix_s = use.snapshot ? g.depart_unix_s + use.coverage_time_s
+                                          : g.depart_unix_s + std::min(0.0, m.scan.window_begin);
+  o.time_min_s = from_unix_s;
+  const ForecastGrid grid = read_forecast_series(in_files, o);
 
-  const std::string files = files_text(fc.files);
+  const std::string files = files_text(in_files);
+  // Errors about the mission's own plan name the mission file; a snapshot's name its files.
+  const std::string& error_file = use.snapshot ? files : m.source;
+  const std::string forecast_note = use.snapshot ? std::string() : " (forecast " + files + ")";
+  const std::string in_files_note = use.snapshot ? std::string() : " in " + files;
   // A departure at (or after) the last forecast time could not leave: the forecast must cover
   // some time after it, unless the last slice is held on purpose.
-  if (!fc.hold_last_slice &&
-      (g.depart_unix_s < grid.time_s.front() || !(g.depart_unix_s < grid.time_s.back())))
-    throw ConfigError(m.source, "mission.departure_time",
-                      iso8601_utc(g.depart_unix_s) + " is outside the forecast's times [" +
+  const double need_unix_s = use.snapshot ? g.depart_unix_s + use.coverage_time_s : g.depart_unix_s;
+  if (!fc.hold_last_slice && (need_unix_s < grid.time_s.front() || !(need_unix_s < grid.time_s.back()))) {
+    if (!use.snapshot)
+      throw ConfigError(m.source, "mission.departure_time",
+                        iso8601_utc(g.depart_unix_s) + " is outside the forecast's times [" +
+                            iso8601_utc(grid.time_s.front()) + ", " + iso8601_utc(grid.time_s.back()) +
+                            ") in " + files + " (field.hold_last_slice holds the first and last times)");
+    throw ConfigError(files, "",
+                      "does not cover the vehicle's time " + iso8601_utc(need_unix_s) + " (" +
+                          format_number(use.coverage_time_s) +
+                          " s after the departure): the forecast's times are [" +
                           iso8601_utc(grid.time_s.front()) + ", " + iso8601_utc(grid.time_s.back()) +
-                          ") in " + files + " (field.hold_last_slice holds the first and last times)");
+                          ") (field.hold_last_slice holds the first and last times)");
+  }
 
   GriddedFieldOptions go;
   go.epoch_unix_s = g.depart_unix_s;
@@ -1039,12 +1144,13 @@ void make_forecast_problem(const MissionConfig& m, PlanningProblem& p) {
       if (!first) first = f;
       profiles.push_back(std::move(f));
     } catch (const std::invalid_argument& e) {
-      throw ConfigError(m.source, "field.dive_profiles[" + std::to_string(i) + "]",
-                        std::string(e.what()) + " (forecast " + files + ")");
+      throw ConfigError(error_file, "field.dive_profiles[" + std::to_string(i) + "]",
+                        std::string(e.what()) + forecast_note);
     }
   }
-  p.field = first;
-  if (profiles.size() > 1) p.dive_profiles = profiles;
+  ForecastSnapshot out;
+  out.field = first;
+  if (profiles.size() > 1) out.dive_profiles = profiles;
 
   // Water is water in any dive profile (a shallow band may fit where a deep one does not).
   auto land_everywhere = [&](double x, double y) {
@@ -1052,21 +1158,27 @@ void make_forecast_problem(const MissionConfig& m, PlanningProblem& p) {
       return static_cast<const GriddedField&>(*f).is_land(x, y);
     });
   };
-  // Start and goal must be in the forecast's water.
-  for (const auto& [key, xy] : {std::pair<const char*, Vec2>{"mission.start", m.start},
-                                std::pair<const char*, Vec2>{"mission.goal", m.goal}}) {
+  // The points a plan must reach (and, for the mission's own plan, leave) must be in the
+  // forecast's water.
+  std::vector<std::pair<const char*, Vec2>> points;
+  if (!use.snapshot) points.emplace_back("mission.start", m.start);
+  points.emplace_back("mission.goal", m.goal);
+  if (use.snapshot && m.energy.enabled) points.emplace_back("energy.fallback", m.energy.fallback);
+  const double check_t = use.snapshot ? use.coverage_time_s : 0.0;
+  for (const auto& [key, xy] : points) {
     bool covered = false, water = false;
     for (const auto& f : profiles) {
       Vec2 c;
-      const FieldStatus st = f->velocity(xy.x(), xy.y(), 0.0, c);
+      const FieldStatus st = f->velocity(xy.x(), xy.y(), check_t, c);
       covered = covered || st != FieldStatus::outside_space;
       water = water || st == FieldStatus::ok;
     }
     if (!covered)
-      throw ConfigError(m.source, key, "lies outside the forecast's coverage in " + files);
+      throw ConfigError(error_file, key, "lies outside the forecast's coverage" + in_files_note);
     if (!water || land_everywhere(xy.x(), xy.y()))
-      throw ConfigError(m.source, key,
-                        "lies on land (or missing data) in every dive profile of the forecast " + files);
+      throw ConfigError(error_file, key,
+                        "lies on land (or missing data) in every dive profile of the forecast" +
+                            (use.snapshot ? std::string() : " " + files));
   }
 
   auto graph = std::make_shared<GridGraph>(m.domain, m.spacing, m.connectivity);
@@ -1080,25 +1192,25 @@ void make_forecast_problem(const MissionConfig& m, PlanningProblem& p) {
                          return r.contains({lon_near(lon, 0.5 * (r.x_min + r.x_max)), lat});
                        });
   });
-  p.graph = std::move(graph);
+  out.graph = std::move(graph);
+  out.label = files;
+  return out;
 }
 
-}  // namespace
+/// The planar mission's grid with its land rectangles.
+std::shared_ptr<const GridGraph> planar_graph(const MissionConfig& m) {
+  auto graph = std::make_shared<GridGraph>(m.domain, m.spacing, m.connectivity);
+  if (!m.forbidden.empty())
+    graph->mark_land([&](const Vec2& centre) {
+      return std::any_of(m.forbidden.begin(), m.forbidden.end(),
+                         [&](const Rect& land) { return land.contains(centre); });
+    });
+  return graph;
+}
 
-PlanningProblem make_problem(const MissionConfig& m) {
+/// Everything of make_problem but the field, the dive profiles and the graph.
+PlanningProblem mission_settings(const MissionConfig& m) {
   PlanningProblem p;
-  if (m.field.kind == FieldConfig::Kind::forecast) {
-    make_forecast_problem(m, p);
-  } else {
-    p.field = make_field(m.field);
-    auto graph = std::make_shared<GridGraph>(m.domain, m.spacing, m.connectivity);
-    if (!m.forbidden.empty())
-      graph->mark_land([&](const Vec2& centre) {
-        return std::any_of(m.forbidden.begin(), m.forbidden.end(),
-                           [&](const Rect& land) { return land.contains(centre); });
-      });
-    p.graph = std::move(graph);
-  }
   p.uncertainty = UncertaintyModel(m.errors, m.interior_points);
   p.vehicle_speed = m.vehicle_speed;
   p.cost = m.cost;
@@ -1108,6 +1220,70 @@ PlanningProblem make_problem(const MissionConfig& m) {
   p.goal = m.goal;
   p.depart_time = m.departure_time;
   return p;
+}
+
+std::string field_label(const FieldConfig& f) {
+  switch (f.kind) {
+    case FieldConfig::Kind::meandering_jet: return "meandering_jet";
+    case FieldConfig::Kind::uniform: return "uniform";
+    case FieldConfig::Kind::linear: return "linear";
+    case FieldConfig::Kind::forecast: return "forecast";
+  }
+  return "field";
+}
+
+}  // namespace
+
+ForecastSnapshot make_forecast_snapshot(const MissionConfig& m, const std::vector<std::string>& files,
+                                        double coverage_time_s, const std::string& label) {
+  if (m.field.kind != FieldConfig::Kind::forecast || !m.geo.enabled || !m.geo.mapping)
+    throw std::invalid_argument("make_forecast_snapshot: " + m.source +
+                                " is not a forecast mission (field.kind forecast)");
+  if (files.empty()) throw std::invalid_argument("make_forecast_snapshot: no forecast files given");
+  if (!std::isfinite(coverage_time_s))
+    throw std::invalid_argument("make_forecast_snapshot: the coverage time must be finite");
+  ForecastUse use;
+  use.snapshot = true;
+  use.coverage_time_s = coverage_time_s;
+  ForecastSnapshot s = make_forecast_parts(m, files, use);
+  if (!label.empty()) s.label = label;
+  return s;
+}
+
+ForecastSnapshot make_forecast_snapshot(const MissionConfig& m, const FieldConfig& f,
+                                        const std::string& label) {
+  if (f.kind == FieldConfig::Kind::forecast)
+    throw ConfigError(m.source, "field.kind",
+                      "an analytic forecast must be meandering_jet, uniform or linear (got forecast)");
+  if (m.geo.enabled)
+    throw ConfigError(m.source, "field.kind",
+                      "a geographic mission takes forecasts from netCDF files, not analytic fields");
+  FieldConfig bounded = f;
+  bounded.bounds = m.domain;  // as the parser does for the mission's own field
+  ForecastSnapshot s;
+  s.field = make_field(bounded);
+  s.graph = planar_graph(m);
+  s.label = label.empty() ? field_label(f) : label;
+  return s;
+}
+
+PlanningProblem make_problem(const MissionConfig& m, const ForecastSnapshot& s) {
+  if (!s.field || !s.graph)
+    throw std::invalid_argument("make_problem: the forecast snapshot has no field or no graph");
+  PlanningProblem p = mission_settings(m);
+  p.field = s.field;
+  p.dive_profiles = s.dive_profiles;
+  p.graph = s.graph;
+  return p;
+}
+
+PlanningProblem make_problem(const MissionConfig& m) {
+  if (m.field.kind == FieldConfig::Kind::forecast)
+    return make_problem(m, make_forecast_parts(m, m.field.forecast.files, ForecastUse{}));
+  ForecastSnapshot s;
+  s.field = make_field(m.field);
+  s.graph = planar_graph(m);
+  return make_problem(m, s);
 }
 
 }  // namespace meander

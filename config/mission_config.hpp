@@ -3,6 +3,7 @@
 /// docs/config.md documents every key; `meander plan --example-config` prints a commented example.
 
 #include "domain/departure_scan.hpp"
+#include "domain/energy_model.hpp"
 #include "domain/fields.hpp"
 #include "domain/geo_mapping.hpp"
 #include "domain/gridded_field.hpp"
@@ -77,6 +78,34 @@ struct OutputConfig {
   std::string goto_file = "goto_l10.ma";  ///< file name of the goto list
 };
 
+/// How the actor runtime runs a mission (section `runtime`; `meander scenario`, `meander daemon`
+/// and PlannerRuntime read it, `meander plan` ignores it).
+struct RuntimeConfig {
+  int threads = 2;          ///< CAF scheduler threads (scheduler.max-threads), 1..64
+  int costing_workers = 0;  ///< costing pool workers, 0..256; 0: as many as `threads`
+  int slice_expansions = 32;  ///< expansions per coordinator slice (preemption granularity), 1..100000
+  /// Speculative look-ahead expansions per costing round (CoordinatorSettings), -1..1024:
+  /// -1 automatic (4 * (workers - 1): off with one worker), 0 off.
+  int lookahead_expansions = -1;
+
+  /// The worker count actually used: `costing_workers`, or `threads` when 0.
+  int workers() const noexcept { return costing_workers > 0 ? costing_workers : threads; }
+  /// The look-ahead actually used: `lookahead_expansions`, or 4 * (workers() - 1) when -1.
+  int lookahead() const noexcept {
+    return lookahead_expansions >= 0 ? lookahead_expansions : 4 * (workers() - 1);
+  }
+};
+
+/// The glider energy model and the battery fallback (section `energy`, docs/energy.md).
+struct EnergyConfig {
+  bool enabled = false;     ///< false: no battery monitoring (readings are ignored)
+  GliderEnergyModel model;  ///< energy.hotel_w, ... (validated)
+  /// The recovery point the battery monitor diverts to, planning frame (inside the domain, not
+  /// on a land rectangle). In YAML {x, y} for planar missions, {lon, lat} for geographic ones.
+  Vec2 fallback{0.0, 0.0};
+  Vec2 fallback_lonlat{0.0, 0.0};  ///< geographic missions: the fallback as given (degrees)
+};
+
 /// A whole mission, as read from YAML. Units: the planning frame's (dimensionless for the
 /// analytic fields).
 struct MissionConfig {
@@ -98,6 +127,9 @@ struct MissionConfig {
   ScanSettings scan;                 ///< scan.* (used by `meander scan`)
   GeoMissionConfig geo;              ///< geographic missions only (field kind forecast)
   OutputConfig outputs;              ///< outputs.*
+  RuntimeConfig runtime;             ///< runtime.* (actor runtime only)
+  EnergyConfig energy;               ///< energy.* (actor runtime only)
+  // Section `daemon` is accepted here but read by config/daemon_config.cpp (docs/daemon.md).
 };
 
 /// Reads and validates a YAML mission file. Throws ConfigError naming the file, the key and the
@@ -126,6 +158,46 @@ std::shared_ptr<const CurrentField> make_field(const FieldConfig& f);
 /// ConfigError for a mission the forecast does not cover (start or goal outside it or on land,
 /// departure outside its times, a dive profile outside its depths).
 PlanningProblem make_problem(const MissionConfig& m);
+
+/// A forecast for a mission that is already under way: what a new forecast changes in its
+/// PlanningProblem. Immutable once built; share it through shared_ptr<const ForecastSnapshot>.
+struct ForecastSnapshot {
+  /// The field (with dive profiles: the first profile's). Never null.
+  std::shared_ptr<const CurrentField> field;
+  /// One field per dive profile when the mission has more than one, else empty
+  /// (PlanningProblem::dive_profiles).
+  std::vector<std::shared_ptr<const CurrentField>> dive_profiles;
+  /// The mission's grid, masked with this forecast's land (and graph.forbidden). Never null.
+  std::shared_ptr<const GridGraph> graph;
+  std::string label;  ///< names the forecast: the given label, else the file names or the field
+};
+
+/// Builds a snapshot for the existing mission `m` (a forecast mission) from the netCDF `files`,
+/// read with `m.field.forecast`'s settings (variables, dive profiles, hold_last_slice,
+/// table_spacing_m). The field's time origin stays the mission's departure (planning time 0 is
+/// `m.geo.depart_unix_s`); the forecast must cover `coverage_time_s` (planning seconds after
+/// the departure: the vehicle's latest time) instead of the departure. The goal (and the
+/// energy fallback when enabled) must lie in the forecast's water; the start is not checked:
+/// the vehicle is elsewhere by now, and a start on land is the search's `invalid_start` status.
+/// Throws ForecastError (config/netcdf_forecast.hpp) for a file it cannot use (it names the
+/// file and why), ConfigError (file = the forecast files, key = the mission key concerned) for
+/// a forecast that does not cover the mission, std::invalid_argument when `m` is not a forecast
+/// mission or `files` is empty. `label` empty: the file names.
+ForecastSnapshot make_forecast_snapshot(const MissionConfig& m, const std::vector<std::string>& files,
+                                        double coverage_time_s, const std::string& label = "");
+
+/// The same for an analytic field (kind meandering_jet, uniform or linear) of a planar mission:
+/// the field from `f` (a linear field's bounds become the mission's domain), the mission's grid
+/// with its land rectangles. Throws ConfigError (key `field.kind`) for a forecast kind or a
+/// geographic mission; std::invalid_argument for field parameters the field rejects.
+ForecastSnapshot make_forecast_snapshot(const MissionConfig& m, const FieldConfig& f,
+                                        const std::string& label = "");
+
+/// The planning problem of mission `m` on snapshot `s`: make_problem's settings (speed,
+/// uncertainty, cost, robust, search, start, goal, departure) with `s`'s field, profiles and
+/// graph. make_problem(m) equals make_problem(m, make_forecast_snapshot(m, m.field)) for an
+/// analytic mission.
+PlanningProblem make_problem(const MissionConfig& m, const ForecastSnapshot& s);
 
 /// The geographic frame of a forecast mission (mapping, UTC epoch, box, origin); for a planar
 /// mission the frame's mapping is null.
