@@ -797,7 +797,9 @@ void read_energy(const Reader& r, const YAML::Node& root, MissionConfig& m) {
                             false);
   EnergyConfig& e = m.energy;
   e = EnergyConfig{};
-  if (!s.node().IsDefined()) return;  // absent or empty: no battery monitoring
+  // Absent or empty (`energy:`, `energy: {}`): no battery monitoring, like an empty section
+  // meaning all its defaults.
+  if (!s.node().IsDefined() || s.node().size() == 0) return;
   e.enabled = s.has("enabled") ? r.boolean(s.find("enabled"), s.key("enabled")) : true;
   GliderEnergyModel& g = e.model;
   const auto at_least = [&](const char* k, double fallback, bool strict) {

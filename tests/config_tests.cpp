@@ -1,6 +1,7 @@
 // Tests of the YAML mission configuration (config/mission_config.hpp).
 
 #include "config/mission_config.hpp"
+#include "config/netcdf_forecast.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -863,4 +864,319 @@ TEST_CASE("the default mission's problem has the paper's eight parameter sets") 
   CHECK(p.graph->nx() == 101);
   CHECK(p.graph->ny() == 81);
   CHECK(dynamic_cast<const meander::MeanderingJet*>(p.field.get()) != nullptr);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Sections of the actor runtime: runtime, energy, daemon
+
+TEST_CASE("the runtime section defaults to two threads, one worker per thread and automatic look-ahead") {
+  const MissionConfig m = parse(mission_yaml());
+  CHECK(m.runtime.threads == 2);
+  CHECK(m.runtime.costing_workers == 0);
+  CHECK(m.runtime.workers() == 2);
+  CHECK(m.runtime.slice_expansions == 32);
+  CHECK(m.runtime.lookahead_expansions == -1);
+  CHECK(m.runtime.lookahead() == 4);
+  const MissionConfig one = parse(mission_yaml({{"runtime", "{ threads: 1 }"}}));
+  CHECK(one.runtime.workers() == 1);
+  CHECK(one.runtime.lookahead() == 0);  // automatic: off with one worker
+}
+
+TEST_CASE("every runtime key is parsed") {
+  const MissionConfig m = parse(mission_yaml(
+      {{"runtime", "{ threads: 4, costing_workers: 3, slice_expansions: 7, lookahead_expansions: 0 }"}}));
+  CHECK(m.runtime.threads == 4);
+  CHECK(m.runtime.costing_workers == 3);
+  CHECK(m.runtime.workers() == 3);
+  CHECK(m.runtime.slice_expansions == 7);
+  CHECK(m.runtime.lookahead() == 0);
+  CHECK(parse(mission_yaml({{"runtime", "{ lookahead_expansions: 9 }"}})).runtime.lookahead() == 9);
+}
+
+TEST_CASE("bad runtime values are rejected with their key") {
+  require_error(mission_yaml({{"runtime", "{ threads: 0 }"}}), "runtime.threads", "between 1 and 64");
+  require_error(mission_yaml({{"runtime", "{ threads: 65 }"}}), "runtime.threads", "between 1 and 64");
+  require_error(mission_yaml({{"runtime", "{ threads: 1.5 }"}}), "runtime.threads", "whole number");
+  require_error(mission_yaml({{"runtime", "{ threads: two }"}}), "runtime.threads", "must be a number");
+  require_error(mission_yaml({{"runtime", "{ costing_workers: -1 }"}}), "runtime.costing_workers",
+                "between 0 and 256");
+  require_error(mission_yaml({{"runtime", "{ slice_expansions: 0 }"}}), "runtime.slice_expansions",
+                "between 1 and 100000");
+  require_error(mission_yaml({{"runtime", "{ lookahead_expansions: -2 }"}}),
+                "runtime.lookahead_expansions", "between -1 and 1024");
+  require_error(mission_yaml({{"runtime", "{ thread: 2 }"}}), "runtime.thread", "did you mean 'threads'");
+}
+
+TEST_CASE("without an energy section there is no battery monitoring") {
+  const MissionConfig m = parse(mission_yaml());
+  CHECK_FALSE(m.energy.enabled);
+  CHECK_FALSE(parse(mission_yaml({{"energy", "{}"}})).energy.enabled);
+}
+
+TEST_CASE("every energy key is parsed and the fallback is a planar point") {
+  const MissionConfig m = parse(mission_yaml(
+      {{"energy", "{ hotel_w: 0.5, pump_j_per_dive: 80, dive_depth_m: 50, vertical_speed_mps: 0.2, "
+                  "reserve_wh: 20, seconds_per_time_unit: 10000, fallback: { x: 2, y: -1 } }"}}));
+  CHECK(m.energy.enabled);
+  CHECK(m.energy.model.hotel_w == 0.5);
+  CHECK(m.energy.model.pump_j_per_dive == 80.0);
+  CHECK(m.energy.model.dive_depth_m == 50.0);
+  CHECK(m.energy.model.vertical_speed_mps == 0.2);
+  CHECK(m.energy.model.reserve_wh == 20.0);
+  CHECK(m.energy.model.seconds_per_time_unit == 10000.0);
+  CHECK(m.energy.fallback == meander::Vec2(2, -1));
+  // A list works too, and omitted model keys take GliderEnergyModel's defaults.
+  const MissionConfig l = parse(mission_yaml({{"energy", "{ fallback: [3, 1] }"}}));
+  CHECK(l.energy.fallback == meander::Vec2(3, 1));
+  CHECK(l.energy.model.hotel_w == meander::GliderEnergyModel{}.hotel_w);
+  CHECK(l.energy.model.reserve_wh == meander::GliderEnergyModel{}.reserve_wh);
+  // enabled: false switches monitoring off and needs no fallback.
+  CHECK_FALSE(parse(mission_yaml({{"energy", "{ enabled: false, hotel_w: 1 }"}})).energy.enabled);
+}
+
+TEST_CASE("bad energy values are rejected with their key") {
+  const auto with = [](const std::string& body) { return mission_yaml({{"energy", "{ fallback: [2, 1], " + body + " }"}}); };
+  require_error(with("hotel_w: -1"), "energy.hotel_w", "must be >= 0");
+  require_error(with("pump_j_per_dive: -0.1"), "energy.pump_j_per_dive", "must be >= 0");
+  require_error(with("dive_depth_m: 0"), "energy.dive_depth_m", "must be > 0");
+  require_error(with("vertical_speed_mps: -1"), "energy.vertical_speed_mps", "must be > 0");
+  require_error(with("reserve_wh: -5"), "energy.reserve_wh", "must be >= 0");
+  require_error(with("seconds_per_time_unit: 0"), "energy.seconds_per_time_unit", "must be > 0");
+  require_error(with("hotel_w: .nan"), "energy.hotel_w", "finite");
+  require_error(with("hotel_w: \"1\""), "energy.hotel_w", "quoted");
+  require_error(with("enabled: maybe"), "energy.enabled", "true or false");
+  require_error(with("hotel: 1"), "energy.hotel", "did you mean 'hotel_w'");
+  require_error(mission_yaml({{"energy", "{ hotel_w: 1 }"}}), "energy.fallback", "required key is missing");
+  require_error(mission_yaml({{"energy", "{ fallback: { x: 20, y: 0 } }"}}), "energy.fallback",
+                "outside the domain");
+  require_error(mission_yaml({{"energy", "{ fallback: { x: 2 } }"}}), "energy.fallback.y",
+                "required key is missing");
+  require_error(mission_yaml({{"energy", "{ fallback: { lon: 2, lat: 1 } }"}}), "energy.fallback.lon",
+                "unknown key");
+  require_error(mission_yaml({{"energy", "{ fallback: [5, 0] }"},
+                              {"graph", "{ spacing: 0.5, forbidden: [{ x: [4, 6], y: [-1, 1] }] }"}}),
+                "energy.fallback", "land rectangle graph.forbidden[0]");
+}
+
+TEST_CASE("a daemon section is accepted by the mission parser and left to the daemon") {
+  const MissionConfig m =
+      parse(mission_yaml({{"daemon", "{ forecast_dir: /tmp/in, anything: [1, 2], nested: { a: 1 } }"}}));
+  CHECK(m.goal == meander::Vec2(9, 3));
+  require_error(mission_yaml({{"deamon", "{}"}}), "deamon", "did you mean 'daemon'");
+}
+
+TEST_CASE("docs/config.md documents the runtime, energy and daemon sections") {
+  const std::string text = read_text(source_root() / "docs" / "config.md");
+  for (const char* key :
+       {"runtime.threads", "runtime.costing_workers", "runtime.slice_expansions",
+        "runtime.lookahead_expansions", "energy.enabled", "energy.hotel_w", "energy.pump_j_per_dive",
+        "energy.dive_depth_m", "energy.vertical_speed_mps", "energy.reserve_wh",
+        "energy.seconds_per_time_unit", "energy.fallback", "daemon"}) {
+    INFO(key);
+    CHECK(text.find(std::string("`") + key + "`") != std::string::npos);
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Forecast snapshots for a mission under way
+
+TEST_CASE("an analytic snapshot gives make_problem's problem on a new field") {
+  const MissionConfig m = parse(mission_yaml(
+      {{"field", "{ kind: meandering_jet }"},
+       {"graph", "{ spacing: 0.5, forbidden: [{ x: [4, 5], y: [-1, 1] }] }"}}));
+  meander::FieldConfig f;
+  f.kind = meander::FieldConfig::Kind::uniform;
+  f.velocity = meander::Vec2(0.2, -0.1);
+  const meander::ForecastSnapshot s = meander::make_forecast_snapshot(m, f, "storm");
+  CHECK(s.label == "storm");
+  REQUIRE(s.field != nullptr);
+  REQUIRE(s.graph != nullptr);
+  CHECK(s.dive_profiles.empty());
+  meander::Vec2 c;
+  REQUIRE(s.field->velocity(1.0, 1.0, 0.0, c) == meander::FieldStatus::ok);
+  CHECK(c == meander::Vec2(0.2, -0.1));
+  CHECK(s.graph->has_land());
+  CHECK(meander::make_forecast_snapshot(m, f).label == "uniform");
+
+  const meander::PlanningProblem want = meander::make_problem(m);
+  const meander::PlanningProblem own = meander::make_problem(m, meander::make_forecast_snapshot(m, m.field));
+  CHECK(own.start == want.start);
+  CHECK(own.goal == want.goal);
+  CHECK(own.vehicle_speed == want.vehicle_speed);
+  CHECK(own.search.algorithm == want.search.algorithm);
+  CHECK(own.graph->nx() == want.graph->nx());
+  CHECK(own.graph->has_land() == want.graph->has_land());
+  const meander::SearchResult a = meander::run_search(want), b = meander::run_search(own);
+  REQUIRE(a.status == meander::SearchStatus::found);
+  CHECK(a.arrival.lo == b.arrival.lo);
+  CHECK(a.arrival.hi == b.arrival.hi);
+  CHECK(a.path.size() == b.path.size());
+}
+
+TEST_CASE("an analytic linear snapshot is bounded by the mission domain") {
+  const MissionConfig m = parse(mission_yaml());
+  meander::FieldConfig f;
+  f.kind = meander::FieldConfig::Kind::linear;
+  f.velocity = meander::Vec2(0.1, 0.0);
+  const meander::ForecastSnapshot s = meander::make_forecast_snapshot(m, f);
+  meander::Vec2 c;
+  CHECK(s.field->velocity(5.0, 0.0, 0.0, c) == meander::FieldStatus::ok);
+  CHECK(s.field->velocity(11.0, 0.0, 0.0, c) == meander::FieldStatus::outside_space);
+}
+
+TEST_CASE("a forecast kind or a planar mission given files is not a snapshot") {
+  const MissionConfig m = parse(mission_yaml());
+  meander::FieldConfig f;
+  f.kind = meander::FieldConfig::Kind::forecast;
+  try {
+    meander::make_forecast_snapshot(m, f);
+    FAIL("expected a ConfigError");
+  } catch (const ConfigError& e) {
+    CHECK(e.key() == "field.kind");
+  }
+  CHECK_THROWS_AS(meander::make_forecast_snapshot(m, std::vector<std::string>{"a.nc"}, 0.0),
+                  std::invalid_argument);
+}
+
+namespace {
+
+constexpr double kJune1 = 1717200000.0;  // 2024-06-01T00:00:00Z
+
+/// A small HYCOM-layout forecast over [-74, -73] x [39, 40] with `ntimes` hourly times from
+/// 2024-06-01T00Z + start_h, a uniform current `u_mps` east, and land west of -73.8.
+void write_forecast(const fs::path& p, int ntimes, double start_h, double u_mps) {
+  meander::SyntheticForecastSpec s;
+  s.layout = meander::SyntheticForecastSpec::Layout::hycom;
+  s.lon0_deg = -74.0;
+  s.lon1_deg = -73.0;
+  s.lat0_deg = 39.0;
+  s.lat1_deg = 40.0;
+  s.nlon = 21;
+  s.nlat = 21;
+  s.depths_m = {0.0, 10.0};
+  s.ntimes = ntimes;
+  s.start_hours = (kJune1 - 946684800.0) / 3600.0 + start_h;
+  s.velocity_mps = [u_mps](double, double, double, double) { return std::pair<double, double>{u_mps, 0.0}; };
+  s.is_land = [](double lon, double) { return lon < -73.8; };
+  meander::write_synthetic_forecast(p.string(), s);
+}
+
+std::string geo_mission(const fs::path& nc, const std::string& extra = "") {
+  return "field: { kind: forecast, files: [" + nc.string() + "] }\n"
+         "vehicle: { speed: 0.3 }\n"
+         "domain: { lon: [-73.95, -73.05], lat: [39.2, 39.8] }\n"
+         "graph: { spacing: 2000, connectivity: 16 }\n"
+         "search: { algorithm: A*TVE }\n"
+         "mission: { start: { lon: -73.6, lat: 39.5 }, goal: { lon: -73.3, lat: 39.5 }, "
+         "departure_time: \"2024-06-01T02:00:00Z\" }\n" +
+         extra;
+}
+
+template <class F>
+std::string error_of(F&& f) {
+  try {
+    f();
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+TEST_CASE("a file snapshot keeps the mission's time origin and needs the vehicle's time covered") {
+  TempDir dir;
+  const fs::path first = dir.path() / "first.nc", later = dir.path() / "later.nc";
+  write_forecast(first, 24, 0.0, 0.1);   // 00Z .. 23Z
+  write_forecast(later, 24, 10.0, 0.2);  // 10Z .. 09Z next day: no longer covers 02Z
+  const MissionConfig m = parse_mission_config(geo_mission(first), (dir.path() / "m.yaml").string());
+
+  // At the vehicle's time 10 h after the 02Z departure (12Z) the later run covers it.
+  const double t_s = 10.0 * 3600.0;
+  const meander::ForecastSnapshot s = meander::make_forecast_snapshot(m, {later.string()}, t_s, "run 2");
+  CHECK(s.label == "run 2");
+  REQUIRE(s.field != nullptr);
+  REQUIRE(s.graph != nullptr);
+  CHECK(s.graph->has_land());
+  meander::Vec2 c;
+  // Planning time t_s is 12Z: inside the later run, with its 0.2 m/s.
+  REQUIRE(s.field->velocity(m.goal.x(), m.goal.y(), t_s, c) == meander::FieldStatus::ok);
+  CHECK(c.x() == Approx(0.2).margin(1e-3));
+  // Planning time 0 (02Z) is before the later run: the epoch did not move to its first time.
+  CHECK(s.field->velocity(m.goal.x(), m.goal.y(), 0.0, c) == meander::FieldStatus::outside_time);
+  CHECK(meander::make_forecast_snapshot(m, {later.string()}, t_s).label == later.string());
+
+  // The same run at the departure does not cover the vehicle's time 02Z: a ConfigError naming
+  // the file.
+  const std::string e = error_of([&] { meander::make_forecast_snapshot(m, {later.string()}, 0.0); });
+  INFO(e);
+  CHECK(e.rfind(later.string() + ": ", 0) == 0);
+  CHECK(e.find("does not cover the vehicle's time 2024-06-01T02:00:00Z") != std::string::npos);
+}
+
+TEST_CASE("a corrupt or missing forecast file is a ForecastError naming the file") {
+  TempDir dir;
+  const fs::path good = dir.path() / "good.nc";
+  write_forecast(good, 24, 0.0, 0.1);
+  const MissionConfig m = parse_mission_config(geo_mission(good), (dir.path() / "m.yaml").string());
+  const std::string bad = dir.write("bad.nc", "this is not netCDF\n");
+  try {
+    meander::make_forecast_snapshot(m, {bad}, 0.0);
+    FAIL("expected a ForecastError");
+  } catch (const meander::ForecastError& e) {
+    CHECK(e.file() == bad);
+    CHECK(std::string(e.what()).rfind(bad + ": ", 0) == 0);
+  }
+  const std::string missing = (dir.path() / "missing.nc").string();
+  CHECK_THROWS_AS(meander::make_forecast_snapshot(m, {missing}, 0.0), meander::ForecastError);
+  // make_problem's behaviour is unchanged: errors about the mission's own forecast name the
+  // mission file and key.
+  const MissionConfig late =
+      parse_mission_config(geo_mission(good).replace(geo_mission(good).find("02:00:00Z"), 9, "23:30:00Z"),
+                           (dir.path() / "late.yaml").string());
+  const std::string e = error_of([&] { meander::make_problem(late); });
+  CHECK(e.find("late.yaml: mission.departure_time: ") != std::string::npos);
+}
+
+TEST_CASE("a snapshot checks the goal and the energy fallback against the forecast's land") {
+  TempDir dir;
+  const fs::path nc = dir.path() / "f.nc";
+  write_forecast(nc, 24, 0.0, 0.1);
+  // The forecast has land west of -73.8: a fallback at -73.4 is in water, one at -73.9 on land.
+  const MissionConfig ok = parse_mission_config(
+      geo_mission(nc, "energy: { fallback: { lon: -73.4, lat: 39.6 } }\n"), (dir.path() / "a.yaml").string());
+  CHECK(ok.energy.enabled);
+  CHECK_NOTHROW(meander::make_forecast_snapshot(ok, {nc.string()}, 0.0));
+  const MissionConfig on_land = parse_mission_config(
+      geo_mission(nc, "energy: { fallback: { lon: -73.9, lat: 39.6 } }\n"), (dir.path() / "b.yaml").string());
+  const std::string e = error_of([&] { meander::make_forecast_snapshot(on_land, {nc.string()}, 0.0); });
+  INFO(e);
+  CHECK(e.rfind(nc.string() + ": energy.fallback: lies on land", 0) == 0);
+}
+
+TEST_CASE("a geographic mission's energy section takes {lon, lat} and seconds") {
+  TempDir dir;
+  const fs::path nc = dir.path() / "f.nc";
+  write_forecast(nc, 24, 0.0, 0.1);
+  const std::string file = (dir.path() / "m.yaml").string();
+  const MissionConfig m = parse_mission_config(geo_mission(nc, "energy: { fallback: { lon: -73.5, lat: 39.4 } }\n"), file);
+  CHECK(m.energy.fallback_lonlat == meander::Vec2(-73.5, 39.4));
+  double x, y;
+  m.geo.mapping->to_planar(-73.5, 39.4, x, y);
+  CHECK(m.energy.fallback.x() == Approx(x));
+  CHECK(m.energy.fallback.y() == Approx(y));
+  auto fails = [&](const std::string& energy, const std::string& key, const std::string& reason) {
+    try {
+      parse_mission_config(geo_mission(nc, "energy: " + energy + "\n"), file);
+      FAIL("expected a ConfigError for " << energy);
+    } catch (const ConfigError& e) {
+      INFO(e.what());
+      CHECK(e.key() == key);
+      CHECK(std::string(e.what()).find(reason) != std::string::npos);
+    }
+  };
+  fails("{ seconds_per_time_unit: 10, fallback: { lon: -73.5, lat: 39.4 } }", "energy.seconds_per_time_unit",
+        "must be 1 in a geographic mission");
+  fails("{ fallback: { x: 1, y: 2 } }", "energy.fallback.x", "unknown key");
+  fails("{ fallback: { lon: -70, lat: 39.4 } }", "energy.fallback", "outside the domain");
 }
