@@ -1,0 +1,669 @@
+// `meander daemon`: the onboard loop. One thread polls the signal descriptor, the forecast
+// folder watch and the telemetry source, feeds PlannerRuntime, drains its events and writes
+// plans and status.json atomically. docs/daemon.md is the operator's description.
+#include "actors/runtime.hpp"
+#include "apps/commands.hpp"
+#include "apps/daemon_inputs.hpp"
+#include "apps/daemon_io.hpp"
+#include "apps/plan_outputs.hpp"
+#include "apps/report.hpp"
+#include "config/daemon_config.hpp"
+#include "config/mission_config.hpp"
+#include "domain/utc_time.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <poll.h>
+#include <signal.h>
+#include <sys/signalfd.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <condition_variable>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <limits>
+#include <memory>
+#include <mutex>
+#include <sstream>
+#include <stdexcept>
+#include <thread>
+
+namespace meander::app {
+
+namespace {
+
+namespace fs = std::filesystem;
+using daemon::DaemonStatus;
+using daemon::Log;
+using daemon::now_unix_s;
+
+/// Both configuration halves of one file, validated.
+struct Loaded {
+  MissionConfig mission;
+  DaemonConfig daemon;
+};
+
+/// Reads and validates the mission and daemon sections; the reason (naming file and key) on
+/// failure.
+std::optional<std::string> load_all(const std::string& path, bool create_dirs, Loaded& out) {
+  try {
+    out.mission = load_mission_config(path);
+    out.daemon = load_daemon_config(path);
+    prepare_daemon_paths(out.daemon, create_dirs);
+  } catch (const ConfigError& e) {
+    return std::string(e.what());
+  } catch (const std::invalid_argument& e) {  // e.g. an invalid mapping origin
+    return path + ": " + e.what();
+  }
+  return std::nullopt;
+}
+
+std::string read_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+/// Seconds the shutdown may take before the daemon gives up on a clean stop.
+constexpr int kStopWatchdogS = 5;
+
+class Daemon {
+ public:
+  Daemon(std::string config_path, Loaded loaded, int signal_fd)
+      : config_path_(std::move(config_path)),
+        mission_(std::move(loaded.mission)),
+        config_(std::move(loaded.daemon)),
+        signal_fd_(signal_fd) {}
+
+  /// Runs until SIGTERM/SIGINT. Returns the exit code.
+  int run();
+
+ private:
+  // set-up
+  void start_runtime();
+  void resume_or_start();
+  // inputs
+  void submit_forecast(const std::string& path, const char* why);
+  void handle_line(const std::string& line);
+  void send_position(double time, const Vec2& p);
+  void send_battery(double time, double wh);
+  void reload();
+  // outputs
+  void drain_events();
+  void handle_event(const RuntimeEvent& e);
+  void write_plan(const RuntimeEvent& e);
+  void note_error(const std::string& event, const std::string& message, const std::string& rate_key = "");
+  void write_status(bool force);
+  void refresh_counters();
+  void count(const char* name) { ++status_.daemon_counters[name]; }
+
+  std::string config_path_;
+  MissionConfig mission_;
+  DaemonConfig config_;
+  GeoFrame frame_;
+  int signal_fd_;
+  Log log_;
+  std::unique_ptr<PlannerRuntime> runtime_;
+  std::unique_ptr<daemon::ForecastWatcher> watcher_;
+  std::unique_ptr<daemon::TelemetryInput> telemetry_;
+  PlanningProblem summary_;  ///< what route.json's "problem" block describes
+
+  DaemonStatus status_;
+  bool dirty_ = true;
+  double last_status_write_ = 0.0;
+  /// Forecast sources handed to the runtime, by label, until their event says how they went.
+  std::map<std::string, std::string> submitted_;  ///< label -> file
+  std::map<std::string, daemon::FileStamp> submitted_stamps_;
+  std::string last_good_path_;  ///< the file of the last forecast loaded
+  bool stop_requested_ = false;
+};
+
+// ---------------------------------------------------------------------------------------------
+
+void Daemon::start_runtime() {
+  frame_ = geo_frame(mission_);
+  runtime_ = std::make_unique<PlannerRuntime>(mission_);
+  summary_ = PlanningProblem{};
+  summary_.graph = std::make_shared<GridGraph>(mission_.domain, mission_.spacing, mission_.connectivity);
+  summary_.uncertainty = UncertaintyModel(mission_.errors, mission_.interior_points);
+  summary_.vehicle_speed = mission_.vehicle_speed;
+  summary_.cost = mission_.cost;
+  summary_.robust = mission_.robust;
+  summary_.search = mission_.search;
+  summary_.start = mission_.start;
+  summary_.goal = mission_.goal;
+  summary_.depart_time = mission_.departure_time;
+  status_.geographic = frame_.mapping != nullptr;
+  status_.epoch_unix_s = frame_.epoch_unix_s;
+}
+
+void Daemon::submit_forecast(const std::string& path, const char* why) {
+  const auto stamp = daemon::stamp_of(path);
+  if (!stamp) {
+    log_.warn("forecast_skipped", path + ": gone or not a regular file by the time it was read");
+    return;
+  }
+  const auto prev = submitted_stamps_.find(path);
+  if (prev != submitted_stamps_.end() && prev->second == *stamp) return;  // a second close, same file
+  submitted_stamps_[path] = *stamp;
+  count("forecast_files");
+  const std::string name = fs::path(path).filename().string();
+  ForecastSource source;
+  source.label = name;
+  if (is_analytic_forecast_name(name)) {
+    try {
+      source.analytic = load_analytic_forecast(path, mission_);
+    } catch (const ConfigError& e) {
+      status_.last_rejected = DaemonStatus::Rejected{name, e.what(), now_unix_s()};
+      count("forecasts_rejected_by_daemon");
+      note_error("forecast_rejected", std::string(e.what()) + "; the last good plan stays in place");
+      return;
+    }
+  } else if (!frame_.mapping) {
+    const std::string why = path + ": a netCDF forecast needs a geographic mission (field kind forecast); " +
+                            mission_.source + " is planar and takes analytic forecasts (*.field.yaml)";
+    status_.last_rejected = DaemonStatus::Rejected{name, why, now_unix_s()};
+    count("forecasts_rejected_by_daemon");
+    note_error("forecast_rejected", why + "; the last good plan stays in place");
+    return;
+  } else {
+    source.files = {path};
+  }
+  log_.info("forecast_submitted", name + " (" + why + ")");
+  submitted_[name] = path;
+  runtime_->load_forecast(std::move(source));
+  dirty_ = true;
+}
+
+void Daemon::send_position(double time, const Vec2& p) {
+  runtime_->position_fix(time, p);
+  status_.position = DaemonStatus::Fix{time, p};
+  dirty_ = true;
+}
+
+void Daemon::send_battery(double time, double wh) {
+  runtime_->battery_reading(time, wh);
+  status_.battery = DaemonStatus::Battery{time, wh};
+  dirty_ = true;
+}
+
+void Daemon::handle_line(const std::string& line) {
+  if (daemon::is_blank(line)) return;
+  count("telemetry_lines");
+  daemon::TelemetryRecord r;
+  if (const auto err = daemon::parse_telemetry_line(line, frame_, r)) {
+    count("telemetry_rejected");
+    std::string shown = line.size() > 200 ? line.substr(0, 200) + "..." : line;
+    note_error("telemetry_rejected", *err + " in line: " + shown, "telemetry");
+    return;
+  }
+  if (r.position) {
+    if (status_.position && r.time < status_.position->time) {
+      count("telemetry_rejected");
+      char buf[160];
+      std::snprintf(buf, sizeof buf, "time: %.10g is older than the last position fix (%.10g); skipped",
+                    r.time, status_.position->time);
+      note_error("telemetry_rejected", buf, "telemetry");
+      r.position.reset();
+    } else {
+      send_position(r.time, *r.position);
+      char buf[160];
+      std::snprintf(buf, sizeof buf, "t=%.10g x=%.10g y=%.10g", r.time, r.position->x(), r.position->y());
+      log_.info("position_fix", buf, "position_fix");
+    }
+  }
+  if (r.battery_wh) {
+    send_battery(r.time, *r.battery_wh);
+    char buf[96];
+    std::snprintf(buf, sizeof buf, "t=%.10g remaining %.4g Wh", r.time, *r.battery_wh);
+    log_.info("battery_reading", buf, "battery_reading");
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+
+void Daemon::note_error(const std::string& event, const std::string& message, const std::string& rate_key) {
+  log_.error(event, message, rate_key);
+  status_.last_error = event + ": " + message;
+  status_.last_error_unix_s = now_unix_s();
+  dirty_ = true;
+}
+
+void Daemon::drain_events() {
+  while (auto e = runtime_->next_event(std::chrono::milliseconds(0))) handle_event(*e);
+}
+
+void Daemon::handle_event(const RuntimeEvent& e) {
+  dirty_ = true;
+  if (e.has_energy) {
+    status_.has_energy = true;
+    status_.energy_remaining_wh = e.energy.remaining_wh;
+    status_.energy_needed_wh = e.energy.needed_wh;
+    status_.energy_margin_wh = e.energy.margin_wh;
+    status_.energy_sufficient = e.energy.sufficient;
+  }
+  switch (e.kind) {
+    case RuntimeEvent::Kind::forecast_loaded: {
+      DaemonStatus::Forecast f;
+      f.label = e.forecast_label;
+      f.version = e.forecast_version;
+      f.loaded_unix_s = now_unix_s();
+      if (const auto it = submitted_.find(e.forecast_label); it != submitted_.end()) {
+        f.files = {it->second};
+        last_good_path_ = it->second;
+        submitted_.erase(it);
+      }
+      status_.last_forecast = f;
+      log_.info("forecast_loaded", e.forecast_label + " as version " + std::to_string(e.forecast_version));
+      break;
+    }
+    case RuntimeEvent::Kind::forecast_rejected:
+      submitted_.erase(e.forecast_label);
+      status_.last_rejected = DaemonStatus::Rejected{e.forecast_label, e.message, now_unix_s()};
+      note_error("forecast_rejected", e.forecast_label + ": " + e.message +
+                                          "; the last good plan stays in place");
+      break;
+    case RuntimeEvent::Kind::fallback_triggered: {
+      status_.fallback_active = true;
+      status_.fallback_goal = e.fallback_goal;
+      char buf[200];
+      std::snprintf(buf, sizeof buf, "energy left %.4g Wh cannot cover the plan (needs %.4g Wh, margin %.4g Wh); diverting to (%.10g, %.10g)",
+                    e.energy.remaining_wh, e.energy.needed_wh, e.energy.margin_wh,
+                    e.fallback_goal.x(), e.fallback_goal.y());
+      log_.warn("fallback_triggered", buf);
+      break;
+    }
+    case RuntimeEvent::Kind::plan: {
+      DaemonStatus::Plan p;
+      p.published_unix_s = now_unix_s();
+      p.status = to_string(e.plan.status);
+      p.message = e.plan.message;
+      p.forecast_version = e.forecast_version;
+      p.depart_time = e.plan.depart_time;
+      p.arrival_min_time = e.plan.arrival.lo;
+      p.arrival_max_time = e.plan.arrival.hi;
+      p.waypoints = e.plan.path.size();
+      p.to_fallback = e.to_fallback;
+      p.goal = e.goal;
+      if (e.plan.status == SearchStatus::found) {
+        try {
+          write_plan(e);
+          p.written = true;
+          count("plans_written");
+          status_.last_good_plan = p;
+        } catch (const std::exception& x) {
+          note_error("plan_not_written", x.what());
+        }
+      }
+      status_.last_plan = p;
+      char buf[240];
+      std::snprintf(buf, sizeof buf, "%s on forecast version %llu, departing %.10g, arrival [%.10g, %.10g], %zu waypoints%s%s",
+                    p.status.c_str(), static_cast<unsigned long long>(p.forecast_version),
+                    p.depart_time, p.arrival_min_time, p.arrival_max_time, p.waypoints,
+                    p.to_fallback ? ", to the fallback goal" : "", p.written ? "; written" : "; files kept");
+      if (e.plan.status == SearchStatus::found)
+        log_.info("plan", buf);
+      else
+        log_.warn("plan", std::string(buf) + (p.message.empty() ? "" : ": " + p.message));
+      break;
+    }
+  }
+}
+
+void Daemon::write_plan(const RuntimeEvent& e) {
+  const fs::path dir(config_.output_dir);
+  const SearchResult& r = e.plan;
+  PlanningProblem problem = summary_;
+  if (!r.path.empty()) problem.start = r.path.front().position;
+  problem.goal = e.goal;
+  problem.depart_time = r.depart_time;
+  const GeoFrame* geo = frame_.mapping ? &frame_ : nullptr;
+
+  // Operator files first, route.json last: a reader that sees the new route.json finds the
+  // files that go with it. Files of an earlier plan never outlive one that has none.
+  std::error_code ec;
+  for (const std::string& f : {std::string("route.geojson"), mission_.outputs.goto_file, std::string("moos_points.txt")})
+    if (!geo || r.path.size() < 2) fs::remove(dir / f, ec);
+  if (geo) write_operator_outputs(dir, mission_, r, frame_);
+  write_file_atomic((dir / "route.csv").string(), route_csv(r));
+
+  nlohmann::ordered_json j = nlohmann::ordered_json::parse(
+      route_json(problem, r, std::numeric_limits<double>::quiet_NaN(), geo));
+  nlohmann::ordered_json d;
+  d["plan_number"] = status_.daemon_counters["plans_written"] + 1;
+  d["published_utc"] = iso8601_utc(now_unix_s());
+  d["forecast_version"] = e.forecast_version;
+  d["forecast_label"] = e.forecast_label;
+  d["to_fallback"] = e.to_fallback;
+  d["pid"] = static_cast<long>(getpid());
+  j["daemon"] = d;
+  write_file_atomic((dir / "route.json").string(), j.dump(2) + "\n");
+}
+
+void Daemon::refresh_counters() {
+  const RuntimeCounters c = runtime_->counters();
+  auto& m = status_.runtime_counters;
+  const std::map<std::string, std::uint64_t> now{
+      {"forecasts_loaded", c.forecasts_loaded},   {"forecasts_rejected", c.forecasts_rejected},
+      {"forecast_version", c.forecast_version},   {"searches_started", c.searches_started},
+      {"searches_abandoned", c.searches_abandoned}, {"plans_published", c.plans_published}};
+  if (now != m || c.busy != status_.busy) dirty_ = true;
+  m = now;
+  status_.busy = c.busy;
+  if (c.fallback_active && !status_.fallback_active) {
+    status_.fallback_active = true;
+    dirty_ = true;
+  }
+  std::string state = status_.state == "stopping" || status_.state == "stopped"
+                          ? status_.state
+                          : !status_.last_forecast ? (c.busy ? "loading_forecast" : "waiting_for_forecast")
+                          : c.busy ? "planning" : "idle";
+  if (state != status_.state) dirty_ = true;
+  status_.state = state;
+}
+
+void Daemon::write_status(bool force) {
+  const double now = now_unix_s();
+  if (!force && !dirty_ && now - last_status_write_ < config_.heartbeat_s) return;
+  try {
+    write_file_atomic((fs::path(config_.output_dir) / "status.json").string(),
+                      daemon::status_json(status_, now, frame_));
+    last_status_write_ = now;
+    dirty_ = false;
+  } catch (const std::exception& e) {
+    // Not note_error: that would mark the status dirty and retry at once, every tick.
+    log_.error("status_not_written", e.what(), "status_not_written");
+    status_.last_error = std::string("status_not_written: ") + e.what();
+    status_.last_error_unix_s = now;
+    last_status_write_ = now;
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+
+void Daemon::resume_or_start() {
+  const std::string status_path = (fs::path(config_.output_dir) / "status.json").string();
+  daemon::ResumeState resume;
+  bool resumed = false;
+  if (fs::exists(status_path)) {
+    if (const auto err = daemon::parse_resume_state(read_file(status_path), frame_, resume)) {
+      log_.warn("resume", status_path + ": not resuming from it: " + *err);
+    } else {
+      resumed = true;
+    }
+  }
+  if (resumed) {
+    log_.info("resume", "carrying on from " + status_path);
+    if (resume.fallback_active) {
+      // The battery decision survives a restart: the goal stays the recovery point.
+      runtime_->set_goal(resume.fallback_goal);
+      status_.fallback_active = true;
+      status_.fallback_goal = resume.fallback_goal;
+      log_.warn("resume", "the battery fallback was active: the goal stays the fallback point");
+    }
+    if (resume.battery) send_battery(resume.battery->time, resume.battery->remaining_wh);
+    if (resume.position) send_position(resume.position->time, resume.position->position);
+  }
+  // The forecast: the previous one when it is still there, then anything newer in the folder.
+  std::optional<daemon::FileStamp> resumed_stamp;
+  for (const auto& f : resume.forecast_files) {
+    if (!fs::exists(f)) {
+      log_.warn("resume", "the last forecast '" + f + "' is gone");
+      continue;
+    }
+    resumed_stamp = daemon::stamp_of(f);
+    submit_forecast(f, "resumed from status.json");
+  }
+  if (const auto newest = watcher_->newest()) {
+    const auto s = daemon::stamp_of(*newest);
+    const bool newer = !resumed_stamp || (s && (s->mtime.tv_sec > resumed_stamp->mtime.tv_sec ||
+                                               (s->mtime.tv_sec == resumed_stamp->mtime.tv_sec &&
+                                                s->mtime.tv_nsec > resumed_stamp->mtime.tv_nsec)));
+    if (newer) submit_forecast(*newest, "newest in the forecast folder at start");
+  }
+}
+
+void Daemon::reload() {
+  count("reload_requests");
+  log_.info("reload", "SIGHUP: re-reading " + config_path_);
+  Loaded next;
+  if (const auto err = load_all(config_path_, true, next)) {
+    note_error("reload_failed", *err + "; keeping the running configuration");
+    return;
+  }
+  // New inputs first: if they cannot be opened, nothing changes.
+  std::unique_ptr<daemon::TelemetryInput> telemetry;
+  std::unique_ptr<daemon::ForecastWatcher> watcher;
+  try {
+    if (next.daemon.telemetry != config_.telemetry)
+      telemetry = std::make_unique<daemon::TelemetryInput>(next.daemon.telemetry);
+    if (next.daemon.forecast_dir != config_.forecast_dir ||
+        next.daemon.forecast_patterns != config_.forecast_patterns || next.daemon.watch != config_.watch)
+      watcher = std::make_unique<daemon::ForecastWatcher>(next.daemon);
+    if (next.daemon.log_path != config_.log_path) {
+      Log probe;
+      probe.open(next.daemon.log_path);
+    }
+  } catch (const std::exception& e) {
+    note_error("reload_failed", std::string(e.what()) + "; keeping the running configuration");
+    return;
+  }
+  // Plans of the old runtime still in the queue are real plans: write them before switching.
+  runtime_->stop();
+  drain_events();
+  runtime_.reset();
+
+  const GeoFrame old_frame = frame_;
+  const MissionConfig old_mission = mission_;
+  mission_ = std::move(next.mission);
+  config_ = std::move(next.daemon);
+  if (telemetry) telemetry_ = std::move(telemetry);
+  if (watcher) watcher_ = std::move(watcher);
+  try {
+    log_.open(config_.log_path);
+  } catch (const std::exception& e) {
+    note_error("reload", e.what());
+  }
+  try {
+    start_runtime();
+  } catch (const std::invalid_argument& e) {
+    note_error("reload_failed", config_path_ + ": " + e.what() + "; back to the previous mission");
+    mission_ = old_mission;
+    start_runtime();
+  }
+  count("reloads");
+  submitted_.clear();
+  submitted_stamps_.clear();
+  status_.fallback_active = false;  // the battery monitor decides afresh on the replayed reading
+  status_.has_energy = false;
+
+  // Replay the vehicle's state in the new frame.
+  auto convert_time = [&](double t) { return t + old_frame.epoch_unix_s - frame_.epoch_unix_s; };
+  const bool same_kind = (old_frame.mapping != nullptr) == (frame_.mapping != nullptr);
+  if (!same_kind) {
+    log_.warn("reload", "the mission changed between planar and geographic: the last position and battery reading are dropped");
+    status_.position.reset();
+    status_.battery.reset();
+  }
+  if (status_.battery) send_battery(convert_time(status_.battery->time), status_.battery->remaining_wh);
+  if (status_.position) {
+    Vec2 p = status_.position->position;
+    if (frame_.mapping && old_frame.mapping) {
+      double lon = 0.0, lat = 0.0, x = 0.0, y = 0.0;
+      old_frame.mapping->to_geographic(p.x(), p.y(), lon, lat);
+      frame_.mapping->to_planar(lon, lat, x, y);
+      p = Vec2(x, y);
+    }
+    send_position(convert_time(status_.position->time), p);
+  }
+  if (!last_good_path_.empty()) submit_forecast(last_good_path_, "replanning after SIGHUP");
+  log_.info("reload", "configuration reloaded; runtime rebuilt");
+  dirty_ = true;
+}
+
+// ---------------------------------------------------------------------------------------------
+
+int Daemon::run() {
+  try {
+    log_.open(config_.log_path);
+  } catch (const std::exception& e) {
+    std::cerr << "meander: " << config_path_ << ": daemon.log: " << e.what() << "\n";
+    return kExitIo;
+  }
+  status_.pid = static_cast<long>(getpid());
+  status_.config_path = config_path_;
+  status_.started_unix_s = now_unix_s();
+  status_.state = "starting";
+  try {
+    telemetry_ = std::make_unique<daemon::TelemetryInput>(config_.telemetry);
+    watcher_ = std::make_unique<daemon::ForecastWatcher>(config_);
+  } catch (const std::exception& e) {
+    log_.error("start_failed", e.what());
+    return kExitIo;
+  }
+  try {
+    start_runtime();
+  } catch (const std::invalid_argument& e) {
+    log_.error("start_failed", config_path_ + ": " + e.what());
+    return kExitBadInput;
+  }
+  status_.telemetry = telemetry_->describe();
+  log_.info("start", "pid " + std::to_string(status_.pid) + ", config " + config_path_ + ", forecasts from " +
+                         config_.forecast_dir + (watcher_->polling() ? " (polled)" : " (inotify)") +
+                         ", telemetry " + status_.telemetry + ", output " + config_.output_dir);
+  resume_or_start();
+
+  std::vector<pollfd> fds;
+  while (!stop_requested_) {
+    fds.clear();
+    fds.push_back(pollfd{signal_fd_, POLLIN, 0});
+    if (watcher_->fd() >= 0) fds.push_back(pollfd{watcher_->fd(), POLLIN, 0});
+    const std::size_t telemetry_from = fds.size();
+    telemetry_->add_fds(fds);
+    refresh_counters();
+    write_status(false);
+    const int rc = poll(fds.data(), fds.size(), config_.poll_ms);
+    if (rc < 0 && errno != EINTR) {
+      note_error("poll", std::string("poll failed: ") + std::strerror(errno), "poll");
+      std::this_thread::sleep_for(std::chrono::milliseconds(config_.poll_ms));
+    }
+    if (rc > 0 && fds[0].revents & POLLIN) {
+      signalfd_siginfo si{};
+      while (read(signal_fd_, &si, sizeof si) == static_cast<ssize_t>(sizeof si)) {
+        if (si.ssi_signo == SIGHUP) {
+          reload();
+        } else {
+          log_.info("stop", std::string("signal ") + strsignal(static_cast<int>(si.ssi_signo)) + ": stopping");
+          stop_requested_ = true;
+        }
+      }
+      // No break: telemetry and forecasts already read in this round still reach status.json,
+      // so a restart carries on from them.
+    }
+    std::vector<std::string> files, notes, lines;
+    if (watcher_->polling() || (fds.size() > 1 && fds[1].fd == watcher_->fd() && fds[1].revents))
+      watcher_->collect(files, notes);
+    for (const auto& n : notes) log_.warn("forecast_watch", n, "forecast_watch");
+    for (const auto& f : files) submit_forecast(f, "new in the forecast folder");
+    notes.clear();
+    if (rc > 0) {
+      try {
+        telemetry_->handle(std::vector<pollfd>(fds.begin() + static_cast<long>(telemetry_from), fds.end()),
+                           lines, notes);
+      } catch (const std::exception& e) {
+        note_error("telemetry", e.what(), "telemetry_io");
+      }
+    }
+    for (const auto& n : notes) note_error("telemetry", n, "telemetry");
+    for (const auto& l : lines) handle_line(l);
+    drain_events();
+  }
+
+  // Shut down: a bounded, clean stop. The watchdog ends the process if the runtime hangs.
+  status_.state = "stopping";
+  write_status(true);
+  std::mutex m;
+  std::condition_variable cv;
+  bool done = false;
+  std::thread watchdog([&] {
+    std::unique_lock<std::mutex> lock(m);
+    if (!cv.wait_for(lock, std::chrono::seconds(kStopWatchdogS), [&] { return done; })) {
+      std::fprintf(stderr, "meander daemon: the runtime did not stop within %d s; exiting\n", kStopWatchdogS);
+      std::_Exit(kExitIo);
+    }
+  });
+  const auto t0 = std::chrono::steady_clock::now();
+  runtime_->stop();
+  drain_events();  // plans that finished before the stop are written, not lost
+  {
+    std::lock_guard<std::mutex> lock(m);
+    done = true;
+  }
+  cv.notify_all();
+  watchdog.join();
+  refresh_counters();
+  status_.state = "stopped";
+  write_status(true);
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "runtime stopped in %.3f s; exiting",
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  log_.info("stop", buf);
+  runtime_.reset();
+  return kExitOk;
+}
+
+}  // namespace
+
+int run_daemon(const DaemonOptions& o) {
+  // Signals are blocked before any thread exists (the runtime's scheduler threads inherit the
+  // mask), so SIGTERM, SIGINT and SIGHUP arrive only through the signal descriptor.
+  sigset_t set;
+  sigemptyset(&set);
+  sigaddset(&set, SIGTERM);
+  sigaddset(&set, SIGINT);
+  sigaddset(&set, SIGHUP);
+  if (pthread_sigmask(SIG_BLOCK, &set, nullptr) != 0) {
+    std::cerr << "meander daemon: cannot block signals\n";
+    return kExitIo;
+  }
+  signal(SIGPIPE, SIG_IGN);
+
+  Loaded loaded;
+  if (const auto err = load_all(o.config_path, !o.check_config, loaded)) {
+    std::cerr << "meander: " << *err << "\n";
+    return kExitBadInput;
+  }
+  if (o.check_config) {
+    const DaemonConfig& d = loaded.daemon;
+    std::string telemetry = d.telemetry.kind == TelemetryConfig::Kind::fifo
+                                ? "fifo " + d.telemetry.fifo_path
+                                : "tcp " + d.telemetry.bind_address + ":" + std::to_string(d.telemetry.port);
+    std::printf("meander daemon: %s: configuration OK\n", o.config_path.c_str());
+    std::printf("  mission      %s\n", loaded.mission.geo.enabled ? "geographic (forecast files)" : "planar");
+    std::printf("  forecasts    %s (%s)\n", d.forecast_dir.c_str(),
+                d.watch == DaemonConfig::Watch::inotify ? "inotify" : "polled");
+    std::printf("  telemetry    %s\n", telemetry.c_str());
+    std::printf("  output       %s\n", d.output_dir.c_str());
+    std::printf("  log          %s\n", d.log_path.empty() ? "stderr" : d.log_path.c_str());
+    return kExitOk;
+  }
+  const int sfd = signalfd(-1, &set, SFD_NONBLOCK | SFD_CLOEXEC);
+  if (sfd < 0) {
+    std::cerr << "meander daemon: signalfd: " << std::strerror(errno) << "\n";
+    return kExitIo;
+  }
+  Daemon d(o.config_path, std::move(loaded), sfd);
+  const int rc = d.run();
+  close(sfd);
+  return rc;
+}
+
+}  // namespace meander::app

@@ -1,0 +1,144 @@
+#!/usr/bin/env bash
+# meander daemon on a planar mission with analytic forecast files (*.field.yaml), telemetry
+# through a FIFO: a plan per forecast, a replan on telemetry, bad telemetry and corrupt forecasts
+# survived with the last good plan kept, a burst of inputs planned on the newest data, SIGTERM
+# mid-search, a restart that carries on from status.json, SIGHUP reloads good and bad.
+source "$(dirname "$0")/lib.sh"
+mkdir -p "$WORK/fc"
+CONFIG=$WORK/mission.yaml
+write_config() {  # write_config HEARTBEAT_S [EXTRA DAEMON LINE]
+  cat >"$CONFIG" <<YAML
+field:       { kind: meandering_jet }
+vehicle:     { speed: 0.5 }
+uncertainty: { current: 0.05, speed: 0.05 }
+domain:      { x: [0, 10], y: [-4, 4] }
+graph:       { spacing: 0.1, connectivity: 16 }
+search:      { algorithm: RZA*TVE }
+mission:     { start: [1, -3], goal: [9, 3], departure_time: 0 }
+energy:      { reserve_wh: 10, fallback: [2, -3] }
+daemon:
+  forecast_dir: fc
+  output_dir: out
+  telemetry: { fifo: telemetry.fifo }
+  heartbeat_s: $1
+  poll_ms: 20
+${2:-}
+YAML
+}
+write_config 0.5
+STATUS=$WORK/out/status.json
+ROUTE=$WORK/out/route.json
+
+printf 'field: { kind: meandering_jet, B0: 1.2 }\n' >"$WORK/jet1.yaml"
+printf 'field: { kind: meandering_jet, B0: 1.0 }\n' >"$WORK/jet2.yaml"
+printf 'field: { kind: meandering_jet, B0: 0.9 }\n' >"$WORK/jet3.yaml"
+printf 'field: { kind: meandering_jet, B0: 1.1, epsilon: 0.2 }\n' >"$WORK/jet4.yaml"
+printf 'field: { kind: meandering_jet, B0: oops }\n' >"$WORK/bad.yaml"
+printf 'CDF\001 this is not a netCDF file\n' >"$WORK/bad.nc"
+
+# --- start: no forecast yet ---------------------------------------------------------------
+start_daemon "$CONFIG"
+wait_until 10 value_is state waiting_for_forecast "$STATUS" || fail "no status.json saying waiting_for_forecast"
+[ -p "$WORK/telemetry.fifo" ] || fail "the daemon did not create the telemetry FIFO"
+[ ! -e "$ROUTE" ] || fail "route.json before any forecast"
+pass "started, waiting for a forecast"
+
+# --- a forecast: a plan ---------------------------------------------------------------------
+drop "$WORK/jet1.yaml" jet1.field.yaml
+wait_until 10 value_at_least plans_written 1 "$STATUS" || fail "no plan written after the first forecast"
+[ -f "$ROUTE" ] && [ -f "$WORK/out/route.csv" ] || fail "route.json/route.csv missing"
+grep -q '"status": "found"' "$ROUTE" || fail "route.json is not a found route"
+[ "$(json_value version "$STATUS")" = 1 ] || fail "status.json last_forecast.version is not 1"
+[ "$(json_value label "$STATUS")" = jet1.field.yaml ] || fail "status.json does not name the forecast"
+ls "$WORK/out" | grep -q -e '\.tmp' -e '^\.' && fail "temporary files left in the output folder"
+pass "forecast 1 -> plan 1 (route.json, route.csv, status.json)"
+
+# --- heartbeat: status.json is rewritten while idle -----------------------------------------
+t1=$(json_value updated_unix_s "$STATUS")
+wait_until 5 bash -c "[ \"\$(grep -m1 -o '\"updated_unix_s\": [^,]*' '$STATUS')\" != '\"updated_unix_s\": $t1' ]" ||
+  fail "status.json heartbeat not rewritten within 5 s (heartbeat_s 0.5)"
+json_value plan_age_s "$STATUS" | grep -q '^[0-9]' || fail "plan_age_s missing"
+pass "heartbeat"
+
+# --- telemetry: a replan from the new position and time -------------------------------------
+send '{"time": 1.5, "x": 2.0, "y": -2.5, "battery_wh": 500}'
+wait_until 10 value_at_least plans_written 2 "$STATUS" || fail "no replan after a position fix"
+wait_until 5 value_is departure_time 1.5 "$STATUS" || fail "the replan does not depart at the fix time 1.5"
+grep -q '"departure_time": 1.5' "$ROUTE" || fail "route.json does not depart at 1.5"
+json_value battery_margin_wh "$STATUS" | grep -q '^[0-9-]' || fail "battery_margin_wh missing after a battery reading"
+pass "telemetry fix -> replan departing 1.5, battery margin $(json_value battery_margin_wh "$STATUS") Wh"
+
+# --- bad telemetry: logged, skipped, still running ------------------------------------------
+send 'this is not json'
+send '{"time": 2, "x": 2}'
+wait_until 5 value_at_least telemetry_rejected 2 "$STATUS" || fail "bad telemetry lines not counted"
+log_has 'telemetry_rejected: y: missing' || fail "the log does not give the reason for a bad line"
+alive || fail "the daemon died on bad telemetry"
+pass "bad telemetry lines logged with the reason and skipped"
+
+# --- corrupt forecasts: rejected, the last good plan kept -----------------------------------
+cp "$ROUTE" "$WORK/route.before"
+plans=$(json_value plans_written "$STATUS")
+drop "$WORK/bad.yaml" bad.field.yaml
+wait_until 10 log_has 'forecast_rejected: .*bad.field.yaml' || fail "a bad analytic forecast was not rejected in the log"
+drop "$WORK/bad.nc" bad.nc
+wait_until 10 bash -c "grep -A1 '\"last_rejected_forecast\"' '$STATUS' | grep -q bad.nc" ||
+  fail "the corrupt netCDF file was not reported as rejected in status.json"
+sleep 0.3
+alive || fail "the daemon died on a corrupt forecast"
+cmp -s "$ROUTE" "$WORK/route.before" || fail "route.json changed after corrupt forecasts"
+[ "$(json_value plans_written "$STATUS")" = "$plans" ] || fail "a plan was written after corrupt forecasts"
+[ "$(json_value version "$STATUS")" = 1 ] || fail "the current forecast is no longer version 1"
+pass "corrupt forecasts (YAML and netCDF) rejected; route.json unchanged"
+
+# --- a burst: two forecasts and a fix at once: planned on the newest ------------------------
+drop "$WORK/jet2.yaml" jet2.field.yaml
+send '{"time": 2.0, "x": 2.2, "y": -2.4}'
+drop "$WORK/jet3.yaml" jet3.field.yaml
+wait_until 15 value_is version 3 "$STATUS" || fail "the burst's newest forecast was not loaded as version 3"
+wait_until 15 bash -c "grep -A4 '\"last_plan\"' '$STATUS' | grep -q '\"forecast_version\": 3'" ||
+  fail "no plan on the newest forecast (version 3) after the burst"
+wait_until 15 value_is busy false "$STATUS" || fail "the runtime did not become idle after the burst"
+started=$(json_value searches_started "$STATUS")
+abandoned=$(json_value searches_abandoned "$STATUS")
+published=$(json_value plans_published "$STATUS")
+[ "$published" -le "$started" ] || fail "more plans published ($published) than searches started ($started)"
+grep -q '"departure_time": 2' "$ROUTE" || fail "the last plan does not start from the burst's fix (t=2)"
+pass "burst: last plan on forecast 3 from the fix at t=2 (searches started $started, abandoned $abandoned, plans $published)"
+
+# --- SIGTERM mid-search ---------------------------------------------------------------------
+send '{"time": 2.5, "x": 2.4, "y": -2.3}'
+wait_until 5 bash -c "grep -A3 '\"position\"' '$STATUS' | grep -q '\"x\": 2.4'" || fail "the fix at t=2.5 did not reach status.json"
+stop_daemon TERM
+grep -q '"state": "stopped"' "$STATUS" || fail "status.json does not say stopped"
+pass "clean stop"
+
+# --- restart: carries on from status.json ---------------------------------------------------
+# A forecast arrives while the daemon is down: the restart reloads the last one, then this one.
+last_label=$(json_value label "$STATUS")
+drop "$WORK/jet4.yaml" jet4.field.yaml
+start_daemon "$CONFIG"
+wait_until 10 bash -c "grep -q '\"pid\": $DAEMON_PID' '$STATUS'" || fail "the restarted daemon wrote no status.json"
+wait_until 10 value_is label jet4.field.yaml "$STATUS" || fail "the restart did not load the forecast that arrived while it was down"
+wait_until 10 bash -c "grep -A4 '\"last_plan\"' '$STATUS' | grep -q '\"forecast_version\": 2'" || fail "no plan on the newer forecast after the restart"
+log_has 'resume: carrying on from' || fail "the restart did not resume from status.json"
+log_has "forecast_submitted: $last_label (resumed from status.json)" || fail "the restart did not reload the last forecast $last_label"
+grep -A3 '"position"' "$STATUS" | grep -q '"x": 2.4' || fail "the restart lost the last position fix"
+grep -q '"departure_time": 2.5' "$ROUTE" || fail "the restarted plan does not depart at the last fix time 2.5"
+pass "restart: forecast $last_label reloaded, jet4 picked up, the fix at t=2.5 resumed"
+
+# --- SIGHUP: a good config is applied, a bad one refused ------------------------------------
+write_config 0.7
+kill -HUP "$DAEMON_PID"
+wait_until 10 value_at_least reloads 1 "$STATUS" || fail "SIGHUP with a good config: no reload"
+wait_until 10 value_at_least plans_written 2 "$STATUS" || fail "no replan after a reload"
+write_config 0.7 "  heartbeat: 3"
+kill -HUP "$DAEMON_PID"
+wait_until 10 log_has 'reload_failed: .*daemon.heartbeat: unknown key' || fail "SIGHUP with a bad config: no error naming the key"
+sleep 0.2
+alive || fail "the daemon died on a bad config reload"
+[ "$(json_value reloads "$STATUS")" = 1 ] || fail "a bad config was applied"
+pass "SIGHUP: good config reloaded and replanned, bad config refused naming daemon.heartbeat"
+
+stop_daemon INT
+echo "all planar daemon checks passed"
