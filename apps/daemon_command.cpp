@@ -519,7 +519,9 @@ int Daemon::run() {
     return kExitIo;
   }
   status_.pid = static_cast<long>(getpid());
-  status_.config_path = config_path_;
+  std::error_code ec;
+  const fs::path abs = fs::absolute(config_path_, ec);
+  status_.config_path = ec ? config_path_ : abs.string();
   status_.started_unix_s = now_unix_s();
   status_.state = "starting";
   try {
@@ -574,13 +576,13 @@ int Daemon::run() {
     for (const auto& n : notes) log_.warn("forecast_watch", n, "forecast_watch");
     for (const auto& f : files) submit_forecast(f, "new in the forecast folder");
     notes.clear();
-    if (rc > 0) {
-      try {
-        telemetry_->handle(std::vector<pollfd>(fds.begin() + static_cast<long>(telemetry_from), fds.end()),
-                           lines, notes);
-      } catch (const std::exception& e) {
-        note_error("telemetry", e.what(), "telemetry_io");
-      }
+    if (rc < 0)
+      for (auto& p : fds) p.revents = 0;
+    try {
+      telemetry_->handle(std::vector<pollfd>(fds.begin() + static_cast<long>(telemetry_from), fds.end()),
+                         lines, notes);
+    } catch (const std::exception& e) {
+      note_error("telemetry", e.what(), "telemetry_io");
     }
     for (const auto& n : notes) note_error("telemetry", n, "telemetry");
     for (const auto& l : lines) handle_line(l);

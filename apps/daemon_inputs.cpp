@@ -237,6 +237,14 @@ void TelemetryInput::read_from(int fd, LineBuffer& buffer, bool& eof, std::vecto
 
 void TelemetryInput::handle(const std::vector<pollfd>& ready, std::vector<std::string>& lines,
                             std::vector<std::string>& notes) {
+  if (fd_ < 0 && config_.kind == TelemetryConfig::Kind::fifo) {
+    try {
+      open_fifo();  // an earlier reopen failed: try again every round
+    } catch (const std::runtime_error& e) {
+      notes.push_back(e.what());
+      return;
+    }
+  }
   for (const pollfd& p : ready) {
     if (p.revents == 0) continue;
     if (p.fd == fd_ && config_.kind == TelemetryConfig::Kind::fifo) {
@@ -246,7 +254,11 @@ void TelemetryInput::handle(const std::vector<pollfd>& ready, std::vector<std::s
         // Every writer has closed: reopen, or poll() would report POLLHUP for ever.
         close(fd_);
         fd_ = -1;
-        open_fifo();
+        try {
+          open_fifo();
+        } catch (const std::runtime_error& e) {
+          notes.push_back(e.what());
+        }
       }
     } else if (p.fd == fd_) {
       for (;;) {

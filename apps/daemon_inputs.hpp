@@ -74,7 +74,9 @@ class TelemetryInput {
   /// Appends one pollfd (POLLIN) per descriptor to watch.
   void add_fds(std::vector<pollfd>& out) const;
   /// Handles whatever poll() reported for the descriptors this input owns (others are ignored):
-  /// reads, frames lines, accepts and drops clients. Appends complete lines and notes.
+  /// reads, frames lines, accepts and drops clients. Appends complete lines and notes. Call it
+  /// every round, even when poll() reported nothing: a FIFO that could not be reopened is
+  /// retried here.
   void handle(const std::vector<pollfd>& ready, std::vector<std::string>& lines,
               std::vector<std::string>& notes);
 
