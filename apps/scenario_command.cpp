@@ -1,0 +1,592 @@
+// `meander scenario FILE.yaml`: a mission timeline through the actor runtime on a simulated
+// clock (docs/scenarios.md).
+//
+// The runner is a loop over "stops": the timeline's events and the periodic surfacings, in
+// time order. Between stops the simulated glider (domain/glider_sim.hpp) flies the current
+// plan through the true field and its battery drains. At a stop the glider is at the surface:
+// it reports its position (a fix), then the stop's own input (a forecast, a fix, a battery
+// reading, a goal), then, with an energy section, its battery. Each input is followed by
+// wait_idle() and every event the runtime produced is drained and logged before the next
+// input, so the sequence of plans depends only on the scenario (the runtime's contract).
+//
+// Log: one JSON object per line, keys in a fixed order, "seq" and "t" first. Anything that
+// depends on wall-clock timing (searches abandoned, search work counted by a runtime that
+// speculates, elapsed time) is in the object "wall", always the last key and always flat, so
+// that `sed 's/,"wall":{[^}]*}//'` leaves the part that two runs must agree on.
+
+#include "actors/runtime.hpp"
+#include "apps/commands.hpp"
+#include "apps/report.hpp"
+#include "config/netcdf_forecast.hpp"
+#include "config/scenario_config.hpp"
+#include "domain/glider_sim.hpp"
+#include "domain/utc_time.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <optional>
+#include <sstream>
+#include <stdexcept>
+
+namespace meander::app {
+
+namespace {
+
+using json = nlohmann::ordered_json;
+namespace fs = std::filesystem;
+
+/// The runtime did not answer in time: a hang guard, reported as a failure (exit 1).
+struct RuntimeHang : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+std::string fixed(double v, int digits = 3) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", digits, v);
+  return buf;
+}
+
+/// One stop of the runner: a timeline event, or a periodic surfacing (event == nullptr).
+struct Stop {
+  double time = 0.0;
+  const ScenarioEvent* event = nullptr;
+};
+
+class Runner {
+ public:
+  Runner(const ScenarioConfig& s, std::ostream& log, double idle_timeout_s)
+      : s_(s),
+        m_(s.mission),
+        log_(log),
+        idle_timeout_(std::chrono::milliseconds(static_cast<long long>(idle_timeout_s * 1000.0))),
+        geo_(m_.geo.enabled ? m_.geo.mapping : nullptr) {}
+
+  /// Runs the whole scenario; returns the summary.
+  json run(const std::vector<std::shared_ptr<const CurrentField>>& truth);
+
+ private:
+  // --- log records -------------------------------------------------------------------------
+  json record(double t, const char* event) {
+    json j;
+    j["seq"] = seq_++;
+    j["t"] = t;
+    if (geo_) j["utc"] = iso8601_utc(m_.geo.depart_unix_s + t);
+    j["event"] = event;
+    return j;
+  }
+  void put_point(json& j, const char* key, const Vec2& p) const {
+    json q;
+    q["x"] = p.x();
+    q["y"] = p.y();
+    if (geo_) {
+      double lon = 0.0, lat = 0.0;
+      geo_->to_geographic(p.x(), p.y(), lon, lat);
+      q["lon"] = lon;
+      q["lat"] = lat;
+    }
+    j[key] = q;
+  }
+  void write(const json& j) {
+    log_ << j.dump() << "\n";
+    log_.flush();
+    if (!log_) throw std::runtime_error("cannot write the event log");
+  }
+  void say(double t, const std::string& text) const {
+    std::cout << "  t=" << std::left;
+    std::cout.width(12);
+    std::cout << (geo_ ? fixed(t / 3600.0, 2) + " h" : fixed(t)) << text << "\n";
+  }
+  /// A mission time for people: the time units, or for a geographic mission UTC and hours.
+  std::string when(double t) const {
+    if (!geo_) return "t=" + fixed(t);
+    return iso8601_utc(m_.geo.depart_unix_s + t) + " (" + fixed(t / 3600.0, 2) + " h)";
+  }
+  std::string where(const Vec2& p) const {
+    if (!geo_) return "(" + fixed(p.x()) + ", " + fixed(p.y()) + ")";
+    double lon = 0.0, lat = 0.0;
+    geo_->to_geographic(p.x(), p.y(), lon, lat);
+    return "(lon " + fixed(lon, 4) + ", lat " + fixed(lat, 4) + ")";
+  }
+
+  // --- runtime inputs ------------------------------------------------------------------------
+  void wait(const std::string& after, double t) {
+    if (!rt_->wait_idle(idle_timeout_))
+      throw RuntimeHang("the planner runtime did not become idle within " +
+                        fixed(static_cast<double>(idle_timeout_.count()) / 1000.0, 0) + " s after " + after +
+                        " at t=" + fixed(t));
+    while (auto e = rt_->next_event(std::chrono::milliseconds(0))) handle(*e, t);
+  }
+  void post_fix(double t, const Vec2& p, const char* source) {
+    json j = record(t, "position_fix");
+    j["source"] = source;
+    put_point(j, "position", p);
+    j["waypoint"] = sim_->has_track() ? static_cast<long long>(sim_->next_waypoint()) : -1;
+    j["waypoints"] = sim_->has_track() ? static_cast<long long>(sim_->track().waypoints.size()) : 0;
+    j["drifting"] = sim_->drifting();
+    write(j);
+    rt_->position_fix(t, p);
+    fix_time_ = t;
+    fix_pos_ = p;
+    wait("a position fix", t);
+  }
+  void post_battery(double t, const char* source) {
+    json j = record(t, "battery_reading");
+    j["source"] = source;
+    j["remaining_wh"] = *battery_wh_;
+    write(j);
+    rt_->battery_reading(t, *battery_wh_);
+    wait("a battery reading", t);
+  }
+
+  // --- runtime events ------------------------------------------------------------------------
+  void handle(const RuntimeEvent& e, double t);
+  void handle_plan(const RuntimeEvent& e, double t);
+
+  // --- flying --------------------------------------------------------------------------------
+  /// Flies to `t1`; returns false when the scenario ended on the way.
+  bool fly(double t1);
+  void end(double t, const std::string& outcome, const std::string& message) {
+    outcome_ = outcome;
+    outcome_message_ = message;
+    json j = record(t, "end");
+    j["outcome"] = outcome;
+    j["message"] = message;
+    put_point(j, "position", sim_->position());
+    if (battery_wh_) j["battery_wh"] = *battery_wh_;
+    write(j);
+    say(t, "end: " + message);
+  }
+
+  const ScenarioConfig& s_;
+  const MissionConfig& m_;
+  std::ostream& log_;
+  std::chrono::milliseconds idle_timeout_;
+  std::shared_ptr<const GeoMapping> geo_;
+  std::unique_ptr<PlannerRuntime> rt_;
+  std::unique_ptr<GliderSimulator> sim_;
+  std::uint64_t seq_ = 0;
+
+  std::optional<double> battery_wh_;
+  double fix_time_ = 0.0;
+  Vec2 fix_pos_{0.0, 0.0};
+  Vec2 goal_{0.0, 0.0};         // the goal the glider is flying to (primary or fallback)
+  bool to_fallback_ = false;    // the plan it follows leads to the fallback
+  bool have_plan_ = false;
+  std::optional<Vec2> fallback_goal_;
+
+  std::string outcome_;
+  std::string outcome_message_;
+  std::optional<double> arrival_time_;
+  std::uint64_t plans_ = 0, plans_followed_ = 0, forecasts_loaded_ = 0, forecasts_rejected_ = 0,
+                fallbacks_ = 0, waypoints_reached_ = 0;
+  double ground_distance_ = 0.0, drift_duration_ = 0.0;
+  std::optional<SearchResult> last_plan_;
+};
+
+void Runner::handle(const RuntimeEvent& e, double t) {
+  switch (e.kind) {
+    case RuntimeEvent::Kind::forecast_loaded: {
+      ++forecasts_loaded_;
+      json j = record(t, "forecast_loaded");
+      j["forecast_version"] = e.forecast_version;
+      j["label"] = e.forecast_label;
+      write(j);
+      say(t, "forecast v" + std::to_string(e.forecast_version) + " loaded: " + e.forecast_label);
+      return;
+    }
+    case RuntimeEvent::Kind::forecast_rejected: {
+      ++forecasts_rejected_;
+      json j = record(t, "forecast_rejected");
+      j["label"] = e.forecast_label;
+      j["message"] = e.message;
+      write(j);
+      say(t, "forecast rejected (the last good one stays): " + e.message);
+      return;
+    }
+    case RuntimeEvent::Kind::fallback_triggered: {
+      ++fallbacks_;
+      fallback_goal_ = e.fallback_goal;
+      json j = record(t, "fallback_triggered");
+      j["remaining_wh"] = e.energy.remaining_wh;
+      j["needed_wh"] = e.energy.needed_wh;
+      j["margin_wh"] = e.energy.margin_wh;
+      put_point(j, "fallback_goal", e.fallback_goal);
+      write(j);
+      say(t, "battery cannot cover the plan (margin " + fixed(e.energy.margin_wh, 1) +
+                 " Wh): diverting to the fallback " + where(e.fallback_goal));
+      return;
+    }
+    case RuntimeEvent::Kind::plan:
+      handle_plan(e, t);
+      return;
+  }
+}
+
+void Runner::handle_plan(const RuntimeEvent& e, double t) {
+  ++plans_;
+  const SearchResult& r = e.plan;
+  json j = record(t, "plan");
+  j["forecast_version"] = e.forecast_version;
+  j["status"] = to_string(r.status);
+  j["to"] = e.to_fallback ? "fallback" : "goal";
+  put_point(j, "goal", e.goal);
+  j["depart"] = r.depart_time;
+  const bool found = r.status == SearchStatus::found;
+  if (found) {
+    j["arrival"] = {r.arrival.lo, r.arrival.hi};
+    j["waypoints"] = r.path.size();
+  } else {
+    j["message"] = r.message;
+  }
+  if (e.has_energy) {
+    json en;
+    en["remaining_wh"] = e.energy.remaining_wh;
+    en["needed_wh"] = e.energy.needed_wh;
+    en["margin_wh"] = e.energy.margin_wh;
+    en["sufficient"] = e.energy.sufficient;
+    j["energy"] = en;
+  }
+  json wall;
+  wall["expanded"] = r.counters.expanded;
+  wall["cmc"] = r.counters.cmc;
+  j["wall"] = wall;
+  write(j);
+
+  std::string text = "plan on forecast v" + std::to_string(e.forecast_version) + ": " + to_string(r.status);
+  if (found) {
+    text += ", to the " + std::string(e.to_fallback ? "fallback" : "goal") + ", depart " +
+            (geo_ ? fixed(r.depart_time / 3600.0, 2) + " h" : fixed(r.depart_time)) + ", arrival [" +
+            (geo_ ? fixed(r.arrival.lo / 3600.0, 2) + ", " + fixed(r.arrival.hi / 3600.0, 2) + "] h"
+                  : fixed(r.arrival.lo) + ", " + fixed(r.arrival.hi) + "]") +
+            ", " + std::to_string(r.path.size()) + " waypoints";
+    if (e.has_energy) text += ", margin " + fixed(e.energy.margin_wh, 1) + " Wh";
+  } else if (!r.message.empty()) {
+    text += " (" + r.message + ")";
+  }
+  say(t, text);
+
+  if (found) {
+    sim_->follow(track_from_plan(r, e.goal, s_.simulation.arrival_tolerance));
+    goal_ = e.goal;
+    to_fallback_ = e.to_fallback;
+    have_plan_ = true;
+    ++plans_followed_;
+    last_plan_ = r;
+    return;
+  }
+  if (r.status == SearchStatus::cancelled) return;  // superseded; the newer plan follows
+  // No route from where the glider is: the scenario cannot go on.
+  sim_->clear_track();
+  have_plan_ = false;
+  if (outcome_.empty()) {
+    outcome_ = "no_route";
+    outcome_message_ = std::string("no route (") + to_string(r.status) + ")" +
+                       (r.message.empty() ? "" : ": " + r.message);
+  }
+}
+
+bool Runner::fly(double t1) {
+  const double t0 = sim_->time();
+  double t_stop = t1;
+  std::optional<BatteryDrain> drain;
+  if (battery_wh_) {
+    drain = drain_battery(m_.energy.model, *battery_wh_, t0, t1);
+    if (drain->exhausted) t_stop = drain->exhausted_time;
+  }
+  const SimResult r = sim_->advance(t_stop);
+  ground_distance_ += r.ground_distance;
+  drift_duration_ += r.drift_duration;
+  if (battery_wh_) battery_wh_ = drain_battery(m_.energy.model, *battery_wh_, t0, r.time).remaining_wh;
+  for (const SimEvent& ev : r.events) {
+    switch (ev.kind) {
+      case SimEvent::Kind::waypoint_reached:
+        ++waypoints_reached_;
+        break;
+      case SimEvent::Kind::drift_began:
+      case SimEvent::Kind::drift_ended: {
+        json j = record(ev.time, ev.kind == SimEvent::Kind::drift_began ? "drift_began" : "drift_ended");
+        put_point(j, "position", ev.position);
+        j["waypoint"] = ev.waypoint;
+        write(j);
+        say(ev.time, ev.kind == SimEvent::Kind::drift_began
+                         ? "drifting: the current is too strong to hold the track at " + where(ev.position)
+                         : "holding the track again at " + where(ev.position));
+        break;
+      }
+      case SimEvent::Kind::goal_reached: {
+        ++waypoints_reached_;
+        arrival_time_ = ev.time;
+        json j = record(ev.time, "arrived");
+        j["at"] = to_fallback_ ? "fallback" : "goal";
+        put_point(j, "position", ev.position);
+        put_point(j, "goal", goal_);
+        if (battery_wh_) j["battery_wh"] = *battery_wh_;
+        write(j);
+        break;
+      }
+      case SimEvent::Kind::field_unavailable:
+        break;  // reported by end() below
+    }
+  }
+  if (r.status == SimStatus::goal_reached) {
+    end(r.time, to_fallback_ ? "fallback" : "goal",
+        std::string("arrived at the ") + (to_fallback_ ? "fallback " : "goal ") + where(goal_) + " at " +
+            when(r.time));
+    return false;
+  }
+  if (r.status == SimStatus::field_unavailable) {
+    const FieldStatus fs = r.events.empty() ? FieldStatus::outside_space : r.events.back().field_status;
+    const char* why = fs == FieldStatus::outside_time ? "outside its times"
+                      : fs == FieldStatus::land   ? "on land or missing data"
+                                                  : "outside its coverage";
+    end(r.time, "left_field", "the glider reached a point where the true field is " + std::string(why) + " " +
+                                  where(r.position));
+    return false;
+  }
+  if (drain && drain->exhausted) {
+    end(r.time, "battery_exhausted", "the battery ran flat at " + where(r.position));
+    return false;
+  }
+  return true;
+}
+
+json Runner::run(const std::vector<std::shared_ptr<const CurrentField>>& truth) {
+  const auto wall_start = std::chrono::steady_clock::now();
+  const ScenarioSimulation& sim = s_.simulation;
+  GliderSimSettings gs;
+  gs.speed = m_.vehicle_speed;
+  gs.max_step = sim.step;
+  gs.arrival_tolerance = sim.arrival_tolerance;
+  sim_ = std::make_unique<GliderSimulator>(truth, gs, s_.start_time(), m_.start);
+  battery_wh_ = sim.battery_wh;
+  fix_time_ = s_.start_time();
+  fix_pos_ = m_.start;
+  goal_ = m_.goal;
+
+  // The stops: timeline events and surfacings, in time order (a surfacing at an event's time
+  // is that event's).
+  std::vector<Stop> stops;
+  for (const ScenarioEvent& e : s_.timeline) stops.push_back({e.time, &e});
+  if (sim.surface_period > 0.0) {
+    for (long long k = 1;; ++k) {
+      const double t = s_.start_time() + static_cast<double>(k) * sim.surface_period;
+      if (!(t < sim.end_time)) break;
+      const bool at_event = std::any_of(s_.timeline.begin(), s_.timeline.end(), [&](const ScenarioEvent& e) {
+        return std::abs(e.time - t) <= 1e-9 * std::max(1.0, std::abs(t));
+      });
+      if (!at_event) stops.push_back({t, nullptr});
+    }
+  }
+  std::stable_sort(stops.begin(), stops.end(), [](const Stop& a, const Stop& b) { return a.time < b.time; });
+
+  {
+    json j = record(s_.start_time(), "start");
+    j["scenario"] = s_.name;
+    j["mission"] = s_.mission_file.empty() ? std::string("(inline)") : fs::path(s_.mission_file).filename().string();
+    j["algorithm"] = name(m_.search.algorithm);
+    j["truth"] = s_.truth.field.description;
+    j["truth_scale"] = s_.truth.scale;
+    j["truth_offset"] = {s_.truth.offset.x(), s_.truth.offset.y()};
+    put_point(j, "start", m_.start);
+    put_point(j, "goal", m_.goal);
+    if (m_.energy.enabled) {
+      put_point(j, "fallback", m_.energy.fallback);
+      j["battery_wh"] = *battery_wh_;
+      j["reserve_wh"] = m_.energy.model.reserve_wh;
+    }
+    j["end_time"] = sim.end_time;
+    write(j);
+  }
+
+  rt_ = std::make_unique<PlannerRuntime>(m_);
+  bool running = true;
+  for (const Stop& stop : stops) {
+    if (!fly(stop.time)) {
+      running = false;
+      break;
+    }
+    const double t = stop.time;
+    const ScenarioEvent* e = stop.event;
+    // The glider surfaces: it reports where it is (unless the event is a fix itself, or it has
+    // not moved since the last one).
+    const bool moved = t != fix_time_ || sim_->position() != fix_pos_;
+    if ((e == nullptr || e->kind != ScenarioEvent::Kind::position) && moved)
+      post_fix(t, sim_->position(), "simulated");
+    if (e != nullptr) {
+      json j = record(t, to_string(e->kind));
+      j["timeline"] = e->index;
+      switch (e->kind) {
+        case ScenarioEvent::Kind::forecast: {
+          ForecastSource src;
+          src.files = e->forecast.files;
+          src.analytic = e->forecast.analytic;
+          src.label = e->forecast.label;
+          j["label"] = e->forecast.label;
+          j["source"] = e->forecast.description;
+          if (!e->forecast.files.empty()) {
+            json files = json::array();
+            for (const auto& f : e->forecast.files) files.push_back(fs::path(f).filename().string());
+            j["files"] = files;
+          }
+          write(j);
+          say(t, "new forecast: " + (e->forecast.label.empty() ? e->forecast.description
+                                                                : e->forecast.label + " (" + e->forecast.description + ")"));
+          rt_->load_forecast(std::move(src));
+          wait("a forecast", t);
+          break;
+        }
+        case ScenarioEvent::Kind::position: {
+          const Vec2 p = e->position.value_or(sim_->position());
+          j["source"] = e->position ? "timeline" : "simulated";
+          put_point(j, "position", p);
+          write(j);
+          if (e->position) {
+            sim_->set_position(p);
+            say(t, "position fix " + where(p) + " (the glider is moved there)");
+          }
+          post_fix(t, p, e->position ? "timeline" : "simulated");
+          break;
+        }
+        case ScenarioEvent::Kind::battery:
+          j["remaining_wh"] = e->battery_wh;
+          write(j);
+          say(t, "battery reading " + fixed(e->battery_wh, 1) + " Wh (simulated: " +
+                     fixed(battery_wh_.value_or(0.0), 1) + " Wh)");
+          battery_wh_ = e->battery_wh;  // the reading is the truth from here on
+          break;
+        case ScenarioEvent::Kind::goal:
+          put_point(j, "goal", e->goal);
+          write(j);
+          say(t, "new goal " + where(e->goal));
+          rt_->set_goal(e->goal);
+          wait("a new goal", t);
+          break;
+      }
+    }
+    if (battery_wh_) post_battery(t, e != nullptr && e->kind == ScenarioEvent::Kind::battery ? "timeline" : "simulated");
+    if (!outcome_.empty()) {  // no route
+      end(t, outcome_, outcome_message_);
+      running = false;
+      break;
+    }
+  }
+  if (running && fly(sim.end_time))
+    end(sim.end_time, "end_time",
+        "simulation.end_time reached before the glider arrived, at " + where(sim_->position()));
+  const RuntimeCounters counters = rt_->counters();
+  rt_->stop();
+  const double elapsed_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+
+  json summary;
+  summary["scenario"] = s_.name;
+  summary["source"] = s_.source;
+  summary["outcome"] = outcome_;
+  summary["message"] = outcome_message_;
+  summary["arrival_time"] = arrival_time_ ? json(*arrival_time_) : json(nullptr);
+  if (geo_ && arrival_time_) summary["arrival_utc"] = iso8601_utc(m_.geo.depart_unix_s + *arrival_time_);
+  summary["end_time"] = sim_->time();
+  put_point(summary, "end_position", sim_->position());
+  put_point(summary, "goal", goal_);
+  summary["ended_at"] = outcome_ == "goal" ? "goal" : outcome_ == "fallback" ? "fallback" : "elsewhere";
+  summary["energy_left_wh"] = battery_wh_ ? json(*battery_wh_) : json(nullptr);
+  summary["replans"] = plans_followed_ > 0 ? plans_followed_ - 1 : 0;
+  summary["plans"] = plans_;
+  summary["fallback_decisions"] = fallbacks_;
+  summary["forecasts_loaded"] = forecasts_loaded_;
+  summary["forecasts_rejected"] = forecasts_rejected_;
+  summary["forecast_version"] = counters.forecast_version;
+  summary["waypoints_reached"] = waypoints_reached_;
+  summary["ground_distance"] = ground_distance_;
+  summary["drift_duration"] = drift_duration_;
+  summary["log_records"] = seq_;
+  json wall;
+  wall["elapsed_s"] = elapsed_s;
+  wall["searches_started"] = counters.searches_started;
+  wall["searches_abandoned"] = counters.searches_abandoned;
+  summary["wall"] = wall;
+  return summary;
+}
+
+}  // namespace
+
+int run_scenario(const ScenarioOptions& o) {
+  ScenarioConfig s;
+  try {
+    s = load_scenario_config(o.scenario_path);
+  } catch (const ConfigError& e) {
+    std::cerr << "meander: " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "meander: " << o.scenario_path << ": " << e.what() << "\n";
+    return kExitBadInput;
+  }
+  std::vector<std::shared_ptr<const CurrentField>> truth;
+  try {
+    truth = make_truth_fields(s);
+  } catch (const std::exception& e) {  // ConfigError, ForecastError, invalid_argument
+    std::cerr << "meander: " << o.scenario_path << ": truth.field: the true field cannot be built: " << e.what()
+              << "\n";
+    return kExitBadInput;
+  }
+
+  const std::string log_path = o.log_path.empty() ? (fs::path(o.out_dir) / "events.jsonl").string() : o.log_path;
+  const std::string summary_path = (fs::path(o.out_dir) / "summary.json").string();
+  std::error_code ec;
+  fs::create_directories(o.out_dir, ec);
+  if (ec) {
+    std::cerr << "meander: cannot create the output directory " << o.out_dir << ": " << ec.message() << "\n";
+    return kExitIo;
+  }
+  if (const fs::path parent = fs::path(log_path).parent_path(); !parent.empty()) fs::create_directories(parent, ec);
+  std::ofstream log(log_path, std::ios::binary | std::ios::trunc);
+  if (!log) {
+    std::cerr << "meander: cannot write the event log " << log_path << "\n";
+    return kExitIo;
+  }
+
+  std::cout << "meander scenario: " << o.scenario_path << " (" << s.name << ")\n";
+  std::cout << "  mission      " << (s.mission_file.empty() ? std::string("inline") : s.mission_file) << ", "
+            << name(s.mission.search.algorithm) << "\n";
+  std::cout << "  truth        " << s.truth.field.description;
+  if (s.truth.scale != 1.0 || s.truth.offset != Vec2(0.0, 0.0))
+    std::cout << " x " << s.truth.scale << " + (" << s.truth.offset.x() << ", " << s.truth.offset.y() << ")";
+  std::cout << "\n";
+
+  json summary;
+  try {
+    Runner runner(s, log, o.idle_timeout_s);
+    summary = runner.run(truth);
+  } catch (const RuntimeHang& e) {
+    std::cerr << "meander: " << o.scenario_path << ": " << e.what() << "\n";
+    return kExitIo;
+  } catch (const std::invalid_argument& e) {  // the runtime refused the mission's settings
+    std::cerr << "meander: " << o.scenario_path << ": " << e.what() << "\n";
+    return kExitBadInput;
+  }
+  log.close();
+  try {
+    write_file_atomic(summary_path, summary.dump(2) + "\n");
+  } catch (const std::exception& e) {
+    std::cerr << "meander: " << e.what() << "\n";
+    return kExitIo;
+  }
+  const std::string outcome = summary["outcome"].get<std::string>();
+  std::cout << "  outcome      " << outcome << ": " << summary["message"].get<std::string>() << "\n";
+  if (!summary["energy_left_wh"].is_null())
+    std::cout << "  energy left  " << fixed(summary["energy_left_wh"].get<double>(), 1) << " Wh\n";
+  std::cout << "  replans      " << summary["replans"].get<std::uint64_t>() << " (plans "
+            << summary["plans"].get<std::uint64_t>() << ", fallback decisions "
+            << summary["fallback_decisions"].get<std::uint64_t>() << ")\n";
+  std::cout << "  wrote        " << log_path << ", " << summary_path << "\n";
+  return outcome == "no_route" ? kExitNoRoute : kExitOk;
+}
+
+}  // namespace meander::app
