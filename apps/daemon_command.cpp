@@ -121,6 +121,9 @@ class Daemon {
   double last_status_write_ = 0.0;
   /// Forecast sources handed to the runtime, by label, until their event says how they went.
   std::map<std::string, std::string> submitted_;  ///< label -> file
+  std::map<std::string, FieldConfig> submitted_fields_;  ///< label -> analytic field
+  /// Analytic fields by forecast version, for route.json's field description.
+  std::map<std::uint64_t, std::shared_ptr<const CurrentField>> fields_;
   std::map<std::string, daemon::FileStamp> submitted_stamps_;
   std::string last_good_path_;  ///< the file of the last forecast loaded
   bool stop_requested_ = false;
@@ -132,7 +135,10 @@ void Daemon::start_runtime() {
   frame_ = geo_frame(mission_);
   runtime_ = std::make_unique<PlannerRuntime>(mission_);
   summary_ = PlanningProblem{};
-  summary_.graph = std::make_shared<GridGraph>(mission_.domain, mission_.spacing, mission_.connectivity);
+  // route.json's "problem" block: the planar grid with its land rectangles (cheap to build); for
+  // a geographic mission the land comes from each forecast, which only the runtime holds, so
+  // the grid is left out (null) rather than shown without its land.
+  if (!mission_.geo.enabled) summary_.graph = make_problem(mission_).graph;
   summary_.uncertainty = UncertaintyModel(mission_.errors, mission_.interior_points);
   summary_.vehicle_speed = mission_.vehicle_speed;
   summary_.cost = mission_.cost;
@@ -168,17 +174,18 @@ void Daemon::submit_forecast(const std::string& path, const char* why) {
       return;
     }
   } else if (!frame_.mapping) {
-    const std::string why = path + ": a netCDF forecast needs a geographic mission (field kind forecast); " +
+    const std::string reason = path + ": a netCDF forecast needs a geographic mission (field kind forecast); " +
                             mission_.source + " is planar and takes analytic forecasts (*.field.yaml)";
-    status_.last_rejected = DaemonStatus::Rejected{name, why, now_unix_s()};
+    status_.last_rejected = DaemonStatus::Rejected{name, reason, now_unix_s()};
     count("forecasts_rejected_by_daemon");
-    note_error("forecast_rejected", why + "; the last good plan stays in place");
+    note_error("forecast_rejected", reason + "; the last good plan stays in place");
     return;
   } else {
     source.files = {path};
   }
   log_.info("forecast_submitted", name + " (" + why + ")");
   submitted_[name] = path;
+  if (source.analytic) submitted_fields_[name] = *source.analytic;
   runtime_->load_forecast(std::move(source));
   dirty_ = true;
 }
@@ -261,6 +268,11 @@ void Daemon::handle_event(const RuntimeEvent& e) {
         last_good_path_ = it->second;
         submitted_.erase(it);
       }
+      if (const auto it = submitted_fields_.find(e.forecast_label); it != submitted_fields_.end()) {
+        fields_[e.forecast_version] = make_field(it->second);
+        submitted_fields_.erase(it);
+        while (fields_.size() > 4) fields_.erase(fields_.begin());
+      }
       status_.last_forecast = f;
       log_.info("forecast_loaded", e.forecast_label + " as version " + std::to_string(e.forecast_version));
       break;
@@ -325,6 +337,7 @@ void Daemon::write_plan(const RuntimeEvent& e) {
   if (!r.path.empty()) problem.start = r.path.front().position;
   problem.goal = e.goal;
   problem.depart_time = r.depart_time;
+  if (const auto it = fields_.find(e.forecast_version); it != fields_.end()) problem.field = it->second;
   const GeoFrame* geo = frame_.mapping ? &frame_ : nullptr;
 
   // Operator files first, route.json last: a reader that sees the new route.json finds the
@@ -481,6 +494,8 @@ void Daemon::reload() {
   }
   count("reloads");
   submitted_.clear();
+  submitted_fields_.clear();
+  fields_.clear();
   submitted_stamps_.clear();
   status_.fallback_active = false;  // the battery monitor decides afresh on the replayed reading
   status_.has_energy = false;

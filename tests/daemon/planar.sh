@@ -92,6 +92,8 @@ cmp -s "$ROUTE" "$WORK/route.before" || fail "route.json changed after corrupt f
 pass "corrupt forecasts (YAML and netCDF) rejected; route.json unchanged"
 
 # --- a burst: two forecasts and a fix at once: planned on the newest ------------------------
+published0=$(json_value plans_published "$STATUS")
+abandoned0=$(json_value searches_abandoned "$STATUS")
 drop "$WORK/jet2.yaml" jet2.field.yaml
 send '{"time": 2.0, "x": 2.2, "y": -2.4}'
 drop "$WORK/jet3.yaml" jet3.field.yaml
@@ -103,8 +105,11 @@ started=$(json_value searches_started "$STATUS")
 abandoned=$(json_value searches_abandoned "$STATUS")
 published=$(json_value plans_published "$STATUS")
 [ "$published" -le "$started" ] || fail "more plans published ($published) than searches started ($started)"
+# Three inputs, each preempting the search of the one before: fewer than three plans.
+[ $(( published - published0 )) -le 2 ] ||
+  fail "the burst of 3 inputs gave $(( published - published0 )) plans: no search was preempted or coalesced"
 grep -q '"departure_time": 2' "$ROUTE" || fail "the last plan does not start from the burst's fix (t=2)"
-pass "burst: last plan on forecast 3 from the fix at t=2 (searches started $started, abandoned $abandoned, plans $published)"
+pass "burst of 3 inputs: $(( published - published0 )) plan(s), $(( abandoned - abandoned0 )) search(es) abandoned; the last on forecast 3 from the fix at t=2"
 
 # --- SIGTERM mid-search ---------------------------------------------------------------------
 send '{"time": 2.5, "x": 2.4, "y": -2.3}'
