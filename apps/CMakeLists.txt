@@ -23,6 +23,7 @@ add_executable(meander
   bench_command.cpp
   forecast_command.cpp
   bench_actors.cpp
+  scenario_command.cpp
 )
 target_link_libraries(meander PRIVATE meander_daemon meander_actors meander_config meander_netcdf meander_geodesy meander_report
                       meander_domain CLI11::CLI11

@@ -54,6 +54,17 @@ struct DaemonOptions {
 };
 int run_daemon(const DaemonOptions& o);
 
+/// `meander scenario FILE.yaml` (scenario_command.cpp, docs/scenarios.md): runs a mission
+/// timeline through the actor runtime on a simulated clock. 0 when it ran to its end (goal,
+/// fallback, end time, ...), 3 when it ended because no route exists, 2 bad input, 1 failure.
+struct ScenarioOptions {
+  std::string scenario_path;
+  std::string out_dir = "meander-out";  ///< summary.json (and events.jsonl unless log_path)
+  std::string log_path;                 ///< the JSON-lines event log; empty: out_dir/events.jsonl
+  double idle_timeout_s = 120.0;        ///< hang guard per runtime input (wall seconds)
+};
+int run_scenario(const ScenarioOptions& o);
+
 /// "model, cores, compiler, build type" of this machine and binary, for benchmark headers.
 std::string machine_description();
 

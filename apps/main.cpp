@@ -44,6 +44,18 @@ int main(int argc, char** argv) {
   fs->add_option("--nlat", synth.nlat, "jet: latitude points");
   fs->add_option("--ntimes", synth.ntimes, "jet: times");
 
+  ScenarioOptions scenario;
+  auto* sc = app.add_subcommand("scenario", "run a scripted mission timeline through the actor runtime "
+                                            "on a simulated clock (docs/scenarios.md)");
+  sc->add_option("file", scenario.scenario_path, "scenario YAML")->required();
+  sc->add_option("--out", scenario.out_dir, "output directory (summary.json, events.jsonl)")
+      ->capture_default_str();
+  sc->add_option("--log", scenario.log_path, "JSON-lines event log (default: OUT/events.jsonl)");
+  sc->add_option("--idle-timeout", scenario.idle_timeout_s,
+                 "hang guard: wall seconds the runtime may take per input")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+
   BenchOptions bench;
   auto* b = app.add_subcommand("bench", "print benchmark figures");
   b->add_option("which", bench.which, "paper | throughput | accuracy | forecast | actors")
@@ -61,6 +73,7 @@ int main(int argc, char** argv) {
     if (p->parsed()) return run_plan(plan);
     if (s->parsed()) return run_scan(scan);
     if (b->parsed()) return run_bench(bench);
+    if (sc->parsed()) return run_scenario(scenario);
     if (fs->parsed()) return run_forecast_synth(synth);
   } catch (const std::exception& e) {
     std::cerr << "meander: " << e.what() << "\n";

@@ -356,7 +356,14 @@ ScenarioField read_field(Context& c, const YAML::Node& node, const std::string& 
     }
     for (std::size_t i = 0; i < items.size(); ++i) {
       const std::string k = files.IsScalar() ? child(key, "files") : index_key(child(key, "files"), i);
-      f.files.push_back(resolve(r.file(), r.text(items[i], k)).string());
+      const std::string given = r.text(items[i], k);
+      const fs::path path = resolve(r.file(), given);
+      // A missing file is a mistake in the scenario; a file that exists but cannot be used is
+      // the runtime's to reject (a forecast_rejected event), as it would be on the vehicle.
+      std::error_code ec;
+      if (!fs::is_regular_file(path, ec))
+        r.fail(k, "no forecast file '" + given + "' (" + path.string() + ")", &items[i]);
+      f.files.push_back(path.string());
     }
     std::string names;
     for (const auto& p : f.files) names += (names.empty() ? "" : ", ") + fs::path(p).filename().string();

@@ -78,8 +78,9 @@ struct ScenarioConfig {
 
 /// Reads and validates a scenario file; the mission file and forecast files it names are
 /// relative to its folder. Throws ConfigError naming the file, the key and the reason (an
-/// error inside the mission file names that file too). Forecast files are not opened here
-/// (the runtime ingests them; a bad one is an event, not a bad scenario).
+/// error inside the mission file names that file too). Forecast files must exist but are not
+/// opened here (the runtime ingests them; an unusable one is a forecast_rejected event, as on
+/// the vehicle, not a bad scenario).
 ScenarioConfig load_scenario_config(const std::string& path);
 
 /// The same for YAML text; `source_name` is used in messages and its folder resolves paths.

@@ -522,3 +522,37 @@ TEST_CASE("Mission errors inside a scenario name the mission key", "[scenario]")
                     Catch::Contains("f.yaml: timeline[1].battery: the mission has no energy section"));
   CHECK_THROWS_WITH(load_scenario_config((dir.path / "none.yaml").string()), Catch::Contains("cannot read the scenario"));
 }
+
+TEST_CASE("A geographic scenario takes UTC times and lon/lat points", "[scenario]") {
+  TempDir dir;
+  const std::string nj = std::string(MEANDER_SOURCE_DIR) + "/config/examples/nj_shelf_hycom.yaml";
+  const std::string head = "mission:\n  file: " + nj +
+                           "\n  override: { energy: { reserve_wh: 50, fallback: { lon: -74.0, lat: 39.4 } } }\n"
+                           "simulation: { step: 60, end_time: \"2024-06-04T06:00:00Z\", battery_wh: 200 }\n";
+  const ScenarioConfig s = load_scenario_config(dir.write("geo.yaml", head + R"(timeline:
+  - { at: 0, forecast: mission }
+  - { at: "2024-06-01T18:00:00Z", position: { lon: -74.0, lat: 39.4 } }
+  - { at: 86400, goal: { lon: -73.5, lat: 39.2 } }
+)"));
+  CHECK(s.mission.geo.enabled);
+  CHECK(s.simulation.end_time == Approx(72.0 * 3600.0));
+  REQUIRE(s.timeline.size() == 3);
+  CHECK(s.timeline[0].forecast.files == s.mission.field.forecast.files);
+  CHECK(s.timeline[1].time == Approx(12.0 * 3600.0));
+  REQUIRE(s.timeline[1].position);
+  CHECK(s.timeline[1].lonlat.x() == -74.0);
+  double x = 0.0, y = 0.0;
+  s.mission.geo.mapping->to_planar(-74.0, 39.4, x, y);
+  CHECK(s.timeline[1].position->x() == Approx(x));
+  CHECK(s.timeline[2].time == 86400.0);
+  CHECK(s.timeline[2].goal.norm() > 1000.0);  // metres about the origin
+  // Forecast files must exist (relative to the scenario); analytic fields are refused.
+  CHECK_THROWS_WITH(load_scenario_config(dir.write("g2.yaml", head + "timeline:\n  - { at: 0, forecast: { files: [run2.nc] } }\n")),
+                    Catch::Contains("g2.yaml: timeline[0].forecast.files[0]: no forecast file 'run2.nc'"));
+  CHECK_THROWS_WITH(load_scenario_config(dir.write("g3.yaml", head + "timeline:\n  - { at: 0, forecast: { kind: uniform, u: 0, v: 0 } }\n")),
+                    Catch::Contains("timeline[0].forecast: a geographic mission takes forecasts as netCDF files"));
+  CHECK_THROWS_WITH(load_scenario_config(dir.write("g4.yaml", head + "timeline:\n  - { at: \"June 2\", forecast: mission }\n")),
+                    Catch::Contains("timeline[0].at: must be seconds after mission.departure_time or a UTC time"));
+  CHECK_THROWS_WITH(load_scenario_config(dir.write("g5.yaml", head + "timeline:\n  - { at: 0, forecast: mission }\n  - { at: 10, goal: [1, 2] }\n")),
+                    Catch::Contains("timeline[1].goal: must be a map of keys (lon, lat)"));
+}
