@@ -134,7 +134,23 @@ void on_snapshot(relay_pointer self, const forecast_snapshot& s) {
                                             s.snapshot->graph});
     return;
   }
-  PlanningProblem p = make_problem(*st.mission, *s.snapshot);
+  PlanningProblem p;
+  try {
+    p = make_problem(*st.mission, *s.snapshot);
+  } catch (const std::exception& ex) {
+    // Cannot happen for a snapshot from make_forecast_snapshot (never without field or graph);
+    // say so in a plan event rather than taking the relay down. The next snapshot tries again.
+    RuntimeEvent bad;
+    bad.kind = RuntimeEvent::Kind::plan;
+    bad.forecast_version = s.version;
+    bad.goal = st.goal;
+    bad.plan.status = SearchStatus::cancelled;
+    bad.plan.algorithm = st.mission->search.algorithm;
+    bad.plan.depart_time = st.depart;
+    bad.plan.message = std::string("cannot build the problem on forecast ") + s.snapshot->label + ": " + ex.what();
+    st.shared->push(std::move(bad));
+    return;
+  }
   p.start = st.start;
   p.depart_time = st.depart;
   p.goal = st.goal;
@@ -504,6 +520,19 @@ std::optional<RuntimeEvent> PlannerRuntime::next_event(std::chrono::milliseconds
   RuntimeEvent e = std::move(q.front());
   q.pop_front();
   return e;
+}
+
+std::shared_ptr<const ForecastSnapshot> PlannerRuntime::current_forecast() const {
+  std::shared_lock<std::shared_mutex> alive(impl_->life);
+  {
+    std::lock_guard<std::mutex> lock(impl_->mutex);
+    if (impl_->stopped || !impl_->sys) return nullptr;
+  }
+  caf::scoped_actor self{*impl_->sys};
+  std::shared_ptr<const ForecastSnapshot> out;
+  self->request(impl_->interpolation, std::chrono::seconds(2), get_atom::value)
+      .receive([&](const forecast_snapshot& s) { out = s.snapshot; }, [](caf::error&) {});
+  return out;
 }
 
 RuntimeCounters PlannerRuntime::counters() const {

@@ -112,6 +112,9 @@ class PlannerRuntime {
   /// The next event, waiting up to `timeout` for one (0: do not wait).
   std::optional<RuntimeEvent> next_event(std::chrono::milliseconds timeout);
   RuntimeCounters counters() const;
+  /// The current forecast snapshot (shared, immutable), null before the first good one or
+  /// after stop(). Answered by the interpolation actor after the snapshots it already has.
+  std::shared_ptr<const ForecastSnapshot> current_forecast() const;
 
   /// Abandons any search within one slice, stops every actor and joins the scheduler. Events
   /// already queued stay readable. Idempotent.

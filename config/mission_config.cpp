@@ -1003,6 +1003,22 @@ scan:                     # optional: departure-time scan (`meander scan`)
   refine_levels: 2        # refinement rounds around the best departure, >= 0
   refine_steps: 4         # new departures per refinement round, >= 1
 
+runtime:                  # optional: the actor runtime (meander scenario, meander daemon)
+  threads: 2              # CAF scheduler threads, 1 to 64
+  costing_workers: 0      # edge-costing workers, 0 to 256; 0: one per thread
+  slice_expansions: 32    # expansions per search slice (new data preempts within one), >= 1
+  lookahead_expansions: -1  # speculative look-ahead, -1 automatic (4 x (workers - 1)), 0 off
+
+# energy:                 # optional: battery monitoring (meander scenario, meander daemon)
+#   hotel_w: 0.75         # continuous hotel load (W), >= 0
+#   pump_j_per_dive: 100  # buoyancy-pump energy per dive cycle (J), >= 0
+#   dive_depth_m: 100     # depth of each dive (m), > 0
+#   vertical_speed_mps: 0.15  # dive and climb rate (m/s), > 0
+#   reserve_wh: 100       # energy to keep at the end of any plan (Wh), >= 0
+#   seconds_per_time_unit: 1  # seconds per planning time unit (1 in geographic missions)
+#   fallback: [2, -3]     # required: the recovery point ({lon, lat} in geographic missions)
+# daemon: ...             # read by `meander daemon` (docs/daemon.md)
+
 # --- A geographic mission plans from forecast files (docs/config.md, docs/forecasts.md). Then:
 # field:
 #   kind: forecast

@@ -1180,3 +1180,20 @@ TEST_CASE("a geographic mission's energy section takes {lon, lat} and seconds") 
   fails("{ fallback: { x: 1, y: 2 } }", "energy.fallback.x", "unknown key");
   fails("{ fallback: { lon: -70, lat: 39.4 } }", "energy.fallback", "outside the domain");
 }
+
+TEST_CASE("the example configuration shows the runtime defaults and leaves energy off") {
+  const MissionConfig example = parse_mission_config(meander::example_config_yaml(), "<example>");
+  const meander::RuntimeConfig defaults;
+  CHECK(example.runtime.threads == defaults.threads);
+  CHECK(example.runtime.costing_workers == defaults.costing_workers);
+  CHECK(example.runtime.slice_expansions == defaults.slice_expansions);
+  CHECK(example.runtime.lookahead_expansions == defaults.lookahead_expansions);
+  CHECK_FALSE(example.energy.enabled);
+  const std::string& text = meander::example_config_yaml();
+  for (const char* leaf : {"threads", "costing_workers", "slice_expansions", "lookahead_expansions",
+                           "hotel_w", "pump_j_per_dive", "dive_depth_m", "vertical_speed_mps",
+                           "reserve_wh", "seconds_per_time_unit", "fallback", "daemon"}) {
+    INFO(leaf);
+    CHECK(text.find(leaf) != std::string::npos);
+  }
+}
