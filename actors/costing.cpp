@@ -46,6 +46,17 @@ std::shared_ptr<const CostContext> make_cost_context(const PlanningProblem& p) {
   return std::make_shared<const CostContext>(p);
 }
 
+void configure_scheduler(caf::actor_system_config& cfg, std::size_t threads) {
+  if (threads == 0) throw std::invalid_argument("scheduler: needs at least one thread");
+  using integer = caf::config_value::integer;
+  cfg.set("scheduler.max-threads", static_cast<integer>(threads));
+  // CAF's defaults poll 100 times, stealing every 10th, then nap 50 us 500 times, stealing
+  // every 5th nap. Steal at every attempt instead: a costing request waiting in a busy
+  // thread's queue is then picked up by an idle thread within one nap.
+  cfg.set("work-stealing.aggressive-steal-interval", static_cast<integer>(1));
+  cfg.set("work-stealing.moderate-steal-interval", static_cast<integer>(1));
+}
+
 void register_meander_types(caf::actor_system_config& cfg) {
   cfg.add_message_types<caf::id_block::meander>();
 }
@@ -55,18 +66,28 @@ namespace {
 costing_worker_actor::behavior_type costing_worker(costing_worker_actor::pointer) {
   return {
       [](const cost_request& r) -> caf::result<cost_reply> {
-        if (!r.context || !r.expansion || r.begin > r.end || r.end > r.expansion->edges.size())
+        if (!r.context || !r.batch || r.begin > r.end)
           return caf::make_error(caf::sec::invalid_argument);
+        std::size_t total = 0;
+        for (const Expansion& x : *r.batch) total += x.edges.size();
+        if (r.end > total) return caf::make_error(caf::sec::invalid_argument);
         cost_reply out;
         out.generation = r.generation;
         out.begin = r.begin;
-        // cost_expansion writes costs[begin, end): size the buffer to `end` and drop the
-        // unused head rather than offsetting a pointer before the buffer.
-        out.costs.resize(r.end);
-        cost_expansion(r.context->model, r.context->uncertainty, *r.expansion, r.begin, r.end,
-                       out.costs.data(), out.counters);
-        out.costs.erase(out.costs.begin(),
-                        out.costs.begin() + static_cast<std::ptrdiff_t>(r.begin));
+        out.costs.resize(r.end - r.begin);
+        out.counters.resize(r.end - r.begin);
+        // Walk the batch's expansions, costing the part of each that falls in [begin, end),
+        // one edge at a time so that each edge's work is known on its own.
+        std::size_t first = 0;  // flat index of the current expansion's edge 0
+        for (const Expansion& x : *r.batch) {
+          const std::size_t n = x.edges.size();
+          const std::size_t lo = std::max(r.begin, first), hi = std::min(r.end, first + n);
+          for (std::size_t k = lo; k < hi; ++k)
+            out.costs[k - r.begin] = cost_edge(r.context->model, r.context->uncertainty, x,
+                                               k - first, out.counters[k - r.begin]);
+          first += n;
+          if (first >= r.end) break;
+        }
         return out;
       },
   };

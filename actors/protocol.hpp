@@ -67,24 +67,28 @@ struct CostContext {
 /// for a malformed problem (as `Search` does).
 std::shared_ptr<const CostContext> make_cost_context(const PlanningProblem& p);
 
-/// Cost edges [begin, end) of one expansion. One message per worker per expansion.
+/// Cost edges [begin, end) of a round of expansions, the edges numbered across the batch in
+/// order (expansion 0's edges first, then expansion 1's, ...). One message per worker per
+/// round; a round is the expansion the search is waiting for plus any speculative look-ahead
+/// expansions (CoordinatorSettings::lookahead_expansions).
 struct cost_request {
   std::uint64_t generation = 0;  ///< the coordinator's search generation, echoed in the reply
   std::shared_ptr<const CostContext> context;
-  std::shared_ptr<const Expansion> expansion;
+  std::shared_ptr<const std::vector<Expansion>> batch;
   std::size_t begin = 0;
   std::size_t end = 0;
 };
 
-/// The arrivals of edges [begin, begin + costs.size()) of the requested expansion.
+/// The arrivals of edges [begin, begin + costs.size()) of the requested batch, with the work
+/// of each edge (so that reused speculative costs are counted exactly as if costed on demand).
 struct cost_reply {
   std::uint64_t generation = 0;
   std::size_t begin = 0;
   std::vector<EdgeCost> costs;
-  CostCounters counters;  ///< the work of this range only
+  std::vector<CostCounters> counters;  ///< one per edge, same order as `costs`
 };
 
-/// Costs one range of one expansion with meander::cost_expansion.
+/// Costs one range of a batch with meander::cost_expansion, edge by edge.
 using costing_worker_actor = caf::typed_actor<caf::replies_to<cost_request>::with<cost_reply>>;
 
 /// What the pool reports about itself (for supervision tests and status).
@@ -140,6 +144,10 @@ struct coordinator_status {
   std::uint64_t plans_published = 0;
   std::uint64_t stale_replies = 0;    ///< cost replies of abandoned searches, dropped
   std::uint64_t costing_retries = 0;  ///< ranges resent after a costing error
+  std::uint64_t rounds = 0;           ///< cost rounds sent to the pool
+  std::uint64_t speculated = 0;       ///< look-ahead expansions costed
+  std::uint64_t speculation_hits = 0; ///< expansions whose costs came from the look-ahead
+  std::uint64_t speculation_misses = 0;  ///< look-ahead costs unusable (label changed) or unused
   bool running = false;               ///< a search is in progress
 };
 

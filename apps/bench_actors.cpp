@@ -78,7 +78,7 @@ ScanSettings bench_scan() {
 /// One actor system on the real scheduler with `threads` worker threads.
 struct bench_config : caf::actor_system_config {
   explicit bench_config(std::size_t threads) {
-    set("scheduler.max-threads", static_cast<caf::config_value::integer>(threads));
+    actors::configure_scheduler(*this, threads);
     actors::register_meander_types(*this);
     actors::register_scanner_types(*this);
   }
@@ -188,6 +188,8 @@ struct ConfigRun {
   std::size_t threads = 0;
   std::size_t scheduler_workers = 0;  ///< as reported by the running scheduler
   double search_s = std::nan("");
+  std::size_t lookahead = 0;
+  coordinator_status coordinator;  ///< after the RTVE runs (counters summed over the reps)
   std::string search_check = "not measured";
   double scan_s = std::nan("");
   std::string scan_check = "not measured";
@@ -213,6 +215,8 @@ ConfigRun run_config(std::size_t threads, int reps, int trials, const PlanningPr
     const costing_pool_actor pool = actors::spawn_costing_pool(sys, threads);
     actors::CoordinatorSettings cs;
     cs.ranges = threads;
+    cs.lookahead_expansions = actors::automatic_lookahead(threads);
+    out.lookahead = cs.lookahead_expansions;
     const search_coordinator_actor coordinator = actors::spawn_search_coordinator(
         sys, cs, pool, caf::actor_cast<plan_subscriber_actor>(self));
     double best = 1e300;
@@ -234,6 +238,7 @@ ConfigRun run_config(std::size_t threads, int reps, int trials, const PlanningPr
       if (out.search_check != "identical") break;
     }
     if (best < 1e300) out.search_s = best;
+    if (const auto st = status_of(self, coordinator)) out.coordinator = *st;
     caf::anon_send_exit(coordinator, caf::exit_reason::user_shutdown);
     caf::anon_send_exit(pool, caf::exit_reason::user_shutdown);
   }
@@ -411,14 +416,19 @@ int bench_actors(bool quick) {
               static_cast<unsigned long long>(rtve_want.counters.expanded),
               static_cast<unsigned long long>(rtve_want.counters.rcfc), rtve_want.arrival.lo,
               rtve_want.arrival.hi);
-  std::printf("| run | scheduler threads | costing workers | wall s | vs synchronous | result vs synchronous |\n");
-  std::printf("|---|---:|---:|---:|---:|---|\n");
-  std::printf("| synchronous run_search | - | - | %s | - | - |\n", seconds_text(sync_search_s).c_str());
+  std::printf("# look-ahead: besides the expansion the search waits for, up to N queued ones are\n"
+              "# costed in the same round and their costs used when the vertex is expanded with the\n"
+              "# same label (automatic_lookahead: 0 for one worker, 4 per worker otherwise)\n\n");
+  std::printf("| run | scheduler threads | costing workers | look-ahead | wall s | vs synchronous | rounds | look-ahead used / costed | result vs synchronous |\n");
+  std::printf("|---|---:|---:|---:|---:|---:|---:|---:|---|\n");
+  std::printf("| synchronous run_search | - | - | - | %s | - | - | - | - |\n", seconds_text(sync_search_s).c_str());
   for (const auto& r : runs)
-    std::printf("| coordinator, %zu thread%s | %zu | %zu | %s | %s | %s |\n", r.threads,
-                r.threads == 1 ? "" : "s", r.scheduler_workers, r.threads,
+    std::printf("| coordinator, %zu thread%s | %zu | %zu | %zu | %s | %s | %llu | %llu / %llu | %s |\n",
+                r.threads, r.threads == 1 ? "" : "s", r.scheduler_workers, r.threads, r.lookahead,
                 seconds_text(r.search_s).c_str(), overhead_text(r.search_s, sync_search_s).c_str(),
-                r.search_check.c_str());
+                static_cast<unsigned long long>(r.coordinator.rounds),
+                static_cast<unsigned long long>(r.coordinator.speculation_hits),
+                static_cast<unsigned long long>(r.coordinator.speculated), r.search_check.c_str());
   std::printf("\n| figure | value |\n|---|---:|\n");
   std::printf("| speed-up, 2 threads vs 1 | %s |\n", ratio_text(one.search_s, two.search_s).c_str());
   std::printf("| 1-thread actor overhead vs synchronous | %s |\n\n",

@@ -81,12 +81,16 @@ std::optional<double> track_keeping_heading(const Vec2& e, const Vec2& c, double
   return std::atan2(h.y(), h.x());
 }
 
+EdgeCost cost_edge(const EdgeCostModel& model, const UncertaintyModel& uncertainty,
+                   const Expansion& x, std::size_t i, CostCounters& counters) noexcept {
+  return model.robust_cost(x.from_position, x.edges[i].to_position, x.depart, uncertainty,
+                           counters);
+}
+
 void cost_expansion(const EdgeCostModel& model, const UncertaintyModel& uncertainty,
                     const Expansion& x, std::size_t begin, std::size_t end, EdgeCost* costs,
                     CostCounters& counters) noexcept {
-  for (std::size_t i = begin; i < end; ++i)
-    costs[i] = model.robust_cost(x.from_position, x.edges[i].to_position, x.depart, uncertainty,
-                                 counters);
+  for (std::size_t i = begin; i < end; ++i) costs[i] = cost_edge(model, uncertainty, x, i, counters);
 }
 
 namespace {
@@ -165,7 +169,8 @@ Search::Search(PlanningProblem problem)
   profile_.assign(n, 0);
   d_lo_[start_] = d_hi_[start_] = problem_.depart_time;
   key_[start_] = problem_.depart_time + heuristic(start_);
-  queue_.push({key_[start_], start_});
+  heap_.push_back({key_[start_], start_});
+  std::push_heap(heap_.begin(), heap_.end(), std::greater<QueueEntry>());
 }
 
 double Search::heuristic(VertexId v) const noexcept {
@@ -174,7 +179,8 @@ double Search::heuristic(VertexId v) const noexcept {
   return (g.position(v) - g.position(goal_)).norm() * h_scale_;
 }
 
-void Search::predicted_directions(VertexId u, std::vector<double>& dirs) {
+void Search::predicted_directions(VertexId u, std::vector<double>& dirs,
+                                  std::uint64_t& cmc) const {
   dirs.clear();
   const VertexId p = parent_[u];
   if (p == kNoVertex) return;
@@ -194,7 +200,7 @@ void Search::predicted_directions(VertexId u, std::vector<double>& dirs) {
   };
   Node nodes[64];
   const int m = n;  // 1..63, checked in the constructor
-  unsigned long long evals = 0;
+  unsigned long long evals = 0;  // the field interface counts in unsigned long long
   auto run_end = [&](double t0, double t1) {
     for (int k = 0; k <= m; ++k) {
       const double f = double(k) / m;
@@ -229,16 +235,68 @@ void Search::predicted_directions(VertexId u, std::vector<double>& dirs) {
   };
   run_end(d_lo_[p], d_lo_[u]);
   if (d_hi_[p] != d_lo_[p] || d_hi_[u] != d_lo_[u]) run_end(d_hi_[p], d_hi_[u]);
-  counters_.cmc += evals;
+  cmc += evals;
+}
+
+void Search::build_expansion(VertexId u, Expansion& out, std::vector<double>& dirs,
+                             std::uint64_t& cmc) const {
+  const GridGraph& g = *problem_.graph;
+  // A cone of half-width 180 degrees keeps every edge.
+  const bool prune = traits_.zermelo && u != start_ && problem_.search.dphi_max_rad < kPi;
+  if (prune) predicted_directions(u, dirs, cmc);
+  out.from = u;
+  out.from_position = g.position(u);
+  out.depart = {d_lo_[u], d_hi_[u]};
+  out.edges.clear();
+  const auto& offs = g.offsets();
+  for (int k = 0; k < static_cast<int>(offs.size()); ++k) {
+    const VertexId v = g.neighbour(u, k);
+    if (v == kNoVertex || !(d_hi_[u] < d_hi_[v])) continue;
+    if (prune && !dirs.empty()) {
+      const double phi = offs[k].angle_rad;
+      const double lim = problem_.search.dphi_max_rad;
+      if (std::none_of(dirs.begin(), dirs.end(), [&](double d) {
+            return std::abs(wrap_angle_rad(d - phi)) < lim;
+          }))
+        continue;
+    }
+    out.edges.push_back({v, g.position(v)});
+  }
+}
+
+void Search::peek_expansions(std::size_t max_count, std::vector<Expansion>& out) const {
+  out.clear();
+  if (status_ != SearchStatus::running || max_count == 0 || heap_.empty()) return;
+  // Best-first walk of the heap's tree: the children of entry i are 2i+1 and 2i+2, and a
+  // child is never smaller than its parent, so a small frontier yields entries in order.
+  using Item = std::pair<QueueEntry, std::size_t>;
+  auto later = [](const Item& a, const Item& b) { return a.first > b.first; };
+  std::vector<Item> frontier{{heap_[0], 0}};
+  std::vector<double> dirs;
+  std::uint64_t cmc = 0;  // speculative work is not the search's: not counted
+  while (!frontier.empty() && out.size() < max_count) {
+    std::pop_heap(frontier.begin(), frontier.end(), later);
+    const auto [entry, i] = frontier.back();
+    frontier.pop_back();
+    for (std::size_t c : {2 * i + 1, 2 * i + 2})
+      if (c < heap_.size()) {
+        frontier.push_back({heap_[c], c});
+        std::push_heap(frontier.begin(), frontier.end(), later);
+      }
+    if (entry.key != key_[entry.v]) continue;  // superseded
+    if (stop_at_goal_ && entry.v == goal_) return;
+    out.emplace_back();
+    build_expansion(entry.v, out.back(), dirs, cmc);
+  }
 }
 
 bool Search::next_expansion(Expansion& out) {
   if (status_ != SearchStatus::running) return false;
   if (expansion_open_) throw std::logic_error("search: next_expansion before complete_expansion");
-  const GridGraph& g = *problem_.graph;
-  while (!queue_.empty()) {
-    const QueueEntry top = queue_.top();
-    queue_.pop();
+  while (!heap_.empty()) {
+    std::pop_heap(heap_.begin(), heap_.end(), std::greater<QueueEntry>());
+    const QueueEntry top = heap_.back();
+    heap_.pop_back();
     if (top.key != key_[top.v]) continue;  // superseded by a later decrease-key
     const VertexId u = top.v;
     key_[u] = kInfinity;  // BLACK
@@ -247,27 +305,7 @@ bool Search::next_expansion(Expansion& out) {
       return false;
     }
     ++counters_.expanded;
-    // A cone of half-width 180 degrees keeps every edge.
-    const bool prune = traits_.zermelo && u != start_ && problem_.search.dphi_max_rad < kPi;
-    if (prune) predicted_directions(u, dirs_);
-    out.from = u;
-    out.from_position = g.position(u);
-    out.depart = {d_lo_[u], d_hi_[u]};
-    out.edges.clear();
-    const auto& offs = g.offsets();
-    for (int k = 0; k < static_cast<int>(offs.size()); ++k) {
-      const VertexId v = g.neighbour(u, k);
-      if (v == kNoVertex || !(d_hi_[u] < d_hi_[v])) continue;
-      if (prune && !dirs_.empty()) {
-        const double phi = offs[k].angle_rad;
-        const double lim = problem_.search.dphi_max_rad;
-        if (std::none_of(dirs_.begin(), dirs_.end(), [&](double d) {
-              return std::abs(wrap_angle_rad(d - phi)) < lim;
-            }))
-          continue;
-      }
-      out.edges.push_back({v, g.position(v)});
-    }
+    build_expansion(u, out, dirs_, counters_.cmc);
     expansion_open_ = true;
     return true;
   }
@@ -302,7 +340,8 @@ void Search::complete_expansion(const Expansion& x, const EdgeCost* costs,
       parent_[v] = x.from;
       profile_[v] = static_cast<unsigned char>(costs[i].profile);
       key_[v] = a.hi + heuristic(v);
-      queue_.push({key_[v], v});  // GRAY: insert, or decrease-key by superseding
+      heap_.push_back({key_[v], v});  // GRAY: insert, or decrease-key by superseding
+      std::push_heap(heap_.begin(), heap_.end(), std::greater<QueueEntry>());
     }
   }
 }

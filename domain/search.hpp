@@ -12,7 +12,7 @@
 #include <functional>
 #include <memory>
 #include <optional>
-#include <queue>
+#include <cstdint>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -104,6 +104,18 @@ struct Expansion {
   std::vector<Edge> edges;
 };
 
+/// Whether costs made for `speculated` can stand in for those of `actual`: same vertex and
+/// exactly the same departure interval (each edge's cost then only depends on its target).
+inline bool same_inputs(const Expansion& speculated, const Expansion& actual) noexcept {
+  return speculated.from == actual.from && speculated.depart.lo == actual.depart.lo &&
+         speculated.depart.hi == actual.depart.hi;
+}
+
+/// The cost of edge `i` of `x`: what cost_expansion writes to costs[i], its work added to
+/// `counters`.
+EdgeCost cost_edge(const EdgeCostModel& model, const UncertaintyModel& uncertainty,
+                   const Expansion& x, std::size_t i, CostCounters& counters) noexcept;
+
 /// Costs edges [begin, end) of `x` into costs[begin..end): a pure function of its arguments,
 /// safe to run for disjoint ranges on several threads at once.
 void cost_expansion(const EdgeCostModel& model, const UncertaintyModel& uncertainty,
@@ -137,6 +149,18 @@ class Search {
   /// Relaxes the edges of `x` with their costs (same order as x.edges).
   void complete_expansion(const Expansion& x, const EdgeCost* costs, const CostCounters& work);
 
+  /// Speculation support: fills `out` with the expansions of up to `max_count` queued vertices,
+  /// in the order next_expansion() would hand them out if no label changed in between (current
+  /// queue entries only; stops before the goal when the search stops there). Changes nothing:
+  /// not the queue, the labels or the counters. May be called with an expansion open.
+  ///
+  /// An edge's cost is a pure function of (from_position, depart, to_position), so costs made
+  /// for a peeked expansion are exactly those of a later next_expansion() of the same vertex
+  /// whenever its `depart` is still the same (see `same_inputs`). Labels only decrease, so the
+  /// later expansion's edges are then a subset of the peeked ones, except when the Zermelo cone
+  /// moved; callers must match edges by target vertex and treat a missing one as a miss.
+  void peek_expansions(std::size_t max_count, std::vector<Expansion>& out) const;
+
   /// Ends the search with status `cancelled` (no-op once final).
   void cancel_search() noexcept;
 
@@ -161,7 +185,11 @@ class Search {
     }
   };
   double heuristic(VertexId v) const noexcept;
-  void predicted_directions(VertexId u, std::vector<double>& dirs);
+  /// Zermelo-predicted track directions leaving u; adds its current-model calls to `cmc`.
+  void predicted_directions(VertexId u, std::vector<double>& dirs, std::uint64_t& cmc) const;
+  /// The successor edges of u at the current labels (`dirs` is scratch).
+  void build_expansion(VertexId u, Expansion& out, std::vector<double>& dirs,
+                       std::uint64_t& cmc) const;
   void finish(SearchStatus s) noexcept { status_ = s; }
 
   PlanningProblem problem_;
@@ -179,7 +207,9 @@ class Search {
   std::vector<double> key_;          // current queue key per vertex (inf when not queued)
   std::vector<VertexId> parent_;
   std::vector<unsigned char> profile_;  // dive profile of the edge parent -> vertex
-  std::priority_queue<QueueEntry, std::vector<QueueEntry>, std::greater<QueueEntry>> queue_;
+  /// Binary min-heap on (key, v) kept with std::push_heap / std::pop_heap and
+  /// std::greater, exactly as std::priority_queue would, but open to peek_expansions().
+  std::vector<QueueEntry> heap_;
   CostCounters counters_;
   bool expansion_open_ = false;
   std::vector<double> dirs_;  // scratch

@@ -50,7 +50,7 @@ plan_subscriber_actor::behavior_type collector(plan_subscriber_actor::pointer,
 
 /// One actor system on the test scheduler with a pool, a coordinator and a plan collector.
 struct fixture {
-  explicit fixture(std::size_t workers = 2, std::size_t slice = 8)
+  explicit fixture(std::size_t workers = 2, std::size_t slice = 8, std::size_t lookahead = 0)
       : sys(cfg),
         sched(dynamic_cast<caf::scheduler::test_coordinator&>(sys.scheduler())),
         plans(std::make_shared<std::vector<plan_result>>()) {
@@ -58,6 +58,7 @@ struct fixture {
     CoordinatorSettings s;
     s.slice_expansions = slice;
     s.ranges = workers;
+    s.lookahead_expansions = lookahead;
     coordinator = spawn_search_coordinator(sys, s, pool, sys.spawn(collector, plans));
     sched.run();
   }
@@ -108,30 +109,45 @@ TEST_CASE("a costing worker returns the costs of its range as cost_expansion doe
   fixture f(1);
   const PlanningProblem p = small_jet_problem();
   Search s(p);
-  auto x = std::make_shared<Expansion>();
-  REQUIRE(s.next_expansion(*x));
-  REQUIRE(x->edges.size() > 4);
-  std::vector<EdgeCost> want(x->edges.size());
+  // A batch of two expansions: the open one and a peeked one; the range spans both.
+  auto batch = std::make_shared<std::vector<Expansion>>(1);
+  REQUIRE(s.step(1) == SearchStatus::running);  // the start's neighbours are queued now
+  REQUIRE(s.next_expansion((*batch)[0]));
+  std::vector<Expansion> peeked;
+  s.peek_expansions(1, peeked);
+  REQUIRE(peeked.size() == 1);
+  batch->push_back(peeked[0]);
+  const std::size_t n0 = (*batch)[0].edges.size(), n1 = (*batch)[1].edges.size();
+  REQUIRE(n0 > 2);
+  REQUIRE(n1 > 2);
+  std::vector<EdgeCost> want0(n0), want1(n1);
   CostCounters want_work;
-  cost_expansion(s.cost_model(), s.uncertainty(), *x, 2, 5, want.data(), want_work);
+  cost_expansion(s.cost_model(), s.uncertainty(), (*batch)[0], 1, n0, want0.data(), want_work);
+  cost_expansion(s.cost_model(), s.uncertainty(), (*batch)[1], 0, 2, want1.data(), want_work);
 
   auto worker = spawn_costing_worker(f.sys);
   caf::scoped_actor self{f.sys};
-  self->send(worker, cost_request{7, make_cost_context(p), x, 2, 5});
+  self->send(worker, cost_request{7, make_cost_context(p), batch, 1, n0 + 2});
   f.sched.run();
   bool got = false;
   self->receive(
       [&](const cost_reply& r) {
         got = true;
         CHECK(r.generation == 7);
-        CHECK(r.begin == 2);
-        REQUIRE(r.costs.size() == 3);
-        for (std::size_t i = 0; i < 3; ++i) {
-          CHECK(r.costs[i].arrival.lo == want[2 + i].arrival.lo);
-          CHECK(r.costs[i].arrival.hi == want[2 + i].arrival.hi);
+        CHECK(r.begin == 1);
+        REQUIRE(r.costs.size() == n0 + 1);
+        REQUIRE(r.counters.size() == n0 + 1);
+        CostCounters sum;
+        for (std::size_t i = 0; i < n0 + 1; ++i) {
+          const EdgeCost& w = i + 1 < n0 ? want0[i + 1] : want1[i + 1 - n0];
+          CHECK(r.costs[i].arrival.lo == w.arrival.lo);
+          CHECK(r.costs[i].arrival.hi == w.arrival.hi);
+          CHECK(r.costs[i].profile == w.profile);
+          sum += r.counters[i];
         }
-        CHECK(r.counters.rcfc == want_work.rcfc);
-        CHECK(r.counters.cmc == want_work.cmc);
+        CHECK(sum.rcfc == want_work.rcfc);
+        CHECK(sum.cmc == want_work.cmc);
+        CHECK(sum.cfc == want_work.cfc);
       },
       caf::after(std::chrono::seconds(0)) >> [] {});
   REQUIRE(got);
@@ -168,6 +184,52 @@ TEST_CASE("slicing and splitting do not change the plan", "[actors]") {
       REQUIRE(f.plans->size() == 1);
       require_same(f.plans->front().result, want);
     }
+  }
+}
+
+TEST_CASE("speculative look-ahead costing gives exactly the plan of run_search", "[actors]") {
+  // Robust and nominal, with and without the Zermelo cone (whose edges depend on the parent's
+  // labels), and look-ahead windows from 1 to 16: route, intervals and every counter are those
+  // of the synchronous search, and most look-ahead costs are used.
+  for (Algorithm a : {Algorithm::rtve, Algorithm::rzastar_tve, Algorithm::tve, Algorithm::ztve}) {
+    PlanningProblem p = problem_version(1);
+    p.search.algorithm = a;
+    const SearchResult want = run_search(p);
+    REQUIRE(want.status == SearchStatus::found);
+    for (std::size_t lookahead : {1u, 4u, 16u}) {
+      fixture f(2, 8, lookahead);
+      caf::anon_send(f.coordinator, plan_request{1, p});
+      f.sched.run();
+      INFO(name(a) << " lookahead " << lookahead);
+      REQUIRE(f.plans->size() == 1);
+      require_same(f.plans->front().result, want);
+      const auto st = f.status();
+      CHECK(st.speculated > 0);
+      CHECK(st.speculation_hits > 0);
+      CHECK(st.speculation_hits + st.speculation_misses <= st.speculated);
+      // Every expansion with edges is either costed in a round or taken from the look-ahead.
+      CHECK(st.rounds + st.speculation_hits <= want.counters.expanded);
+      CHECK(st.speculation_hits * 4 >= st.rounds);
+      WARN("rounds " << st.rounds << " hits " << st.speculation_hits << " speculated "
+                     << st.speculated << " misses " << st.speculation_misses);
+    }
+  }
+}
+
+TEST_CASE("a killed costing worker during look-ahead rounds is replaced and the plan is exact",
+          "[actors]") {
+  const PlanningProblem p = problem_version(1);
+  const SearchResult want = run_search(p);
+  for (std::size_t steps = 7; steps <= 70; steps += 9) {
+    fixture f(2, 8, 8);
+    const auto before = f.pool_state();
+    caf::anon_send(f.coordinator, plan_request{1, p});
+    f.run_steps(steps);
+    caf::anon_send_exit(before.workers[steps % 2], caf::exit_reason::kill);
+    f.sched.run();
+    REQUIRE(f.plans->size() == 1);
+    require_same(f.plans->front().result, want);
+    CHECK(f.pool_state().respawned == 1);
   }
 }
 

@@ -3,6 +3,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 
 using namespace meander;
@@ -278,6 +279,56 @@ TEST_CASE("expansions costed out of order give the same result as step()", "[sea
     s.complete_expansion(x, arr.data(), c1);
   }
   CHECK(same_result(reference, s.result()));
+}
+
+TEST_CASE("peeking at queued expansions changes nothing and predicts the next ones", "[search]") {
+  for (Algorithm a : {Algorithm::rtve, Algorithm::rzastar_tve, Algorithm::astar_tve}) {
+    const PlanningProblem p = small_jet_problem(a, 0.05);
+    const SearchResult reference = run_search(p);
+    Search s(p);
+    Expansion x;
+    std::vector<Expansion> peeked;
+    std::vector<EdgeCost> arr;
+    std::size_t checked = 0, predicted = 0, reused_edges = 0;
+    std::vector<Expansion> window;  // peeked while the previous expansion was open
+    while (s.next_expansion(x)) {
+      // Costs computed for a peeked expansion of the same vertex and departure are exactly
+      // the costs of the real one: every real edge is among the peeked ones.
+      for (const Expansion& w : window) {
+        if (w.from != x.from) continue;
+        ++checked;
+        if (!same_inputs(w, x)) break;
+        ++predicted;
+        for (std::size_t i = 0; i < x.edges.size(); ++i) {
+          const auto it = std::find_if(w.edges.begin(), w.edges.end(),
+                                       [&](const Expansion::Edge& e) { return e.to == x.edges[i].to; });
+          REQUIRE(it != w.edges.end());
+          CostCounters c1, c2;
+          const EdgeCost want = cost_edge(s.cost_model(), s.uncertainty(), x, i, c1);
+          const EdgeCost got = cost_edge(s.cost_model(), s.uncertainty(), w,
+                                         static_cast<std::size_t>(it - w.edges.begin()), c2);
+          CHECK(got.arrival.lo == want.arrival.lo);
+          CHECK(got.arrival.hi == want.arrival.hi);
+          CHECK(c1.cfc == c2.cfc);
+          ++reused_edges;
+        }
+        break;
+      }
+      s.peek_expansions(6, peeked);
+      CHECK(peeked.size() <= 6);
+      for (const Expansion& w : peeked) CHECK(w.from != x.from);  // the open one is not queued
+      window = peeked;
+      arr.assign(x.edges.size(), EdgeCost{});
+      CostCounters c;
+      cost_expansion(s.cost_model(), s.uncertainty(), x, 0, x.edges.size(), arr.data(), c);
+      s.complete_expansion(x, arr.data(), c);
+    }
+    INFO(name(a));
+    CHECK(same_result(reference, s.result()));  // counters included: peeking counts nothing
+    CHECK(checked > 10);
+    CHECK(predicted > checked / 2);
+    CHECK(reused_edges > 0);
+  }
 }
 
 TEST_CASE("a search can be cancelled cooperatively", "[search]") {
