@@ -686,3 +686,34 @@ TEST_CASE("PlannerRuntime refuses runtime and energy settings it cannot use") {
   m.energy.model.dive_depth_m = 0.0;
   CHECK_THROWS_AS(PlannerRuntime(m), std::invalid_argument);
 }
+
+TEST_CASE("a burst of forecasts ends in a plan on the newest, and plans never go back in version") {
+  const MissionConfig m = jet_mission();
+  PlannerRuntime rt(m);
+  std::vector<double> b0s;
+  for (int i = 0; i < 10; ++i) b0s.push_back(1.2 - 0.05 * i);
+  for (double b0 : b0s) {
+    ForecastSource src;
+    src.analytic = jet_field(b0);
+    rt.load_forecast(src);
+  }
+  REQUIRE(rt.wait_idle(kHangGuard));
+  const auto events = drain(rt);
+  const auto loaded = of_kind(events, RuntimeEvent::Kind::forecast_loaded);
+  REQUIRE(loaded.size() == 10);
+  for (std::size_t i = 0; i < loaded.size(); ++i) CHECK(loaded[i].forecast_version == i + 1);
+  const auto plans = of_kind(events, RuntimeEvent::Kind::plan);
+  REQUIRE_FALSE(plans.empty());
+  CHECK(plans.size() <= 10);  // how many coalesce depends on timing; never more than one each
+  for (std::size_t i = 1; i < plans.size(); ++i)
+    CHECK(plans[i].forecast_version > plans[i - 1].forecast_version);
+  CHECK(plans.back().forecast_version == 10);
+  require_same(plans.back().plan,
+               run_search(make_problem(m, make_forecast_snapshot(m, jet_field(b0s.back())))));
+  const RuntimeCounters c = rt.counters();
+  CHECK(c.forecast_version == 10);
+  CHECK(c.searches_started >= plans.size());
+  CHECK(c.searches_started <= 10);
+  REQUIRE(rt.current_forecast() != nullptr);
+  CHECK(dynamic_cast<const MeanderingJet&>(*rt.current_forecast()->field).params().B0 == b0s.back());
+}
