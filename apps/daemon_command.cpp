@@ -578,7 +578,8 @@ int Daemon::run() {
         if (si.ssi_signo == SIGHUP) {
           reload();
         } else {
-          log_.info("stop", std::string("signal ") + strsignal(static_cast<int>(si.ssi_signo)) + ": stopping");
+          log_.info("stop", std::string("signal ") + strsignal(static_cast<int>(si.ssi_signo)) +
+                                ": stopping (" + (runtime_->counters().busy ? "a search or load is running" : "idle") + ")");
           stop_requested_ = true;
         }
       }

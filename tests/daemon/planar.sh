@@ -12,7 +12,7 @@ field:       { kind: meandering_jet }
 vehicle:     { speed: 0.5 }
 uncertainty: { current: 0.05, speed: 0.05 }
 domain:      { x: [0, 10], y: [-4, 4] }
-graph:       { spacing: 0.1, connectivity: 16 }
+graph:       { spacing: 0.05, connectivity: 16 }
 search:      { algorithm: RZA*TVE }
 mission:     { start: [1, -3], goal: [9, 3], departure_time: 0 }
 energy:      { reserve_wh: 10, fallback: [2, -3] }
@@ -111,21 +111,14 @@ published=$(json_value plans_published "$STATUS")
 grep -q '"departure_time": 2' "$ROUTE" || fail "the last plan does not start from the burst's fix (t=2)"
 pass "burst of 3 inputs: $(( published - published0 )) plan(s), $(( abandoned - abandoned0 )) search(es) abandoned; the last on forecast 3 from the fix at t=2"
 
-# --- a battery drop below the reserve: the plan goes to the fallback point -----------------
-send '{"time": 2.2, "battery_wh": 5}'
-wait_until 10 value_is fallback_active true "$STATUS" || fail "a battery reading below the reserve did not trigger the fallback"
-wait_until 10 bash -c "grep -A20 '\"last_plan\"' '$STATUS' | grep -A2 '\"goal\"' | grep -q '\"x\": 2.0'" ||
-  fail "no plan to the fallback point (2, -3) after the battery drop"
-log_has 'fallback_triggered:' || fail "the fallback is not in the log"
-json_value battery_margin_wh "$STATUS" | grep -q '^-' || fail "battery_margin_wh is not negative after the drop"
-pass "battery 5 Wh (reserve 10) -> fallback, plan to (2, -3), margin $(json_value battery_margin_wh "$STATUS") Wh"
-
 # --- SIGTERM mid-search ---------------------------------------------------------------------
 send '{"time": 2.5, "x": 2.4, "y": -2.3}'
 wait_until 5 bash -c "grep -A3 '\"position\"' '$STATUS' | grep -q '\"x\": 2.4'" || fail "the fix at t=2.5 did not reach status.json"
+wait_until 5 value_is state planning "$STATUS" || fail "status.json never said planning after the fix"
 stop_daemon TERM
+log_has 'stop: signal .*: stopping (a search or load is running)' || fail "SIGTERM did not arrive mid-search"
 grep -q '"state": "stopped"' "$STATUS" || fail "status.json does not say stopped"
-pass "clean stop"
+pass "SIGTERM mid-search: clean stop"
 
 # --- restart: carries on from status.json ---------------------------------------------------
 # A forecast arrives while the daemon is down: the restart reloads the last one, then this one.
@@ -139,9 +132,27 @@ log_has 'resume: carrying on from' || fail "the restart did not resume from stat
 log_has "forecast_submitted: $last_label (resumed from status.json)" || fail "the restart did not reload the last forecast $last_label"
 grep -A3 '"position"' "$STATUS" | grep -q '"x": 2.4' || fail "the restart lost the last position fix"
 grep -q '"departure_time": 2.5' "$ROUTE" || fail "the restarted plan does not depart at the last fix time 2.5"
+pass "restart: forecast $last_label reloaded, jet4 picked up, the fix at t=2.5 resumed"
+
+# --- a battery drop below the reserve: the plan goes to the fallback point -----------------
+send '{"time": 2.6, "battery_wh": 5}'
+wait_until 10 value_is fallback_active true "$STATUS" || fail "a battery reading below the reserve did not trigger the fallback"
+wait_until 10 bash -c "grep -A20 '\"last_plan\"' '$STATUS' | grep -A2 '\"goal\"' | grep -q '\"x\": 2.0'" ||
+  fail "no plan to the fallback point (2, -3) after the battery drop"
+log_has 'fallback_triggered:' || fail "the fallback is not in the log"
+json_value battery_margin_wh "$STATUS" | grep -q '^-' || fail "battery_margin_wh is not negative after the drop"
+pass "battery 5 Wh (reserve 10) -> fallback, plan to (2, -3), margin $(json_value battery_margin_wh "$STATUS") Wh"
+
+# --- a second restart keeps the fallback ----------------------------------------------------
+wait_until 10 value_is busy false "$STATUS"
+stop_daemon TERM
+start_daemon "$CONFIG"
+wait_until 10 bash -c "grep -q '\"pid\": $DAEMON_PID' '$STATUS'" || fail "the restarted daemon wrote no status.json"
+wait_until 10 value_at_least plans_written 1 "$STATUS" || fail "no plan after the second restart"
 [ "$(json_value fallback_active "$STATUS")" = true ] || fail "the restart dropped the battery fallback"
 grep -A20 '"last_plan"' "$STATUS" | grep -A2 '"goal"' | grep -q '"x": 2.0' || fail "the restarted plan does not go to the fallback point"
-pass "restart: forecast $last_label reloaded, jet4 picked up, the fix at t=2.5 and the fallback resumed"
+log_has 'resume: the battery fallback was active' || fail "the restart does not say it kept the fallback"
+pass "restart: the fallback decision is kept"
 
 # --- SIGHUP: a good config is applied, a bad one refused ------------------------------------
 write_config 0.7
