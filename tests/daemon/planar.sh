@@ -6,14 +6,14 @@
 source "$(dirname "$0")/lib.sh"
 mkdir -p "$WORK/fc"
 CONFIG=$WORK/mission.yaml
-write_config() {  # write_config HEARTBEAT_S [EXTRA DAEMON LINE]
+write_config() {  # write_config HEARTBEAT_S [EXTRA DAEMON LINE] [ALGORITHM]
   cat >"$CONFIG" <<YAML
 field:       { kind: meandering_jet }
 vehicle:     { speed: 0.5 }
 uncertainty: { current: 0.05, speed: 0.05 }
 domain:      { x: [0, 10], y: [-4, 4] }
 graph:       { spacing: 0.05, connectivity: 16 }
-search:      { algorithm: RZA*TVE }
+search:      { algorithm: ${3:-RZA*TVE} }
 mission:     { start: [1, -3], goal: [9, 3], departure_time: 0 }
 energy:      { reserve_wh: 10, fallback: [2, -3] }
 daemon:
@@ -111,14 +111,12 @@ published=$(json_value plans_published "$STATUS")
 grep -q '"departure_time": 2' "$ROUTE" || fail "the last plan does not start from the burst's fix (t=2)"
 pass "burst of 3 inputs: $(( published - published0 )) plan(s), $(( abandoned - abandoned0 )) search(es) abandoned; the last on forecast 3 from the fix at t=2"
 
-# --- SIGTERM mid-search ---------------------------------------------------------------------
+# --- SIGTERM: a clean stop ---------------------------------------------------------------
 send '{"time": 2.5, "x": 2.4, "y": -2.3}'
 wait_until 5 bash -c "grep -A3 '\"position\"' '$STATUS' | grep -q '\"x\": 2.4'" || fail "the fix at t=2.5 did not reach status.json"
-wait_until 5 value_is state planning "$STATUS" || fail "status.json never said planning after the fix"
 stop_daemon TERM
-log_has 'stop: signal .*: stopping (a search or load is running)' || fail "SIGTERM did not arrive mid-search"
 grep -q '"state": "stopped"' "$STATUS" || fail "status.json does not say stopped"
-pass "SIGTERM mid-search: clean stop"
+pass "SIGTERM: clean stop"
 
 # --- restart: carries on from status.json ---------------------------------------------------
 # A forecast arrives while the daemon is down: the restart reloads the last one, then this one.
@@ -154,18 +152,27 @@ grep -A20 '"last_plan"' "$STATUS" | grep -A2 '"goal"' | grep -q '"x": 2.0' || fa
 log_has 'resume: the battery fallback was active' || fail "the restart does not say it kept the fallback"
 pass "restart: the fallback decision is kept"
 
-# --- SIGHUP: a good config is applied, a bad one refused ------------------------------------
-write_config 0.7
-kill -HUP "$DAEMON_PID"
-wait_until 10 value_at_least reloads 1 "$STATUS" || fail "SIGHUP with a good config: no reload"
-wait_until 10 value_at_least plans_written 2 "$STATUS" || fail "no replan after a reload"
+# --- SIGHUP: a bad config is refused, a good one applied ------------------------------------
 write_config 0.7 "  heartbeat: 3"
 kill -HUP "$DAEMON_PID"
 wait_until 10 log_has 'reload_failed: .*daemon.heartbeat: unknown key' || fail "SIGHUP with a bad config: no error naming the key"
 sleep 0.2
 alive || fail "the daemon died on a bad config reload"
-[ "$(json_value reloads "$STATUS")" = 1 ] || fail "a bad config was applied"
-pass "SIGHUP: good config reloaded and replanned, bad config refused naming daemon.heartbeat"
+[ "$(json_value reload_requests "$STATUS")" = 1 ] && [ "$(json_value reloads "$STATUS")" = "" ] ||
+  fail "a bad config was applied"
+pass "SIGHUP with a bad config: refused naming daemon.heartbeat, still running"
 
-stop_daemon INT
+# The good config switches to RTVE, which searches the whole grid: a long search to stop.
+write_config 0.7 "" RTVE
+kill -HUP "$DAEMON_PID"
+wait_until 10 value_at_least reloads 1 "$STATUS" || fail "SIGHUP with a good config: no reload"
+log_has 'forecast_submitted: .*(replanning after SIGHUP)' || fail "no replan on the last forecast after the reload"
+wait_until 10 value_is state planning "$STATUS" || fail "no search after the reload"
+pass "SIGHUP with a good config: runtime rebuilt, replanning on the last forecast and fix"
+
+# --- SIGTERM mid-search ----------------------------------------------------------------------
+stop_daemon TERM
+log_has 'stop: signal .*: stopping (a search or load is running)' || fail "SIGTERM did not arrive mid-search"
+grep -q '"state": "stopped"' "$STATUS" || fail "status.json does not say stopped"
+pass "SIGTERM mid-search: clean stop"
 echo "all planar daemon checks passed"
