@@ -430,6 +430,18 @@ PlannerRuntime::PlannerRuntime(MissionConfig mission) : impl_(std::make_unique<I
   d.cfg.set("scheduler.max-threads", static_cast<caf::config_value::integer>(rc.threads));
   d.sys = std::make_unique<caf::actor_system>(d.cfg);
 
+  try {
+    spawn_actors();
+  } catch (...) {
+    // ~actor_system would wait for the actors already spawned: stop them first.
+    stop();
+    throw;
+  }
+}
+
+void PlannerRuntime::spawn_actors() {
+  Impl& d = *impl_;
+  const RuntimeConfig& rc = d.mission->runtime;
   auto wiring = std::make_shared<Wiring>();
   d.relay = d.sys->spawn(relay, d.shared, d.mission, std::shared_ptr<const Wiring>(wiring));
   d.pool = spawn_costing_pool(*d.sys, static_cast<std::size_t>(rc.workers()));
@@ -571,7 +583,7 @@ void PlannerRuntime::stop() {
     if (impl_->stopped) return;
     impl_->stopped = true;
   }
-  {
+  if (impl_->coordinator) {
     std::shared_lock<std::shared_mutex> alive(impl_->life);
     if (auto cs = impl_->coordinator_status_now()) {
       std::lock_guard<std::mutex> lock(impl_->mutex);
@@ -581,12 +593,12 @@ void PlannerRuntime::stop() {
   // Exits are handled between handlers: the coordinator stops after the expansion it is
   // costing, the ingestion actor after the file it is reading. ~actor_system then joins.
   const auto reason = caf::exit_reason::user_shutdown;
-  caf::anon_send_exit(impl_->ingest, reason);
-  caf::anon_send_exit(impl_->interpolation, reason);
-  caf::anon_send_exit(impl_->coordinator, reason);
-  caf::anon_send_exit(impl_->pool, reason);
+  if (impl_->ingest) caf::anon_send_exit(impl_->ingest, reason);
+  if (impl_->interpolation) caf::anon_send_exit(impl_->interpolation, reason);
+  if (impl_->coordinator) caf::anon_send_exit(impl_->coordinator, reason);
+  if (impl_->pool) caf::anon_send_exit(impl_->pool, reason);
   if (impl_->monitor) caf::anon_send_exit(impl_->monitor, reason);
-  caf::anon_send_exit(impl_->relay, reason);
+  if (impl_->relay) caf::anon_send_exit(impl_->relay, reason);
   std::unique_lock<std::shared_mutex> alone(impl_->life);
   impl_->ingest = nullptr;
   impl_->interpolation = nullptr;

@@ -121,6 +121,7 @@ class PlannerRuntime {
   void stop();
 
  private:
+  void spawn_actors();
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
