@@ -92,26 +92,23 @@ struct relay_state {
   Vec2 start{0.0, 0.0};
   double depart = 0.0;
   Vec2 goal{0.0, 0.0};          // what the coordinator plans to now
-  Vec2 primary_goal{0.0, 0.0};  // the operator's goal
   bool fallback_active = false;
   std::optional<battery_reading> reading;
+  std::shared_ptr<const GridGraph> graph;  // the latest snapshot's (the mission's grid)
   std::uint64_t activity = 0;  // messages handled other than idle probes
   static inline const char* name = "meander.runtime_relay";
 };
 
 using relay_pointer = runtime_relay_actor::stateful_pointer<relay_state>;
 
-/// Whether found plan `r` leads to the fallback goal rather than the primary one: its goal
-/// vertex (the last waypoint) is nearer the fallback. The coordinator does not say which goal a
-/// plan was made for, and a plan may be published just before the coordinator takes a new goal.
-bool leads_to_fallback(const relay_state& st, const SearchResult& r) {
-  if (!st.mission->energy.enabled) return false;
-  if (r.status != SearchStatus::found || r.path.empty()) return st.fallback_active;
-  const Vec2 end = r.path.back().position;
-  const double to_fallback = (end - st.mission->energy.fallback).norm();
-  const double to_primary = (end - st.primary_goal).norm();
-  if (to_fallback == to_primary) return st.fallback_active;  // the same point: either
-  return to_fallback < to_primary;
+/// Whether plan `r` was made for the goal the runtime plans to now. The coordinator does not say
+/// which goal a plan was made for, and may publish one just before it takes a new goal (a
+/// fallback decision, an operator's goal); a found route ends at its goal's vertex, which the
+/// search takes as the grid vertex nearest the goal (Search's rule; every snapshot of a mission
+/// has the same grid). A plan that is not a route cannot tell, and counts as current.
+bool for_current_goal(const relay_state& st, const SearchResult& r) {
+  if (r.status != SearchStatus::found || r.path.empty() || !st.graph) return true;
+  return st.graph->nearest_vertex(st.goal) == std::optional<VertexId>(r.path.back().vertex);
 }
 
 void on_snapshot(relay_pointer self, const forecast_snapshot& s) {
@@ -128,6 +125,7 @@ void on_snapshot(relay_pointer self, const forecast_snapshot& s) {
   e.forecast_label = s.snapshot->label;
   st.shared->push(std::move(e));
 
+  st.graph = s.snapshot->graph;
   const auto& coordinator = st.wiring->coordinator;
   if (st.planned) {
     self->send(coordinator, forecast_update{s.version, s.snapshot->field, s.snapshot->dive_profiles,
@@ -173,8 +171,8 @@ void on_rejected(relay_pointer self, const forecast_rejected& r) {
 
 void on_plan(relay_pointer self, plan_result& r) {
   auto& st = self->state;
-  const bool to_fallback = leads_to_fallback(st, r.result);
-  if (to_fallback != st.fallback_active) {
+  const bool to_fallback = st.fallback_active;
+  if (!for_current_goal(st, r.result)) {
     // Made for a goal the runtime has since left (published before the coordinator took the
     // new one): the plan for the current goal follows.
     std::lock_guard<std::mutex> lock(st.shared->mutex);
@@ -231,7 +229,6 @@ void on_goal(relay_pointer self, const goal_update& g) {
     // The monitor's fallback decision (its fallback_triggered report follows).
     st.fallback_active = true;
   } else {
-    st.primary_goal = g.goal;
     st.fallback_active = false;
     std::lock_guard<std::mutex> lock(st.shared->mutex);
     st.shared->counters.fallback_active = false;
@@ -302,7 +299,7 @@ runtime_relay_actor::behavior_type relay(relay_pointer self, std::shared_ptr<Sha
   st.wiring = std::move(wiring);
   st.start = st.mission->start;
   st.depart = st.mission->departure_time;
-  st.goal = st.primary_goal = st.mission->goal;
+  st.goal = st.mission->goal;
   return {
       [self](const forecast_snapshot& s) {
         ++self->state.activity;
