@@ -24,6 +24,7 @@ add_executable(meander
   forecast_command.cpp
   bench_actors.cpp
   scenario_command.cpp
+  daemon_command.cpp
 )
 target_link_libraries(meander PRIVATE meander_daemon meander_actors meander_config meander_netcdf meander_geodesy meander_report
                       meander_domain CLI11::CLI11

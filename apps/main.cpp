@@ -56,6 +56,11 @@ int main(int argc, char** argv) {
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
 
+  DaemonOptions daemon;
+  auto* dm = app.add_subcommand("daemon", "run onboard: watch forecasts, read telemetry, write plans and status.json");
+  dm->add_option("--config", daemon.config_path, "mission YAML with a daemon: section (docs/daemon.md)")->required();
+  dm->add_flag("--check-config", daemon.check_config, "validate the mission and daemon sections and exit");
+
   BenchOptions bench;
   auto* b = app.add_subcommand("bench", "print benchmark figures");
   b->add_option("which", bench.which, "paper | throughput | accuracy | forecast | actors")
@@ -74,6 +79,7 @@ int main(int argc, char** argv) {
     if (s->parsed()) return run_scan(scan);
     if (b->parsed()) return run_bench(bench);
     if (sc->parsed()) return run_scenario(scenario);
+    if (dm->parsed()) return run_daemon(daemon);
     if (fs->parsed()) return run_forecast_synth(synth);
   } catch (const std::exception& e) {
     std::cerr << "meander: " << e.what() << "\n";

@@ -1,6 +1,24 @@
-# `meander daemon`: unit tests of its pieces (no actor runtime). Included from
-# tests/CMakeLists.txt.
+# `meander daemon`: unit tests of its pieces (no actor runtime) and, when the meander target
+# has the daemon command, bash integration tests that drive it as an operator would
+# (tests/daemon/*.sh; bash and coreutils only). Included from tests/CMakeLists.txt.
 add_executable(daemon_tests ${CMAKE_CURRENT_LIST_DIR}/daemon_tests.cpp)
 target_link_libraries(daemon_tests PRIVATE meander_daemon meander_config meander_geodesy
                       Catch2::Catch2WithMain nlohmann_json::nlohmann_json meander_options)
 add_test(NAME daemon_tests COMMAND daemon_tests)
+
+if(TARGET meander)
+  find_program(MEANDER_BASH bash)
+  if(MEANDER_BASH)
+    # Each script: <name>.sh <meander binary> <work folder> <source tree>; exit 0 = pass.
+    foreach(script planar geographic check_config)
+      add_test(NAME daemon_${script}
+               COMMAND ${MEANDER_BASH} ${CMAKE_CURRENT_LIST_DIR}/daemon/${script}.sh
+                       $<TARGET_FILE:meander> ${CMAKE_CURRENT_BINARY_DIR}/daemon_${script}
+                       ${PROJECT_SOURCE_DIR})
+      set_tests_properties(daemon_${script} PROPERTIES TIMEOUT 60 LABELS daemon)
+    endforeach()
+    # The geographic test plans through the example forecast the build writes.
+    set_tests_properties(daemon_geographic PROPERTIES REQUIRED_FILES
+                         ${PROJECT_SOURCE_DIR}/config/examples/forecasts/nj_shelf_hycom.nc)
+  endif()
+endif()
