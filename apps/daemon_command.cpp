@@ -322,7 +322,7 @@ void Daemon::handle_event(const RuntimeEvent& e) {
                     p.depart_time, p.arrival_min_time, p.arrival_max_time, p.waypoints,
                     p.to_fallback ? ", to the fallback goal" : "", p.written ? "; written" : "; files kept");
       if (e.plan.status == SearchStatus::found)
-        log_.info("plan", buf);
+        log_.info("plan", (p.written ? "plan " + std::to_string(status_.daemon_counters["plans_written"]) + ": " : std::string()) + buf);
       else
         log_.warn("plan", std::string(buf) + (p.message.empty() ? "" : ": " + p.message));
       break;

@@ -53,6 +53,16 @@ wait_until 5 value_at_least telemetry_rejected 1 "$STATUS" || fail "the line wit
 log_has 'lat: must be within \[-90, 90\]' || fail "the log does not give the reason for lat 95"
 pass "TCP fix (lon/lat, UTC) -> replan departing 09:00Z; bad line rejected"
 
+# A fix outside the mission's box: the plan fails (invalid start), the last good plan stays.
+cp "$ROUTE" "$WORK/route.before"
+printf '%s\n' '{"time": "2024-06-01T10:00:00Z", "lon": -75.5, "lat": 39.0}' >"/dev/tcp/127.0.0.1/$port" ||
+  fail "cannot send over the telemetry socket"
+wait_until 20 bash -c "grep -A3 '\"last_plan\"' '$STATUS' | grep '\"status\"' | grep -v -q found" ||
+  fail "a fix outside the box did not give a failed plan in status.json"
+log_has 'WARN plan: invalid_start' || fail "the failed plan is not in the log"
+cmp -s "$ROUTE" "$WORK/route.before" || fail "route.json changed after a failed plan"
+pass "fix outside the box -> $(grep -A3 '"last_plan"' "$STATUS" | grep -m1 '"status"' | tr -d ' ,'), route.json kept"
+
 # A truncated netCDF file: rejected by the reader, the plan and operator files kept.
 cp "$ROUTE" "$WORK/route.before"
 cp "$WORK/out/route.geojson" "$WORK/geojson.before"
