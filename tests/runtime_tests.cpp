@@ -393,6 +393,35 @@ TEST_CASE("a rejected forecast file keeps the old snapshot and the last plan") {
   CHECK(f.inbox->plans[1].result.arrival.lo > f.inbox->plans[0].result.arrival.lo);
 }
 
+TEST_CASE("a forecast ingested mid-search preempts it and the plan carries the new version") {
+  sched_fixture f;
+  const MissionConfig m = jet_mission();
+  auto mission = std::make_shared<const MissionConfig>(m);
+  auto pool = f.keep(spawn_costing_pool(f.sys, 2));
+  CoordinatorSettings cs;
+  cs.slice_expansions = 1;
+  cs.ranges = 2;
+  auto coordinator = f.keep(spawn_search_coordinator(f.sys, cs, pool, f.out));
+  auto interp = f.keep(spawn_current_interpolation(f.sys, coordinator, f.out));
+  auto ingest = f.keep(spawn_forecast_ingest(f.sys, mission, interp, f.out, IngestThread::scheduled));
+
+  caf::anon_send(ingest, analytic_load(1.2));
+  f.sched.run();
+  REQUIRE(f.inbox->snapshots.size() == 1);
+  caf::anon_send(coordinator, plan_request{1, make_problem(m, *f.inbox->snapshots[0].snapshot)});
+  test::run_steps(f.sched, 40);  // a few expansions into the search
+  REQUIRE(f.inbox->plans.empty());  // still searching (query_status would run it to the end)
+
+  caf::anon_send(ingest, analytic_load(0.9));
+  f.sched.run();
+  REQUIRE(f.inbox->plans.size() == 1);  // the first search never published
+  CHECK(f.inbox->plans[0].forecast_version == 2);
+  require_same(f.inbox->plans[0].result, run_search(make_problem(m, make_forecast_snapshot(m, jet_field(0.9)))));
+  const auto st = test::query_status<coordinator_status>(f.sys, f.sched, coordinator);
+  CHECK(st.searches_abandoned == 1);
+  CHECK(st.forecast_version == 2);
+}
+
 // ---------------------------------------------------------------------------------------------
 // Battery fallback with the real coordinator and pool (deterministic)
 
