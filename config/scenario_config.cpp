@@ -374,7 +374,11 @@ ScenarioField read_field(Context& c, const YAML::Node& node, const std::string& 
     r.fail(key, "a geographic mission takes forecasts as netCDF files ({files: [...]}) or `mission`", &node);
   // Analytic: the mission with its field replaced (same kind: merged key by key).
   YAML::Node root = YAML::Clone(c.mission_root);
-  root["field"] = merge(get(c.mission_root, "field"), node);
+  const YAML::Node base = get(c.mission_root, "field");
+  const YAML::Node kind = get(node, "kind"), base_kind = get(base, "kind");
+  const bool other_kind = kind.IsDefined() && base_kind.IsDefined() && kind.IsScalar() &&
+                          base_kind.IsScalar() && kind.Scalar() != base_kind.Scalar();
+  root["field"] = other_kind ? YAML::Clone(node) : merge(base, node);
   try {
     const MissionConfig fm = parse_mission_config(emit(root), c.mission_source);
     f.analytic = fm.field;

@@ -125,7 +125,8 @@ void GliderSimulator::follow(GliderTrack track) {
   for (const Vec2& w : track.waypoints) require(finite(w), "glider simulation: a waypoint is not finite");
   track_ = std::move(track);
   next_ = 0;
-  drifting_ = false;
+  // drifting_ carries over: the glider is where the current put it, and the next step says
+  // whether it can hold the new track (drift_ended) or not (no second drift_began).
   arrived_ = false;
   blocked_ = false;
 }
@@ -133,7 +134,6 @@ void GliderSimulator::follow(GliderTrack track) {
 void GliderSimulator::clear_track() noexcept {
   track_ = GliderTrack{};
   next_ = 0;
-  drifting_ = false;
   arrived_ = false;
   blocked_ = false;
 }
@@ -278,7 +278,7 @@ SimResult GliderSimulator::advance(double t1) {
       to_t1 = false;
     }
     r.ground_distance += (p_next - position_).norm();
-    if (drifting_) r.drift_duration += dt;
+    if (drifting_ && target != nullptr) r.drift_duration += dt;
     position_ = p_next;
     time_ = to_t1 ? t1 : time_ + dt;
     ++r.steps;

@@ -126,10 +126,13 @@ class GliderSimulator {
   GliderSimulator(std::vector<std::shared_ptr<const CurrentField>> fields, GliderSimSettings settings,
                   double start_time, Vec2 start_position);
 
-  /// Follows `track` from now, heading for its first waypoint. An empty track clears it.
+  /// Follows `track` from now, heading for its first waypoint. An empty track clears it. A
+  /// drift carries over: the first step on the new track ends it (drift_ended) if the glider
+  /// can hold the new track, and does not report it again if not.
   /// Throws std::invalid_argument when `profiles` is neither empty nor one per waypoint.
   void follow(GliderTrack track);
-  /// Drops the track: the glider drifts with the current until it gets a new one.
+  /// Drops the track: the glider drifts with the current until it gets a new one (drifting()
+  /// keeps its last value; without a track there is no track to hold).
   void clear_track() noexcept;
   /// Puts the glider at `position` (a position fix that disagrees with the simulation: the fix
   /// is the truth). The track and the time stay. Throws std::invalid_argument for non-finite

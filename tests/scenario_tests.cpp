@@ -160,6 +160,28 @@ TEST_CASE("Drift ends where the cross current eases, and the glider goes on to i
   CHECK(r.drift_duration == Approx(r.events[1].time));
 }
 
+TEST_CASE("A drift carries over a new track: reported once, ended when the track can be held",
+          "[sim]") {
+  GliderSimulator sim(uniform(0.0, 0.6), settings(0.5, 0.1), 0.0, Vec2(0.0, 0.0));
+  sim.follow(GliderTrack{{Vec2(10.0, 0.0)}, {}});
+  SimResult r = sim.advance(1.0);
+  REQUIRE(count(r, SimEvent::Kind::drift_began) == 1);
+  // A replan to another eastward point: still impossible, not reported again.
+  sim.follow(GliderTrack{{Vec2(10.0, 1.0)}, {}});
+  r = sim.advance(2.0);
+  CHECK(r.status == SimStatus::drifting);
+  CHECK(r.events.empty());
+  // A replan downstream (north): the track can be held, the drift ends at once.
+  const double y = sim.position().y();
+  sim.follow(GliderTrack{{Vec2(sim.position().x(), y + 5.0)}, {}});
+  r = sim.advance(3.0);
+  CHECK(r.status == SimStatus::en_route);
+  REQUIRE(r.events.size() == 1);
+  CHECK(r.events[0].kind == SimEvent::Kind::drift_ended);
+  CHECK(r.events[0].time == 2.0);
+  CHECK(r.drift_duration == 0.0);
+}
+
 TEST_CASE("The goal counts as reached within the arrival tolerance", "[sim]") {
   GliderSimulator sim(uniform(0.0, 0.0), settings(1.0, 1.0, 0.25), 0.0, Vec2(0.0, 0.0));
   sim.follow(GliderTrack{{Vec2(2.0, 0.1)}, {}});
@@ -287,7 +309,7 @@ namespace {
 /// A small planar mission, inline (no file): a coarse jet grid.
 const char* kInlineMission = R"(mission:
   override:
-    field:   { kind: meandering_jet }
+    field:   { kind: meandering_jet, B0: 1.2, k: 0.84 }
     vehicle: { speed: 0.5 }
     domain:  { x: [0, 10], y: [-4, 4] }
     graph:   { spacing: 0.5 }

@@ -145,6 +145,13 @@ meander_scenario_test(NAME cli_scenario_jet_with_enough_energy_ends_at_the_goal
           "arrival_time=^1[0-9]\\."
   LOG "\"event\":\"plan\",\"forecast_version\":2" "\"event\":\"arrived\",\"at\":\"goal\"")
 
+meander_scenario_test(NAME cli_scenario_strong_cross_current_reports_drift_and_reaches_the_goal
+  SCENARIO ${MEANDER_SCENARIOS}/cross_current_drift.yaml
+  EXIT 0
+  SUMMARY "outcome=^goal$" "drift_duration=^[1-9]" "energy_left_wh=^(null)?$"
+  LOG "\"event\":\"drift_began\",\"position\":{\"x\":1\\.0,\"y\":0\\.0}" "\"event\":\"drift_ended\""
+      "\"position_fix\",\"source\":\"simulated\",[^\n]*\"drifting\":true")
+
 if(EXISTS ${MEANDER_SCENARIOS}/nj_shelf_hycom.yaml)
   meander_scenario_test(NAME cli_scenario_nj_shelf_geographic_ends_at_the_goal
     SCENARIO ${MEANDER_SCENARIOS}/nj_shelf_hycom.yaml
