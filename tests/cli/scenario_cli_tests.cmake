@@ -160,6 +160,29 @@ if(EXISTS ${MEANDER_SCENARIOS}/nj_shelf_hycom.yaml)
     LOG "\"event\":\"forecast_loaded\",\"forecast_version\":2" "\"utc\":\"2024-06-01T06:00:00Z\"")
 endif()
 
+# --- no route, and a forecast file the runtime rejects -------------------------------------------
+set(gen_dir ${MEANDER_SCENARIO_OUT}/generated)
+file(MAKE_DIRECTORY ${gen_dir})
+file(WRITE ${gen_dir}/no_route.yaml
+     "mission: ${PROJECT_SOURCE_DIR}/tests/cli/no_route.yaml\n"
+     "simulation: { step: 0.1, end_time: 50 }\ntimeline:\n  - { at: 0, forecast: mission }\n")
+meander_scenario_test(NAME cli_scenario_exits_3_and_says_so_when_no_route_exists
+  SCENARIO ${gen_dir}/no_route.yaml
+  EXIT 3
+  SUMMARY "outcome=^no_route$" "message=^no route \\(no_route\\)" "ended_at=^elsewhere$" "plans=^1$"
+  LOG "\"event\":\"plan\",\"forecast_version\":1,\"status\":\"no_route\"" "\"event\":\"end\",\"outcome\":\"no_route\"")
+
+file(WRITE ${gen_dir}/corrupt_forecast.yaml
+     "mission: ${PROJECT_SOURCE_DIR}/config/examples/nj_shelf_hycom.yaml\n"
+     "simulation: { step: 120, end_time: 21600 }\ntimeline:\n  - { at: 0, forecast: mission }\n"
+     "  - { at: 3600, forecast: { files: [${PROJECT_SOURCE_DIR}/tests/cli/bad/corrupt.nc] }, label: corrupt run }\n")
+meander_scenario_test(NAME cli_scenario_logs_a_rejected_forecast_and_keeps_the_last_good_plan
+  SCENARIO ${gen_dir}/corrupt_forecast.yaml
+  EXIT 0
+  SUMMARY "outcome=^end_time$" "forecasts_loaded=^1$" "forecasts_rejected=^1$" "forecast_version=^1$"
+  LOG "\"event\":\"forecast_rejected\",\"label\":\"corrupt run\",\"message\":\"[^\"]*corrupt\\.nc"
+      "\"t\":3600\\.0,\"utc\":\"2024-06-01T07:00:00Z\",\"event\":\"plan\",\"forecast_version\":1")
+
 # --- the same scenario twice gives the same log, wall fields aside ---------------------------------
 add_test(NAME cli_scenario_runs_twice_with_identical_logs
          COMMAND ${CMAKE_COMMAND} "-DEXE=$<TARGET_FILE:meander>" -DMODE=twice
