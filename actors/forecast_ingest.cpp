@@ -32,7 +32,16 @@ using ingest_pointer = forecast_ingest_actor::stateful_pointer<ingest_state>;
 
 std::string default_label(const forecast_load& r) {
   if (!r.label.empty()) return r.label;
-  if (r.files.empty()) return r.analytic ? "analytic field" : "no forecast";
+  if (r.files.empty()) {
+    if (!r.analytic) return "no forecast";
+    switch (r.analytic->kind) {  // as make_forecast_snapshot labels a good one
+      case FieldConfig::Kind::meandering_jet: return "meandering_jet";
+      case FieldConfig::Kind::uniform: return "uniform";
+      case FieldConfig::Kind::linear: return "linear";
+      case FieldConfig::Kind::forecast: return "forecast";
+    }
+    return "analytic field";
+  }
   std::string out;
   for (std::size_t i = 0; i < r.files.size(); ++i) out += (i > 0 ? ", " : "") + r.files[i];
   return out;

@@ -242,16 +242,20 @@ TEST_CASE("a forecast ingestion cannot use is rejected by name and uses no versi
   bad_kind.analytic->kind = FieldConfig::Kind::forecast;
   bad_kind.label = "wrong kind";
   caf::anon_send(ingest, bad_kind);
+  bad_kind.label.clear();  // unnamed: labelled by its kind, as a good one would be
+  caf::anon_send(ingest, bad_kind);
   caf::anon_send(ingest, forecast_load{});  // neither files nor a field
   caf::anon_send(ingest, analytic_load(1.0, "good"));
   f.sched.run();
-  REQUIRE(f.inbox->rejections.size() == 3);
+  REQUIRE(f.inbox->rejections.size() == 4);
   CHECK(f.inbox->rejections[0].label == "/nowhere/run.nc");
   CHECK(f.inbox->rejections[0].files == std::vector<std::string>{"/nowhere/run.nc"});
   CHECK(f.inbox->rejections[0].message.find("not a forecast mission") != std::string::npos);
   CHECK(f.inbox->rejections[1].label == "wrong kind");
   CHECK(f.inbox->rejections[1].message.find("field.kind") != std::string::npos);
-  CHECK(f.inbox->rejections[2].message.find("needs files or an analytic field") != std::string::npos);
+  CHECK(f.inbox->rejections[2].label == "forecast");
+  CHECK(f.inbox->rejections[3].label == "no forecast");
+  CHECK(f.inbox->rejections[3].message.find("needs files or an analytic field") != std::string::npos);
   REQUIRE(f.inbox->snapshots.size() == 1);
   CHECK(f.inbox->snapshots[0].version == 1);  // rejected forecasts took no version
   CHECK(f.inbox->snapshots[0].snapshot->label == "good");
