@@ -124,6 +124,13 @@ class Daemon {
   std::map<std::string, FieldConfig> submitted_fields_;  ///< label -> analytic field
   /// Analytic fields by forecast version, for route.json's field description.
   std::map<std::uint64_t, std::shared_ptr<const CurrentField>> fields_;
+  /// Forecast labels by version (plan events carry only the version).
+  std::map<std::uint64_t, std::string> labels_;
+  std::string label_of(const RuntimeEvent& e) const {
+    if (!e.forecast_label.empty()) return e.forecast_label;
+    const auto it = labels_.find(e.forecast_version);
+    return it != labels_.end() ? it->second : std::string();
+  }
   std::map<std::string, daemon::FileStamp> submitted_stamps_;
   std::string last_good_path_;  ///< the file of the last forecast loaded
   bool stop_requested_ = false;
@@ -274,6 +281,8 @@ void Daemon::handle_event(const RuntimeEvent& e) {
         while (fields_.size() > 4) fields_.erase(fields_.begin());
       }
       status_.last_forecast = f;
+      labels_[e.forecast_version] = e.forecast_label;
+      while (labels_.size() > 16) labels_.erase(labels_.begin());
       log_.info("forecast_loaded", e.forecast_label + " as version " + std::to_string(e.forecast_version));
       break;
     }
@@ -338,6 +347,18 @@ void Daemon::write_plan(const RuntimeEvent& e) {
   problem.goal = e.goal;
   problem.depart_time = r.depart_time;
   if (const auto it = fields_.find(e.forecast_version); it != fields_.end()) problem.field = it->second;
+  // The runtime's current snapshot is the plan's forecast when the labels agree (a plan is
+  // only published on current data): its field, dive profiles and land-masked grid make
+  // route.json's problem block and plot.svg what `meander plan` would write.
+  bool from_snapshot = false;
+  const std::string label = label_of(e);
+  if (const auto snap = runtime_->current_forecast(); snap && !label.empty() && snap->label == label && snap->field &&
+                                                       snap->graph) {
+    problem.field = snap->field;
+    problem.dive_profiles = snap->dive_profiles;
+    problem.graph = snap->graph;
+    from_snapshot = true;
+  }
   const GeoFrame* geo = frame_.mapping ? &frame_ : nullptr;
 
   // Operator files first, route.json last: a reader that sees the new route.json finds the
@@ -347,6 +368,10 @@ void Daemon::write_plan(const RuntimeEvent& e) {
     if (!geo || r.path.size() < 2) fs::remove(dir / f, ec);
   if (geo) write_operator_outputs(dir, mission_, r, frame_);
   write_file_atomic((dir / "route.csv").string(), route_csv(r));
+  if (from_snapshot)
+    write_file_atomic((dir / "plot.svg").string(), plot_svg(problem, r, geo));
+  else
+    fs::remove(dir / "plot.svg", ec);  // a plot of an older plan must not pass for this one
 
   nlohmann::ordered_json j = nlohmann::ordered_json::parse(
       route_json(problem, r, std::numeric_limits<double>::quiet_NaN(), geo));
@@ -354,7 +379,7 @@ void Daemon::write_plan(const RuntimeEvent& e) {
   d["plan_number"] = status_.daemon_counters["plans_written"] + 1;
   d["published_utc"] = iso8601_utc(now_unix_s());
   d["forecast_version"] = e.forecast_version;
-  d["forecast_label"] = e.forecast_label;
+  d["forecast_label"] = label;
   d["to_fallback"] = e.to_fallback;
   d["pid"] = static_cast<long>(getpid());
   j["daemon"] = d;
@@ -496,6 +521,7 @@ void Daemon::reload() {
   submitted_.clear();
   submitted_fields_.clear();
   fields_.clear();
+  labels_.clear();
   submitted_stamps_.clear();
   status_.fallback_active = false;  // the battery monitor decides afresh on the replayed reading
   status_.has_energy = false;

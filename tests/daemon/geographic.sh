@@ -31,13 +31,15 @@ pass "listening for telemetry on 127.0.0.1:$port"
 
 drop "$NC" hycom_2024060100.nc
 wait_until 20 value_at_least plans_written 1 "$STATUS" || fail "no plan after the forecast"
-for f in route.json route.csv route.geojson goto_l10.ma moos_points.txt; do
+for f in route.json route.csv plot.svg route.geojson goto_l10.ma moos_points.txt; do
   [ -s "$WORK/out/$f" ] || fail "$f missing after a geographic plan"
 done
 grep -q '"departure_utc": "2024-06-01T06:00:00Z"' "$STATUS" || fail "status.json last_plan departure_utc is not the mission's"
 grep -A3 '"arrival"' "$STATUS" | grep -q '"min_utc": "2024-06-0' || fail "status.json has no UTC arrival"
 grep -q 'behavior_name=goto_list' "$WORK/out/goto_l10.ma" || fail "goto_l10.ma is not a goto list"
-pass "forecast -> plan: route.json, route.geojson, goto_l10.ma, moos_points.txt; arrival $(grep -A3 '"arrival"' "$STATUS" | grep -m1 min_utc | tr -d ' ,')"
+grep -q '"forecast_label": "hycom_2024060100.nc"' "$ROUTE" || fail "route.json does not name its forecast"
+grep -q '"has_land": true' "$ROUTE" || fail "route.json's grid is not the forecast's land-masked grid"
+pass "forecast -> plan: route.json, plot.svg, route.geojson, goto_l10.ma, moos_points.txt; arrival $(grep -A3 '"arrival"' "$STATUS" | grep -m1 min_utc | tr -d ' ,')"
 
 # A fix three hours later, offshore of the start, over TCP (bash's /dev/tcp).
 cp "$WORK/out/goto_l10.ma" "$WORK/goto.before"

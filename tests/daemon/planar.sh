@@ -50,6 +50,9 @@ wait_until 10 value_at_least plans_written 1 "$STATUS" || fail "no plan written 
 grep -q '"status": "found"' "$ROUTE" || fail "route.json is not a found route"
 [ "$(json_value version "$STATUS")" = 1 ] || fail "status.json last_forecast.version is not 1"
 [ "$(json_value label "$STATUS")" = jet1.field.yaml ] || fail "status.json does not name the forecast"
+grep -q '"forecast_label": "jet1.field.yaml"' "$ROUTE" || fail "route.json does not name its forecast"
+grep -q '"field": "meandering jet (B0=1.2' "$ROUTE" || fail "route.json does not describe the forecast's field"
+[ -s "$WORK/out/plot.svg" ] || fail "plot.svg missing"
 ls "$WORK/out" | grep -q -e '\.tmp' -e '^\.' && fail "temporary files left in the output folder"
 pass "forecast 1 -> plan 1 (route.json, route.csv, status.json)"
 
