@@ -308,6 +308,7 @@ void Daemon::handle_event(const RuntimeEvent& e) {
       p.status = to_string(e.plan.status);
       p.message = e.plan.message;
       p.forecast_version = e.forecast_version;
+      p.forecast_label = label_of(e);
       p.depart_time = e.plan.depart_time;
       p.arrival_min_time = e.plan.arrival.lo;
       p.arrival_max_time = e.plan.arrival.hi;

@@ -61,6 +61,7 @@ Json plan_json(const DaemonStatus::Plan& p, const GeoFrame& f) {
   j["status"] = p.status;
   if (!p.message.empty()) j["message"] = p.message;
   j["forecast_version"] = p.forecast_version;
+  j["forecast_label"] = p.forecast_label;
   j["departure_time"] = number(p.depart_time);
   if (f.mapping) j["departure_utc"] = utc(f, p.depart_time);
   Json a;

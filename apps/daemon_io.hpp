@@ -92,6 +92,7 @@ struct DaemonStatus {
     std::string status;            ///< found, no_route, invalid_start, ...
     std::string message;
     std::uint64_t forecast_version = 0;
+    std::string forecast_label;    ///< the forecast's label (file name), "" when unknown
     double depart_time = 0.0;
     double arrival_min_time = 0.0, arrival_max_time = 0.0;  ///< infinite unless found
     std::size_t waypoints = 0;

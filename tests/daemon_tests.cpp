@@ -343,6 +343,7 @@ DaemonStatus sample_status() {
   p.published_unix_s = 1717221800.0;
   p.status = "found";
   p.forecast_version = 3;
+  p.forecast_label = "hycom.nc";
   p.depart_time = 3600.0;
   p.arrival_min_time = 7200.0;
   p.arrival_max_time = 9000.0;
@@ -377,6 +378,7 @@ TEST_CASE("status.json reports forecast, plan, age, battery margin and counters"
   CHECK(j["last_forecast"]["files"][0] == "/data/fc/hycom.nc");
   CHECK(j["last_plan"]["status"] == "found");
   CHECK(j["last_plan"]["forecast_version"] == 3);
+  CHECK(j["last_plan"]["forecast_label"] == "hycom.nc");
   CHECK(j["last_plan"]["departure_utc"] == "2024-06-01T07:00:00Z");
   CHECK(j["last_plan"]["arrival"]["min_utc"] == "2024-06-01T08:00:00Z");
   CHECK(j["last_plan"]["arrival"]["max_utc"] == "2024-06-01T08:30:00Z");
