@@ -15,6 +15,8 @@
 
 #include <poll.h>
 #include <signal.h>
+#include <fcntl.h>
+#include <sys/file.h>
 #include <sys/signalfd.h>
 #include <unistd.h>
 
@@ -134,6 +136,7 @@ class Daemon {
   std::map<std::string, daemon::FileStamp> submitted_stamps_;
   std::string last_good_path_;  ///< the file of the last forecast loaded
   bool stop_requested_ = false;
+  int lock_fd_ = -1;  ///< output_dir/.daemon.lock, flock'ed while running
 };
 
 // ---------------------------------------------------------------------------------------------
@@ -560,6 +563,27 @@ int Daemon::run() {
     std::cerr << "meander: " << config_path_ << ": daemon.log: " << e.what() << "\n";
     return kExitIo;
   }
+  // One daemon per output folder: a second one would interleave plans and status files.
+  const std::string lock_path = (fs::path(config_.output_dir) / ".daemon.lock").string();
+  const int lock_fd = open(lock_path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (lock_fd < 0 || flock(lock_fd, LOCK_EX | LOCK_NB) != 0) {
+    const int err = errno;
+    std::string holder;
+    if (lock_fd >= 0) {
+      char buf[32] = {0};
+      if (pread(lock_fd, buf, sizeof buf - 1, 0) > 0) holder = std::string(" (pid ") + std::strtok(buf, "\n") + ")";
+      close(lock_fd);
+    }
+    log_.error("start_failed", config_.output_dir + ": another meander daemon" + holder +
+                                   " is using this output folder" +
+                                   (err == EWOULDBLOCK ? std::string() : std::string(": ") + std::strerror(err)));
+    return kExitIo;
+  }
+  const std::string pid_text = std::to_string(getpid()) + "\n";
+  if (ftruncate(lock_fd, 0) != 0 || pwrite(lock_fd, pid_text.data(), pid_text.size(), 0) < 0)
+    log_.warn("start", lock_path + ": cannot record the pid: " + std::strerror(errno));
+  lock_fd_ = lock_fd;  // held until the process exits
+
   status_.pid = static_cast<long>(getpid());
   std::error_code ec;
   const fs::path abs = fs::absolute(config_path_, ec);

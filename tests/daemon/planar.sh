@@ -41,7 +41,12 @@ start_daemon "$CONFIG"
 wait_until 10 value_is state waiting_for_forecast "$STATUS" || fail "no status.json saying waiting_for_forecast"
 [ -p "$WORK/telemetry.fifo" ] || fail "the daemon did not create the telemetry FIFO"
 [ ! -e "$ROUTE" ] || fail "route.json before any forecast"
-pass "started, waiting for a forecast"
+"$BIN" daemon --config "$CONFIG" >"$WORK/second.out" 2>&1
+rc=$?
+[ "$rc" -eq 1 ] && grep -q "another meander daemon (pid $DAEMON_PID) is using this output folder" "$WORK/second.out" ||
+  { cat "$WORK/second.out"; fail "a second daemon on the same output folder was not refused (exit $rc)"; }
+alive || fail "the first daemon died when a second one was refused"
+pass "started, waiting for a forecast; a second daemon on the same output folder refused"
 
 # --- a forecast: a plan ---------------------------------------------------------------------
 drop "$WORK/jet1.yaml" jet1.field.yaml
@@ -53,7 +58,7 @@ grep -q '"status": "found"' "$ROUTE" || fail "route.json is not a found route"
 grep -q '"forecast_label": "jet1.field.yaml"' "$ROUTE" || fail "route.json does not name its forecast"
 grep -q '"field": "meandering jet (B0=1.2' "$ROUTE" || fail "route.json does not describe the forecast's field"
 [ -s "$WORK/out/plot.svg" ] || fail "plot.svg missing"
-ls "$WORK/out" | grep -q -e '\.tmp' -e '^\.' && fail "temporary files left in the output folder"
+ls -A "$WORK/out" | grep -v '^\.daemon\.lock$' | grep -q -e '\.tmp' -e '^\.' && fail "temporary files left in the output folder"
 pass "forecast 1 -> plan 1 (route.json, route.csv, status.json)"
 
 # --- heartbeat: status.json is rewritten while idle -----------------------------------------
