@@ -1,6 +1,7 @@
 # YAML mission configuration -> domain values.
 add_library(meander_config STATIC
   mission_config.cpp
+  yaml_reader.cpp
   daemon_config.cpp
   scenario_config.cpp
 )

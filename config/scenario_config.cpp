@@ -7,6 +7,8 @@
 
 #include "config/scenario_config.hpp"
 
+#include "config/yaml_reader.hpp"
+
 #include "domain/glider_sim.hpp"
 
 #include <yaml-cpp/yaml.h>
@@ -34,6 +36,9 @@ const char* to_string(ScenarioEvent::Kind k) noexcept {
 
 namespace {
 
+using namespace yaml;  // Reader, describe, join, child_key, ... (config/yaml_reader.hpp)
+
+
 namespace fs = std::filesystem;
 
 std::string format_number(double v) {
@@ -43,23 +48,8 @@ std::string format_number(double v) {
   return os.str();
 }
 
-std::string join(const std::vector<std::string>& items) {
-  std::string out;
-  for (std::size_t i = 0; i < items.size(); ++i) out += (i > 0 ? ", " : "") + items[i];
-  return out;
-}
 
-std::string describe(const YAML::Node& n) {
-  if (!n.IsDefined() || n.IsNull()) return "nothing";
-  if (n.IsSequence()) return "a list of " + std::to_string(n.size()) + (n.size() == 1 ? " element" : " elements");
-  if (n.IsMap()) return "a map";
-  return "'" + n.Scalar() + "'";
-}
 
-std::string child(const std::string& prefix, const std::string& key) {
-  return prefix.empty() ? key : prefix + "." + key;
-}
-std::string index_key(const std::string& key, std::size_t i) { return key + "[" + std::to_string(i) + "]"; }
 
 int line_of(const YAML::Node& n) {
   if (!n.IsDefined()) return 0;
@@ -136,102 +126,8 @@ std::string emit(const YAML::Node& n) {
   return e.c_str();
 }
 
-std::size_t edit_distance(const std::string& a, const std::string& b) {
-  std::vector<std::size_t> row(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    std::size_t diagonal = row[0];
-    row[0] = i;
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      const std::size_t above = row[j];
-      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
-      diagonal = above;
-    }
-  }
-  return row[b.size()];
-}
 
-/// A near miss among `valid` ("sped" -> "step"), for "did you mean" hints.
-std::string closest(const std::string& key, const std::vector<std::string>& valid) {
-  std::string best;
-  std::size_t best_distance = 3;
-  for (const auto& v : valid) {
-    const std::size_t d = edit_distance(key, v);
-    if (d < best_distance && d < key.size() && d < v.size()) {
-      best_distance = d;
-      best = v;
-    }
-  }
-  return best;
-}
 
-class Reader {
- public:
-  explicit Reader(std::string file) : file_(std::move(file)) {}
-  const std::string& file() const noexcept { return file_; }
-
-  [[noreturn]] void fail(const std::string& key, std::string reason, const YAML::Node* at = nullptr) const {
-    if (at != nullptr) {
-      const int line = line_of(*at);
-      if (line > 0) reason += " (line " + std::to_string(line) + ")";
-    }
-    throw ConfigError(file_, key, reason);
-  }
-
-  double number(const YAML::Node& n, const std::string& key) const {
-    if (!n.IsScalar()) fail(key, "must be a number (got " + describe(n) + ")", &n);
-    if (n.Tag() == "!") fail(key, "must be a number, not the quoted text " + describe(n), &n);
-    double v = 0.0;
-    try {
-      v = n.as<double>();
-    } catch (const YAML::Exception&) {
-      fail(key, "must be a number (got " + describe(n) + ")", &n);
-    }
-    if (!std::isfinite(v)) fail(key, "must be a finite number (got " + describe(n) + ")", &n);
-    return v;
-  }
-
-  std::string text(const YAML::Node& n, const std::string& key) const {
-    if (!n.IsScalar() || n.Scalar().empty()) fail(key, "must be text (got " + describe(n) + ")", &n);
-    return n.Scalar();
-  }
-
-  std::vector<double> numbers(const YAML::Node& n, const std::string& key, std::size_t count,
-                              const std::string& shape) const {
-    if (!n.IsSequence() || n.size() != count)
-      fail(key, "must be a list " + shape + " of " + std::to_string(count) + " numbers (got " + describe(n) + ")",
-           &n);
-    std::vector<double> out;
-    for (std::size_t i = 0; i < count; ++i) out.push_back(number(n[i], index_key(key, i)));
-    return out;
-  }
-
-  void check_keys(const YAML::Node& n, const std::string& prefix, const std::vector<std::string>& allowed) const {
-    if (!n.IsMap())
-      fail(prefix.empty() ? std::string() : prefix,
-           std::string(prefix.empty() ? "the top level " : "") + "must be a map of keys (" + join(allowed) +
-               "), got " + describe(n),
-           &n);
-    std::vector<std::string> seen;
-    for (const auto& entry : n) {
-      const YAML::Node& k = entry.first;
-      if (!k.IsScalar()) fail(child(prefix, "?"), "keys must be plain names (got " + describe(k) + ")", &k);
-      const std::string name = k.Scalar();
-      if (std::find(seen.begin(), seen.end(), name) != seen.end())
-        fail(child(prefix, name), "appears more than once", &k);
-      seen.push_back(name);
-      if (std::find(allowed.begin(), allowed.end(), name) == allowed.end()) {
-        std::string reason = "unknown key (valid keys: " + join(allowed) + ")";
-        const std::string hint = closest(name, allowed);
-        if (!hint.empty()) reason += "; did you mean '" + hint + "'?";
-        fail(child(prefix, name), reason, &k);
-      }
-    }
-  }
-
- private:
-  std::string file_;
-};
 
 /// The value of `k` in `map`, or an undefined node. (yaml-cpp's own lookup of a missing key
 /// gives an invalid node that throws when assigned; these are safe to copy around.)
@@ -341,7 +237,7 @@ ScenarioField read_field(Context& c, const YAML::Node& node, const std::string& 
   if (get(node, "files").IsDefined()) {
     r.check_keys(node, key, {"files"});
     if (!geo)
-      r.fail(child(key, "files"),
+      r.fail(child_key(key, "files"),
              "netCDF forecasts need a geographic mission (field kind forecast); this mission's field is analytic",
              &node);
     const YAML::Node files = get(node, "files");
@@ -351,11 +247,11 @@ ScenarioField read_field(Context& c, const YAML::Node& node, const std::string& 
     } else if (files.IsSequence() && files.size() > 0) {
       for (std::size_t i = 0; i < files.size(); ++i) items.push_back(files[i]);
     } else {
-      r.fail(child(key, "files"), "must be a file name or a non-empty list of them (got " + describe(files) + ")",
+      r.fail(child_key(key, "files"), "must be a file name or a non-empty list of them (got " + describe(files) + ")",
              &files);
     }
     for (std::size_t i = 0; i < items.size(); ++i) {
-      const std::string k = files.IsScalar() ? child(key, "files") : index_key(child(key, "files"), i);
+      const std::string k = files.IsScalar() ? child_key(key, "files") : index_key(child_key(key, "files"), i);
       const std::string given = r.text(items[i], k);
       const fs::path path = resolve(r.file(), given);
       // A missing file is a mistake in the scenario; a file that exists but cannot be used is
@@ -387,7 +283,7 @@ ScenarioField read_field(Context& c, const YAML::Node& node, const std::string& 
     if (k.rfind("field.", 0) == 0) {
       bool exact = false;
       const YAML::Node at = find_path(node, k.substr(6), exact);
-      r.fail(child(key, k.substr(6)), bare_reason(e), &at);
+      r.fail(child_key(key, k.substr(6)), bare_reason(e), &at);
     }
     if (k == "field") r.fail(key, bare_reason(e), &node);
     r.fail(key, "with this field the mission fails: " + k + ": " + bare_reason(e), &node);
@@ -472,9 +368,9 @@ Vec2 read_point(const Context& c, const YAML::Node& n, const std::string& key, V
     r.check_keys(n, key, {"lon", "lat"});
     if (!get(n, "lon").IsDefined() || !get(n, "lat").IsDefined())
       r.fail(key, "must be {lon: degrees east, lat: degrees north}", &n);
-    const double lon = r.number(get(n, "lon"), child(key, "lon"));
-    const double lat = r.number(get(n, "lat"), child(key, "lat"));
-    if (!(lat > -89.0 && lat < 89.0)) r.fail(child(key, "lat"), "must lie within (-89, 89) degrees", &n);
+    const double lon = r.number(get(n, "lon"), child_key(key, "lon"));
+    const double lat = r.number(get(n, "lat"), child_key(key, "lat"));
+    if (!(lat > -89.0 && lat < 89.0)) r.fail(child_key(key, "lat"), "must lie within (-89, 89) degrees", &n);
     double x = 0.0, y = 0.0;
     m.geo.mapping->to_planar(lon, lat, x, y);
     p = Vec2(x, y);

@@ -1,0 +1,68 @@
+// Strict YAML value reading (see yaml_reader.hpp).
+
+#include "config/yaml_reader.hpp"
+
+#include <algorithm>
+#include <cctype>
+
+namespace meander::yaml {
+
+std::string join(const std::vector<std::string>& items, const char* separator) {
+  std::string out;
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    if (i > 0) out += separator;
+    out += items[i];
+  }
+  return out;
+}
+
+/// Levenshtein distance, for "did you mean" hints on misspelt keys.
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diagonal = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t above = row[j];
+      const bool same = std::tolower(static_cast<unsigned char>(a[i - 1])) ==
+                        std::tolower(static_cast<unsigned char>(b[j - 1]));
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (same ? 0 : 1)});
+      diagonal = above;
+    }
+  }
+  return row[b.size()];
+}
+
+std::optional<std::string> closest(const std::string& key, const std::vector<std::string>& valid) {
+  std::optional<std::string> best;
+  std::size_t best_distance = 3;  // suggest only near misses...
+  for (const auto& v : valid) {
+    const std::size_t d = edit_distance(key, v);
+    // ...and never a rewrite of most of a short name ("B0" is not a misspelt "u").
+    if (d < best_distance && d < key.size() && d < v.size()) {
+      best_distance = d;
+      best = v;
+    }
+  }
+  return best;
+}
+
+/// What a node is, for "(got ...)" in messages.
+std::string describe(const YAML::Node& n) {
+  if (!n.IsDefined() || n.IsNull()) return "nothing";
+  if (n.IsSequence())
+    return "a list of " + std::to_string(n.size()) + (n.size() == 1 ? " element" : " elements");
+  if (n.IsMap()) return "a map";
+  return "'" + n.Scalar() + "'";
+}
+
+std::string index_key(const std::string& key, std::size_t i) {
+  return key + "[" + std::to_string(i) + "]";
+}
+
+std::string child_key(const std::string& prefix, const std::string& key) {
+  return prefix.empty() ? key : prefix + "." + key;
+}
+
+}  // namespace meander::yaml

@@ -1,0 +1,145 @@
+#pragma once
+/// Strict reading of YAML configuration values, shared by the mission, scenario and daemon
+/// parsers (config/ internal: only config/*.cpp include it, so yaml-cpp stays out of every
+/// public header). Every failure is a ConfigError naming the file, the full dotted key, the
+/// reason and, when the node is known, its line: "<file>: <key>: <reason> (line N)".
+
+#include "config/mission_config.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <climits>
+#include <cmath>
+#include <cstddef>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace meander::yaml {
+
+/// The items separated by `separator`.
+std::string join(const std::vector<std::string>& items, const char* separator = ", ");
+/// Levenshtein distance, for "did you mean" hints on misspelt keys (case-insensitive).
+std::size_t edit_distance(const std::string& a, const std::string& b);
+/// The valid name nearest to a misspelt `key`, if it is a near miss.
+std::optional<std::string> closest(const std::string& key, const std::vector<std::string>& valid);
+/// What a node is, for "(got ...)" in messages: "nothing", "a map", "a list of 2 elements", "'x'".
+std::string describe(const YAML::Node& n);
+/// "key[i]".
+std::string index_key(const std::string& key, std::size_t i);
+/// "prefix.key", or "key" at the top level.
+std::string child_key(const std::string& prefix, const std::string& key);
+
+// ---------------------------------------------------------------------------------------------
+// Reading values. Every failure goes through Reader::fail so that each message names the file,
+// the full dotted key and, when the node is known, its line.
+
+class Reader {
+ public:
+  explicit Reader(std::string file) : file_(std::move(file)) {}
+
+  const std::string& file() const noexcept { return file_; }
+
+  [[noreturn]] void fail(const std::string& key, std::string reason,
+                         const YAML::Node* at = nullptr) const {
+    if (at != nullptr && at->IsDefined()) {
+      const YAML::Mark mark = at->Mark();
+      if (!mark.is_null() && mark.line >= 0) reason += " (line " + std::to_string(mark.line + 1) + ")";
+    }
+    throw ConfigError(file_, key, reason);
+  }
+
+  /// A finite number. Quoted strings, booleans and other text are rejected even when they would
+  /// convert, so that `speed: "0.5"` is caught as the mistake it probably is.
+  double number(const YAML::Node& n, const std::string& key) const {
+    if (!n.IsScalar()) fail(key, "must be a number (got " + describe(n) + ")", &n);
+    if (n.Tag() == "!") fail(key, "must be a number, not the quoted text " + describe(n), &n);
+    double v = 0.0;
+    try {
+      v = n.as<double>();
+    } catch (const YAML::Exception&) {
+      fail(key, "must be a number (got " + describe(n) + ")", &n);
+    }
+    if (!std::isfinite(v)) fail(key, "must be a finite number (got " + describe(n) + ")", &n);
+    return v;
+  }
+
+  /// A whole number in [lo, hi].
+  int integer(const YAML::Node& n, const std::string& key, long long lo, long long hi) const {
+    const double v = number(n, key);
+    if (v != std::floor(v)) fail(key, "must be a whole number (got " + describe(n) + ")", &n);
+    if (v < static_cast<double>(lo) || v > static_cast<double>(hi))
+      fail(key, "must be " + range_text(lo, hi) + " (got " + describe(n) + ")", &n);
+    return static_cast<int>(v);
+  }
+
+  bool boolean(const YAML::Node& n, const std::string& key) const {
+    const std::string got = "(got " + describe(n) + ")";
+    if (!n.IsScalar() || n.Tag() == "!") fail(key, "must be true or false " + got, &n);
+    try {
+      return n.as<bool>();
+    } catch (const YAML::Exception&) {
+      fail(key, "must be true or false " + got, &n);
+    }
+  }
+
+  std::string text(const YAML::Node& n, const std::string& key) const {
+    if (!n.IsScalar() || n.Scalar().empty())
+      fail(key, "must be a name (got " + describe(n) + ")", &n);
+    return n.Scalar();
+  }
+
+  /// A list of exactly `count` finite numbers, written like `shape` in messages ("[x, y]").
+  std::vector<double> numbers(const YAML::Node& n, const std::string& key, std::size_t count,
+                              const std::string& shape) const {
+    if (!n.IsSequence())
+      fail(key, "must be a list " + shape + " (got " + describe(n) + ")", &n);
+    if (n.size() != count)
+      fail(key, "must be a list " + shape + " of " + std::to_string(count) + " numbers (got " +
+                    std::to_string(n.size()) + " elements)",
+           &n);
+    std::vector<double> out;
+    for (std::size_t i = 0; i < count; ++i) out.push_back(number(n[i], index_key(key, i)));
+    return out;
+  }
+
+  /// Checks that `n` is a map whose keys are distinct names from `allowed`. `unknown` starts the
+  /// message for any other key ("unknown key", "not a key of field kind uniform").
+  void check_keys(const YAML::Node& n, const std::string& prefix,
+                  const std::vector<std::string>& allowed,
+                  const std::string& unknown = "unknown key",
+                  const std::string& noun = "keys") const {
+    const std::string self = prefix.empty() ? std::string("the top level") : prefix;
+    if (!n.IsMap())
+      fail(prefix,
+           std::string(prefix.empty() ? "the top level " : "") + "must be a map of " + noun + " (" +
+               join(allowed) + "), got " + describe(n),
+           &n);
+    std::vector<std::string> seen;
+    for (const auto& entry : n) {
+      const YAML::Node& k = entry.first;
+      if (!k.IsScalar())
+        fail(child_key(prefix, "?"), "keys must be plain names (got " + describe(k) + ")", &k);
+      const std::string name = k.Scalar();
+      const std::string full = child_key(prefix, name);
+      if (std::find(seen.begin(), seen.end(), name) != seen.end())
+        fail(full, "appears more than once in " + self, &k);
+      seen.push_back(name);
+      if (std::find(allowed.begin(), allowed.end(), name) == allowed.end()) {
+        std::string reason = unknown + " (valid " + noun + ": " + join(allowed) + ")";
+        if (const auto hint = closest(name, allowed)) reason += "; did you mean '" + *hint + "'?";
+        fail(full, reason, &k);
+      }
+    }
+  }
+
+ private:
+  static std::string range_text(long long lo, long long hi) {
+    if (hi >= INT_MAX) return ">= " + std::to_string(lo);
+    return "between " + std::to_string(lo) + " and " + std::to_string(hi);
+  }
+
+  std::string file_;
+};
+
+}  // namespace meander::yaml
