@@ -424,7 +424,7 @@ PlannerRuntime::PlannerRuntime(MissionConfig mission) : impl_(std::make_unique<I
   d.latest_time = d.mission->departure_time;
   const RuntimeConfig& rc = d.mission->runtime;
   register_all_meander_types(d.cfg);
-  d.cfg.set("scheduler.max-threads", static_cast<caf::config_value::integer>(rc.threads));
+  configure_scheduler(d.cfg, static_cast<std::size_t>(rc.threads));
   d.sys = std::make_unique<caf::actor_system>(d.cfg);
 
   try {
