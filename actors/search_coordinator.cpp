@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <optional>
+#include <unordered_map>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -32,25 +33,30 @@ struct coordinator_state {
   std::shared_ptr<const CostContext> context;
   std::uint64_t search_version = 0;  // forecast version the running search was built on
 
-  // The expansion the search is waiting for (open between next_expansion and completion).
+  // The expansion the search is waiting for (open between next_expansion and completion);
+  // `waiting` while its costs are being made.
   Expansion current;
+  bool waiting = false;
   std::vector<EdgeCost> costs;  // of `current`, in its edge order
   CostCounters work;            // of `current`
-
-  // The round in flight: batch[0] is `current`, the rest speculative look-ahead expansions.
-  std::shared_ptr<std::vector<Expansion>> batch;
-  std::vector<EdgeCost> batch_costs;        // flat over the batch's edges
-  std::vector<CostCounters> batch_counters;  // per edge
-  std::size_t pending = 0;  // requests of the round not yet answered
   std::size_t slice_done = 0;
 
-  // Look-ahead costs not used yet, at most lookahead_expansions of them.
-  struct Speculated {
-    Expansion x;
-    std::vector<EdgeCost> costs;
-    std::vector<CostCounters> counters;
+  // Costs in the making or made: every round sent to the pool, and for each vertex whose
+  // expansion is in one, where (at most one entry per vertex).
+  struct Round {
+    std::shared_ptr<std::vector<Expansion>> batch;
+    std::vector<std::size_t> first;           // flat index of each expansion's edge 0
+    std::vector<EdgeCost> costs;              // flat over the batch's edges
+    std::vector<CostCounters> counters;       // per edge
+    std::size_t pending = 0;                  // requests not answered yet
   };
-  std::vector<Speculated> speculated;
+  struct Entry {
+    std::shared_ptr<Round> round;
+    std::size_t index = 0;  // in round->batch
+    bool on_demand = false; // sent because the search was waiting for it (not look-ahead)
+  };
+  std::unordered_map<VertexId, Entry> entries;
+  std::size_t rounds_in_flight = 0;
   std::vector<Expansion> peeked;  // scratch
 
   coordinator_status counters;
@@ -64,10 +70,11 @@ void drive(coordinator_pointer self);
 void drop_search(coordinator_state& st) {
   st.search.reset();
   st.context.reset();
-  st.batch.reset();
-  st.pending = 0;
-  st.counters.speculation_misses += st.speculated.size();
-  st.speculated.clear();
+  st.waiting = false;
+  for (const auto& [v, e] : st.entries)
+    if (!e.on_demand) ++st.counters.speculation_misses;
+  st.entries.clear();
+  st.rounds_in_flight = 0;  // their replies carry an old generation (or find no search)
 }
 
 void publish(coordinator_pointer self, SearchResult r) {
@@ -120,36 +127,19 @@ void start_search(coordinator_pointer self) {
   drive(self);
 }
 
-void send_range(coordinator_pointer self, std::size_t begin, std::size_t end, int attempt);
+using Round = coordinator_state::Round;
 
-// Every reply of the round is in: keep the look-ahead costs, complete the open expansion.
-void finish_round(coordinator_pointer self) {
-  auto& st = self->state;
-  const auto& batch = *st.batch;
-  const std::size_t n = batch[0].edges.size();
-  st.costs.assign(st.batch_costs.begin(), st.batch_costs.begin() + static_cast<std::ptrdiff_t>(n));
-  st.work = CostCounters{};
-  for (std::size_t i = 0; i < n; ++i) st.work += st.batch_counters[i];
-  std::size_t first = n;
-  for (std::size_t b = 1; b < batch.size(); ++b) {
-    const std::size_t m = batch[b].edges.size();
-    const auto lo = static_cast<std::ptrdiff_t>(first), hi = static_cast<std::ptrdiff_t>(first + m);
-    st.speculated.push_back({batch[b], {st.batch_costs.begin() + lo, st.batch_costs.begin() + hi},
-                             {st.batch_counters.begin() + lo, st.batch_counters.begin() + hi}});
-    first += m;
-  }
-  st.batch.reset();
-  st.search->complete_expansion(st.current, st.costs.data(), st.work);
-  drive(self);
-}
+void send_range(coordinator_pointer self, const std::shared_ptr<Round>& round, std::size_t begin,
+                std::size_t end, int attempt);
 
-void on_reply(coordinator_pointer self, std::uint64_t gen, cost_reply& r) {
+void on_reply(coordinator_pointer self, std::uint64_t gen, const std::shared_ptr<Round>& round,
+              cost_reply& r) {
   auto& st = self->state;
-  if (gen != st.generation || !st.search || !st.batch) {
+  if (gen != st.generation || !st.search) {
     ++st.counters.stale_replies;
     return;
   }
-  if (r.begin + r.costs.size() > st.batch_costs.size() || r.counters.size() != r.costs.size()) {
+  if (r.begin + r.costs.size() > round->costs.size() || r.counters.size() != r.costs.size()) {
     // A worker that answers the wrong range is a bug; give the search up rather than guess.
     st.search->cancel_search();
     SearchResult res = st.search->result();
@@ -158,23 +148,24 @@ void on_reply(coordinator_pointer self, std::uint64_t gen, cost_reply& r) {
     return;
   }
   std::copy(r.costs.begin(), r.costs.end(),
-            st.batch_costs.begin() + static_cast<std::ptrdiff_t>(r.begin));
+            round->costs.begin() + static_cast<std::ptrdiff_t>(r.begin));
   std::copy(r.counters.begin(), r.counters.end(),
-            st.batch_counters.begin() + static_cast<std::ptrdiff_t>(r.begin));
-  if (--st.pending > 0) return;
-  finish_round(self);
+            round->counters.begin() + static_cast<std::ptrdiff_t>(r.begin));
+  if (--round->pending > 0) return;
+  --st.rounds_in_flight;
+  if (st.waiting) drive(self);  // else the coordinator is between slices: continue_atom resumes
 }
 
-void on_error(coordinator_pointer self, std::uint64_t gen, std::size_t begin, std::size_t end,
-              int attempt, const caf::error& err) {
+void on_error(coordinator_pointer self, std::uint64_t gen, const std::shared_ptr<Round>& round,
+              std::size_t begin, std::size_t end, int attempt, const caf::error& err) {
   auto& st = self->state;
-  if (gen != st.generation || !st.search || !st.batch) {
+  if (gen != st.generation || !st.search) {
     ++st.counters.stale_replies;
     return;
   }
   if (attempt < st.settings.max_costing_retries) {
     ++st.counters.costing_retries;
-    send_range(self, begin, end, attempt + 1);
+    send_range(self, round, begin, end, attempt + 1);
     return;
   }
   st.search->cancel_search();
@@ -183,103 +174,153 @@ void on_error(coordinator_pointer self, std::uint64_t gen, std::size_t begin, st
   publish(self, std::move(r));
 }
 
-void send_range(coordinator_pointer self, std::size_t begin, std::size_t end, int attempt) {
+void send_range(coordinator_pointer self, const std::shared_ptr<Round>& round, std::size_t begin,
+                std::size_t end, int attempt) {
   auto& st = self->state;
   const std::uint64_t gen = st.generation;
-  cost_request req{gen, st.context, st.batch, begin, end};
+  cost_request req{gen, st.context, round->batch, begin, end};
   self->request(st.pool, caf::infinite, std::move(req))
-      .then([self, gen](cost_reply& r) { on_reply(self, gen, r); },
-            [self, gen, begin, end, attempt](caf::error& err) {
-              on_error(self, gen, begin, end, attempt, err);
+      .then([self, gen, round](cost_reply& r) { on_reply(self, gen, round, r); },
+            [self, gen, round, begin, end, attempt](caf::error& err) {
+              on_error(self, gen, round, begin, end, attempt, err);
             });
 }
 
-// Whether look-ahead costs made for `s` cover every edge of `x` (same vertex, same departure
-// interval, each target among s's); fills `costs` and `work` in x's edge order if so.
-bool reuse(const coordinator_state::Speculated& s, const Expansion& x, std::vector<EdgeCost>& costs,
-           CostCounters& work) {
-  if (!same_inputs(s.x, x)) return false;
+// Sends `batch` as one round split into `ranges` requests and records an entry per expansion;
+// the first is `on_demand` when the search is waiting for it.
+void send_round(coordinator_pointer self, std::vector<Expansion> batch, bool first_on_demand) {
+  auto& st = self->state;
+  auto round = std::make_shared<Round>();
+  std::size_t total = 0;
+  for (const Expansion& x : batch) {
+    round->first.push_back(total);
+    total += x.edges.size();
+  }
+  round->batch = std::make_shared<std::vector<Expansion>>(std::move(batch));
+  round->costs.assign(total, EdgeCost{});
+  round->counters.assign(total, CostCounters{});
+  for (std::size_t i = 0; i < round->batch->size(); ++i) {
+    const bool demand = first_on_demand && i == 0;
+    if (!demand) ++st.counters.speculated;
+    st.entries[(*round->batch)[i].from] = {round, i, demand};
+  }
+  ++st.counters.rounds;
+  ++st.rounds_in_flight;
+  const std::size_t chunk = (total + st.settings.ranges - 1) / st.settings.ranges;
+  round->pending = (total + chunk - 1) / chunk;
+  for (std::size_t b = 0; b < total; b += chunk)
+    send_range(self, round, b, std::min(total, b + chunk), 0);
+}
+
+// The queued vertices after those already in a round, at their current labels (an entry whose
+// vertex's label has changed since is dropped and counted as a miss).
+void peek_new(coordinator_state& st, std::size_t count) {
+  st.search->peek_expansions(
+      count, st.peeked,
+      [&st](VertexId v, const Interval& depart) {
+        const auto it = st.entries.find(v);
+        if (it == st.entries.end()) return false;
+        const Expansion& x = (*it->second.round->batch)[it->second.index];
+        if (x.depart.lo == depart.lo && x.depart.hi == depart.hi) return true;
+        if (!it->second.on_demand) ++st.counters.speculation_misses;
+        st.entries.erase(it);
+        return false;
+      },
+      4 * count + 16);
+  st.peeked.erase(std::remove_if(st.peeked.begin(), st.peeked.end(),
+                                 [](const Expansion& x) { return x.edges.empty(); }),
+                  st.peeked.end());
+}
+
+// Keeps the pool busy: while fewer than two rounds are out, sends the next look-ahead round, so
+// that the workers cost it while the coordinator works through the one that came back.
+void top_up(coordinator_pointer self) {
+  auto& st = self->state;
+  const std::size_t k = st.settings.lookahead_expansions;
+  // Not too far ahead of the search either: look-ahead deep in the queue is mostly wasted.
+  if (k == 0 || st.rounds_in_flight >= 2 || !st.search || st.entries.size() >= 3 * k) return;
+  peek_new(st, k);
+  if (st.peeked.empty()) return;
+  send_round(self, std::move(st.peeked), false);
+  st.peeked.clear();
+}
+
+// Whether the costs of `e` cover every edge of `x` (same departure interval, each target among
+// its edges); fills `costs` and `work` in x's edge order if so.
+bool take_costs(const coordinator_state::Entry& e, const Expansion& x,
+                std::vector<EdgeCost>& costs, CostCounters& work) {
+  const Round& r = *e.round;
+  const Expansion& s = (*r.batch)[e.index];
+  if (!same_inputs(s, x)) return false;
   costs.resize(x.edges.size());
   work = CostCounters{};
+  const std::size_t first = r.first[e.index];
   for (std::size_t i = 0; i < x.edges.size(); ++i) {
-    const auto& edges = s.x.edges;
-    const auto it = std::find_if(edges.begin(), edges.end(),
-                                 [&](const Expansion::Edge& e) { return e.to == x.edges[i].to; });
-    if (it == edges.end()) return false;
-    const auto k = static_cast<std::size_t>(it - edges.begin());
-    costs[i] = s.costs[k];
-    work += s.counters[k];
+    const auto it = std::find_if(s.edges.begin(), s.edges.end(),
+                                 [&](const Expansion::Edge& edge) { return edge.to == x.edges[i].to; });
+    if (it == s.edges.end()) return false;
+    const std::size_t k = first + static_cast<std::size_t>(it - s.edges.begin());
+    costs[i] = r.costs[k];
+    work += r.counters[k];
   }
   return true;
 }
 
-// The open expansion is not covered by look-ahead costs: send it, with the look-ahead
-// expansions not already costed, as one round split into `ranges` requests.
-void send_round(coordinator_pointer self) {
-  auto& st = self->state;
-  st.batch = std::make_shared<std::vector<Expansion>>();
-  st.batch->push_back(st.current);
-  if (st.settings.lookahead_expansions > 0) {
-    st.search->peek_expansions(st.settings.lookahead_expansions, st.peeked);
-    std::vector<coordinator_state::Speculated> kept;
-    for (Expansion& p : st.peeked) {
-      if (p.edges.empty()) continue;
-      const auto it = std::find_if(st.speculated.begin(), st.speculated.end(),
-                                   [&](const auto& s) { return s.x.from == p.from; });
-      if (it != st.speculated.end() && same_inputs(it->x, p)) {
-        kept.push_back(std::move(*it));  // still current: no need to cost it again
-        st.speculated.erase(it);
-        continue;
-      }
-      st.batch->push_back(std::move(p));
-    }
-    st.counters.speculation_misses += st.speculated.size();  // dropped out of the window
-    st.speculated = std::move(kept);
-    st.counters.speculated += st.batch->size() - 1;
-  }
-  std::size_t total = 0;
-  for (const Expansion& x : *st.batch) total += x.edges.size();
-  st.batch_costs.assign(total, EdgeCost{});
-  st.batch_counters.assign(total, CostCounters{});
-  ++st.counters.rounds;
-  const std::size_t chunk = (total + st.settings.ranges - 1) / st.settings.ranges;
-  st.pending = (total + chunk - 1) / chunk;
-  for (std::size_t b = 0; b < total; b += chunk) send_range(self, b, std::min(total, b + chunk), 0);
-}
-
-// Expands until a round is out for costing, the slice is used up, or the search ends.
+// Expands until the search waits for costs, the slice is used up, or the search ends.
 void drive(coordinator_pointer self) {
   auto& st = self->state;
   for (;;) {
-    if (st.slice_done >= st.settings.slice_expansions) {
-      st.slice_done = 0;
-      self->send(self, continue_atom::value, st.generation);
-      return;
-    }
-    if (!st.search->next_expansion(st.current)) {
-      publish(self, st.search->result());
-      return;
-    }
-    ++st.slice_done;
-    const auto it = std::find_if(st.speculated.begin(), st.speculated.end(),
-                                 [&](const auto& s) { return s.x.from == st.current.from; });
-    if (st.current.edges.empty()) {
-      if (it != st.speculated.end()) st.speculated.erase(it);
-      st.search->complete_expansion(st.current, nullptr, CostCounters{});
-      continue;
-    }
-    if (it != st.speculated.end()) {
-      const bool hit = reuse(*it, st.current, st.costs, st.work);
-      st.speculated.erase(it);
-      if (hit) {
-        ++st.counters.speculation_hits;
-        st.search->complete_expansion(st.current, st.costs.data(), st.work);
+    if (!st.waiting) {
+      if (st.slice_done >= st.settings.slice_expansions) {
+        st.slice_done = 0;
+        self->send(self, continue_atom::value, st.generation);
+        return;
+      }
+      if (!st.search->next_expansion(st.current)) {
+        publish(self, st.search->result());
+        return;
+      }
+      ++st.slice_done;
+      if (st.current.edges.empty()) {
+        st.entries.erase(st.current.from);
+        st.search->complete_expansion(st.current, nullptr, CostCounters{});
         continue;
       }
-      ++st.counters.speculation_misses;
+      st.waiting = true;
     }
-    send_round(self);
-    return;
+    auto it = st.entries.find(st.current.from);
+    if (it != st.entries.end() && it->second.round->pending == 0 &&
+        !take_costs(it->second, st.current, st.costs, st.work)) {
+      if (!it->second.on_demand) ++st.counters.speculation_misses;
+      st.entries.erase(it);
+      it = st.entries.end();
+    } else if (it != st.entries.end() && !same_inputs((*it->second.round->batch)[it->second.index],
+                                                      st.current)) {
+      if (!it->second.on_demand) ++st.counters.speculation_misses;  // label changed meanwhile
+      st.entries.erase(it);
+      it = st.entries.end();
+    }
+    if (it == st.entries.end()) {
+      // Not in any round: cost it now, with the look-ahead not costed yet.
+      std::vector<Expansion> batch{st.current};
+      if (st.settings.lookahead_expansions > 0) {
+        peek_new(st, st.settings.lookahead_expansions);
+        for (Expansion& x : st.peeked) batch.push_back(std::move(x));
+        st.peeked.clear();
+      }
+      send_round(self, std::move(batch), true);
+      top_up(self);
+      return;
+    }
+    if (it->second.round->pending > 0) {  // in a round still out: wait for it
+      top_up(self);
+      return;
+    }
+    if (!it->second.on_demand) ++st.counters.speculation_hits;
+    st.entries.erase(it);
+    st.waiting = false;
+    st.search->complete_expansion(st.current, st.costs.data(), st.work);
+    top_up(self);
   }
 }
 
@@ -321,7 +362,7 @@ search_coordinator_actor::behavior_type coordinator(coordinator_pointer self,
       },
       [self](continue_atom, std::uint64_t gen) {
         auto& s = self->state;
-        if (gen != s.generation || !s.search || s.batch) return;  // superseded or costing
+        if (gen != s.generation || !s.search || s.waiting) return;  // superseded or costing
         drive(self);
       },
       [self](restart_atom) { start_search(self); },

@@ -11,11 +11,13 @@
 ///   restart is handled folds into the same new search, so a burst gives one search, on the
 ///   newest data.
 /// - Per expansion: `Search::next_expansion`; if look-ahead costs made earlier for the same
-///   vertex and departure interval cover its edges, they are used at once. Otherwise one round
-///   goes to the pool: this expansion plus up to `lookahead_expansions` queued ones
-///   (`Search::peek_expansions`) not costed yet, their edges split into `ranges` requests of
-///   ceil(edges / ranges); when every reply is in, `Search::complete_expansion` in the
-///   original edge order and the look-ahead costs are kept for later. Each edge's cost is a
+///   vertex and departure interval cover its edges, they are used at once (or, if their round
+///   is still out, waited for). Otherwise one round goes to the pool: this expansion plus up to
+///   `lookahead_expansions` queued ones (`Search::peek_expansions`) not in a round yet, their
+///   edges split into `ranges` requests of ceil(edges / ranges). With look-ahead on, the
+///   coordinator keeps a second round out while it works through the first (never more than
+///   3 x lookahead_expansions expansions ahead), so the workers do not wait for it.
+///   `Search::complete_expansion` always gets the costs in the original edge order. Each edge's cost is a
 ///   pure function of its inputs and its work is counted with it, so the plan and its counters
 ///   are exactly those of the synchronous search, with or without look-ahead. After `slice_expansions`
 ///   expansions the coordinator sends itself `continue_atom` with the generation.
@@ -27,14 +29,6 @@
 #include "actors/protocol.hpp"
 
 namespace meander::actors {
-
-/// The look-ahead used when the configuration leaves it automatic: none for one costing worker
-/// (speculation only pays with idle threads), 4 expansions per worker otherwise. Measured on the
-/// bench problem (`meander bench actors`): 98 % of a 4-expansion window and 83 % of a
-/// 16-expansion window are used.
-inline std::size_t automatic_lookahead(std::size_t costing_workers) noexcept {
-  return costing_workers <= 1 ? 0 : 4 * costing_workers;
-}
 
 /// Throws std::invalid_argument when slice_expansions or ranges is 0.
 search_coordinator_actor spawn_search_coordinator(caf::actor_system& sys,

@@ -215,7 +215,7 @@ ConfigRun run_config(std::size_t threads, int reps, int trials, const PlanningPr
     const costing_pool_actor pool = actors::spawn_costing_pool(sys, threads);
     actors::CoordinatorSettings cs;
     cs.ranges = threads;
-    cs.lookahead_expansions = actors::automatic_lookahead(threads);
+    cs.lookahead_expansions = kDefaultLookaheadExpansions;
     out.lookahead = cs.lookahead_expansions;
     const search_coordinator_actor coordinator = actors::spawn_search_coordinator(
         sys, cs, pool, caf::actor_cast<plan_subscriber_actor>(self));
@@ -312,7 +312,7 @@ ConfigRun run_config(std::size_t threads, int reps, int trials, const PlanningPr
       }
       std::this_thread::sleep_for(std::chrono::duration<double, std::milli>(delay_ms(rng)));
       const auto t0 = Clock::now();
-      self->send(coordinator, forecast_update{++version, newer, {}});
+      self->send(coordinator, forecast_update{++version, newer, {}, nullptr});
       // Same sender, so the coordinator handles the update before this request: the first
       // reply already shows the old search dropped (or, if it had ended, not).
       std::optional<coordinator_status> after;
@@ -418,7 +418,8 @@ int bench_actors(bool quick) {
               rtve_want.arrival.hi);
   std::printf("# look-ahead: besides the expansion the search waits for, up to N queued ones are\n"
               "# costed in the same round and their costs used when the vertex is expanded with the\n"
-              "# same label (automatic_lookahead: 0 for one worker, 4 per worker otherwise)\n\n");
+              "# same label; a second round is kept in flight while the coordinator works through\n"
+              "# the first (the runtime's automatic setting, the same for 1 and 2 threads)\n\n");
   std::printf("| run | scheduler threads | costing workers | look-ahead | wall s | vs synchronous | rounds | look-ahead used / costed | result vs synchronous |\n");
   std::printf("|---|---:|---:|---:|---:|---:|---:|---:|---|\n");
   std::printf("| synchronous run_search | - | - | - | %s | - | - | - | - |\n", seconds_text(sync_search_s).c_str());

@@ -842,7 +842,7 @@ runtime:                  # optional: the actor runtime (meander scenario, meand
   threads: 2              # CAF scheduler threads, 1 to 64
   costing_workers: 0      # edge-costing workers, 0 to 256; 0: one per thread
   slice_expansions: 32    # expansions per search slice (new data preempts within one), >= 1
-  lookahead_expansions: -1  # speculative look-ahead, -1 automatic (4 x (workers - 1)), 0 off
+  lookahead_expansions: -1  # speculative look-ahead, -1 automatic (8), 0 off
 
 # energy:                 # optional: battery monitoring (meander scenario, meander daemon)
 #   hotel_w: 0.75         # continuous hotel load (W), >= 0

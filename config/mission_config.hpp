@@ -85,14 +85,15 @@ struct RuntimeConfig {
   int costing_workers = 0;  ///< costing pool workers, 0..256; 0: as many as `threads`
   int slice_expansions = 32;  ///< expansions per coordinator slice (preemption granularity), 1..100000
   /// Speculative look-ahead expansions per costing round (CoordinatorSettings), -1..1024:
-  /// -1 automatic (4 * (workers - 1): off with one worker), 0 off.
+  /// -1 automatic (kDefaultLookaheadExpansions, 8), 0 off.
   int lookahead_expansions = -1;
 
   /// The worker count actually used: `costing_workers`, or `threads` when 0.
   int workers() const noexcept { return costing_workers > 0 ? costing_workers : threads; }
-  /// The look-ahead actually used: `lookahead_expansions`, or 4 * (workers() - 1) when -1.
+  /// The look-ahead actually used: `lookahead_expansions`, or kDefaultLookaheadExpansions when -1.
   int lookahead() const noexcept {
-    return lookahead_expansions >= 0 ? lookahead_expansions : 4 * (workers() - 1);
+    return lookahead_expansions >= 0 ? lookahead_expansions
+                                     : static_cast<int>(kDefaultLookaheadExpansions);
   }
 };
 

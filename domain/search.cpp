@@ -264,7 +264,9 @@ void Search::build_expansion(VertexId u, Expansion& out, std::vector<double>& di
   }
 }
 
-void Search::peek_expansions(std::size_t max_count, std::vector<Expansion>& out) const {
+void Search::peek_expansions(std::size_t max_count, std::vector<Expansion>& out,
+                             const std::function<bool(VertexId, const Interval&)>& skip,
+                             std::size_t max_visit) const {
   out.clear();
   if (status_ != SearchStatus::running || max_count == 0 || heap_.empty()) return;
   // Best-first walk of the heap's tree: the children of entry i are 2i+1 and 2i+2, and a
@@ -274,6 +276,7 @@ void Search::peek_expansions(std::size_t max_count, std::vector<Expansion>& out)
   std::vector<Item> frontier{{heap_[0], 0}};
   std::vector<double> dirs;
   std::uint64_t cmc = 0;  // speculative work is not the search's: not counted
+  std::size_t visited = 0;
   while (!frontier.empty() && out.size() < max_count) {
     std::pop_heap(frontier.begin(), frontier.end(), later);
     const auto [entry, i] = frontier.back();
@@ -285,6 +288,8 @@ void Search::peek_expansions(std::size_t max_count, std::vector<Expansion>& out)
       }
     if (entry.key != key_[entry.v]) continue;  // superseded
     if (stop_at_goal_ && entry.v == goal_) return;
+    if (max_visit > 0 && visited++ == max_visit) return;
+    if (skip && skip(entry.v, Interval{d_lo_[entry.v], d_hi_[entry.v]})) continue;
     out.emplace_back();
     build_expansion(entry.v, out.back(), dirs, cmc);
   }

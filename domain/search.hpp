@@ -104,6 +104,13 @@ struct Expansion {
   std::vector<Edge> edges;
 };
 
+/// The look-ahead window the actor runtime uses unless configured otherwise: the edges of this
+/// many queued vertices are costed ahead (see Search::peek_expansions). Measured on the bench
+/// problem (`meander bench actors`): about 98 % of them are used, and with two costing rounds
+/// in flight it keeps two workers busy; on one worker it costs 0 to 4 % against the
+/// synchronous search (docs/benchmarks.md).
+inline constexpr std::size_t kDefaultLookaheadExpansions = 8;
+
 /// Whether costs made for `speculated` can stand in for those of `actual`: same vertex and
 /// exactly the same departure interval (each edge's cost then only depends on its target).
 inline bool same_inputs(const Expansion& speculated, const Expansion& actual) noexcept {
@@ -159,7 +166,13 @@ class Search {
   /// whenever its `depart` is still the same (see `same_inputs`). Labels only decrease, so the
   /// later expansion's edges are then a subset of the peeked ones, except when the Zermelo cone
   /// moved; callers must match edges by target vertex and treat a missing one as a miss.
-  void peek_expansions(std::size_t max_count, std::vector<Expansion>& out) const;
+  ///
+  /// `skip(v, depart)`, when given, leaves out a vertex whose expansion the caller already has
+  /// for that departure interval (skipped vertices do not count toward `max_count` and cost no
+  /// expansion building); `max_visit` > 0 bounds the queued vertices looked at, skipped or not.
+  void peek_expansions(std::size_t max_count, std::vector<Expansion>& out,
+                       const std::function<bool(VertexId, const Interval&)>& skip = {},
+                       std::size_t max_visit = 0) const;
 
   /// Ends the search with status `cancelled` (no-op once final).
   void cancel_search() noexcept;

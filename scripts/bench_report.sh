@@ -35,9 +35,13 @@ How to read it:
   0.02 % (SP1) to 2 % (SP5, whose route runs along the jet).
 - **Throughput.** "jet velocity" is the raw current model; "CMC inside wfunc" includes the
   integrator's work per sample.
-- **Actors.** The only benchmark with two threads. The departure scanner parallelises whole
-  searches and pays; the costing pool splits one expansion (about 70 us of work) per message
-  round trip and does not yet: the coordinator must send several expansions' edges at once.
+- **Actors.** The only benchmark with two threads, on the real CAF scheduler. The departure
+  scanner parallelises whole searches. The costing pool parallelises edge costing: one expansion
+  is only about 70 us of work, so the coordinator costs the next 8 queued vertices' edges in the
+  same round (speculative look-ahead, exact: docs/algorithms.md) and keeps a second round in
+  flight; "look-ahead used / costed" shows how much of that work the search used. Both thread
+  counts use the same, automatic, settings. On this shared virtual machine single runs vary by
+  up to 20 %: each figure is the best of three.
 - **Forecast.** The regional file is the issue's size (400 x 400 points, 40 depths, 48 times).
   "grid held" is the float velocity data the reader returns; a mission reads only its box, depths
   and times, and each dive-profile field keeps only its band average (the 3-D grid is freed

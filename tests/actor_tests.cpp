@@ -207,8 +207,8 @@ TEST_CASE("speculative look-ahead costing gives exactly the plan of run_search",
       CHECK(st.speculated > 0);
       CHECK(st.speculation_hits > 0);
       CHECK(st.speculation_hits + st.speculation_misses <= st.speculated);
-      // Every expansion with edges is either costed in a round or taken from the look-ahead.
-      CHECK(st.rounds + st.speculation_hits <= want.counters.expanded);
+      // Most expansions take their costs from the look-ahead, in far fewer rounds.
+      if (lookahead >= 4) CHECK(st.rounds < want.counters.expanded / 2);
       CHECK(st.speculation_hits * 4 >= st.rounds);
       WARN("rounds " << st.rounds << " hits " << st.speculation_hits << " speculated "
                      << st.speculated << " misses " << st.speculation_misses);
@@ -244,7 +244,7 @@ TEST_CASE("a new forecast mid-search preempts it and the one plan carries the ne
   caf::anon_send(f.coordinator, plan_request{1, problem_version(1)});
   REQUIRE(f.run_steps(40) == 40);  // well into the search
   REQUIRE(f.plans->empty());
-  caf::anon_send(f.coordinator, forecast_update{2, jet_version(2), {}});
+  caf::anon_send(f.coordinator, forecast_update{2, jet_version(2), {}, nullptr});
   f.sched.run();
 
   REQUIRE(f.plans->size() == 1);
@@ -265,7 +265,7 @@ TEST_CASE("a burst of five forecasts gives one search, on the newest", "[actors]
   caf::anon_send(f.coordinator, plan_request{1, problem_version(1)});
   REQUIRE(f.run_steps(40) == 40);
   for (std::uint64_t v = 2; v <= 6; ++v)
-    caf::anon_send(f.coordinator, forecast_update{v, jet_version(v), {}});
+    caf::anon_send(f.coordinator, forecast_update{v, jet_version(v), {}, nullptr});
   f.sched.run();
 
   REQUIRE(f.plans->size() == 1);
@@ -280,8 +280,8 @@ TEST_CASE("an old forecast version does not restart the search", "[actors]") {
   fixture f(2);
   caf::anon_send(f.coordinator, plan_request{3, problem_version(3)});
   f.sched.run();
-  caf::anon_send(f.coordinator, forecast_update{2, jet_version(2), {}});
-  caf::anon_send(f.coordinator, forecast_update{3, jet_version(3), {}});
+  caf::anon_send(f.coordinator, forecast_update{2, jet_version(2), {}, nullptr});
+  caf::anon_send(f.coordinator, forecast_update{3, jet_version(3), {}, nullptr});
   f.sched.run();
   REQUIRE(f.plans->size() == 1);
   CHECK(f.status().searches_started == 1);

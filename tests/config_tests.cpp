@@ -876,10 +876,10 @@ TEST_CASE("the runtime section defaults to two threads, one worker per thread an
   CHECK(m.runtime.workers() == 2);
   CHECK(m.runtime.slice_expansions == 32);
   CHECK(m.runtime.lookahead_expansions == -1);
-  CHECK(m.runtime.lookahead() == 4);
+  CHECK(m.runtime.lookahead() == 8);
   const MissionConfig one = parse(mission_yaml({{"runtime", "{ threads: 1 }"}}));
   CHECK(one.runtime.workers() == 1);
-  CHECK(one.runtime.lookahead() == 0);  // automatic: off with one worker
+  CHECK(one.runtime.lookahead() == 8);  // automatic: the same on any worker count
 }
 
 TEST_CASE("every runtime key is parsed") {
