@@ -199,18 +199,82 @@ struct ConfigRun {
   std::vector<std::string> failures;
 };
 
-ConfigRun run_config(std::size_t threads, int reps, int trials, const PlanningProblem& rtve,
-                     const SearchResult& rtve_want, const PlanningProblem& rza,
-                     const ScanResult& scan_want, std::uint64_t seed) {
-  ConfigRun out;
+/// The full RTVE search, best of `reps`, run in turn synchronously and through the coordinator
+/// on each thread count (sync, 1, 2, sync, 1, 2, ...), every actor system alive throughout and
+/// idle between its turns: a slow spell of this shared machine then hits every configuration
+/// alike instead of biasing the ratios. Fills each run's search figures; returns the
+/// synchronous best.
+double interleaved_search(std::vector<ConfigRun>& runs, int reps, const PlanningProblem& rtve,
+                          const SearchResult& rtve_want) {
+  struct Rig {
+    explicit Rig(std::size_t threads) : cfg(threads), sys(cfg), self(sys) {}
+    bench_config cfg;
+    caf::actor_system sys;
+    caf::scoped_actor self;
+    costing_pool_actor pool;
+    search_coordinator_actor coordinator;
+    double best = 1e300;
+    std::uint64_t version = 0;
+  };
+  std::vector<std::unique_ptr<Rig>> rigs;
+  for (ConfigRun& r : runs) {
+    auto rig = std::make_unique<Rig>(r.threads);
+    r.scheduler_workers = rig->sys.scheduler().num_workers();
+    rig->pool = actors::spawn_costing_pool(rig->sys, r.threads);
+    actors::CoordinatorSettings cs;
+    cs.ranges = r.threads;
+    cs.lookahead_expansions = kDefaultLookaheadExpansions;
+    r.lookahead = cs.lookahead_expansions;
+    rig->coordinator = actors::spawn_search_coordinator(
+        rig->sys, cs, rig->pool, caf::actor_cast<plan_subscriber_actor>(rig->self));
+    rigs.push_back(std::move(rig));
+  }
+  double sync_best = 1e300;
+  for (int i = 0; i < reps; ++i) {
+    auto t0 = Clock::now();
+    const SearchResult again = run_search(rtve);
+    sync_best = std::min(sync_best, seconds_since(t0));
+    if (!result_diff(again, rtve_want).empty()) std::printf("# run_search is not repeatable\n");
+    for (std::size_t k = 0; k < rigs.size(); ++k) {
+      Rig& rig = *rigs[k];
+      ConfigRun& out = runs[k];
+      if (!out.failures.empty() || (i > 0 && out.search_check != "identical")) continue;
+      t0 = Clock::now();
+      rig.self->send(rig.coordinator, plan_request{++rig.version, rtve});
+      rig.self->receive(
+          [&](plan_result& r) {
+            rig.best = std::min(rig.best, seconds_since(t0));
+            const std::string d = result_diff(r.result, rtve_want);
+            out.search_check = d.empty() ? "identical" : d;
+          },
+          caf::after(std::chrono::minutes(10)) >> [&] {
+            out.failures.push_back("coordinator search timed out after 10 min");
+          });
+    }
+  }
+  for (std::size_t k = 0; k < rigs.size(); ++k) {
+    Rig& rig = *rigs[k];
+    if (rig.best < 1e300) runs[k].search_s = rig.best;
+    if (const auto st = status_of(rig.self, rig.coordinator)) runs[k].coordinator = *st;
+    caf::anon_send_exit(rig.coordinator, caf::exit_reason::user_shutdown);
+    caf::anon_send_exit(rig.pool, caf::exit_reason::user_shutdown);
+  }
+  return sync_best;  // ~Rig: the scoped actor goes first, then ~actor_system waits for the rest
+}
+
+ConfigRun run_config(std::size_t threads, int search_reps, int reps, int trials,
+                     const PlanningProblem& rtve, const SearchResult& rtve_want,
+                     const PlanningProblem& rza, const ScanResult& scan_want, std::uint64_t seed,
+                     ConfigRun out = {}) {
   out.threads = threads;
   bench_config cfg(threads);
   caf::actor_system sys(cfg);
   out.scheduler_workers = sys.scheduler().num_workers();
   std::uint64_t version = 0;
 
-  // 1. The full RTVE search through the coordinator and a pool of `threads` workers.
-  {
+  // 1. The full RTVE search through the coordinator and a pool of `threads` workers (measured
+  // by interleaved_search instead when search_reps is 0).
+  if (search_reps > 0) {
     caf::scoped_actor self{sys};
     const costing_pool_actor pool = actors::spawn_costing_pool(sys, threads);
     actors::CoordinatorSettings cs;
@@ -220,7 +284,7 @@ ConfigRun run_config(std::size_t threads, int reps, int trials, const PlanningPr
     const search_coordinator_actor coordinator = actors::spawn_search_coordinator(
         sys, cs, pool, caf::actor_cast<plan_subscriber_actor>(self));
     double best = 1e300;
-    for (int i = 0; i < reps; ++i) {
+    for (int i = 0; i < search_reps; ++i) {
       const auto t0 = Clock::now();
       self->send(coordinator, plan_request{++version, rtve});
       bool got = false;
@@ -364,26 +428,21 @@ std::string overhead_text(double actor_s, double sync_s) {
 }  // namespace
 
 int bench_actors(bool quick) {
-  const int reps = quick ? 1 : 3;
+  const int reps = quick ? 1 : 5;
   const int trials = quick ? 10 : 50;
   std::printf("# meander bench actors\n# machine: %s\n", machine_description().c_str());
   std::printf("# jet defaults, domain [0,10]x[-4,4], spacing 0.1, 16 neighbours, V=0.5, 5 %% relative\n"
               "# bounds on u, v and V, start (1,-3), goal (9,3), departure 0; CAF %d.%d.%d work-stealing\n"
-              "# scheduler, a fresh actor_system per thread count (scheduler.max-threads); wall time =\n"
-              "# best of %d (synchronous: best of %d, half before and half after the actor runs)\n\n",
+              "# scheduler, one actor_system per thread count (scheduler.max-threads); wall time =\n"
+              "# best of %d. RTVE: synchronous, 1-thread and 2-thread runs taken in turn; scan:\n"
+              "# synchronous best of %d, half before and half after the actor runs\n\n",
               CAF_MAJOR_VERSION, CAF_MINOR_VERSION, CAF_PATCH_VERSION, reps, 2 * reps);
   std::fflush(stdout);
 
   const PlanningProblem rtve = bench_problem(Algorithm::rtve);
   const PlanningProblem rza = bench_problem(Algorithm::rzastar_tve);
 
-  SearchResult rtve_want;
-  double sync_search_s = 1e300;
-  for (int i = 0; i < reps; ++i) {
-    const auto t0 = Clock::now();
-    rtve_want = run_search(rtve);
-    sync_search_s = std::min(sync_search_s, seconds_since(t0));
-  }
+  const SearchResult rtve_want = run_search(rtve);  // the reference (and a warm-up)
   ScanResult scan_want;
   double sync_scan_s = 1e300;
   for (int i = 0; i < reps; ++i) {
@@ -392,17 +451,15 @@ int bench_actors(bool quick) {
     sync_scan_s = std::min(sync_scan_s, seconds_since(t0));
   }
 
-  std::vector<ConfigRun> runs;
-  for (std::size_t threads : {std::size_t{1}, std::size_t{2}})
-    runs.push_back(run_config(threads, reps, trials, rtve, rtve_want, rza, scan_want,
-                              1000 + threads));
+  std::vector<ConfigRun> runs(2);
+  runs[0].threads = 1;
+  runs[1].threads = 2;
+  const double sync_search_s = interleaved_search(runs, reps, rtve, rtve_want);
+  for (ConfigRun& r : runs)
+    r = run_config(r.threads, 0, reps, trials, rtve, rtve_want, rza, scan_want, 1000 + r.threads, r);
   // The synchronous runs again after the actor runs, so that neither side gets the warm-up.
   for (int i = 0; i < reps; ++i) {
-    auto t0 = Clock::now();
-    const SearchResult again = run_search(rtve);
-    sync_search_s = std::min(sync_search_s, seconds_since(t0));
-    if (!result_diff(again, rtve_want).empty()) std::printf("# run_search is not repeatable\n");
-    t0 = Clock::now();
+    const auto t0 = Clock::now();
     const ScanResult scan_again = scan_departures(rza, bench_scan());
     sync_scan_s = std::min(sync_scan_s, seconds_since(t0));
     if (!scan_diff(scan_again, scan_want).empty()) std::printf("# scan_departures is not repeatable\n");
