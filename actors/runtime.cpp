@@ -47,6 +47,7 @@
 #include <cmath>
 #include <condition_variable>
 #include <deque>
+#include <map>
 #include <mutex>
 #include <shared_mutex>
 #include <stdexcept>
@@ -95,6 +96,7 @@ struct relay_state {
   bool fallback_active = false;
   std::optional<battery_reading> reading;
   std::shared_ptr<const GridGraph> graph;  // the latest snapshot's (the mission's grid)
+  std::map<std::uint64_t, std::string> labels;  // forecast version -> label, for plan events
   std::uint64_t activity = 0;  // messages handled other than idle probes
   static inline const char* name = "meander.runtime_relay";
 };
@@ -126,6 +128,9 @@ void on_snapshot(relay_pointer self, const forecast_snapshot& s) {
   st.shared->push(std::move(e));
 
   st.graph = s.snapshot->graph;
+  st.labels[s.version] = s.snapshot->label;
+  // Plans only ever come from the newest few versions; older labels are not needed.
+  while (st.labels.size() > 16) st.labels.erase(st.labels.begin());
   const auto& coordinator = st.wiring->coordinator;
   if (st.planned) {
     self->send(coordinator, forecast_update{s.version, s.snapshot->field, s.snapshot->dive_profiles,
@@ -141,6 +146,7 @@ void on_snapshot(relay_pointer self, const forecast_snapshot& s) {
     RuntimeEvent bad;
     bad.kind = RuntimeEvent::Kind::plan;
     bad.forecast_version = s.version;
+    bad.forecast_label = s.snapshot->label;
     bad.goal = st.goal;
     bad.plan.status = SearchStatus::cancelled;
     bad.plan.algorithm = st.mission->search.algorithm;
@@ -182,6 +188,8 @@ void on_plan(relay_pointer self, plan_result& r) {
   RuntimeEvent e;
   e.kind = RuntimeEvent::Kind::plan;
   e.forecast_version = r.forecast_version;
+  if (const auto it = st.labels.find(r.forecast_version); it != st.labels.end())
+    e.forecast_label = it->second;
   e.to_fallback = to_fallback;
   e.goal = st.goal;
   if (st.mission->energy.enabled && st.reading && r.result.status == SearchStatus::found) {

@@ -53,7 +53,8 @@ struct RuntimeEvent {
   enum class Kind {
     forecast_loaded,     ///< a new snapshot: forecast_version, forecast_label
     forecast_rejected,   ///< forecast_label and message (file, variable or key, and why)
-    plan,                ///< a search finished on current data: plan, forecast_version, ...
+    plan,                ///< a search finished on current data: plan, forecast_version and
+                         ///< forecast_label of the snapshot it ran on, ...
     fallback_triggered,  ///< the battery cannot cover the plan: energy, fallback_goal
   };
   Kind kind = Kind::plan;

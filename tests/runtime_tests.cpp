@@ -519,6 +519,7 @@ TEST_CASE("an analytic forecast gives version 1 and the plan run_search finds on
   CHECK(events[0].forecast_label == "jet 1.2");
   REQUIRE(events[1].kind == RuntimeEvent::Kind::plan);
   CHECK(events[1].forecast_version == 1);
+  CHECK(events[1].forecast_label == "jet 1.2");  // plans name the forecast they ran on
   CHECK_FALSE(events[1].to_fallback);
   CHECK(events[1].goal == m.goal);
   const SearchResult want = run_search(make_problem(m, make_forecast_snapshot(m, *src.analytic)));
