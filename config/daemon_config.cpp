@@ -2,6 +2,8 @@
 // name the key and its line), paths made absolute against the config file's folder.
 #include "config/daemon_config.hpp"
 
+#include "config/yaml_reader.hpp"
+
 #include <yaml-cpp/yaml.h>
 
 #include <arpa/inet.h>
@@ -22,102 +24,15 @@ namespace meander {
 
 namespace {
 
+using namespace yaml;  // Reader, describe, join, ... (config/yaml_reader.hpp)
 namespace fs = std::filesystem;
 
 const char* const kPrefix = "daemon";
 
 std::string key_of(const std::string& k) { return std::string(kPrefix) + "." + k; }
 
-std::string describe(const YAML::Node& n) {
-  switch (n.Type()) {
-    case YAML::NodeType::Null: return "nothing";
-    case YAML::NodeType::Sequence: return "a list";
-    case YAML::NodeType::Map: return "a map";
-    case YAML::NodeType::Scalar: return "'" + n.Scalar() + "'";
-    default: return "nothing";
-  }
-}
 
-std::string join(const std::vector<std::string>& v) {
-  std::string out;
-  for (const auto& s : v) out += (out.empty() ? "" : ", ") + s;
-  return out;
-}
 
-class Reader {
- public:
-  explicit Reader(std::string file) : file_(std::move(file)) {}
-
-  [[noreturn]] void fail(const std::string& key, std::string reason,
-                         const YAML::Node* at = nullptr) const {
-    if (at != nullptr && at->IsDefined()) {
-      const YAML::Mark mark = at->Mark();
-      if (!mark.is_null() && mark.line >= 0) reason += " (line " + std::to_string(mark.line + 1) + ")";
-    }
-    throw ConfigError(file_, key, reason);
-  }
-
-  void check_keys(const YAML::Node& n, const std::string& prefix,
-                  const std::vector<std::string>& allowed) const {
-    if (!n.IsMap()) fail(prefix, "must be a map of keys (" + join(allowed) + "), got " + describe(n), &n);
-    std::vector<std::string> seen;
-    for (const auto& entry : n) {
-      const YAML::Node& k = entry.first;
-      if (!k.IsScalar()) fail(prefix + ".?", "keys must be plain names (got " + describe(k) + ")", &k);
-      const std::string name = k.Scalar();
-      const std::string full = prefix.empty() ? name : prefix + "." + name;
-      if (std::find(seen.begin(), seen.end(), name) != seen.end())
-        fail(full, "appears more than once in " + (prefix.empty() ? std::string("the top level") : prefix), &k);
-      seen.push_back(name);
-      if (std::find(allowed.begin(), allowed.end(), name) == allowed.end())
-        fail(full, "unknown key (valid keys: " + join(allowed) + ")", &k);
-    }
-  }
-
-  double number(const YAML::Node& n, const std::string& key, double lo, double hi) const {
-    if (!n.IsScalar() || n.Tag() == "!")
-      fail(key, "must be a number (got " + describe(n) + ")", &n);
-    double v = 0.0;
-    try {
-      v = n.as<double>();
-    } catch (const YAML::Exception&) {
-      fail(key, "must be a number (got " + describe(n) + ")", &n);
-    }
-    if (!std::isfinite(v)) fail(key, "must be a finite number (got " + describe(n) + ")", &n);
-    if (v < lo || v > hi) {
-      char buf[160];
-      std::snprintf(buf, sizeof buf, "must be between %g and %g (got %s)", lo, hi, n.Scalar().c_str());
-      fail(key, buf, &n);
-    }
-    return v;
-  }
-
-  int integer(const YAML::Node& n, const std::string& key, int lo, int hi) const {
-    const double v = number(n, key, lo, hi);
-    if (v != std::floor(v)) fail(key, "must be a whole number (got " + describe(n) + ")", &n);
-    return static_cast<int>(v);
-  }
-
-  bool boolean(const YAML::Node& n, const std::string& key) const {
-    if (!n.IsScalar() || n.Tag() == "!") fail(key, "must be true or false (got " + describe(n) + ")", &n);
-    try {
-      return n.as<bool>();
-    } catch (const YAML::Exception&) {
-      fail(key, "must be true or false (got " + describe(n) + ")", &n);
-    }
-  }
-
-  std::string text(const YAML::Node& n, const std::string& key) const {
-    if (!n.IsScalar() || n.Scalar().empty())
-      fail(key, "must be a non-empty text (got " + describe(n) + ")", &n);
-    return n.Scalar();
-  }
-
-  const std::string& file() const { return file_; }
-
- private:
-  std::string file_;
-};
 
 /// Parses one YAML document; syntax errors and several documents are file-level errors.
 YAML::Node parse_document(const std::string& text, const std::string& source) {

@@ -12,6 +12,7 @@
 #include <cmath>
 #include <cstddef>
 #include <optional>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -61,6 +62,17 @@ class Reader {
       fail(key, "must be a number (got " + describe(n) + ")", &n);
     }
     if (!std::isfinite(v)) fail(key, "must be a finite number (got " + describe(n) + ")", &n);
+    return v;
+  }
+
+  /// A finite number in [lo, hi].
+  double number(const YAML::Node& n, const std::string& key, double lo, double hi) const {
+    const double v = number(n, key);
+    if (v < lo || v > hi) {
+      std::ostringstream os;
+      os << "must be between " << lo << " and " << hi << " (got " << describe(n) << ")";
+      fail(key, os.str(), &n);
+    }
     return v;
   }
 
