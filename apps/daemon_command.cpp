@@ -148,15 +148,8 @@ void Daemon::start_runtime() {
   // route.json's "problem" block: the planar grid with its land rectangles (cheap to build); for
   // a geographic mission the land comes from each forecast, which only the runtime holds, so
   // the grid is left out (null) rather than shown without its land.
+  summary_ = mission_settings(mission_);
   if (!mission_.geo.enabled) summary_.graph = make_problem(mission_).graph;
-  summary_.uncertainty = UncertaintyModel(mission_.errors, mission_.interior_points);
-  summary_.vehicle_speed = mission_.vehicle_speed;
-  summary_.cost = mission_.cost;
-  summary_.robust = mission_.robust;
-  summary_.search = mission_.search;
-  summary_.start = mission_.start;
-  summary_.goal = mission_.goal;
-  summary_.depart_time = mission_.departure_time;
   status_.geographic = frame_.mapping != nullptr;
   status_.epoch_unix_s = frame_.epoch_unix_s;
 }

@@ -36,20 +36,9 @@ std::string key_of(const std::string& k) { return std::string(kPrefix) + "." + k
 
 /// Parses one YAML document; syntax errors and several documents are file-level errors.
 YAML::Node parse_document(const std::string& text, const std::string& source) {
-  std::vector<YAML::Node> docs;
-  try {
-    docs = YAML::LoadAll(text);
-  } catch (const YAML::Exception& e) {
-    std::string where;
-    if (!e.mark.is_null() && e.mark.line >= 0)
-      where = " at line " + std::to_string(e.mark.line + 1) + ", column " + std::to_string(e.mark.column + 1);
-    throw ConfigError(source, "", "YAML syntax error" + where + ": " + e.msg);
-  }
-  if (docs.size() > 1)
-    throw ConfigError(source, "", "holds " + std::to_string(docs.size()) + " YAML documents; expected one");
-  if (docs.empty() || docs[0].IsNull()) throw ConfigError(source, "", "is empty");
-  if (!docs[0].IsMap()) throw ConfigError(source, "", "the top level must be a map of sections");
-  return docs[0];
+  const YAML::Node root = load_document(text, source, "a configuration", "nothing to read");
+  if (!root.IsMap()) throw ConfigError(source, "", "the top level must be a map of sections");
+  return root;
 }
 
 std::string read_text(const std::string& path, const char* what) {

@@ -698,25 +698,10 @@ void read_energy(const Reader& r, const YAML::Node& root, MissionConfig& m) {
 
 MissionConfig parse_mission_config(const std::string& yaml_text, const std::string& source_name) {
   const Reader r(source_name);
-  std::vector<YAML::Node> documents;
-  try {
-    documents = YAML::LoadAll(yaml_text);
-  } catch (const YAML::Exception& e) {
-    std::string where;
-    if (!e.mark.is_null() && e.mark.line >= 0)
-      where = " at line " + std::to_string(e.mark.line + 1) + ", column " +
-              std::to_string(e.mark.column + 1);
-    throw ConfigError(source_name, "", "YAML syntax error" + where + ": " + e.msg);
-  }
-  if (documents.size() > 1)
-    throw ConfigError(source_name, "",
-                      "holds " + std::to_string(documents.size()) +
-                          " YAML documents (separated by ---); a mission is one document");
-  if (documents.empty() || documents[0].IsNull())
-    throw ConfigError(source_name, "",
-                      "is empty: a mission needs the sections field, vehicle, domain, graph and "
-                      "mission (`meander plan --example-config` prints an example)");
-  const YAML::Node& root = documents[0];
+  const YAML::Node root = load_document(
+      yaml_text, source_name, "a mission",
+      "a mission needs the sections field, vehicle, domain, graph and mission (`meander plan "
+      "--example-config` prints an example)");
   r.check_keys(root, "", kSections, "unknown section", "sections");
 
   MissionConfig m;
@@ -1061,19 +1046,6 @@ std::shared_ptr<const GridGraph> planar_graph(const MissionConfig& m) {
   return graph;
 }
 
-/// Everything of make_problem but the field, the dive profiles and the graph.
-PlanningProblem mission_settings(const MissionConfig& m) {
-  PlanningProblem p;
-  p.uncertainty = UncertaintyModel(m.errors, m.interior_points);
-  p.vehicle_speed = m.vehicle_speed;
-  p.cost = m.cost;
-  p.robust = m.robust;
-  p.search = m.search;
-  p.start = m.start;
-  p.goal = m.goal;
-  p.depart_time = m.departure_time;
-  return p;
-}
 
 std::string field_label(const FieldConfig& f) {
   switch (f.kind) {
@@ -1118,6 +1090,19 @@ ForecastSnapshot make_forecast_snapshot(const MissionConfig& m, const FieldConfi
   s.graph = planar_graph(m);
   s.label = label.empty() ? field_label(f) : label;
   return s;
+}
+
+PlanningProblem mission_settings(const MissionConfig& m) {
+  PlanningProblem p;
+  p.uncertainty = UncertaintyModel(m.errors, m.interior_points);
+  p.vehicle_speed = m.vehicle_speed;
+  p.cost = m.cost;
+  p.robust = m.robust;
+  p.search = m.search;
+  p.start = m.start;
+  p.goal = m.goal;
+  p.depart_time = m.departure_time;
+  return p;
 }
 
 PlanningProblem make_problem(const MissionConfig& m, const ForecastSnapshot& s) {

@@ -160,6 +160,10 @@ std::shared_ptr<const CurrentField> make_field(const FieldConfig& f);
 /// departure outside its times, a dive profile outside its depths).
 PlanningProblem make_problem(const MissionConfig& m);
 
+/// Everything of make_problem but the field, the dive profiles and the graph (all null): the
+/// mission's uncertainty, speed, settings, start, goal and departure. Reads no file.
+PlanningProblem mission_settings(const MissionConfig& m);
+
 /// A forecast for a mission that is already under way: what a new forecast changes in its
 /// PlanningProblem. Immutable once built; share it through shared_ptr<const ForecastSnapshot>.
 struct ForecastSnapshot {

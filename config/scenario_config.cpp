@@ -517,20 +517,8 @@ void read_timeline(Context& c, const YAML::Node& node) {
 
 ScenarioConfig parse_scenario_config(const std::string& yaml_text, const std::string& source_name) {
   const Reader r(source_name);
-  std::vector<YAML::Node> docs;
-  try {
-    docs = YAML::LoadAll(yaml_text);
-  } catch (const YAML::Exception& e) {
-    std::string where;
-    if (!e.mark.is_null() && e.mark.line >= 0)
-      where = " at line " + std::to_string(e.mark.line + 1) + ", column " + std::to_string(e.mark.column + 1);
-    throw ConfigError(source_name, "", "YAML syntax error" + where + ": " + e.msg);
-  }
-  if (docs.size() > 1)
-    throw ConfigError(source_name, "", "holds " + std::to_string(docs.size()) + " YAML documents; a scenario is one");
-  if (docs.empty() || docs[0].IsNull())
-    throw ConfigError(source_name, "", "is empty: a scenario needs mission, simulation and timeline");
-  const YAML::Node& root = docs[0];
+  const YAML::Node root =
+      load_document(yaml_text, source_name, "a scenario", "a scenario needs mission, simulation and timeline");
   r.check_keys(root, "", {"name", "mission", "truth", "simulation", "timeline"});
 
   ScenarioConfig s;

@@ -65,4 +65,25 @@ std::string child_key(const std::string& prefix, const std::string& key) {
   return prefix.empty() ? key : prefix + "." + key;
 }
 
+YAML::Node load_document(const std::string& text, const std::string& source,
+                         const std::string& what, const std::string& empty_hint) {
+  std::vector<YAML::Node> documents;
+  try {
+    documents = YAML::LoadAll(text);
+  } catch (const YAML::Exception& e) {
+    std::string where;
+    if (!e.mark.is_null() && e.mark.line >= 0)
+      where = " at line " + std::to_string(e.mark.line + 1) + ", column " +
+              std::to_string(e.mark.column + 1);
+    throw ConfigError(source, "", "YAML syntax error" + where + ": " + e.msg);
+  }
+  if (documents.size() > 1)
+    throw ConfigError(source, "",
+                      "holds " + std::to_string(documents.size()) +
+                          " YAML documents (separated by ---); " + what + " is one document");
+  if (documents.empty() || documents[0].IsNull())
+    throw ConfigError(source, "", "is empty: " + empty_hint);
+  return documents[0];
+}
+
 }  // namespace meander::yaml

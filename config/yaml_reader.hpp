@@ -31,6 +31,12 @@ std::string index_key(const std::string& key, std::size_t i);
 /// "prefix.key", or "key" at the top level.
 std::string child_key(const std::string& prefix, const std::string& key);
 
+/// The one YAML document of `text`. ConfigError (file-level, empty key) for a syntax error
+/// ("YAML syntax error at line L, column C: ..."), several documents ("holds N YAML documents
+/// (separated by ---); <what> is one document") and an empty text ("is empty: <empty_hint>").
+YAML::Node load_document(const std::string& text, const std::string& source,
+                         const std::string& what, const std::string& empty_hint);
+
 // ---------------------------------------------------------------------------------------------
 // Reading values. Every failure goes through Reader::fail so that each message names the file,
 // the full dotted key and, when the node is known, its line.
