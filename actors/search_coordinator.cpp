@@ -133,13 +133,13 @@ void send_range(coordinator_pointer self, const std::shared_ptr<Round>& round, s
                 std::size_t end, int attempt);
 
 void on_reply(coordinator_pointer self, std::uint64_t gen, const std::shared_ptr<Round>& round,
-              cost_reply& r) {
+              std::size_t begin, std::size_t end, cost_reply& r) {
   auto& st = self->state;
   if (gen != st.generation || !st.search) {
     ++st.counters.stale_replies;
     return;
   }
-  if (r.begin + r.costs.size() > round->costs.size() || r.counters.size() != r.costs.size()) {
+  if (r.begin != begin || r.costs.size() != end - begin || r.counters.size() != r.costs.size()) {
     // A worker that answers the wrong range is a bug; give the search up rather than guess.
     st.search->cancel_search();
     SearchResult res = st.search->result();
@@ -180,7 +180,7 @@ void send_range(coordinator_pointer self, const std::shared_ptr<Round>& round, s
   const std::uint64_t gen = st.generation;
   cost_request req{gen, st.context, round->batch, begin, end};
   self->request(st.pool, caf::infinite, std::move(req))
-      .then([self, gen, round](cost_reply& r) { on_reply(self, gen, round, r); },
+      .then([self, gen, round, begin, end](cost_reply& r) { on_reply(self, gen, round, begin, end, r); },
             [self, gen, round, begin, end, attempt](caf::error& err) {
               on_error(self, gen, round, begin, end, attempt, err);
             });
@@ -282,7 +282,10 @@ void drive(coordinator_pointer self) {
       }
       ++st.slice_done;
       if (st.current.edges.empty()) {
-        st.entries.erase(st.current.from);
+        if (const auto it = st.entries.find(st.current.from); it != st.entries.end()) {
+          if (!it->second.on_demand) ++st.counters.speculation_misses;  // costed, not needed
+          st.entries.erase(it);
+        }
         st.search->complete_expansion(st.current, nullptr, CostCounters{});
         continue;
       }

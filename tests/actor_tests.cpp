@@ -12,6 +12,8 @@
 
 #include <catch2/catch.hpp>
 
+#include <random>
+
 #include <chrono>
 #include <memory>
 #include <vector>
@@ -50,14 +52,15 @@ plan_subscriber_actor::behavior_type collector(plan_subscriber_actor::pointer,
 
 /// One actor system on the test scheduler with a pool, a coordinator and a plan collector.
 struct fixture {
-  explicit fixture(std::size_t workers = 2, std::size_t slice = 8, std::size_t lookahead = 0)
+  explicit fixture(std::size_t workers = 2, std::size_t slice = 8, std::size_t lookahead = 0,
+                   std::size_t ranges = 0)
       : sys(cfg),
         sched(dynamic_cast<caf::scheduler::test_coordinator&>(sys.scheduler())),
         plans(std::make_shared<std::vector<plan_result>>()) {
     pool = spawn_costing_pool(sys, workers);
     CoordinatorSettings s;
     s.slice_expansions = slice;
-    s.ranges = workers;
+    s.ranges = ranges > 0 ? ranges : workers;
     s.lookahead_expansions = lookahead;
     coordinator = spawn_search_coordinator(sys, s, pool, sys.spawn(collector, plans));
     sched.run();
@@ -231,6 +234,54 @@ TEST_CASE("a killed costing worker during look-ahead rounds is replaced and the 
     require_same(f.plans->front().result, want);
     CHECK(f.pool_state().respawned == 1);
   }
+}
+
+TEST_CASE("messages in random order, killed workers and goal changes still give run_search's plan",
+          "[actors]") {
+  // The test scheduler runs the oldest or the newest job at random, so cost replies,
+  // continue_atom, restarts and exits arrive out of order; at random steps a worker is killed
+  // or the goal moves. Every run must end with no search running and its last plan equal to
+  // run_search on the final problem (or cancelled, when a killed worker used up the retries).
+  std::mt19937 rng(123);
+  std::size_t compared = 0;
+  for (Algorithm a : all_algorithms()) {
+    for (const auto [b0, variance] : {std::pair{0.8, 0.3}, std::pair{1.2, 0.05}, std::pair{2.0, 0.3}}) {
+      PlanningProblem p = test::small_jet_problem(a, b0);
+      ErrorBounds b;
+      b.current_u = b.current_v = b.speed = variance;
+      p.uncertainty = UncertaintyModel(b, {});
+      if (b0 == 2.0) p.search.dphi_max_rad = 15.0 * kPi / 180.0;  // a narrow Zermelo cone
+      for (int rep = 0; rep < 2; ++rep) {
+        const std::size_t lookahead = 1 + rng() % 32, slice = 1 + rng() % 7,
+                          workers = 1 + rng() % 3, ranges = 1 + rng() % 4;
+        INFO(name(a) << " B0 " << b0 << " variance " << variance << " lookahead " << lookahead << " slice "
+                     << slice << " workers " << workers << " ranges " << ranges);
+        fixture f(workers, slice, lookahead, ranges);
+        const auto before = f.pool_state();
+        caf::anon_send(f.coordinator, plan_request{1, p});
+        PlanningProblem q = p;
+        std::size_t killed = 0, steps = 0, next_event = rng() % 300;
+        while ((rng() % 2) ? f.sched.try_run_once_lifo() : f.sched.try_run_once()) {
+          if (++steps != next_event) continue;
+          next_event += 1 + rng() % 300;
+          const auto e = rng() % 4;
+          if (e == 0 && killed < workers) {
+            caf::anon_send_exit(before.workers[killed++], caf::exit_reason::kill);
+          } else if (e == 1) {
+            q.goal = Vec2{8.0 + 0.5 * static_cast<double>(rng() % 3), 2.0};
+            caf::anon_send(f.coordinator, goal_update{q.goal});
+          }
+        }
+        CHECK_FALSE(f.status().running);
+        REQUIRE_FALSE(f.plans->empty());
+        const SearchResult& got = f.plans->back().result;
+        if (got.status == SearchStatus::cancelled) continue;  // retries used up: said so
+        require_same(got, run_search(q));
+        ++compared;
+      }
+    }
+  }
+  CHECK(compared > 20);
 }
 
 TEST_CASE("a new forecast mid-search preempts it and the one plan carries the new version",
