@@ -15,32 +15,11 @@
 
 namespace meander::actors {
 
-namespace {
-
-// Search builds its model from the dive profiles when there are any, else from `field`, and
-// costs with the nominal uncertainty model for nominal algorithms; this must stay in step
-// with Search's constructor (the actor tests compare against run_search to catch a drift).
-std::vector<const CurrentField*> cost_profiles(const PlanningProblem& p) {
-  std::vector<const CurrentField*> out;
-  if (p.dive_profiles.empty()) {
-    if (!p.field) throw std::invalid_argument("cost context: problem has no current field");
-    out.push_back(p.field.get());
-    return out;
-  }
-  for (const auto& f : p.dive_profiles) {
-    if (!f) throw std::invalid_argument("cost context: a dive profile has no current field");
-    out.push_back(f.get());
-  }
-  return out;
-}
-
-}  // namespace
-
+// Built exactly as Search builds its own model and uncertainty (the same domain functions).
 CostContext::CostContext(PlanningProblem p)
     : problem(std::move(p)),
-      uncertainty(traits(problem.search.algorithm).robust ? problem.uncertainty
-                                                          : UncertaintyModel()),
-      model(cost_profiles(problem), problem.vehicle_speed, problem.cost, problem.robust) {}
+      uncertainty(search_uncertainty(problem)),
+      model(profile_fields(problem), problem.vehicle_speed, problem.cost, problem.robust) {}
 
 std::shared_ptr<const CostContext> make_cost_context(const PlanningProblem& p) {
   return std::make_shared<const CostContext>(p);

@@ -93,9 +93,7 @@ void cost_expansion(const EdgeCostModel& model, const UncertaintyModel& uncertai
   for (std::size_t i = begin; i < end; ++i) costs[i] = cost_edge(model, uncertainty, x, i, counters);
 }
 
-namespace {
-
-std::vector<const CurrentField*> checked_profiles(const PlanningProblem& p) {
+std::vector<const CurrentField*> profile_fields(const PlanningProblem& p) {
   if (!p.graph) throw std::invalid_argument("search: problem has no graph");
   if (p.dive_profiles.empty()) {
     if (!p.field) throw std::invalid_argument("search: problem has no current field");
@@ -110,14 +108,16 @@ std::vector<const CurrentField*> checked_profiles(const PlanningProblem& p) {
   return out;
 }
 
-}  // namespace
+UncertaintyModel search_uncertainty(const PlanningProblem& p) {
+  return traits(p.search.algorithm).robust ? p.uncertainty : UncertaintyModel();
+}
 
 Search::Search(PlanningProblem problem)
     : problem_(std::move(problem)),
       traits_(traits(problem_.search.algorithm)),
       stop_at_goal_(problem_.search.stop_at_goal.value_or(traits_.stop_at_goal)),
-      uncertainty_(traits_.robust ? problem_.uncertainty : UncertaintyModel()),
-      cost_(checked_profiles(problem_), problem_.vehicle_speed, problem_.cost, problem_.robust) {
+      uncertainty_(search_uncertainty(problem_)),
+      cost_(profile_fields(problem_), problem_.vehicle_speed, problem_.cost, problem_.robust) {
   const auto& s = problem_.search;
   if (!(std::isfinite(s.dphi_max_rad) && s.dphi_max_rad > 0.0 && s.dphi_max_rad <= kPi))
     throw std::invalid_argument("search: dphi_max must lie in (0, 180] degrees");

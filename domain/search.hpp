@@ -89,6 +89,16 @@ struct SearchResult {
   std::string message;           ///< why, for invalid_start / invalid_goal / no_route
 };
 
+/// The fields a search over `p` costs edges in: its dive profiles when there are any, else
+/// `p.field`. Throws std::invalid_argument for a missing field or graph, or more than 255
+/// profiles. Search and anything that costs edges for it (the actor runtime's costing context)
+/// build their EdgeCostModel from this, so they cannot drift apart.
+std::vector<const CurrentField*> profile_fields(const PlanningProblem& p);
+
+/// The uncertainty model a search over `p` costs with: `p.uncertainty` for the robust
+/// algorithms, the nominal model otherwise.
+UncertaintyModel search_uncertainty(const PlanningProblem& p);
+
 /// Polled between expansions; returning true cancels the search (status `cancelled`).
 using CancelChecker = std::function<bool()>;
 
