@@ -135,14 +135,8 @@ DaemonConfig parse_daemon_config(const std::string& yaml_text, const std::string
   if (const YAML::Node n = d["forecast_patterns"]; n.IsDefined()) {
     const std::string k = key_of("forecast_patterns");
     c.forecast_patterns.clear();
-    if (n.IsScalar()) {
-      c.forecast_patterns.push_back(r.text(n, k));
-    } else if (n.IsSequence() && n.size() > 0) {
-      for (std::size_t i = 0; i < n.size(); ++i)
-        c.forecast_patterns.push_back(r.text(n[i], k + "[" + std::to_string(i) + "]"));
-    } else {
-      r.fail(k, "must be a glob such as \"*.nc\" or a non-empty list of globs (got " + describe(n) + ")", &n);
-    }
+    for (const auto& [item, item_key] : r.one_or_more(n, k, "a glob such as \"*.nc\"", "globs"))
+      c.forecast_patterns.push_back(r.text(item, item_key));
     for (std::size_t i = 0; i < c.forecast_patterns.size(); ++i)
       if (c.forecast_patterns[i].find('/') != std::string::npos)
         r.fail(k, "a pattern matches file names, it cannot hold '/' (got '" + c.forecast_patterns[i] + "')", &n);

@@ -172,22 +172,8 @@ void read_field(const Reader& r, const YAML::Node& root, MissionConfig& m) {
     f.kind = FieldConfig::Kind::forecast;
     ForecastFieldConfig& fc = f.forecast;
     const YAML::Node files = s.require("files", "list of netCDF forecast files");
-    const std::string fkey = s.key("files");
-    std::vector<YAML::Node> items;
-    if (files.IsScalar()) {
-      items.push_back(files);
-    } else if (files.IsSequence() && files.size() > 0) {
-      for (std::size_t i = 0; i < files.size(); ++i) items.push_back(files[i]);
-    } else {
-      r.fail(fkey, "must be a file name or a non-empty list of file names (got " + describe(files) + ")",
-             &files);
-    }
-    const std::filesystem::path base = std::filesystem::path(r.file()).parent_path();
-    for (std::size_t i = 0; i < items.size(); ++i) {
-      const std::string name = r.text(items[i], files.IsScalar() ? fkey : index_key(fkey, i));
-      const std::filesystem::path p(name);
-      fc.files.push_back((p.is_absolute() || base.empty() ? p : base / p).string());
-    }
+    for (const auto& [item, item_key] : r.one_or_more(files, s.key("files"), "a file name", "file names"))
+      fc.files.push_back(r.resolve_path(r.text(item, item_key)));
     auto opt_text = [&](const char* k) { return s.has(k) ? r.text(s.find(k), s.key(k)) : std::string(); };
     fc.u_var = opt_text("u_var");
     fc.v_var = opt_text("v_var");

@@ -139,12 +139,6 @@ YAML::Node get(const YAML::Node& map, const std::string& k) {
   return v;
 }
 
-fs::path resolve(const std::string& source, const std::string& name) {
-  const fs::path p(name);
-  const fs::path base = fs::path(source).parent_path();
-  return p.is_absolute() || base.empty() ? p : base / p;
-}
-
 /// Everything the scenario parser needs while reading.
 struct Context {
   const Reader& r;
@@ -172,7 +166,7 @@ void read_mission(Context& c, const YAML::Node& node) {
 
   if (file_node.IsDefined()) {
     const std::string given = r.text(file_node, file_key);
-    const fs::path path = resolve(r.file(), given);
+    const fs::path path = r.resolve_path(given);
     std::error_code ec;
     if (!fs::is_regular_file(path, ec))
       r.fail(file_key,
@@ -241,24 +235,14 @@ ScenarioField read_field(Context& c, const YAML::Node& node, const std::string& 
              "netCDF forecasts need a geographic mission (field kind forecast); this mission's field is analytic",
              &node);
     const YAML::Node files = get(node, "files");
-    std::vector<YAML::Node> items;
-    if (files.IsScalar()) {
-      items.push_back(files);
-    } else if (files.IsSequence() && files.size() > 0) {
-      for (std::size_t i = 0; i < files.size(); ++i) items.push_back(files[i]);
-    } else {
-      r.fail(child_key(key, "files"), "must be a file name or a non-empty list of them (got " + describe(files) + ")",
-             &files);
-    }
-    for (std::size_t i = 0; i < items.size(); ++i) {
-      const std::string k = files.IsScalar() ? child_key(key, "files") : index_key(child_key(key, "files"), i);
-      const std::string given = r.text(items[i], k);
-      const fs::path path = resolve(r.file(), given);
+    for (const auto& [item, k] : r.one_or_more(files, child_key(key, "files"), "a file name", "file names")) {
+      const std::string given = r.text(item, k);
+      const fs::path path = r.resolve_path(given);
       // A missing file is a mistake in the scenario; a file that exists but cannot be used is
       // the runtime's to reject (a forecast_rejected event), as it would be on the vehicle.
       std::error_code ec;
       if (!fs::is_regular_file(path, ec))
-        r.fail(k, "no forecast file '" + given + "' (" + path.string() + ")", &items[i]);
+        r.fail(k, "no forecast file '" + given + "' (" + path.string() + ")", &item);
       f.files.push_back(path.string());
     }
     std::string names;

@@ -11,9 +11,11 @@
 #include <climits>
 #include <cmath>
 #include <cstddef>
+#include <filesystem>
 #include <optional>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace meander::yaml {
@@ -119,6 +121,31 @@ class Reader {
     std::vector<double> out;
     for (std::size_t i = 0; i < count; ++i) out.push_back(number(n[i], index_key(key, i)));
     return out;
+  }
+
+  /// One item or a non-empty list of them: the item nodes with their keys ("files" for a
+  /// single item, "files[i]" in a list). Otherwise fails with "must be <one> or a non-empty list
+  /// of <many>", e.g. one "a file name", many "file names".
+  std::vector<std::pair<YAML::Node, std::string>> one_or_more(const YAML::Node& n,
+                                                              const std::string& key,
+                                                              const std::string& one,
+                                                              const std::string& many) const {
+    std::vector<std::pair<YAML::Node, std::string>> out;
+    if (n.IsScalar()) {
+      out.emplace_back(n, key);
+    } else if (n.IsSequence() && n.size() > 0) {
+      for (std::size_t i = 0; i < n.size(); ++i) out.emplace_back(n[i], index_key(key, i));
+    } else {
+      fail(key, "must be " + one + " or a non-empty list of " + many + " (got " + describe(n) + ")", &n);
+    }
+    return out;
+  }
+
+  /// A path as written in the file being read: absolute as it is, relative to that file's folder.
+  std::string resolve_path(const std::string& name) const {
+    const std::filesystem::path p(name);
+    const std::filesystem::path base = std::filesystem::path(file_).parent_path();
+    return (p.is_absolute() || base.empty() ? p : base / p).string();
   }
 
   /// Checks that `n` is a map whose keys are distinct names from `allowed`. `unknown` starts the

@@ -245,7 +245,7 @@ TEST_CASE("messages in random order, killed workers and goal changes still give 
   std::mt19937 rng(123);
   std::size_t compared = 0;
   for (Algorithm a : all_algorithms()) {
-    for (const auto [b0, variance] : {std::pair{0.8, 0.3}, std::pair{1.2, 0.05}, std::pair{2.0, 0.3}}) {
+    for (const auto& [b0, variance] : {std::pair{0.8, 0.3}, std::pair{1.2, 0.05}, std::pair{2.0, 0.3}}) {
       PlanningProblem p = test::small_jet_problem(a, b0);
       ErrorBounds b;
       b.current_u = b.current_v = b.speed = variance;
