@@ -11,6 +11,7 @@ target_link_libraries(meander_caf INTERFACE ${MEANDER_CAF_CORE_LIBRARY} Threads:
 
 # Only these translation units include CAF headers (they compile slowly).
 add_library(meander_actors STATIC
+  protocol.cpp
   costing.cpp
   search_coordinator.cpp
   departure_scanner.cpp

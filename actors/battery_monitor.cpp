@@ -15,10 +15,6 @@
 
 namespace meander::actors {
 
-void register_battery_types(caf::actor_system_config& cfg) {
-  cfg.add_message_types<caf::id_block::meander_battery>();
-}
-
 namespace {
 
 struct monitor_state {

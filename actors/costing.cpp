@@ -36,10 +36,6 @@ void configure_scheduler(caf::actor_system_config& cfg, std::size_t threads) {
   cfg.set("work-stealing.moderate-steal-interval", static_cast<integer>(1));
 }
 
-void register_meander_types(caf::actor_system_config& cfg) {
-  cfg.add_message_types<caf::id_block::meander>();
-}
-
 namespace {
 
 costing_worker_actor::behavior_type costing_worker(costing_worker_actor::pointer) {

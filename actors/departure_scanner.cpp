@@ -19,10 +19,6 @@
 
 namespace meander::actors {
 
-void register_scanner_types(caf::actor_system_config& cfg) {
-  cfg.add_message_types<caf::id_block::meander_scan>();
-}
-
 namespace {
 
 // ---------------------------------------------------------------------------------------------

@@ -14,10 +14,6 @@
 
 namespace meander::actors {
 
-void register_runtime_types(caf::actor_system_config& cfg) {
-  cfg.add_message_types<caf::id_block::meander_runtime>();
-}
-
 namespace {
 
 struct ingest_state {
@@ -32,16 +28,7 @@ using ingest_pointer = forecast_ingest_actor::stateful_pointer<ingest_state>;
 
 std::string default_label(const forecast_load& r) {
   if (!r.label.empty()) return r.label;
-  if (r.files.empty()) {
-    if (!r.analytic) return "no forecast";
-    switch (r.analytic->kind) {  // as make_forecast_snapshot labels a good one
-      case FieldConfig::Kind::meandering_jet: return "meandering_jet";
-      case FieldConfig::Kind::uniform: return "uniform";
-      case FieldConfig::Kind::linear: return "linear";
-      case FieldConfig::Kind::forecast: return "forecast";
-    }
-    return "analytic field";
-  }
+  if (r.files.empty()) return r.analytic ? to_string(r.analytic->kind) : "no forecast";
   std::string out;
   for (std::size_t i = 0; i < r.files.size(); ++i) out += (i > 0 ? ", " : "") + r.files[i];
   return out;
@@ -63,9 +50,9 @@ void on_load(ingest_pointer self, const forecast_load& r) {
     if (st.rejections) self->send(st.rejections, forecast_rejected{default_label(r), r.files, e.what()});
     return;
   }
-  ++st.status.loaded;
+  s.id.version = ++st.status.loaded;
   if (st.sink)
-    self->send(st.sink, forecast_snapshot{st.status.loaded,
+    self->send(st.sink, forecast_snapshot{s.id.version,
                                           std::make_shared<const ForecastSnapshot>(std::move(s))});
 }
 

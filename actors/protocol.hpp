@@ -9,10 +9,11 @@
 /// graph, expansions, snapshots) and is allowed with `CAF_ALLOW_UNSAFE_MESSAGE_TYPE`. None of
 /// them may cross the network; a payload that must would need an `inspect` overload.
 ///
-/// Four type-ID blocks, one per section below, all announced by register_all_meander_types:
-/// `meander` (caf::first_custom_type_id: costing and coordination), `meander_scan` (+ 100:
-/// departure scanning), `meander_battery` (+ 200: battery monitoring), `meander_runtime`
-/// (+ 300: forecast ingestion, interpolation and the runtime's relay).
+/// One type-ID block, `meander` (from caf::first_custom_type_id), holds every message and atom
+/// of every section below; register_meander_types announces it. Sections: costing and search
+/// coordination, departure-time scanning, battery monitoring, forecast ingestion, current
+/// interpolation and the runtime's relay. Handles that name the block's atoms follow the block
+/// (CAF defines an atom's type inside its block).
 ///
 /// | Actor | Receives | Replies / sends |
 /// |---|---|---|
@@ -49,7 +50,7 @@
 namespace meander::actors {
 
 // =============================================================================================
-// Costing and search coordination (type-ID block `meander`)
+// Costing and search coordination
 
 /// What a costing worker needs besides the expansion: the edge-cost model and the uncertainty
 /// model of one search, built once per search and shared immutably by every worker.
@@ -182,49 +183,8 @@ CAF_ALLOW_UNSAFE_MESSAGE_TYPE(meander::actors::goal_update)
 CAF_ALLOW_UNSAFE_MESSAGE_TYPE(meander::actors::plan_result)
 CAF_ALLOW_UNSAFE_MESSAGE_TYPE(meander::actors::coordinator_status)
 
-CAF_BEGIN_TYPE_ID_BLOCK(meander, caf::first_custom_type_id)
-  CAF_ADD_TYPE_ID(meander, (meander::actors::cost_request))
-  CAF_ADD_TYPE_ID(meander, (meander::actors::cost_reply))
-  CAF_ADD_TYPE_ID(meander, (meander::actors::pool_status))
-  CAF_ADD_TYPE_ID(meander, (meander::actors::plan_request))
-  CAF_ADD_TYPE_ID(meander, (meander::actors::forecast_update))
-  CAF_ADD_TYPE_ID(meander, (meander::actors::position_update))
-  CAF_ADD_TYPE_ID(meander, (meander::actors::goal_update))
-  CAF_ADD_TYPE_ID(meander, (meander::actors::plan_result))
-  CAF_ADD_TYPE_ID(meander, (meander::actors::coordinator_status))
-  /// Internal to the coordinator: run the next slice of search `generation`.
-  CAF_ADD_ATOM(meander, meander::actors, continue_atom, "continue")
-  /// Internal to the coordinator: start a search on the latest state (coalesces bursts).
-  CAF_ADD_ATOM(meander, meander::actors, restart_atom, "restart")
-CAF_END_TYPE_ID_BLOCK(meander)
-
-namespace meander::actors {
-
-using get_atom = caf::get_atom;
-
-/// Routes cost requests round-robin to its workers (delegation: the worker replies to the
-/// original requester) and replaces any worker that goes down. A request caught by a dying
-/// worker fails with `sec::request_receiver_down`; the requester resends it.
-using costing_pool_actor = costing_worker_actor::extend<caf::replies_to<get_atom>::with<pool_status>>;
-
-/// Receives every plan the coordinator publishes.
-using plan_subscriber_actor = caf::typed_actor<caf::reacts_to<plan_result>>;
-
-/// Runs one search at a time in bounded slices over the costing pool; see search_coordinator.hpp.
-using search_coordinator_actor =
-    caf::typed_actor<caf::reacts_to<plan_request>, caf::reacts_to<forecast_update>,
-                     caf::reacts_to<position_update>, caf::reacts_to<goal_update>,
-                     caf::reacts_to<continue_atom, std::uint64_t>, caf::reacts_to<restart_atom>,
-                     caf::replies_to<get_atom>::with<coordinator_status>>;
-
-/// Announces every type of the block above (names for logs and `to_string`). Call once per
-/// actor_system_config before constructing the system.
-void register_meander_types(caf::actor_system_config& cfg);
-
-}  // namespace meander::actors
-
 // =============================================================================================
-// Departure-time scanning (type-ID block `meander_scan`, from caf::first_custom_type_id + 100).
+// Departure-time scanning.
 // Behaviour: actors/departure_scanner.hpp.
 
 namespace meander::actors {
@@ -279,29 +239,8 @@ CAF_ALLOW_UNSAFE_MESSAGE_TYPE(meander::actors::scanner_status)
 CAF_ALLOW_UNSAFE_MESSAGE_TYPE(meander::ScanPoint)
 CAF_ALLOW_UNSAFE_MESSAGE_TYPE(meander::ScanResult)
 
-CAF_BEGIN_TYPE_ID_BLOCK(meander_scan, caf::first_custom_type_id + 100)
-  CAF_ADD_TYPE_ID(meander_scan, (meander::actors::scan_request))
-  CAF_ADD_TYPE_ID(meander_scan, (meander::actors::departure_request))
-  CAF_ADD_TYPE_ID(meander_scan, (meander::actors::worker_slice))
-  CAF_ADD_TYPE_ID(meander_scan, (meander::actors::scanner_status))
-  CAF_ADD_TYPE_ID(meander_scan, (meander::ScanPoint))
-  CAF_ADD_TYPE_ID(meander_scan, (meander::ScanResult))
-CAF_END_TYPE_ID_BLOCK(meander_scan)
-
-namespace meander::actors {
-
-/// Scans departure windows over its search workers; see spawn_departure_scanner.
-using departure_scanner_actor =
-    caf::typed_actor<caf::replies_to<scan_request>::with<ScanResult>,
-                     caf::replies_to<caf::get_atom>::with<scanner_status>>;
-
-/// Announces the `meander_scan` block (defined in departure_scanner.cpp).
-void register_scanner_types(caf::actor_system_config& cfg);
-
-}  // namespace meander::actors
-
 // =============================================================================================
-// Battery monitoring (type-ID block `meander_battery`, from caf::first_custom_type_id + 200).
+// Battery monitoring.
 // Behaviour: actors/battery_monitor.hpp; the energy model: docs/energy.md.
 
 namespace meander::actors {
@@ -357,38 +296,8 @@ CAF_ALLOW_UNSAFE_MESSAGE_TYPE(meander::actors::plan_published)
 CAF_ALLOW_UNSAFE_MESSAGE_TYPE(meander::actors::fallback_triggered)
 CAF_ALLOW_UNSAFE_MESSAGE_TYPE(meander::actors::battery_status)
 
-CAF_BEGIN_TYPE_ID_BLOCK(meander_battery, caf::first_custom_type_id + 200)
-  CAF_ADD_TYPE_ID(meander_battery, (meander::actors::battery_reading))
-  CAF_ADD_TYPE_ID(meander_battery, (meander::actors::plan_published))
-  CAF_ADD_TYPE_ID(meander_battery, (meander::actors::fallback_triggered))
-  CAF_ADD_TYPE_ID(meander_battery, (meander::actors::battery_status))
-  /// The operator set a new mission goal: a later shortfall may trigger a new fallback decision.
-  CAF_ADD_ATOM(meander_battery, meander::actors, rearm_atom, "batt_rearm")
-CAF_END_TYPE_ID_BLOCK(meander_battery)
-
-namespace meander::actors {
-
-/// Where the monitor sends the fallback goal: the search coordinator (any actor that accepts
-/// `goal_update`; a search_coordinator_actor converts to it).
-using goal_sink_actor = caf::typed_actor<caf::reacts_to<goal_update>>;
-
-/// Receives every fallback decision.
-using fallback_subscriber_actor = caf::typed_actor<caf::reacts_to<fallback_triggered>>;
-
-/// Checks battery readings against the current plan; see spawn_battery_monitor.
-using battery_monitor_actor =
-    caf::typed_actor<caf::reacts_to<battery_reading>, caf::reacts_to<plan_published>,
-                     caf::reacts_to<rearm_atom>,
-                     caf::replies_to<get_atom>::with<battery_status>>;
-
-/// Announces the `meander_battery` block (defined in battery_monitor.cpp).
-void register_battery_types(caf::actor_system_config& cfg);
-
-}  // namespace meander::actors
-
 // =============================================================================================
-// Forecast ingestion, current interpolation and the runtime's relay (type-ID block
-// `meander_runtime`, from caf::first_custom_type_id + 300). Behaviour:
+// Forecast ingestion, current interpolation and the runtime's relay. Behaviour:
 // actors/forecast_ingest.hpp, actors/current_interpolation.hpp, actors/runtime.cpp.
 
 namespace meander::actors {
@@ -457,19 +366,86 @@ CAF_ALLOW_UNSAFE_MESSAGE_TYPE(meander::actors::ingest_status)
 CAF_ALLOW_UNSAFE_MESSAGE_TYPE(meander::actors::current_query)
 CAF_ALLOW_UNSAFE_MESSAGE_TYPE(meander::actors::current_samples)
 
-CAF_BEGIN_TYPE_ID_BLOCK(meander_runtime, caf::first_custom_type_id + 300)
-  CAF_ADD_TYPE_ID(meander_runtime, (meander::actors::forecast_load))
-  CAF_ADD_TYPE_ID(meander_runtime, (meander::actors::forecast_snapshot))
-  CAF_ADD_TYPE_ID(meander_runtime, (meander::actors::forecast_rejected))
-  CAF_ADD_TYPE_ID(meander_runtime, (meander::actors::ingest_status))
-  CAF_ADD_TYPE_ID(meander_runtime, (meander::actors::current_query))
-  CAF_ADD_TYPE_ID(meander_runtime, (meander::actors::current_samples))
+// =============================================================================================
+// The one type-ID block: every message and atom above and the coordinator's, battery monitor's
+// and runtime's internal atoms, announced by register_meander_types (actors/protocol.cpp).
+
+CAF_BEGIN_TYPE_ID_BLOCK(meander, caf::first_custom_type_id)
+  CAF_ADD_TYPE_ID(meander, (meander::actors::cost_request))
+  CAF_ADD_TYPE_ID(meander, (meander::actors::cost_reply))
+  CAF_ADD_TYPE_ID(meander, (meander::actors::pool_status))
+  CAF_ADD_TYPE_ID(meander, (meander::actors::plan_request))
+  CAF_ADD_TYPE_ID(meander, (meander::actors::forecast_update))
+  CAF_ADD_TYPE_ID(meander, (meander::actors::position_update))
+  CAF_ADD_TYPE_ID(meander, (meander::actors::goal_update))
+  CAF_ADD_TYPE_ID(meander, (meander::actors::plan_result))
+  CAF_ADD_TYPE_ID(meander, (meander::actors::coordinator_status))
+  /// Internal to the coordinator: run the next slice of search `generation`.
+  CAF_ADD_ATOM(meander, meander::actors, continue_atom, "continue")
+  /// Internal to the coordinator: start a search on the latest state (coalesces bursts).
+  CAF_ADD_ATOM(meander, meander::actors, restart_atom, "restart")
+  CAF_ADD_TYPE_ID(meander, (meander::actors::scan_request))
+  CAF_ADD_TYPE_ID(meander, (meander::actors::departure_request))
+  CAF_ADD_TYPE_ID(meander, (meander::actors::worker_slice))
+  CAF_ADD_TYPE_ID(meander, (meander::actors::scanner_status))
+  CAF_ADD_TYPE_ID(meander, (meander::ScanPoint))
+  CAF_ADD_TYPE_ID(meander, (meander::ScanResult))
+  CAF_ADD_TYPE_ID(meander, (meander::actors::battery_reading))
+  CAF_ADD_TYPE_ID(meander, (meander::actors::plan_published))
+  CAF_ADD_TYPE_ID(meander, (meander::actors::fallback_triggered))
+  CAF_ADD_TYPE_ID(meander, (meander::actors::battery_status))
+  /// The operator set a new mission goal: a later shortfall may trigger a new fallback decision.
+  CAF_ADD_ATOM(meander, meander::actors, rearm_atom, "batt_rearm")
+  CAF_ADD_TYPE_ID(meander, (meander::actors::forecast_load))
+  CAF_ADD_TYPE_ID(meander, (meander::actors::forecast_snapshot))
+  CAF_ADD_TYPE_ID(meander, (meander::actors::forecast_rejected))
+  CAF_ADD_TYPE_ID(meander, (meander::actors::ingest_status))
+  CAF_ADD_TYPE_ID(meander, (meander::actors::current_query))
+  CAF_ADD_TYPE_ID(meander, (meander::actors::current_samples))
   /// "Have you handled everything sent to you before this?": answered `true` once every
   /// earlier message is handled (the relay answers whether the whole runtime is idle).
-  CAF_ADD_ATOM(meander_runtime, meander::actors, idle_atom, "idle_probe")
-CAF_END_TYPE_ID_BLOCK(meander_runtime)
+  CAF_ADD_ATOM(meander, meander::actors, idle_atom, "idle_probe")
+CAF_END_TYPE_ID_BLOCK(meander)
+
+// =============================================================================================
+// Typed actor handles that name the block's atoms.
 
 namespace meander::actors {
+
+using get_atom = caf::get_atom;
+
+/// Routes cost requests round-robin to its workers (delegation: the worker replies to the
+/// original requester) and replaces any worker that goes down. A request caught by a dying
+/// worker fails with `sec::request_receiver_down`; the requester resends it.
+using costing_pool_actor = costing_worker_actor::extend<caf::replies_to<get_atom>::with<pool_status>>;
+
+/// Receives every plan the coordinator publishes.
+using plan_subscriber_actor = caf::typed_actor<caf::reacts_to<plan_result>>;
+
+/// Runs one search at a time in bounded slices over the costing pool; see search_coordinator.hpp.
+using search_coordinator_actor =
+    caf::typed_actor<caf::reacts_to<plan_request>, caf::reacts_to<forecast_update>,
+                     caf::reacts_to<position_update>, caf::reacts_to<goal_update>,
+                     caf::reacts_to<continue_atom, std::uint64_t>, caf::reacts_to<restart_atom>,
+                     caf::replies_to<get_atom>::with<coordinator_status>>;
+
+/// Scans departure windows over its search workers; see spawn_departure_scanner.
+using departure_scanner_actor =
+    caf::typed_actor<caf::replies_to<scan_request>::with<ScanResult>,
+                     caf::replies_to<caf::get_atom>::with<scanner_status>>;
+
+/// Where the monitor sends the fallback goal: the search coordinator (any actor that accepts
+/// `goal_update`; a search_coordinator_actor converts to it).
+using goal_sink_actor = caf::typed_actor<caf::reacts_to<goal_update>>;
+
+/// Receives every fallback decision.
+using fallback_subscriber_actor = caf::typed_actor<caf::reacts_to<fallback_triggered>>;
+
+/// Checks battery readings against the current plan; see spawn_battery_monitor.
+using battery_monitor_actor =
+    caf::typed_actor<caf::reacts_to<battery_reading>, caf::reacts_to<plan_published>,
+                     caf::reacts_to<rearm_atom>,
+                     caf::replies_to<get_atom>::with<battery_status>>;
 
 /// Receives versioned snapshots (the interpolation actor from ingestion, the relay from
 /// interpolation).
@@ -501,15 +477,9 @@ using runtime_relay_actor =
                      caf::reacts_to<position_update>, caf::reacts_to<goal_update>,
                      caf::reacts_to<battery_reading>, caf::replies_to<idle_atom>::with<bool>>;
 
-/// Announces the `meander_runtime` block (defined in forecast_ingest.cpp).
-void register_runtime_types(caf::actor_system_config& cfg);
-
-/// Announces all four blocks. Call once per actor_system_config before constructing the system.
-inline void register_all_meander_types(caf::actor_system_config& cfg) {
-  register_meander_types(cfg);
-  register_scanner_types(cfg);
-  register_battery_types(cfg);
-  register_runtime_types(cfg);
-}
+/// Announces every type and atom of the `meander` block (names for logs and `to_string`).
+/// Call once per actor_system_config before constructing the system; the only registration
+/// there is (actors/protocol.cpp).
+void register_meander_types(caf::actor_system_config& cfg);
 
 }  // namespace meander::actors

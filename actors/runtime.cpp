@@ -96,7 +96,8 @@ struct relay_state {
   bool fallback_active = false;
   std::optional<battery_reading> reading;
   std::shared_ptr<const GridGraph> graph;  // the latest snapshot's (the mission's grid)
-  std::map<std::uint64_t, std::string> labels;  // forecast version -> label, for plan events
+  /// Forecast version -> snapshot, for plan events (plans only ever come from the newest few).
+  std::map<std::uint64_t, std::shared_ptr<const ForecastSnapshot>> snapshots;
   std::uint64_t activity = 0;  // messages handled other than idle probes
   static inline const char* name = "meander.runtime_relay";
 };
@@ -123,14 +124,13 @@ void on_snapshot(relay_pointer self, const forecast_snapshot& s) {
   }
   RuntimeEvent e;
   e.kind = RuntimeEvent::Kind::forecast_loaded;
-  e.forecast_version = s.version;
-  e.forecast_label = s.snapshot->label;
+  e.forecast = s.snapshot->id;
+  e.snapshot = s.snapshot;
   st.shared->push(std::move(e));
 
   st.graph = s.snapshot->graph;
-  st.labels[s.version] = s.snapshot->label;
-  // Plans only ever come from the newest few versions; older labels are not needed.
-  while (st.labels.size() > 16) st.labels.erase(st.labels.begin());
+  st.snapshots[s.version] = s.snapshot;
+  while (st.snapshots.size() > 16) st.snapshots.erase(st.snapshots.begin());
   const auto& coordinator = st.wiring->coordinator;
   if (st.planned) {
     self->send(coordinator, forecast_update{s.version, s.snapshot->field, s.snapshot->dive_profiles,
@@ -145,13 +145,13 @@ void on_snapshot(relay_pointer self, const forecast_snapshot& s) {
     // say so in a plan event rather than taking the relay down. The next snapshot tries again.
     RuntimeEvent bad;
     bad.kind = RuntimeEvent::Kind::plan;
-    bad.forecast_version = s.version;
-    bad.forecast_label = s.snapshot->label;
+    bad.forecast = s.snapshot->id;
+    bad.snapshot = s.snapshot;
     bad.goal = st.goal;
     bad.plan.status = SearchStatus::cancelled;
     bad.plan.algorithm = st.mission->search.algorithm;
     bad.plan.depart_time = st.depart;
-    bad.plan.message = std::string("cannot build the problem on forecast ") + s.snapshot->label + ": " + ex.what();
+    bad.plan.message = std::string("cannot build the problem on forecast ") + s.snapshot->id.label + ": " + ex.what();
     st.shared->push(std::move(bad));
     return;
   }
@@ -170,7 +170,8 @@ void on_rejected(relay_pointer self, const forecast_rejected& r) {
   }
   RuntimeEvent e;
   e.kind = RuntimeEvent::Kind::forecast_rejected;
-  e.forecast_label = r.label;
+  e.forecast.label = r.label;
+  e.forecast.files = r.files;
   e.message = r.message;
   st.shared->push(std::move(e));
 }
@@ -187,9 +188,11 @@ void on_plan(relay_pointer self, plan_result& r) {
   }
   RuntimeEvent e;
   e.kind = RuntimeEvent::Kind::plan;
-  e.forecast_version = r.forecast_version;
-  if (const auto it = st.labels.find(r.forecast_version); it != st.labels.end())
-    e.forecast_label = it->second;
+  e.forecast.version = r.forecast_version;
+  if (const auto it = st.snapshots.find(r.forecast_version); it != st.snapshots.end()) {
+    e.snapshot = it->second;
+    e.forecast = it->second->id;
+  }
   e.to_fallback = to_fallback;
   e.goal = st.goal;
   if (st.mission->energy.enabled && st.reading && r.result.status == SearchStatus::found) {
@@ -431,7 +434,7 @@ PlannerRuntime::PlannerRuntime(MissionConfig mission) : impl_(std::make_unique<I
   d.mission = std::make_shared<const MissionConfig>(std::move(mission));
   d.latest_time = d.mission->departure_time;
   const RuntimeConfig& rc = d.mission->runtime;
-  register_all_meander_types(d.cfg);
+  register_meander_types(d.cfg);
   configure_scheduler(d.cfg, static_cast<std::size_t>(rc.threads));
   d.sys = std::make_unique<caf::actor_system>(d.cfg);
 

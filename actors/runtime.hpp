@@ -51,15 +51,22 @@ struct ForecastSource {
 /// Something the runtime did.
 struct RuntimeEvent {
   enum class Kind {
-    forecast_loaded,     ///< a new snapshot: forecast_version, forecast_label
-    forecast_rejected,   ///< forecast_label and message (file, variable or key, and why)
-    plan,                ///< a search finished on current data: plan, forecast_version and
-                         ///< forecast_label of the snapshot it ran on, ...
+    forecast_loaded,     ///< a new snapshot: forecast, snapshot
+    forecast_rejected,   ///< forecast (label and files; version 0) and message (file,
+                         ///< variable or key, and why)
+    plan,                ///< a search finished on current data: plan, and the forecast and
+                         ///< snapshot it ran on, ...
     fallback_triggered,  ///< the battery cannot cover the plan: energy, fallback_goal
   };
   Kind kind = Kind::plan;
-  std::uint64_t forecast_version = 0;  ///< the snapshot concerned (plan: the one it ran on)
-  std::string forecast_label;
+  /// The forecast concerned (plan: the one the whole search ran on): snapshot->id when there is
+  /// a snapshot.
+  ForecastId forecast;
+  /// forecast_loaded and plan: the snapshot itself (field, dive profiles, land-masked graph),
+  /// so that what is written about a plan is always the forecast it was made on, however many
+  /// snapshots came since. Null for a rejected forecast, and for a plan whose snapshot the
+  /// runtime no longer holds (it keeps the newest 16).
+  std::shared_ptr<const ForecastSnapshot> snapshot;
   std::string message;
   SearchResult plan;           ///< kind plan (status found, no_route, invalid_start, ...)
   bool to_fallback = false;    ///< kind plan: it leads to the fallback goal

@@ -80,7 +80,6 @@ struct bench_config : caf::actor_system_config {
   explicit bench_config(std::size_t threads) {
     actors::configure_scheduler(*this, threads);
     actors::register_meander_types(*this);
-    actors::register_scanner_types(*this);
   }
 };
 

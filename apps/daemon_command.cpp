@@ -121,18 +121,9 @@ class Daemon {
   DaemonStatus status_;
   bool dirty_ = true;
   double last_status_write_ = 0.0;
-  /// Forecast sources handed to the runtime, by label, until their event says how they went.
+  /// Forecast files handed to the runtime, by label (the file name), until their event says
+  /// how they went: the file a restart loads again.
   std::map<std::string, std::string> submitted_;  ///< label -> file
-  std::map<std::string, FieldConfig> submitted_fields_;  ///< label -> analytic field
-  /// Analytic fields by forecast version, for route.json's field description.
-  std::map<std::uint64_t, std::shared_ptr<const CurrentField>> fields_;
-  /// Forecast labels by version (plan events carry only the version).
-  std::map<std::uint64_t, std::string> labels_;
-  std::string label_of(const RuntimeEvent& e) const {
-    if (!e.forecast_label.empty()) return e.forecast_label;
-    const auto it = labels_.find(e.forecast_version);
-    return it != labels_.end() ? it->second : std::string();
-  }
   std::map<std::string, daemon::FileStamp> submitted_stamps_;
   std::string last_good_path_;  ///< the file of the last forecast loaded
   bool stop_requested_ = false;
@@ -188,7 +179,6 @@ void Daemon::submit_forecast(const std::string& path, const char* why) {
   }
   log_.info("forecast_submitted", name + " (" + why + ")");
   submitted_[name] = path;
-  if (source.analytic) submitted_fields_[name] = *source.analytic;
   runtime_->load_forecast(std::move(source));
   dirty_ = true;
 }
@@ -263,29 +253,25 @@ void Daemon::handle_event(const RuntimeEvent& e) {
   switch (e.kind) {
     case RuntimeEvent::Kind::forecast_loaded: {
       DaemonStatus::Forecast f;
-      f.label = e.forecast_label;
-      f.version = e.forecast_version;
+      f.label = e.forecast.label;
+      f.version = e.forecast.version;
       f.loaded_unix_s = now_unix_s();
-      if (const auto it = submitted_.find(e.forecast_label); it != submitted_.end()) {
+      f.run_unix_s = e.forecast.run_unix_s;
+      f.coverage_begin_unix_s = e.forecast.coverage_begin_unix_s;
+      f.coverage_end_unix_s = e.forecast.coverage_end_unix_s;
+      if (const auto it = submitted_.find(e.forecast.label); it != submitted_.end()) {
         f.files = {it->second};
         last_good_path_ = it->second;
         submitted_.erase(it);
       }
-      if (const auto it = submitted_fields_.find(e.forecast_label); it != submitted_fields_.end()) {
-        fields_[e.forecast_version] = make_field(it->second);
-        submitted_fields_.erase(it);
-        while (fields_.size() > 4) fields_.erase(fields_.begin());
-      }
       status_.last_forecast = f;
-      labels_[e.forecast_version] = e.forecast_label;
-      while (labels_.size() > 16) labels_.erase(labels_.begin());
-      log_.info("forecast_loaded", e.forecast_label + " as version " + std::to_string(e.forecast_version));
+      log_.info("forecast_loaded", e.forecast.label + " as version " + std::to_string(e.forecast.version));
       break;
     }
     case RuntimeEvent::Kind::forecast_rejected:
-      submitted_.erase(e.forecast_label);
-      status_.last_rejected = DaemonStatus::Rejected{e.forecast_label, e.message, now_unix_s()};
-      note_error("forecast_rejected", e.forecast_label + ": " + e.message +
+      submitted_.erase(e.forecast.label);
+      status_.last_rejected = DaemonStatus::Rejected{e.forecast.label, e.message, now_unix_s()};
+      note_error("forecast_rejected", e.forecast.label + ": " + e.message +
                                           "; the last good plan stays in place");
       break;
     case RuntimeEvent::Kind::fallback_triggered: {
@@ -303,8 +289,8 @@ void Daemon::handle_event(const RuntimeEvent& e) {
       p.published_unix_s = now_unix_s();
       p.status = to_string(e.plan.status);
       p.message = e.plan.message;
-      p.forecast_version = e.forecast_version;
-      p.forecast_label = label_of(e);
+      p.forecast_version = e.forecast.version;
+      p.forecast_label = e.forecast.label;
       p.depart_time = e.plan.depart_time;
       p.arrival_min_time = e.plan.arrival.lo;
       p.arrival_max_time = e.plan.arrival.hi;
@@ -343,18 +329,14 @@ void Daemon::write_plan(const RuntimeEvent& e) {
   if (!r.path.empty()) problem.start = r.path.front().position;
   problem.goal = e.goal;
   problem.depart_time = r.depart_time;
-  if (const auto it = fields_.find(e.forecast_version); it != fields_.end()) problem.field = it->second;
-  // The runtime's current snapshot is the plan's forecast when the labels agree (a plan is
-  // only published on current data): its field, dive profiles and land-masked grid make
-  // route.json's problem block and plot.svg what `meander plan` would write.
-  bool from_snapshot = false;
-  const std::string label = label_of(e);
-  if (const auto snap = runtime_->current_forecast(); snap && !label.empty() && snap->label == label && snap->field &&
-                                                       snap->graph) {
-    problem.field = snap->field;
-    problem.dive_profiles = snap->dive_profiles;
-    problem.graph = snap->graph;
-    from_snapshot = true;
+  // The snapshot the plan was made on (the event carries it): its field, dive profiles and
+  // land-masked grid make route.json's problem block and plot.svg what `meander plan` would
+  // write, whatever forecasts came since.
+  const bool from_snapshot = e.snapshot && e.snapshot->field && e.snapshot->graph;
+  if (from_snapshot) {
+    problem.field = e.snapshot->field;
+    problem.dive_profiles = e.snapshot->dive_profiles;
+    problem.graph = e.snapshot->graph;
   }
   const GeoFrame* geo = frame_.mapping ? &frame_ : nullptr;
 
@@ -375,8 +357,19 @@ void Daemon::write_plan(const RuntimeEvent& e) {
   nlohmann::ordered_json d;
   d["plan_number"] = status_.daemon_counters["plans_written"] + 1;
   d["published_utc"] = iso8601_utc(now_unix_s());
-  d["forecast_version"] = e.forecast_version;
-  d["forecast_label"] = label;
+  d["forecast_version"] = e.forecast.version;
+  d["forecast_label"] = e.forecast.label;
+  nlohmann::ordered_json fc;
+  fc["version"] = e.forecast.version;
+  fc["label"] = e.forecast.label;
+  fc["files"] = e.forecast.files;
+  auto utc = [](double t) { return std::isfinite(t) ? nlohmann::ordered_json(iso8601_utc(t)) : nlohmann::ordered_json(); };
+  fc["run_utc"] = utc(e.forecast.run_unix_s);
+  fc["coverage_utc"] = std::isfinite(e.forecast.coverage_begin_unix_s)
+                           ? nlohmann::ordered_json::array({iso8601_utc(e.forecast.coverage_begin_unix_s),
+                                                            iso8601_utc(e.forecast.coverage_end_unix_s)})
+                           : nlohmann::ordered_json();
+  d["forecast"] = fc;
   d["to_fallback"] = e.to_fallback;
   d["pid"] = static_cast<long>(getpid());
   j["daemon"] = d;
@@ -516,9 +509,6 @@ void Daemon::reload() {
   }
   count("reloads");
   submitted_.clear();
-  submitted_fields_.clear();
-  fields_.clear();
-  labels_.clear();
   submitted_stamps_.clear();
   status_.fallback_active = false;  // the battery monitor decides afresh on the replayed reading
   status_.has_energy = false;

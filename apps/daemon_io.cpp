@@ -27,6 +27,9 @@ std::string fmt(double v) {
 
 Json number(double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); }
 
+/// ISO 8601 UTC of a unix time, null when unknown (NaN).
+Json utc_or_null(double unix_s) { return std::isfinite(unix_s) ? Json(iso8601_utc(unix_s)) : Json(nullptr); }
+
 Json utc(const GeoFrame& f, double planning_time) {
   if (!f.mapping || !std::isfinite(planning_time)) return nullptr;
   return iso8601_utc(f.epoch_unix_s + planning_time);
@@ -214,6 +217,12 @@ std::string status_json(const DaemonStatus& s, double now, const GeoFrame& f) {
     fc["files"] = s.last_forecast->files;
     fc["version"] = s.last_forecast->version;
     fc["loaded_utc"] = iso8601_utc(s.last_forecast->loaded_unix_s);
+    fc["run_utc"] = utc_or_null(s.last_forecast->run_unix_s);
+    if (std::isfinite(s.last_forecast->coverage_begin_unix_s))
+      fc["coverage_utc"] = Json::array({iso8601_utc(s.last_forecast->coverage_begin_unix_s),
+                                        iso8601_utc(s.last_forecast->coverage_end_unix_s)});
+    else
+      fc["coverage_utc"] = nullptr;
     j["last_forecast"] = fc;
   } else {
     j["last_forecast"] = nullptr;

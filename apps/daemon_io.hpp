@@ -8,6 +8,7 @@
 
 #include <cstdint>
 #include <cstdio>
+#include <limits>
 #include <map>
 #include <optional>
 #include <string>
@@ -76,9 +77,14 @@ struct DaemonStatus {
 
   struct Forecast {
     std::string label;
-    std::vector<std::string> files;  ///< empty for an analytic forecast given in code
+    std::vector<std::string> files;  ///< the files dropped for it (a restart loads them again)
     std::uint64_t version = 0;
     double loaded_unix_s = 0.0;
+    /// The rest of the runtime's ForecastId: run (issue) time and the times covered, unix
+    /// seconds; NaN when unknown (analytic fields).
+    double run_unix_s = std::numeric_limits<double>::quiet_NaN();
+    double coverage_begin_unix_s = std::numeric_limits<double>::quiet_NaN();
+    double coverage_end_unix_s = std::numeric_limits<double>::quiet_NaN();
   };
   std::optional<Forecast> last_forecast;  ///< the last forecast loaded (not rejected)
   struct Rejected {

@@ -195,16 +195,16 @@ void Runner::handle(const RuntimeEvent& e, double t) {
     case RuntimeEvent::Kind::forecast_loaded: {
       ++forecasts_loaded_;
       json j = record(t, "forecast_loaded");
-      j["forecast_version"] = e.forecast_version;
-      j["label"] = e.forecast_label;
+      j["forecast_version"] = e.forecast.version;
+      j["label"] = e.forecast.label;
       write(j);
-      say(t, "forecast v" + std::to_string(e.forecast_version) + " loaded: " + e.forecast_label);
+      say(t, "forecast v" + std::to_string(e.forecast.version) + " loaded: " + e.forecast.label);
       return;
     }
     case RuntimeEvent::Kind::forecast_rejected: {
       ++forecasts_rejected_;
       json j = record(t, "forecast_rejected");
-      j["label"] = e.forecast_label;
+      j["label"] = e.forecast.label;
       j["message"] = e.message;
       write(j);
       say(t, "forecast rejected (the last good one stays): " + e.message);
@@ -233,7 +233,7 @@ void Runner::handle_plan(const RuntimeEvent& e, double t) {
   ++plans_;
   const SearchResult& r = e.plan;
   json j = record(t, "plan");
-  j["forecast_version"] = e.forecast_version;
+  j["forecast_version"] = e.forecast.version;
   j["status"] = to_string(r.status);
   j["to"] = e.to_fallback ? "fallback" : "goal";
   put_point(j, "goal", e.goal);
@@ -259,7 +259,7 @@ void Runner::handle_plan(const RuntimeEvent& e, double t) {
   j["wall"] = wall;
   write(j);
 
-  std::string text = "plan on forecast v" + std::to_string(e.forecast_version) + ": " + to_string(r.status);
+  std::string text = "plan on forecast v" + std::to_string(e.forecast.version) + ": " + to_string(r.status);
   if (found) {
     text += ", to the " + std::string(e.to_fallback ? "fallback" : "goal") + ", depart " +
             (geo_ ? fixed(r.depart_time / 3600.0, 2) + " h" : fixed(r.depart_time)) + ", arrival [" +

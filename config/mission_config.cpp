@@ -1017,7 +1017,11 @@ ForecastSnapshot make_forecast_parts(const MissionConfig& m, const std::vector<s
                        });
   });
   out.graph = std::move(graph);
-  out.label = files;
+  out.id.label = files;
+  out.id.files = grid.sources;
+  out.id.run_unix_s = grid.run_time_s;
+  out.id.coverage_begin_unix_s = grid.time_s.front();
+  out.id.coverage_end_unix_s = grid.time_s.back();
   return out;
 }
 
@@ -1032,9 +1036,10 @@ std::shared_ptr<const GridGraph> planar_graph(const MissionConfig& m) {
   return graph;
 }
 
+}  // namespace
 
-std::string field_label(const FieldConfig& f) {
-  switch (f.kind) {
+const char* to_string(FieldConfig::Kind k) noexcept {
+  switch (k) {
     case FieldConfig::Kind::meandering_jet: return "meandering_jet";
     case FieldConfig::Kind::uniform: return "uniform";
     case FieldConfig::Kind::linear: return "linear";
@@ -1043,7 +1048,12 @@ std::string field_label(const FieldConfig& f) {
   return "field";
 }
 
-}  // namespace
+std::optional<FieldConfig::Kind> field_kind_from_string(std::string_view text) noexcept {
+  for (auto k : {FieldConfig::Kind::meandering_jet, FieldConfig::Kind::uniform,
+                 FieldConfig::Kind::linear, FieldConfig::Kind::forecast})
+    if (text == to_string(k)) return k;
+  return std::nullopt;
+}
 
 ForecastSnapshot make_forecast_snapshot(const MissionConfig& m, const std::vector<std::string>& files,
                                         double coverage_time_s, const std::string& label) {
@@ -1057,7 +1067,7 @@ ForecastSnapshot make_forecast_snapshot(const MissionConfig& m, const std::vecto
   use.snapshot = true;
   use.coverage_time_s = coverage_time_s;
   ForecastSnapshot s = make_forecast_parts(m, files, use);
-  if (!label.empty()) s.label = label;
+  if (!label.empty()) s.id.label = label;
   return s;
 }
 
@@ -1074,7 +1084,7 @@ ForecastSnapshot make_forecast_snapshot(const MissionConfig& m, const FieldConfi
   ForecastSnapshot s;
   s.field = make_field(bounded);
   s.graph = planar_graph(m);
-  s.label = label.empty() ? field_label(f) : label;
+  s.id.label = label.empty() ? std::string(to_string(f.kind)) : label;
   return s;
 }
 

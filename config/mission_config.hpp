@@ -5,13 +5,16 @@
 #include "domain/departure_scan.hpp"
 #include "domain/energy_model.hpp"
 #include "domain/fields.hpp"
+#include "domain/forecast_id.hpp"
 #include "domain/geo_mapping.hpp"
 #include "domain/gridded_field.hpp"
 #include "domain/search.hpp"
 
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace meander {
@@ -43,6 +46,7 @@ struct ForecastFieldConfig {
 
 /// Which current field to plan in, and its parameters.
 struct FieldConfig {
+  /// The YAML key `field.kind`; to_string gives the YAML spelling ("meandering_jet", ...).
   enum class Kind { meandering_jet, uniform, linear, forecast };
   Kind kind = Kind::meandering_jet;
   MeanderingJetParams jet;           ///< kind meandering_jet
@@ -52,6 +56,11 @@ struct FieldConfig {
   ForecastFieldConfig forecast;      ///< kind forecast
   Rect bounds;                       ///< kind linear: coverage; the parser sets it to the domain
 };
+
+/// `field.kind` as written in YAML: "meandering_jet", "uniform", "linear", "forecast".
+const char* to_string(FieldConfig::Kind k) noexcept;
+/// The inverse of to_string; nullopt for any other text.
+std::optional<FieldConfig::Kind> field_kind_from_string(std::string_view text) noexcept;
 
 /// A geographic mission (field kind `forecast`): WGS84 box, start and goal, UTC departure. The
 /// planning frame is a local tangent plane in metres about `origin`, time is seconds after the
@@ -174,7 +183,9 @@ struct ForecastSnapshot {
   std::vector<std::shared_ptr<const CurrentField>> dive_profiles;
   /// The mission's grid, masked with this forecast's land (and graph.forbidden). Never null.
   std::shared_ptr<const GridGraph> graph;
-  std::string label;  ///< names the forecast: the given label, else the file names or the field
+  /// Which forecast this is. make_forecast_snapshot fills everything but `version` (0), which
+  /// the runtime's ingestion sets when it accepts the snapshot.
+  ForecastId id;
 };
 
 /// Builds a snapshot for the existing mission `m` (a forecast mission) from the netCDF `files`,

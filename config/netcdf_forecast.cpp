@@ -1775,7 +1775,11 @@ ForecastGrid read_forecast_series(const std::vector<std::string>& paths,
     used[s.part] = true;
   }
   for (std::size_t p : order)
-    if (used[p]) out.sources.push_back(paths[p]);
+    if (used[p]) {
+      out.sources.push_back(paths[p]);
+      if (parts[p].run_time_s && !(*parts[p].run_time_s <= out.run_time_s))
+        out.run_time_s = *parts[p].run_time_s;
+    }
   return out;
 }
 

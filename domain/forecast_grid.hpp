@@ -31,6 +31,9 @@ struct ForecastGrid {
   std::vector<float> u_err_mps;
   std::vector<float> v_err_mps;
   std::vector<std::string> sources;  ///< files the data came from, oldest run first
+  /// The newest contributing file's forecast run (issue) time, seconds since
+  /// 1970-01-01T00:00:00Z; NaN when no file says (read_forecast_series sets it).
+  double run_time_s = std::numeric_limits<double>::quiet_NaN();
 
   std::size_t nx() const noexcept { return lon_deg.size(); }
   std::size_t ny() const noexcept { return lat_deg.size(); }

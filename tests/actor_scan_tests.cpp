@@ -38,7 +38,7 @@ ScanSettings small_scan() {
 struct test_config : caf::actor_system_config {
   test_config() {
     set("scheduler.policy", caf::atom("testing"));
-    register_scanner_types(*this);
+    register_meander_types(*this);
   }
 };
 

@@ -178,7 +178,6 @@ struct test_config : caf::actor_system_config {
   test_config() {
     set("scheduler.policy", caf::atom("testing"));
     register_meander_types(*this);
-    register_battery_types(*this);
   }
 };
 

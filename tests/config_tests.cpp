@@ -988,7 +988,10 @@ TEST_CASE("an analytic snapshot gives make_problem's problem on a new field") {
   f.kind = meander::FieldConfig::Kind::uniform;
   f.velocity = meander::Vec2(0.2, -0.1);
   const meander::ForecastSnapshot s = meander::make_forecast_snapshot(m, f, "storm");
-  CHECK(s.label == "storm");
+  CHECK(s.id.label == "storm");
+  CHECK(s.id.files.empty());
+  CHECK(std::isnan(s.id.run_unix_s));
+  CHECK(std::isnan(s.id.coverage_begin_unix_s));
   REQUIRE(s.field != nullptr);
   REQUIRE(s.graph != nullptr);
   CHECK(s.dive_profiles.empty());
@@ -996,7 +999,7 @@ TEST_CASE("an analytic snapshot gives make_problem's problem on a new field") {
   REQUIRE(s.field->velocity(1.0, 1.0, 0.0, c) == meander::FieldStatus::ok);
   CHECK(c == meander::Vec2(0.2, -0.1));
   CHECK(s.graph->has_land());
-  CHECK(meander::make_forecast_snapshot(m, f).label == "uniform");
+  CHECK(meander::make_forecast_snapshot(m, f).id.label == "uniform");
 
   const meander::PlanningProblem want = meander::make_problem(m);
   const meander::PlanningProblem own = meander::make_problem(m, meander::make_forecast_snapshot(m, m.field));
@@ -1044,7 +1047,8 @@ constexpr double kJune1 = 1717200000.0;  // 2024-06-01T00:00:00Z
 
 /// A small HYCOM-layout forecast over [-74, -73] x [39, 40] with `ntimes` hourly times from
 /// 2024-06-01T00Z + start_h, a uniform current `u_mps` east, and land west of -73.8.
-void write_forecast(const fs::path& p, int ntimes, double start_h, double u_mps) {
+void write_forecast(const fs::path& p, int ntimes, double start_h, double u_mps,
+                    const std::string& run_time = "") {
   meander::SyntheticForecastSpec s;
   s.layout = meander::SyntheticForecastSpec::Layout::hycom;
   s.lon0_deg = -74.0;
@@ -1058,6 +1062,7 @@ void write_forecast(const fs::path& p, int ntimes, double start_h, double u_mps)
   s.start_hours = (kJune1 - 946684800.0) / 3600.0 + start_h;
   s.velocity_mps = [u_mps](double, double, double, double) { return std::pair<double, double>{u_mps, 0.0}; };
   s.is_land = [](double lon, double) { return lon < -73.8; };
+  s.run_time = run_time;
   meander::write_synthetic_forecast(p.string(), s);
 }
 
@@ -1088,13 +1093,20 @@ TEST_CASE("a file snapshot keeps the mission's time origin and needs the vehicle
   TempDir dir;
   const fs::path first = dir.path() / "first.nc", later = dir.path() / "later.nc";
   write_forecast(first, 24, 0.0, 0.1);   // 00Z .. 23Z
-  write_forecast(later, 24, 10.0, 0.2);  // 10Z .. 09Z next day: no longer covers 02Z
+  write_forecast(later, 24, 10.0, 0.2, "2024-06-01 10:00:00");  // 10Z .. 09Z next day: no longer covers 02Z
   const MissionConfig m = parse_mission_config(geo_mission(first), (dir.path() / "m.yaml").string());
 
   // At the vehicle's time 10 h after the 02Z departure (12Z) the later run covers it.
   const double t_s = 10.0 * 3600.0;
   const meander::ForecastSnapshot s = meander::make_forecast_snapshot(m, {later.string()}, t_s, "run 2");
-  CHECK(s.label == "run 2");
+  CHECK(s.id.label == "run 2");
+  // The snapshot's identity: unversioned until the runtime accepts it, the file it came from,
+  // the run's issue time (HYCOM tau:time_origin) and the slices kept (from the one before 12Z).
+  CHECK(s.id.version == 0);
+  CHECK(s.id.files == std::vector<std::string>{later.string()});
+  CHECK(s.id.run_unix_s == Approx(kJune1 + 10.0 * 3600.0));
+  CHECK(s.id.coverage_begin_unix_s == Approx(kJune1 + 11.0 * 3600.0));
+  CHECK(s.id.coverage_end_unix_s == Approx(kJune1 + 33.0 * 3600.0));
   REQUIRE(s.field != nullptr);
   REQUIRE(s.graph != nullptr);
   CHECK(s.graph->has_land());
@@ -1104,7 +1116,7 @@ TEST_CASE("a file snapshot keeps the mission's time origin and needs the vehicle
   CHECK(c.x() == Approx(0.2).margin(1e-3));
   // Planning time 0 (02Z) is before the later run: the epoch did not move to its first time.
   CHECK(s.field->velocity(m.goal.x(), m.goal.y(), 0.0, c) == meander::FieldStatus::outside_time);
-  CHECK(meander::make_forecast_snapshot(m, {later.string()}, t_s).label == later.string());
+  CHECK(meander::make_forecast_snapshot(m, {later.string()}, t_s).id.label == later.string());
 
   // The same run at the departure does not cover the vehicle's time 02Z: a ConfigError naming
   // the file.

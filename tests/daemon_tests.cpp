@@ -376,6 +376,15 @@ TEST_CASE("status.json reports forecast, plan, age, battery margin and counters"
   CHECK(j["last_forecast"]["label"] == "hycom.nc");
   CHECK(j["last_forecast"]["version"] == 3);
   CHECK(j["last_forecast"]["files"][0] == "/data/fc/hycom.nc");
+  CHECK(j["last_forecast"]["run_utc"].is_null());  // the sample's run time is unknown
+  CHECK(j["last_forecast"]["coverage_utc"].is_null());
+  s.last_forecast->run_unix_s = 1717200000.0;
+  s.last_forecast->coverage_begin_unix_s = 1717200000.0;
+  s.last_forecast->coverage_end_unix_s = 1717200000.0 + 86400.0;
+  const auto with_run = nlohmann::json::parse(status_json(s, 1717221830.0, geo));
+  CHECK(with_run["last_forecast"]["run_utc"] == "2024-06-01T00:00:00Z");
+  CHECK(with_run["last_forecast"]["coverage_utc"][0] == "2024-06-01T00:00:00Z");
+  CHECK(with_run["last_forecast"]["coverage_utc"][1] == "2024-06-02T00:00:00Z");
   CHECK(j["last_plan"]["status"] == "found");
   CHECK(j["last_plan"]["forecast_version"] == 3);
   CHECK(j["last_plan"]["forecast_label"] == "hycom.nc");

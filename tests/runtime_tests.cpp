@@ -96,7 +96,7 @@ std::vector<RuntimeEvent> of_kind(const std::vector<RuntimeEvent>& events, Runti
 struct test_config : caf::actor_system_config {
   test_config() {
     set("scheduler.policy", caf::atom("testing"));
-    register_all_meander_types(*this);
+    register_meander_types(*this);
   }
 };
 
@@ -218,7 +218,7 @@ TEST_CASE("ingestion versions good snapshots 1, 2, 3 in order") {
   for (std::size_t i = 0; i < 3; ++i) {
     CHECK(f.inbox->snapshots[i].version == i + 1);
     REQUIRE(f.inbox->snapshots[i].snapshot != nullptr);
-    CHECK(f.inbox->snapshots[i].snapshot->label == "meandering_jet");
+    CHECK(f.inbox->snapshots[i].snapshot->id.label == "meandering_jet");
     CHECK(f.inbox->snapshots[i].snapshot->graph != nullptr);
   }
   const auto* jet = dynamic_cast<const MeanderingJet*>(f.inbox->snapshots[2].snapshot->field.get());
@@ -258,7 +258,7 @@ TEST_CASE("a forecast ingestion cannot use is rejected by name and uses no versi
   CHECK(f.inbox->rejections[3].message.find("needs files or an analytic field") != std::string::npos);
   REQUIRE(f.inbox->snapshots.size() == 1);
   CHECK(f.inbox->snapshots[0].version == 1);  // rejected forecasts took no version
-  CHECK(f.inbox->snapshots[0].snapshot->label == "good");
+  CHECK(f.inbox->snapshots[0].snapshot->id.label == "good");
 }
 
 TEST_CASE("interpolation passes on newer snapshots only, with their graph") {
@@ -515,11 +515,11 @@ TEST_CASE("an analytic forecast gives version 1 and the plan run_search finds on
   const auto events = drain(rt);
   REQUIRE(events.size() == 2);
   CHECK(events[0].kind == RuntimeEvent::Kind::forecast_loaded);
-  CHECK(events[0].forecast_version == 1);
-  CHECK(events[0].forecast_label == "jet 1.2");
+  CHECK(events[0].forecast.version == 1);
+  CHECK(events[0].forecast.label == "jet 1.2");
   REQUIRE(events[1].kind == RuntimeEvent::Kind::plan);
-  CHECK(events[1].forecast_version == 1);
-  CHECK(events[1].forecast_label == "jet 1.2");  // plans name the forecast they ran on
+  CHECK(events[1].forecast.version == 1);
+  CHECK(events[1].forecast.label == "jet 1.2");  // plans name the forecast they ran on
   CHECK_FALSE(events[1].to_fallback);
   CHECK(events[1].goal == m.goal);
   const SearchResult want = run_search(make_problem(m, make_forecast_snapshot(m, *src.analytic)));
@@ -531,6 +531,46 @@ TEST_CASE("an analytic forecast gives version 1 and the plan run_search finds on
   CHECK(c.plans_published == 1);
   CHECK(c.searches_started == 1);
   CHECK_FALSE(c.busy);
+}
+
+TEST_CASE("a plan event carries the snapshot it ran on, even after newer forecasts of the same name") {
+  const MissionConfig m = jet_mission();
+  PlannerRuntime rt(m);
+  ForecastSource a;
+  a.analytic = jet_field(1.2);
+  a.label = "jet.field.yaml";
+  rt.load_forecast(a);
+  REQUIRE(rt.wait_idle(kHangGuard));
+  const auto first = drain(rt);
+  REQUIRE(first.size() == 2);
+  REQUIRE(first[1].kind == RuntimeEvent::Kind::plan);
+  const auto plan1_snapshot = first[1].snapshot;
+  REQUIRE(plan1_snapshot != nullptr);
+  CHECK(plan1_snapshot == first[0].snapshot);  // the loaded snapshot, not a copy
+  CHECK(plan1_snapshot->id.version == 1);
+  CHECK(first[1].forecast.version == 1);
+
+  // The same file name dropped again with other contents: a new version, a new snapshot.
+  ForecastSource b = a;
+  b.analytic = jet_field(0.8);
+  rt.load_forecast(b);
+  REQUIRE(rt.wait_idle(kHangGuard));
+  const auto second = drain(rt);
+  REQUIRE(second.size() == 2);
+  REQUIRE(second[1].kind == RuntimeEvent::Kind::plan);
+  REQUIRE(second[1].snapshot != nullptr);
+  CHECK(second[1].snapshot->id.version == 2);
+  CHECK(second[1].forecast.label == "jet.field.yaml");
+  CHECK(second[1].snapshot != plan1_snapshot);
+  // The first plan's snapshot still holds the first forecast's field: a writer of plan 1 shows
+  // B0 = 1.2, not the newer 0.8 that now has the same label.
+  Vec2 c1, c2;
+  REQUIRE(plan1_snapshot->field->velocity(2.0, 0.5, 0.0, c1) == FieldStatus::ok);
+  REQUIRE(second[1].snapshot->field->velocity(2.0, 0.5, 0.0, c2) == FieldStatus::ok);
+  CHECK(c1 != c2);
+  const auto current = rt.current_forecast();
+  REQUIRE(current != nullptr);
+  CHECK(current->id.version == 2);  // current_forecast() keeps the version
 }
 
 TEST_CASE("a second forecast and a position fix replan on the newest data") {
@@ -549,9 +589,9 @@ TEST_CASE("a second forecast and a position fix replan on the newest data") {
   auto events = drain(rt);
   REQUIRE(events.size() == 2);
   CHECK(events[0].kind == RuntimeEvent::Kind::forecast_loaded);
-  CHECK(events[0].forecast_version == 2);
+  CHECK(events[0].forecast.version == 2);
   REQUIRE(events[1].kind == RuntimeEvent::Kind::plan);
-  CHECK(events[1].forecast_version == 2);
+  CHECK(events[1].forecast.version == 2);
   PlanningProblem p = make_problem(m, make_forecast_snapshot(m, *b.analytic));
   require_same(events[1].plan, run_search(p));
 
@@ -614,7 +654,7 @@ TEST_CASE("a corrupt forecast file gives forecast_rejected naming it, and no pla
   auto events = drain(rt);
   REQUIRE(events.size() == 2);
   CHECK(events[0].kind == RuntimeEvent::Kind::forecast_loaded);
-  CHECK(events[0].forecast_label == good);
+  CHECK(events[0].forecast.label == good);
   REQUIRE(events[1].kind == RuntimeEvent::Kind::plan);
   REQUIRE(events[1].plan.status == SearchStatus::found);
   const SearchResult last_plan = events[1].plan;
@@ -629,7 +669,7 @@ TEST_CASE("a corrupt forecast file gives forecast_rejected naming it, and no pla
   events = drain(rt);
   REQUIRE(events.size() == 1);
   CHECK(events[0].kind == RuntimeEvent::Kind::forecast_rejected);
-  CHECK(events[0].forecast_label == "run 2");
+  CHECK(events[0].forecast.label == "run 2");
   INFO(events[0].message);
   CHECK(events[0].message.rfind(bad + ": ", 0) == 0);
   RuntimeCounters c = rt.counters();
@@ -644,7 +684,7 @@ TEST_CASE("a corrupt forecast file gives forecast_rejected naming it, and no pla
   events = drain(rt);
   REQUIRE(events.size() == 1);
   REQUIRE(events[0].kind == RuntimeEvent::Kind::plan);
-  CHECK(events[0].forecast_version == 1);
+  CHECK(events[0].forecast.version == 1);
   CHECK(events[0].plan.status == SearchStatus::found);
   CHECK(events[0].plan.depart_time == 600.0);
 }
@@ -735,13 +775,13 @@ TEST_CASE("a burst of forecasts ends in a plan on the newest, and plans never go
   const auto events = drain(rt);
   const auto loaded = of_kind(events, RuntimeEvent::Kind::forecast_loaded);
   REQUIRE(loaded.size() == 10);
-  for (std::size_t i = 0; i < loaded.size(); ++i) CHECK(loaded[i].forecast_version == i + 1);
+  for (std::size_t i = 0; i < loaded.size(); ++i) CHECK(loaded[i].forecast.version == i + 1);
   const auto plans = of_kind(events, RuntimeEvent::Kind::plan);
   REQUIRE_FALSE(plans.empty());
   CHECK(plans.size() <= 10);  // how many coalesce depends on timing; never more than one each
   for (std::size_t i = 1; i < plans.size(); ++i)
-    CHECK(plans[i].forecast_version > plans[i - 1].forecast_version);
-  CHECK(plans.back().forecast_version == 10);
+    CHECK(plans[i].forecast.version > plans[i - 1].forecast.version);
+  CHECK(plans.back().forecast.version == 10);
   require_same(plans.back().plan,
                run_search(make_problem(m, make_forecast_snapshot(m, jet_field(b0s.back())))));
   const RuntimeCounters c = rt.counters();

@@ -39,6 +39,10 @@ grep -A3 '"arrival"' "$STATUS" | grep -q '"min_utc": "2024-06-0' || fail "status
 grep -q 'behavior_name=goto_list' "$WORK/out/goto_l10.ma" || fail "goto_l10.ma is not a goto list"
 grep -q '"forecast_label": "hycom_2024060100.nc"' "$ROUTE" || fail "route.json does not name its forecast"
 grep -q '"has_land": true' "$ROUTE" || fail "route.json's grid is not the forecast's land-masked grid"
+grep -A12 '"forecast": {' "$ROUTE" | grep -A2 '"coverage_utc": \[' | grep -q '"2024-0' ||
+  fail "route.json's forecast block does not give the times the forecast covers"
+grep -A14 '"last_forecast"' "$STATUS" | grep -A2 '"coverage_utc": \[' | grep -q '"2024-0' ||
+  fail "status.json's last_forecast does not give the times the forecast covers"
 pass "forecast -> plan: route.json, plot.svg, route.geojson, goto_l10.ma, moos_points.txt; arrival $(grep -A3 '"arrival"' "$STATUS" | grep -m1 min_utc | tr -d ' ,')"
 
 # A fix three hours later, offshore of the start, over TCP (bash's /dev/tcp).
