@@ -17,6 +17,15 @@ target_include_directories(meander_daemon PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(meander_daemon PUBLIC meander_config meander_report meander_domain
                       PRIVATE nlohmann_json::nlohmann_json meander_options)
 
+# One mission under way (PlannerRuntime and what follows from its events), shared by
+# `meander daemon` and `meander scenario`; tests/session_tests.cpp checks it without processes.
+add_library(meander_session STATIC
+  plan_session.cpp
+)
+target_include_directories(meander_session PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(meander_session PUBLIC meander_actors meander_config meander_daemon meander_report
+                      PRIVATE nlohmann_json::nlohmann_json meander_options)
+
 add_executable(meander
   main.cpp
   plan_command.cpp
@@ -26,7 +35,7 @@ add_executable(meander
   scenario_command.cpp
   daemon_command.cpp
 )
-target_link_libraries(meander PRIVATE meander_daemon meander_actors meander_config meander_netcdf meander_geodesy meander_report
+target_link_libraries(meander PRIVATE meander_session meander_daemon meander_actors meander_config meander_netcdf meander_geodesy meander_report
                       meander_domain CLI11::CLI11
                       nlohmann_json::nlohmann_json meander_options)
 

@@ -5,7 +5,7 @@
 #include "apps/commands.hpp"
 #include "apps/daemon_inputs.hpp"
 #include "apps/daemon_io.hpp"
-#include "apps/plan_outputs.hpp"
+#include "apps/plan_session.hpp"
 #include "apps/report.hpp"
 #include "config/daemon_config.hpp"
 #include "config/mission_config.hpp"
@@ -77,7 +77,7 @@ std::string read_file(const std::string& path) {
 /// Seconds the shutdown may take before the daemon gives up on a clean stop.
 constexpr int kStopWatchdogS = 5;
 
-class Daemon {
+class Daemon : private SessionListener {
  public:
   Daemon(std::string config_path, Loaded loaded, int signal_fd)
       : config_path_(std::move(config_path)),
@@ -99,9 +99,15 @@ class Daemon {
   void send_battery(double time, double wh);
   void reload();
   // outputs
-  void drain_events();
-  void handle_event(const RuntimeEvent& e);
-  void write_plan(const RuntimeEvent& e);
+  void drain_events() { session_->drain(*this); }
+  // what the daemon does on the session's events (SessionListener)
+  void forecast_loaded(const RuntimeEvent& e) override;
+  void forecast_rejected(const RuntimeEvent& e) override;
+  void fallback_triggered(const RuntimeEvent& e) override;
+  void plan(const PublishedPlan& p) override;
+  std::string route_json_block(const PublishedPlan& p);
+  void sync_energy();
+  PlannerRuntime& runtime() { return session_->runtime(); }
   void note_error(const std::string& event, const std::string& message, const std::string& rate_key = "");
   void write_status(bool force);
   void refresh_counters();
@@ -113,10 +119,9 @@ class Daemon {
   GeoFrame frame_;
   int signal_fd_;
   Log log_;
-  std::unique_ptr<PlannerRuntime> runtime_;
+  std::unique_ptr<PlanSession> session_;
   std::unique_ptr<daemon::ForecastWatcher> watcher_;
   std::unique_ptr<daemon::TelemetryInput> telemetry_;
-  PlanningProblem summary_;  ///< what route.json's "problem" block describes
 
   DaemonStatus status_;
   bool dirty_ = true;
@@ -134,13 +139,10 @@ class Daemon {
 
 void Daemon::start_runtime() {
   frame_ = geo_frame(mission_);
-  runtime_ = std::make_unique<PlannerRuntime>(mission_);
-  summary_ = PlanningProblem{};
-  // route.json's "problem" block: the planar grid with its land rectangles (cheap to build); for
-  // a geographic mission the land comes from each forecast, which only the runtime holds, so
-  // the grid is left out (null) rather than shown without its land.
-  summary_ = mission_settings(mission_);
-  if (!mission_.geo.enabled) summary_.graph = make_problem(mission_).graph;
+  SessionOutputs outputs;
+  outputs.dir = config_.output_dir;
+  outputs.route_json_block = [this](const PublishedPlan& p) { return route_json_block(p); };
+  session_ = std::make_unique<PlanSession>(mission_, std::move(outputs));
   status_.geographic = frame_.mapping != nullptr;
   status_.epoch_unix_s = frame_.epoch_unix_s;
 }
@@ -179,18 +181,18 @@ void Daemon::submit_forecast(const std::string& path, const char* why) {
   }
   log_.info("forecast_submitted", name + " (" + why + ")");
   submitted_[name] = path;
-  runtime_->load_forecast(std::move(source));
+  runtime().load_forecast(std::move(source));
   dirty_ = true;
 }
 
 void Daemon::send_position(double time, const Vec2& p) {
-  runtime_->position_fix(time, p);
+  runtime().position_fix(time, p);
   status_.position = DaemonStatus::Fix{time, p};
   dirty_ = true;
 }
 
 void Daemon::send_battery(double time, double wh) {
-  runtime_->battery_reading(time, wh);
+  runtime().battery_reading(time, wh);
   status_.battery = DaemonStatus::Battery{time, wh};
   dirty_ = true;
 }
@@ -237,147 +239,117 @@ void Daemon::note_error(const std::string& event, const std::string& message, co
   dirty_ = true;
 }
 
-void Daemon::drain_events() {
-  while (auto e = runtime_->next_event(std::chrono::milliseconds(0))) handle_event(*e);
+void Daemon::sync_energy() {
+  const SessionState& st = session_->state();
+  if (!st.has_energy) return;
+  status_.has_energy = true;
+  status_.energy_remaining_wh = st.energy.remaining_wh;
+  status_.energy_needed_wh = st.energy.needed_wh;
+  status_.energy_margin_wh = st.energy.margin_wh;
+  status_.energy_sufficient = st.energy.sufficient;
 }
 
-void Daemon::handle_event(const RuntimeEvent& e) {
+void Daemon::forecast_loaded(const RuntimeEvent& e) {
   dirty_ = true;
-  if (e.has_energy) {
-    status_.has_energy = true;
-    status_.energy_remaining_wh = e.energy.remaining_wh;
-    status_.energy_needed_wh = e.energy.needed_wh;
-    status_.energy_margin_wh = e.energy.margin_wh;
-    status_.energy_sufficient = e.energy.sufficient;
+  sync_energy();
+  DaemonStatus::Forecast f;
+  f.label = e.forecast.label;
+  f.version = e.forecast.version;
+  f.loaded_unix_s = now_unix_s();
+  f.run_unix_s = e.forecast.run_unix_s;
+  f.coverage_begin_unix_s = e.forecast.coverage_begin_unix_s;
+  f.coverage_end_unix_s = e.forecast.coverage_end_unix_s;
+  if (const auto it = submitted_.find(e.forecast.label); it != submitted_.end()) {
+    f.files = {it->second};
+    last_good_path_ = it->second;
+    submitted_.erase(it);
   }
-  switch (e.kind) {
-    case RuntimeEvent::Kind::forecast_loaded: {
-      DaemonStatus::Forecast f;
-      f.label = e.forecast.label;
-      f.version = e.forecast.version;
-      f.loaded_unix_s = now_unix_s();
-      f.run_unix_s = e.forecast.run_unix_s;
-      f.coverage_begin_unix_s = e.forecast.coverage_begin_unix_s;
-      f.coverage_end_unix_s = e.forecast.coverage_end_unix_s;
-      if (const auto it = submitted_.find(e.forecast.label); it != submitted_.end()) {
-        f.files = {it->second};
-        last_good_path_ = it->second;
-        submitted_.erase(it);
-      }
-      status_.last_forecast = f;
-      log_.info("forecast_loaded", e.forecast.label + " as version " + std::to_string(e.forecast.version));
-      break;
-    }
-    case RuntimeEvent::Kind::forecast_rejected:
-      submitted_.erase(e.forecast.label);
-      status_.last_rejected = DaemonStatus::Rejected{e.forecast.label, e.message, now_unix_s()};
-      note_error("forecast_rejected", e.forecast.label + ": " + e.message +
-                                          "; the last good plan stays in place");
-      break;
-    case RuntimeEvent::Kind::fallback_triggered: {
-      status_.fallback_active = true;
-      status_.fallback_goal = e.fallback_goal;
-      char buf[200];
-      std::snprintf(buf, sizeof buf, "energy left %.4g Wh cannot cover the plan (needs %.4g Wh, margin %.4g Wh); diverting to (%.10g, %.10g)",
-                    e.energy.remaining_wh, e.energy.needed_wh, e.energy.margin_wh,
-                    e.fallback_goal.x(), e.fallback_goal.y());
-      log_.warn("fallback_triggered", buf);
-      break;
-    }
-    case RuntimeEvent::Kind::plan: {
-      DaemonStatus::Plan p;
-      p.published_unix_s = now_unix_s();
-      p.status = to_string(e.plan.status);
-      p.message = e.plan.message;
-      p.forecast_version = e.forecast.version;
-      p.forecast_label = e.forecast.label;
-      p.depart_time = e.plan.depart_time;
-      p.arrival_min_time = e.plan.arrival.lo;
-      p.arrival_max_time = e.plan.arrival.hi;
-      p.waypoints = e.plan.path.size();
-      p.to_fallback = e.to_fallback;
-      p.goal = e.goal;
-      if (e.plan.status == SearchStatus::found) {
-        try {
-          write_plan(e);
-          p.written = true;
-          count("plans_written");
-          status_.last_good_plan = p;
-        } catch (const std::exception& x) {
-          note_error("plan_not_written", x.what());
-        }
-      }
-      status_.last_plan = p;
-      char buf[240];
-      std::snprintf(buf, sizeof buf, "%s on forecast version %llu, departing %.10g, arrival [%.10g, %.10g], %zu waypoints%s%s",
-                    p.status.c_str(), static_cast<unsigned long long>(p.forecast_version),
-                    p.depart_time, p.arrival_min_time, p.arrival_max_time, p.waypoints,
-                    p.to_fallback ? ", to the fallback goal" : "", p.written ? "; written" : "; files kept");
-      if (e.plan.status == SearchStatus::found)
-        log_.info("plan", (p.written ? "plan " + std::to_string(status_.daemon_counters["plans_written"]) + ": " : std::string()) + buf);
-      else
-        log_.warn("plan", std::string(buf) + (p.message.empty() ? "" : ": " + p.message));
-      break;
-    }
-  }
+  status_.last_forecast = f;
+  log_.info("forecast_loaded", e.forecast.label + " as version " + std::to_string(e.forecast.version));
 }
 
-void Daemon::write_plan(const RuntimeEvent& e) {
-  const fs::path dir(config_.output_dir);
-  const SearchResult& r = e.plan;
-  PlanningProblem problem = summary_;
-  if (!r.path.empty()) problem.start = r.path.front().position;
-  problem.goal = e.goal;
-  problem.depart_time = r.depart_time;
-  // The snapshot the plan was made on (the event carries it): its field, dive profiles and
-  // land-masked grid make route.json's problem block and plot.svg what `meander plan` would
-  // write, whatever forecasts came since.
-  const bool from_snapshot = e.snapshot && e.snapshot->field && e.snapshot->graph;
-  if (from_snapshot) {
-    problem.field = e.snapshot->field;
-    problem.dive_profiles = e.snapshot->dive_profiles;
-    problem.graph = e.snapshot->graph;
-  }
-  const GeoFrame* geo = frame_.mapping ? &frame_ : nullptr;
+void Daemon::forecast_rejected(const RuntimeEvent& e) {
+  dirty_ = true;
+  sync_energy();
+  submitted_.erase(e.forecast.label);
+  status_.last_rejected = DaemonStatus::Rejected{e.forecast.label, e.message, now_unix_s()};
+  note_error("forecast_rejected", e.forecast.label + ": " + e.message + "; the last good plan stays in place");
+}
 
-  // Operator files first, route.json last: a reader that sees the new route.json finds the
-  // files that go with it. Files of an earlier plan never outlive one that has none.
-  std::error_code ec;
-  for (const std::string& f : {std::string("route.geojson"), mission_.outputs.goto_file, std::string("moos_points.txt")})
-    if (!geo || r.path.size() < 2) fs::remove(dir / f, ec);
-  if (geo) write_operator_outputs(dir, mission_, r, frame_);
-  write_file_atomic((dir / "route.csv").string(), route_csv(r));
-  if (from_snapshot)
-    write_file_atomic((dir / "plot.svg").string(), plot_svg(problem, r, geo));
-  else
-    fs::remove(dir / "plot.svg", ec);  // a plot of an older plan must not pass for this one
+void Daemon::fallback_triggered(const RuntimeEvent& e) {
+  dirty_ = true;
+  sync_energy();
+  status_.fallback_active = true;
+  status_.fallback_goal = e.fallback_goal;
+  char buf[200];
+  std::snprintf(buf, sizeof buf, "energy left %.4g Wh cannot cover the plan (needs %.4g Wh, margin %.4g Wh); diverting to (%.10g, %.10g)",
+                e.energy.remaining_wh, e.energy.needed_wh, e.energy.margin_wh,
+                e.fallback_goal.x(), e.fallback_goal.y());
+  log_.warn("fallback_triggered", buf);
+}
 
-  nlohmann::ordered_json j = nlohmann::ordered_json::parse(
-      route_json(problem, r, std::numeric_limits<double>::quiet_NaN(), geo));
-  nlohmann::ordered_json d;
+std::string Daemon::route_json_block(const PublishedPlan& p) {
+  const RuntimeEvent& e = p.event;
+  using json = nlohmann::ordered_json;
+  auto utc = [](double t) { return std::isfinite(t) ? json(iso8601_utc(t)) : json(); };
+  json d;
+  // Numbered across the daemon's whole life (reloads rebuild the session).
   d["plan_number"] = status_.daemon_counters["plans_written"] + 1;
   d["published_utc"] = iso8601_utc(now_unix_s());
   d["forecast_version"] = e.forecast.version;
   d["forecast_label"] = e.forecast.label;
-  nlohmann::ordered_json fc;
+  json fc;
   fc["version"] = e.forecast.version;
   fc["label"] = e.forecast.label;
   fc["files"] = e.forecast.files;
-  auto utc = [](double t) { return std::isfinite(t) ? nlohmann::ordered_json(iso8601_utc(t)) : nlohmann::ordered_json(); };
   fc["run_utc"] = utc(e.forecast.run_unix_s);
   fc["coverage_utc"] = std::isfinite(e.forecast.coverage_begin_unix_s)
-                           ? nlohmann::ordered_json::array({iso8601_utc(e.forecast.coverage_begin_unix_s),
-                                                            iso8601_utc(e.forecast.coverage_end_unix_s)})
-                           : nlohmann::ordered_json();
+                           ? json::array({iso8601_utc(e.forecast.coverage_begin_unix_s),
+                                          iso8601_utc(e.forecast.coverage_end_unix_s)})
+                           : json();
   d["forecast"] = fc;
   d["to_fallback"] = e.to_fallback;
   d["pid"] = static_cast<long>(getpid());
-  j["daemon"] = d;
-  write_file_atomic((dir / "route.json").string(), j.dump(2) + "\n");
+  return d.dump();
+}
+
+void Daemon::plan(const PublishedPlan& pp) {
+  dirty_ = true;
+  sync_energy();
+  const RuntimeEvent& e = pp.event;
+  DaemonStatus::Plan p;
+  p.published_unix_s = now_unix_s();
+  p.status = to_string(e.plan.status);
+  p.message = e.plan.message;
+  p.forecast_version = e.forecast.version;
+  p.forecast_label = e.forecast.label;
+  p.depart_time = e.plan.depart_time;
+  p.arrival_min_time = e.plan.arrival.lo;
+  p.arrival_max_time = e.plan.arrival.hi;
+  p.waypoints = e.plan.path.size();
+  p.to_fallback = e.to_fallback;
+  p.goal = e.goal;
+  p.written = pp.written;
+  if (pp.written) {
+    count("plans_written");
+    status_.last_good_plan = p;
+  } else if (!pp.write_error.empty()) {
+    note_error("plan_not_written", pp.write_error);
+  }
+  status_.last_plan = p;
+  char buf[240];
+  std::snprintf(buf, sizeof buf, "%s on forecast version %llu, departing %.10g, arrival [%.10g, %.10g], %zu waypoints%s%s",
+                p.status.c_str(), static_cast<unsigned long long>(p.forecast_version),
+                p.depart_time, p.arrival_min_time, p.arrival_max_time, p.waypoints,
+                p.to_fallback ? ", to the fallback goal" : "", p.written ? "; written" : "; files kept");
+  if (e.plan.status == SearchStatus::found)
+    log_.info("plan", (p.written ? "plan " + std::to_string(status_.daemon_counters["plans_written"]) + ": " : std::string()) + buf);
+  else
+    log_.warn("plan", std::string(buf) + (p.message.empty() ? "" : ": " + p.message));
 }
 
 void Daemon::refresh_counters() {
-  const RuntimeCounters c = runtime_->counters();
+  const RuntimeCounters c = runtime().counters();
   auto& m = status_.runtime_counters;
   const std::map<std::string, std::uint64_t> now{
       {"forecasts_loaded", c.forecasts_loaded},   {"forecasts_rejected", c.forecasts_rejected},
@@ -432,7 +404,7 @@ void Daemon::resume_or_start() {
     log_.info("resume", "carrying on from " + status_path);
     if (resume.fallback_active) {
       // The battery decision survives a restart: the goal stays the recovery point.
-      runtime_->set_goal(resume.fallback_goal);
+      runtime().set_goal(resume.fallback_goal);
       status_.fallback_active = true;
       status_.fallback_goal = resume.fallback_goal;
       log_.warn("resume", "the battery fallback was active: the goal stays the fallback point");
@@ -485,9 +457,8 @@ void Daemon::reload() {
     return;
   }
   // Plans of the old runtime still in the queue are real plans: write them before switching.
-  runtime_->stop();
-  drain_events();
-  runtime_.reset();
+  session_->stop(*this);
+  session_.reset();
 
   const GeoFrame old_frame = frame_;
   const MissionConfig old_mission = mission_;
@@ -613,7 +584,7 @@ int Daemon::run() {
           reload();
         } else {
           log_.info("stop", std::string("signal ") + strsignal(static_cast<int>(si.ssi_signo)) +
-                                ": stopping (" + (runtime_->counters().busy ? "a search or load is running" : "idle") + ")");
+                                ": stopping (" + (runtime().counters().busy ? "a search or load is running" : "idle") + ")");
           stop_requested_ = true;
         }
       }
@@ -653,8 +624,7 @@ int Daemon::run() {
     }
   });
   const auto t0 = std::chrono::steady_clock::now();
-  runtime_->stop();
-  drain_events();  // plans that finished before the stop are written, not lost
+  session_->stop(*this);  // plans that finished before the stop are written, not lost
   {
     std::lock_guard<std::mutex> lock(m);
     done = true;
@@ -668,7 +638,7 @@ int Daemon::run() {
   std::snprintf(buf, sizeof buf, "runtime stopped in %.3f s; exiting",
                 std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
   log_.info("stop", buf);
-  runtime_.reset();
+  session_.reset();
   return kExitOk;
 }
 

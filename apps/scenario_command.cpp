@@ -14,7 +14,7 @@
 // speculates, elapsed time) is in the object "wall", always the last key and always flat, so
 // that `sed 's/,"wall":{[^}]*}//'` leaves the part that two runs must agree on.
 
-#include "actors/runtime.hpp"
+#include "apps/plan_session.hpp"
 #include "apps/commands.hpp"
 #include "apps/report.hpp"
 #include "config/netcdf_forecast.hpp"
@@ -59,7 +59,7 @@ struct Stop {
   const ScenarioEvent* event = nullptr;
 };
 
-class Runner {
+class Runner : private SessionListener {
  public:
   Runner(const ScenarioConfig& s, std::ostream& log, double idle_timeout_s)
       : s_(s),
@@ -117,11 +117,11 @@ class Runner {
 
   // --- runtime inputs ------------------------------------------------------------------------
   void wait(const std::string& after, double t) {
-    if (!rt_->wait_idle(idle_timeout_))
+    now_ = t;
+    if (!session_->wait_idle_and_drain(*this, idle_timeout_))
       throw RuntimeHang("the planner runtime did not become idle within " +
                         fixed(static_cast<double>(idle_timeout_.count()) / 1000.0, 0) + " s after " + after +
                         " at t=" + fixed(t));
-    while (auto e = rt_->next_event(std::chrono::milliseconds(0))) handle(*e, t);
   }
   void post_fix(double t, const Vec2& p, const char* source) {
     json j = record(t, "position_fix");
@@ -131,7 +131,7 @@ class Runner {
     j["waypoints"] = sim_->has_track() ? static_cast<long long>(sim_->track().waypoints.size()) : 0;
     j["drifting"] = sim_->drifting();
     write(j);
-    rt_->position_fix(t, p);
+    runtime().position_fix(t, p);
     fix_time_ = t;
     fix_pos_ = p;
     wait("a position fix", t);
@@ -141,13 +141,16 @@ class Runner {
     j["source"] = source;
     j["remaining_wh"] = *battery_wh_;
     write(j);
-    rt_->battery_reading(t, *battery_wh_);
+    runtime().battery_reading(t, *battery_wh_);
     wait("a battery reading", t);
   }
 
-  // --- runtime events ------------------------------------------------------------------------
-  void handle(const RuntimeEvent& e, double t);
-  void handle_plan(const RuntimeEvent& e, double t);
+  // --- the session's events (SessionListener), logged at the stop's time now_ -----------------
+  void forecast_loaded(const RuntimeEvent& e) override;
+  void forecast_rejected(const RuntimeEvent& e) override;
+  void fallback_triggered(const RuntimeEvent& e) override;
+  void plan(const PublishedPlan& p) override;
+  PlannerRuntime& runtime() { return session_->runtime(); }
 
   // --- flying --------------------------------------------------------------------------------
   /// Flies to `t1`; returns false when the scenario ended on the way.
@@ -169,7 +172,8 @@ class Runner {
   std::ostream& log_;
   std::chrono::milliseconds idle_timeout_;
   std::shared_ptr<const GeoMapping> geo_;
-  std::unique_ptr<PlannerRuntime> rt_;
+  std::unique_ptr<PlanSession> session_;
+  double now_ = 0.0;  // the stop whose inputs the runtime is handling
   std::unique_ptr<GliderSimulator> sim_;
   std::uint64_t seq_ = 0;
 
@@ -179,58 +183,48 @@ class Runner {
   Vec2 goal_{0.0, 0.0};         // the goal the glider is flying to (primary or fallback)
   bool to_fallback_ = false;    // the plan it follows leads to the fallback
   bool have_plan_ = false;
-  std::optional<Vec2> fallback_goal_;
 
   std::string outcome_;
   std::string outcome_message_;
   std::optional<double> arrival_time_;
-  std::uint64_t plans_ = 0, plans_followed_ = 0, forecasts_loaded_ = 0, forecasts_rejected_ = 0,
-                fallbacks_ = 0, waypoints_reached_ = 0;
+  std::uint64_t plans_followed_ = 0, waypoints_reached_ = 0;
   double ground_distance_ = 0.0, drift_duration_ = 0.0;
   std::optional<SearchResult> last_plan_;
 };
 
-void Runner::handle(const RuntimeEvent& e, double t) {
-  switch (e.kind) {
-    case RuntimeEvent::Kind::forecast_loaded: {
-      ++forecasts_loaded_;
-      json j = record(t, "forecast_loaded");
-      j["forecast_version"] = e.forecast.version;
-      j["label"] = e.forecast.label;
-      write(j);
-      say(t, "forecast v" + std::to_string(e.forecast.version) + " loaded: " + e.forecast.label);
-      return;
-    }
-    case RuntimeEvent::Kind::forecast_rejected: {
-      ++forecasts_rejected_;
-      json j = record(t, "forecast_rejected");
-      j["label"] = e.forecast.label;
-      j["message"] = e.message;
-      write(j);
-      say(t, "forecast rejected (the last good one stays): " + e.message);
-      return;
-    }
-    case RuntimeEvent::Kind::fallback_triggered: {
-      ++fallbacks_;
-      fallback_goal_ = e.fallback_goal;
-      json j = record(t, "fallback_triggered");
-      j["remaining_wh"] = e.energy.remaining_wh;
-      j["needed_wh"] = e.energy.needed_wh;
-      j["margin_wh"] = e.energy.margin_wh;
-      put_point(j, "fallback_goal", e.fallback_goal);
-      write(j);
-      say(t, "battery cannot cover the plan (margin " + fixed(e.energy.margin_wh, 1) +
-                 " Wh): diverting to the fallback " + where(e.fallback_goal));
-      return;
-    }
-    case RuntimeEvent::Kind::plan:
-      handle_plan(e, t);
-      return;
-  }
+void Runner::forecast_loaded(const RuntimeEvent& e) {
+  const double t = now_;
+  json j = record(t, "forecast_loaded");
+  j["forecast_version"] = e.forecast.version;
+  j["label"] = e.forecast.label;
+  write(j);
+  say(t, "forecast v" + std::to_string(e.forecast.version) + " loaded: " + e.forecast.label);
 }
 
-void Runner::handle_plan(const RuntimeEvent& e, double t) {
-  ++plans_;
+void Runner::forecast_rejected(const RuntimeEvent& e) {
+  const double t = now_;
+  json j = record(t, "forecast_rejected");
+  j["label"] = e.forecast.label;
+  j["message"] = e.message;
+  write(j);
+  say(t, "forecast rejected (the last good one stays): " + e.message);
+}
+
+void Runner::fallback_triggered(const RuntimeEvent& e) {
+  const double t = now_;
+  json j = record(t, "fallback_triggered");
+  j["remaining_wh"] = e.energy.remaining_wh;
+  j["needed_wh"] = e.energy.needed_wh;
+  j["margin_wh"] = e.energy.margin_wh;
+  put_point(j, "fallback_goal", e.fallback_goal);
+  write(j);
+  say(t, "battery cannot cover the plan (margin " + fixed(e.energy.margin_wh, 1) +
+             " Wh): diverting to the fallback " + where(e.fallback_goal));
+}
+
+void Runner::plan(const PublishedPlan& p) {
+  const double t = now_;
+  const RuntimeEvent& e = p.event;
   const SearchResult& r = e.plan;
   json j = record(t, "plan");
   j["forecast_version"] = e.forecast.version;
@@ -405,7 +399,7 @@ json Runner::run(const std::vector<std::shared_ptr<const CurrentField>>& truth) 
     write(j);
   }
 
-  rt_ = std::make_unique<PlannerRuntime>(m_);
+  session_ = std::make_unique<PlanSession>(m_, SessionOutputs{});
   bool running = true;
   for (const Stop& stop : stops) {
     if (!fly(stop.time)) {
@@ -438,7 +432,7 @@ json Runner::run(const std::vector<std::shared_ptr<const CurrentField>>& truth) 
           write(j);
           say(t, "new forecast: " + (e->forecast.label.empty() ? e->forecast.description
                                                                 : e->forecast.label + " (" + e->forecast.description + ")"));
-          rt_->load_forecast(std::move(src));
+          runtime().load_forecast(std::move(src));
           wait("a forecast", t);
           break;
         }
@@ -465,7 +459,7 @@ json Runner::run(const std::vector<std::shared_ptr<const CurrentField>>& truth) 
           put_point(j, "goal", e->goal);
           write(j);
           say(t, "new goal " + where(e->goal));
-          rt_->set_goal(e->goal);
+          runtime().set_goal(e->goal);
           wait("a new goal", t);
           break;
       }
@@ -480,8 +474,9 @@ json Runner::run(const std::vector<std::shared_ptr<const CurrentField>>& truth) 
   if (running && fly(sim.end_time))
     end(sim.end_time, "end_time",
         "simulation.end_time reached before the glider arrived, at " + where(sim_->position()));
-  const RuntimeCounters counters = rt_->counters();
-  rt_->stop();
+  const RuntimeCounters counters = runtime().counters();
+  const SessionState st = session_->state();
+  runtime().stop();  // every input was followed by wait(): nothing is left to log
   const double elapsed_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
 
@@ -498,10 +493,10 @@ json Runner::run(const std::vector<std::shared_ptr<const CurrentField>>& truth) 
   summary["ended_at"] = outcome_ == "goal" ? "goal" : outcome_ == "fallback" ? "fallback" : "elsewhere";
   summary["energy_left_wh"] = battery_wh_ ? json(*battery_wh_) : json(nullptr);
   summary["replans"] = plans_followed_ > 0 ? plans_followed_ - 1 : 0;
-  summary["plans"] = plans_;
-  summary["fallback_decisions"] = fallbacks_;
-  summary["forecasts_loaded"] = forecasts_loaded_;
-  summary["forecasts_rejected"] = forecasts_rejected_;
+  summary["plans"] = st.plans;
+  summary["fallback_decisions"] = st.fallbacks;
+  summary["forecasts_loaded"] = st.forecasts_loaded;
+  summary["forecasts_rejected"] = st.forecasts_rejected;
   summary["forecast_version"] = counters.forecast_version;
   summary["waypoints_reached"] = waypoints_reached_;
   summary["ground_distance"] = ground_distance_;

@@ -76,7 +76,7 @@ head -c 4096 "$NC" >"$WORK/truncated.nc"
 drop "$WORK/truncated.nc" hycom_2024060200.nc
 wait_until 20 bash -c "grep -A1 '\"last_rejected_forecast\"' '$STATUS' | grep -q hycom_2024060200.nc" ||
   fail "the truncated forecast was not reported as rejected"
-sleep 0.3
+settled || fail "no idle heartbeat after the truncated forecast"
 alive || fail "the daemon died on a truncated forecast"
 cmp -s "$ROUTE" "$WORK/route.before" || fail "route.json changed after a rejected forecast"
 cmp -s "$WORK/out/route.geojson" "$WORK/geojson.before" || fail "route.geojson changed after a rejected forecast"

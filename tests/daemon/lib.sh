@@ -47,6 +47,21 @@ value_at_least() { local v; v=$(json_value "$1" "$3") || return 1; [ -n "$v" ] &
 value_is() { local v; v=$(json_value "$1" "$3") || return 1; [ "$v" = "$2" ]; }
 log_has() { grep -q -- "$1" "$WORK/daemon.log"; }
 
+# settled: waits until the daemon has rewritten status.json since the call and says it is not
+# busy. The heartbeat proves its loop ran after everything sent so far and that it is alive;
+# "busy": false that no forecast load or search is pending. A condition, never a fixed sleep.
+status_newer_and_idle() { [ "$(json_value updated_unix_s "$STATUS")" != "$1" ] && value_is busy false "$STATUS"; }
+settled() {
+  local t0
+  t0=$(json_value updated_unix_s "$STATUS")
+  wait_until 10 status_newer_and_idle "$t0"
+}
+
+# no_temp_files: the output folder holds no temporary or hidden file but the lock. A writer's
+# temporary file lives for microseconds (write, fsync, rename); one left behind stays, so
+# `wait_until 5 no_temp_files` fails only for a real leftover.
+no_temp_files() { ! ls -A "$WORK/out" | grep -v '^\.daemon\.lock$' | grep -q -e '\.tmp' -e '^\.'; }
+
 start_daemon() {
   "$BIN" daemon --config "$1" >>"$WORK/daemon.stdout" 2>>"$WORK/daemon.log" &
   DAEMON_PID=$!

@@ -58,7 +58,7 @@ grep -q '"status": "found"' "$ROUTE" || fail "route.json is not a found route"
 grep -q '"forecast_label": "jet1.field.yaml"' "$ROUTE" || fail "route.json does not name its forecast"
 grep -q '"field": "meandering jet (B0=1.2' "$ROUTE" || fail "route.json does not describe the forecast's field"
 [ -s "$WORK/out/plot.svg" ] || fail "plot.svg missing"
-ls -A "$WORK/out" | grep -v '^\.daemon\.lock$' | grep -q -e '\.tmp' -e '^\.' && fail "temporary files left in the output folder"
+wait_until 5 no_temp_files || fail "temporary files left in the output folder"
 pass "forecast 1 -> plan 1 (route.json, route.csv, status.json)"
 
 # --- heartbeat: status.json is rewritten while idle -----------------------------------------
@@ -92,7 +92,7 @@ wait_until 10 log_has 'forecast_rejected: .*bad.field.yaml' || fail "a bad analy
 drop "$WORK/bad.nc" bad.nc
 wait_until 10 bash -c "grep -A1 '\"last_rejected_forecast\"' '$STATUS' | grep -q bad.nc" ||
   fail "the corrupt netCDF file was not reported as rejected in status.json"
-sleep 0.3
+settled || fail "no idle heartbeat after the corrupt forecasts"
 alive || fail "the daemon died on a corrupt forecast"
 cmp -s "$ROUTE" "$WORK/route.before" || fail "route.json changed after corrupt forecasts"
 [ "$(json_value plans_written "$STATUS")" = "$plans" ] || fail "a plan was written after corrupt forecasts"
@@ -164,7 +164,7 @@ pass "restart: the fallback decision is kept"
 write_config 0.7 "  heartbeat: 3"
 kill -HUP "$DAEMON_PID"
 wait_until 10 log_has 'reload_failed: .*daemon.heartbeat: unknown key' || fail "SIGHUP with a bad config: no error naming the key"
-sleep 0.2
+settled || fail "no idle heartbeat after the bad reload"
 alive || fail "the daemon died on a bad config reload"
 [ "$(json_value reload_requests "$STATUS")" = 1 ] && [ "$(json_value reloads "$STATUS")" = "" ] ||
   fail "a bad config was applied"

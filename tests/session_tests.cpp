@@ -1,0 +1,227 @@
+// PlanSession (apps/plan_session.hpp): what follows from the runtime's events, shared by the
+// daemon and the scenario runner, checked with a real PlannerRuntime writing into a temporary
+// folder. No process, no signal, no timing: every input is followed by wait_idle_and_drain
+// (timeouts are only hang guards).
+#include "apps/plan_session.hpp"
+#include "config/mission_config.hpp"
+
+#include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
+
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+using namespace meander;
+using namespace meander::app;
+namespace fs = std::filesystem;
+using std::chrono::milliseconds;
+
+namespace {
+
+constexpr milliseconds kHangGuard{60000};
+
+MissionConfig jet_mission() {
+  return parse_mission_config(
+      "field: { kind: meandering_jet }\n"
+      "vehicle: { speed: 0.5 }\n"
+      "uncertainty: { current: 0.05, speed: 0.05 }\n"
+      "domain: { x: [0, 10], y: [-4, 4] }\n"
+      "graph: { spacing: 0.5, connectivity: 16 }\n"
+      "search: { algorithm: RZA*TVE }\n"
+      "mission: { start: [1, -3], goal: [9, 3] }\n"
+      "runtime: { threads: 2, slice_expansions: 4 }\n",
+      "session_test.yaml");
+}
+
+ForecastSource jet(double b0, const std::string& label) {
+  ForecastSource s;
+  FieldConfig f;
+  f.kind = FieldConfig::Kind::meandering_jet;
+  f.jet.B0 = b0;
+  s.analytic = f;
+  s.label = label;
+  return s;
+}
+
+struct TempDir {
+  fs::path path;
+  TempDir() {
+    path = fs::temp_directory_path() / ("meander_session_" + std::to_string(::getpid()) + "_" +
+                                        std::to_string(counter()++));
+    fs::remove_all(path);
+    fs::create_directories(path);
+  }
+  ~TempDir() {
+    std::error_code ec;
+    fs::remove_all(path, ec);
+  }
+  static int& counter() {
+    static int n = 0;
+    return n;
+  }
+};
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+/// Records what the session told it, in order.
+struct Recorder : SessionListener {
+  std::vector<std::string> calls;
+  std::vector<PublishedPlan> plans;
+  void forecast_loaded(const RuntimeEvent& e) override { calls.push_back("loaded " + e.forecast.label); }
+  void forecast_rejected(const RuntimeEvent& e) override { calls.push_back("rejected " + e.forecast.label); }
+  void fallback_triggered(const RuntimeEvent&) override { calls.push_back("fallback"); }
+  void plan(const PublishedPlan& p) override {
+    calls.push_back(std::string("plan ") + to_string(p.event.plan.status));
+    plans.push_back(p);
+  }
+};
+
+}  // namespace
+
+TEST_CASE("a session writes each found plan into its folder, route.json last, with the app's block") {
+  TempDir dir;
+  SessionOutputs out;
+  out.dir = dir.path;
+  out.route_json_block = [](const PublishedPlan& p) {
+    return "{\"plan_number\": " + std::to_string(p.written_number) + ", \"forecast_label\": \"" +
+           p.event.forecast.label + "\"}";
+  };
+  PlanSession session(jet_mission(), out);
+  Recorder rec;
+  session.runtime().load_forecast(jet(1.2, "jet1.field.yaml"));
+  REQUIRE(session.wait_idle_and_drain(rec, kHangGuard));
+
+  REQUIRE(rec.calls == std::vector<std::string>{"loaded jet1.field.yaml", "plan found"});
+  REQUIRE(rec.plans.size() == 1);
+  const PublishedPlan& p = rec.plans[0];
+  CHECK(p.number == 1);
+  CHECK(p.written);
+  CHECK(p.written_number == 1);
+  CHECK(p.write_error.empty());
+  CHECK(p.files == std::vector<std::string>{"route.csv", "plot.svg", "route.json"});
+  for (const auto& f : p.files) CHECK(fs::file_size(dir.path / f) > 0);
+  const auto j = nlohmann::json::parse(slurp(dir.path / "route.json"));
+  CHECK(j["status"] == "found");
+  CHECK(j["daemon"]["plan_number"] == 1);
+  CHECK(j["daemon"]["forecast_label"] == "jet1.field.yaml");
+  // A planar mission writes no operator files.
+  CHECK_FALSE(fs::exists(dir.path / "route.geojson"));
+
+  const SessionState& st = session.state();
+  REQUIRE(st.forecast);
+  CHECK(st.forecast->version == 1);
+  CHECK(st.forecast->label == "jet1.field.yaml");
+  CHECK(st.forecasts_loaded == 1);
+  CHECK(st.plans == 1);
+  CHECK(st.plans_written == 1);
+  REQUIRE(st.last_good_plan);
+  CHECK(st.last_good_plan->number == 1);
+}
+
+TEST_CASE("a plan's route.json and plot describe the forecast it ran on, not a newer one of the same name") {
+  TempDir dir;
+  SessionOutputs out;
+  out.dir = dir.path;
+  PlanSession session(jet_mission(), out);
+  Recorder rec;
+  session.runtime().load_forecast(jet(1.2, "jet.field.yaml"));
+  REQUIRE(session.wait_idle_and_drain(rec, kHangGuard));
+  const std::string first = slurp(dir.path / "route.json");
+  CHECK(first.find("B0=1.2") != std::string::npos);
+
+  session.runtime().load_forecast(jet(0.8, "jet.field.yaml"));
+  REQUIRE(session.wait_idle_and_drain(rec, kHangGuard));
+  const std::string second = slurp(dir.path / "route.json");
+  CHECK(second.find("B0=0.8") != std::string::npos);
+  CHECK(second.find("B0=1.2") == std::string::npos);
+  REQUIRE(rec.plans.size() == 2);
+  CHECK(rec.plans[1].event.forecast.version == 2);
+  CHECK(rec.plans[1].event.snapshot->id.version == 2);
+}
+
+TEST_CASE("a rejected forecast and a plan that finds no route leave the last good plan's files") {
+  TempDir dir;
+  SessionOutputs out;
+  out.dir = dir.path;
+  PlanSession session(jet_mission(), out);
+  Recorder rec;
+  session.runtime().load_forecast(jet(1.2, "good"));
+  REQUIRE(session.wait_idle_and_drain(rec, kHangGuard));
+  const std::string good = slurp(dir.path / "route.json");
+
+  ForecastSource bad;
+  bad.files = {"/nonexistent/forecast.nc"};  // a planar mission takes no netCDF file
+  bad.label = "bad.nc";
+  session.runtime().load_forecast(bad);
+  REQUIRE(session.wait_idle_and_drain(rec, kHangGuard));
+  CHECK(rec.calls.back() == "rejected bad.nc");
+  REQUIRE(session.state().last_rejected);
+  CHECK_FALSE(session.state().last_rejected->message.empty());
+  CHECK(session.state().forecasts_rejected == 1);
+  CHECK(session.state().forecast->label == "good");  // the current forecast is still the good one
+  CHECK(slurp(dir.path / "route.json") == good);
+
+  // A fix outside the domain: the search says invalid_start; nothing is written or removed.
+  session.runtime().position_fix(1.0, Vec2(-50.0, 0.0));
+  REQUIRE(session.wait_idle_and_drain(rec, kHangGuard));
+  REQUIRE(rec.plans.size() == 2);
+  CHECK(rec.plans[1].event.plan.status == SearchStatus::invalid_start);
+  CHECK_FALSE(rec.plans[1].written);
+  CHECK(rec.plans[1].write_error.empty());
+  CHECK(slurp(dir.path / "route.json") == good);
+  CHECK(fs::exists(dir.path / "plot.svg"));
+  CHECK(session.state().last_plan->number == 2);
+  CHECK(session.state().last_good_plan->number == 1);
+  CHECK(session.state().plans_written == 1);
+}
+
+TEST_CASE("a session without a folder writes nothing and still reports every plan") {
+  PlanSession session(jet_mission(), SessionOutputs{});
+  Recorder rec;
+  session.runtime().load_forecast(jet(1.2, "j"));
+  REQUIRE(session.wait_idle_and_drain(rec, kHangGuard));
+  REQUIRE(rec.plans.size() == 1);
+  CHECK(rec.plans[0].event.plan.status == SearchStatus::found);
+  CHECK_FALSE(rec.plans[0].written);
+  CHECK(rec.plans[0].files.empty());
+  CHECK(session.state().plans_written == 0);
+  REQUIRE(session.state().last_good_plan);
+}
+
+TEST_CASE("a plan that cannot be written is reported and the session goes on") {
+  TempDir dir;
+  SessionOutputs out;
+  out.dir = dir.path / "missing" / "folder";  // never created: every write fails
+  PlanSession session(jet_mission(), out);
+  Recorder rec;
+  session.runtime().load_forecast(jet(1.2, "j"));
+  REQUIRE(session.wait_idle_and_drain(rec, kHangGuard));
+  REQUIRE(rec.plans.size() == 1);
+  CHECK_FALSE(rec.plans[0].written);
+  CHECK_FALSE(rec.plans[0].write_error.empty());
+  CHECK(session.state().plans_written == 0);
+  // The next input is still handled.
+  session.runtime().position_fix(1.0, Vec2(2.0, -2.5));
+  REQUIRE(session.wait_idle_and_drain(rec, kHangGuard));
+  CHECK(rec.plans.size() == 2);
+}
+
+TEST_CASE("stopping a session hands over the events already queued") {
+  PlanSession session(jet_mission(), SessionOutputs{});
+  Recorder rec;
+  session.runtime().load_forecast(jet(1.2, "j"));
+  REQUIRE(session.runtime().wait_idle(kHangGuard));
+  session.stop(rec);  // not drained before: stop() drains
+  CHECK(rec.calls == std::vector<std::string>{"loaded j", "plan found"});
+}
