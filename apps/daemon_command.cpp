@@ -92,6 +92,16 @@ class Daemon : private SessionListener {
   // set-up
   void start_runtime();
   void resume_or_start();
+  /// Opens the log, takes the output folder's lock, opens the inputs, spawns the runtime and
+  /// resumes; the exit code when it cannot.
+  std::optional<int> start();
+  bool lock_output_dir();
+  /// One turn of the loop: waits for a signal, a forecast or telemetry (at most poll_ms) and
+  /// handles what came, then the runtime's events.
+  void poll_once();
+  /// A bounded, clean stop: the runtime stops (a watchdog ends the process if it hangs) and
+  /// plans that finished before it are written.
+  void shutdown();
   // inputs
   void submit_forecast(const std::string& path, const char* why);
   void handle_line(const std::string& line);
@@ -511,12 +521,13 @@ void Daemon::reload() {
 // ---------------------------------------------------------------------------------------------
 
 int Daemon::run() {
-  try {
-    log_.open(config_.log_path);
-  } catch (const std::exception& e) {
-    std::cerr << "meander: " << config_path_ << ": daemon.log: " << e.what() << "\n";
-    return kExitIo;
-  }
+  if (const auto rc = start()) return *rc;
+  while (!stop_requested_) poll_once();
+  shutdown();
+  return kExitOk;
+}
+
+bool Daemon::lock_output_dir() {
   // One daemon per output folder: a second one would interleave plans and status files.
   const std::string lock_path = (fs::path(config_.output_dir) / ".daemon.lock").string();
   const int lock_fd = open(lock_path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
@@ -531,13 +542,23 @@ int Daemon::run() {
     log_.error("start_failed", config_.output_dir + ": another meander daemon" + holder +
                                    " is using this output folder" +
                                    (err == EWOULDBLOCK ? std::string() : std::string(": ") + std::strerror(err)));
-    return kExitIo;
+    return false;
   }
   const std::string pid_text = std::to_string(getpid()) + "\n";
   if (ftruncate(lock_fd, 0) != 0 || pwrite(lock_fd, pid_text.data(), pid_text.size(), 0) < 0)
     log_.warn("start", lock_path + ": cannot record the pid: " + std::strerror(errno));
   lock_fd_ = lock_fd;  // held until the process exits
+  return true;
+}
 
+std::optional<int> Daemon::start() {
+  try {
+    log_.open(config_.log_path);
+  } catch (const std::exception& e) {
+    std::cerr << "meander: " << config_path_ << ": daemon.log: " << e.what() << "\n";
+    return kExitIo;
+  }
+  if (!lock_output_dir()) return kExitIo;
   status_.pid = static_cast<long>(getpid());
   std::error_code ec;
   const fs::path abs = fs::absolute(config_path_, ec);
@@ -562,55 +583,56 @@ int Daemon::run() {
                          config_.forecast_dir + (watcher_->polling() ? " (polled)" : " (inotify)") +
                          ", telemetry " + status_.telemetry + ", output " + config_.output_dir);
   resume_or_start();
+  return std::nullopt;
+}
 
+void Daemon::poll_once() {
   std::vector<pollfd> fds;
-  while (!stop_requested_) {
-    fds.clear();
-    fds.push_back(pollfd{signal_fd_, POLLIN, 0});
-    if (watcher_->fd() >= 0) fds.push_back(pollfd{watcher_->fd(), POLLIN, 0});
-    const std::size_t telemetry_from = fds.size();
-    telemetry_->add_fds(fds);
-    refresh_counters();
-    write_status(false);
-    const int rc = poll(fds.data(), fds.size(), config_.poll_ms);
-    if (rc < 0 && errno != EINTR) {
-      note_error("poll", std::string("poll failed: ") + std::strerror(errno), "poll");
-      std::this_thread::sleep_for(std::chrono::milliseconds(config_.poll_ms));
-    }
-    if (rc > 0 && fds[0].revents & POLLIN) {
-      signalfd_siginfo si{};
-      while (read(signal_fd_, &si, sizeof si) == static_cast<ssize_t>(sizeof si)) {
-        if (si.ssi_signo == SIGHUP) {
-          reload();
-        } else {
-          log_.info("stop", std::string("signal ") + strsignal(static_cast<int>(si.ssi_signo)) +
-                                ": stopping (" + (runtime().counters().busy ? "a search or load is running" : "idle") + ")");
-          stop_requested_ = true;
-        }
-      }
-      // No break: telemetry and forecasts already read in this round still reach status.json,
-      // so a restart carries on from them.
-    }
-    std::vector<std::string> files, notes, lines;
-    if (watcher_->polling() || (fds.size() > 1 && fds[1].fd == watcher_->fd() && fds[1].revents))
-      watcher_->collect(files, notes);
-    for (const auto& n : notes) log_.warn("forecast_watch", n, "forecast_watch");
-    for (const auto& f : files) submit_forecast(f, "new in the forecast folder");
-    notes.clear();
-    if (rc < 0)
-      for (auto& p : fds) p.revents = 0;
-    try {
-      telemetry_->handle(std::vector<pollfd>(fds.begin() + static_cast<long>(telemetry_from), fds.end()),
-                         lines, notes);
-    } catch (const std::exception& e) {
-      note_error("telemetry", e.what(), "telemetry_io");
-    }
-    for (const auto& n : notes) note_error("telemetry", n, "telemetry");
-    for (const auto& l : lines) handle_line(l);
-    drain_events();
+  fds.push_back(pollfd{signal_fd_, POLLIN, 0});
+  if (watcher_->fd() >= 0) fds.push_back(pollfd{watcher_->fd(), POLLIN, 0});
+  const std::size_t telemetry_from = fds.size();
+  telemetry_->add_fds(fds);
+  refresh_counters();
+  write_status(false);
+  const int rc = poll(fds.data(), fds.size(), config_.poll_ms);
+  if (rc < 0 && errno != EINTR) {
+    note_error("poll", std::string("poll failed: ") + std::strerror(errno), "poll");
+    std::this_thread::sleep_for(std::chrono::milliseconds(config_.poll_ms));
   }
+  if (rc > 0 && fds[0].revents & POLLIN) {
+    signalfd_siginfo si{};
+    while (read(signal_fd_, &si, sizeof si) == static_cast<ssize_t>(sizeof si)) {
+      if (si.ssi_signo == SIGHUP) {
+        reload();
+      } else {
+        log_.info("stop", std::string("signal ") + strsignal(static_cast<int>(si.ssi_signo)) +
+                              ": stopping (" + (runtime().counters().busy ? "a search or load is running" : "idle") + ")");
+        stop_requested_ = true;
+      }
+    }
+    // No break: telemetry and forecasts already read in this round still reach status.json,
+    // so a restart carries on from them.
+  }
+  std::vector<std::string> files, notes, lines;
+  if (watcher_->polling() || (fds.size() > 1 && fds[1].fd == watcher_->fd() && fds[1].revents))
+    watcher_->collect(files, notes);
+  for (const auto& n : notes) log_.warn("forecast_watch", n, "forecast_watch");
+  for (const auto& f : files) submit_forecast(f, "new in the forecast folder");
+  notes.clear();
+  if (rc < 0)
+    for (auto& p : fds) p.revents = 0;
+  try {
+    telemetry_->handle(std::vector<pollfd>(fds.begin() + static_cast<long>(telemetry_from), fds.end()),
+                       lines, notes);
+  } catch (const std::exception& e) {
+    note_error("telemetry", e.what(), "telemetry_io");
+  }
+  for (const auto& n : notes) note_error("telemetry", n, "telemetry");
+  for (const auto& l : lines) handle_line(l);
+  drain_events();
+}
 
-  // Shut down: a bounded, clean stop. The watchdog ends the process if the runtime hangs.
+void Daemon::shutdown() {
   status_.state = "stopping";
   write_status(true);
   std::mutex m;
@@ -639,7 +661,6 @@ int Daemon::run() {
                 std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
   log_.info("stop", buf);
   session_.reset();
-  return kExitOk;
 }
 
 }  // namespace

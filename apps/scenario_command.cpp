@@ -152,6 +152,17 @@ class Runner : private SessionListener {
   void plan(const PublishedPlan& p) override;
   PlannerRuntime& runtime() { return session_->runtime(); }
 
+  // --- the run's parts -----------------------------------------------------------------------
+  /// The timeline's events and the periodic surfacings, in time order (a surfacing at an
+  /// event's time is that event's).
+  std::vector<Stop> stops() const;
+  void log_start();
+  /// At a stop the glider surfaces: a fix (unless the stop is a fix itself, or it has not
+  /// moved), the stop's own input, then its battery. Returns false when the scenario ended.
+  bool surface(const Stop& stop);
+  void post_event(double t, const ScenarioEvent& e);
+  json summary(const RuntimeCounters& counters, const SessionState& st, double elapsed_s);
+
   // --- flying --------------------------------------------------------------------------------
   /// Flies to `t1`; returns false when the scenario ended on the way.
   bool fly(double t1);
@@ -363,9 +374,27 @@ json Runner::run(const std::vector<std::shared_ptr<const CurrentField>>& truth) 
   fix_time_ = s_.start_time();
   fix_pos_ = m_.start;
   goal_ = m_.goal;
+  log_start();
 
-  // The stops: timeline events and surfacings, in time order (a surfacing at an event's time
-  // is that event's).
+  session_ = std::make_unique<PlanSession>(m_, SessionOutputs{});
+  bool running = true;
+  for (const Stop& stop : stops()) {
+    if (!fly(stop.time) || !surface(stop)) {
+      running = false;
+      break;
+    }
+  }
+  if (running && fly(sim.end_time))
+    end(sim.end_time, "end_time",
+        "simulation.end_time reached before the glider arrived, at " + where(sim_->position()));
+  const RuntimeCounters counters = runtime().counters();
+  const SessionState st = session_->state();
+  runtime().stop();  // every input was followed by wait(): nothing is left to log
+  return summary(counters, st, std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count());
+}
+
+std::vector<Stop> Runner::stops() const {
+  const ScenarioSimulation& sim = s_.simulation;
   std::vector<Stop> stops;
   for (const ScenarioEvent& e : s_.timeline) stops.push_back({e.time, &e});
   if (sim.surface_period > 0.0) {
@@ -379,107 +408,96 @@ json Runner::run(const std::vector<std::shared_ptr<const CurrentField>>& truth) 
     }
   }
   std::stable_sort(stops.begin(), stops.end(), [](const Stop& a, const Stop& b) { return a.time < b.time; });
+  return stops;
+}
 
-  {
-    json j = record(s_.start_time(), "start");
-    j["scenario"] = s_.name;
-    j["mission"] = s_.mission_file.empty() ? std::string("(inline)") : fs::path(s_.mission_file).filename().string();
-    j["algorithm"] = name(m_.search.algorithm);
-    j["truth"] = s_.truth.field.description;
-    j["truth_scale"] = s_.truth.scale;
-    j["truth_offset"] = {s_.truth.offset.x(), s_.truth.offset.y()};
-    put_point(j, "start", m_.start);
-    put_point(j, "goal", m_.goal);
-    if (m_.energy.enabled) {
-      put_point(j, "fallback", m_.energy.fallback);
-      j["battery_wh"] = *battery_wh_;
-      j["reserve_wh"] = m_.energy.model.reserve_wh;
-    }
-    j["end_time"] = sim.end_time;
-    write(j);
+void Runner::log_start() {
+  json j = record(s_.start_time(), "start");
+  j["scenario"] = s_.name;
+  j["mission"] = s_.mission_file.empty() ? std::string("(inline)") : fs::path(s_.mission_file).filename().string();
+  j["algorithm"] = name(m_.search.algorithm);
+  j["truth"] = s_.truth.field.description;
+  j["truth_scale"] = s_.truth.scale;
+  j["truth_offset"] = {s_.truth.offset.x(), s_.truth.offset.y()};
+  put_point(j, "start", m_.start);
+  put_point(j, "goal", m_.goal);
+  if (m_.energy.enabled) {
+    put_point(j, "fallback", m_.energy.fallback);
+    j["battery_wh"] = *battery_wh_;
+    j["reserve_wh"] = m_.energy.model.reserve_wh;
   }
+  j["end_time"] = s_.simulation.end_time;
+  write(j);
+}
 
-  session_ = std::make_unique<PlanSession>(m_, SessionOutputs{});
-  bool running = true;
-  for (const Stop& stop : stops) {
-    if (!fly(stop.time)) {
-      running = false;
-      break;
-    }
-    const double t = stop.time;
-    const ScenarioEvent* e = stop.event;
-    // The glider surfaces: it reports where it is (unless the event is a fix itself, or it has
-    // not moved since the last one).
-    const bool moved = t != fix_time_ || sim_->position() != fix_pos_;
-    if ((e == nullptr || e->kind != ScenarioEvent::Kind::position) && moved)
-      post_fix(t, sim_->position(), "simulated");
-    if (e != nullptr) {
-      json j = record(t, to_string(e->kind));
-      j["timeline"] = e->index;
-      switch (e->kind) {
-        case ScenarioEvent::Kind::forecast: {
-          ForecastSource src;
-          src.files = e->forecast.files;
-          src.analytic = e->forecast.analytic;
-          src.label = e->forecast.label;
-          j["label"] = e->forecast.label;
-          j["source"] = e->forecast.description;
-          if (!e->forecast.files.empty()) {
-            json files = json::array();
-            for (const auto& f : e->forecast.files) files.push_back(fs::path(f).filename().string());
-            j["files"] = files;
-          }
-          write(j);
-          say(t, "new forecast: " + (e->forecast.label.empty() ? e->forecast.description
-                                                                : e->forecast.label + " (" + e->forecast.description + ")"));
-          runtime().load_forecast(std::move(src));
-          wait("a forecast", t);
-          break;
-        }
-        case ScenarioEvent::Kind::position: {
-          const Vec2 p = e->position.value_or(sim_->position());
-          j["source"] = e->position ? "timeline" : "simulated";
-          put_point(j, "position", p);
-          write(j);
-          if (e->position) {
-            sim_->set_position(p);
-            say(t, "position fix " + where(p) + " (the glider is moved there)");
-          }
-          post_fix(t, p, e->position ? "timeline" : "simulated");
-          break;
-        }
-        case ScenarioEvent::Kind::battery:
-          j["remaining_wh"] = e->battery_wh;
-          write(j);
-          say(t, "battery reading " + fixed(e->battery_wh, 1) + " Wh (simulated: " +
-                     fixed(battery_wh_.value_or(0.0), 1) + " Wh)");
-          battery_wh_ = e->battery_wh;  // the reading is the truth from here on
-          break;
-        case ScenarioEvent::Kind::goal:
-          put_point(j, "goal", e->goal);
-          write(j);
-          say(t, "new goal " + where(e->goal));
-          runtime().set_goal(e->goal);
-          wait("a new goal", t);
-          break;
+bool Runner::surface(const Stop& stop) {
+  const double t = stop.time;
+  const ScenarioEvent* e = stop.event;
+  const bool moved = t != fix_time_ || sim_->position() != fix_pos_;
+  if ((e == nullptr || e->kind != ScenarioEvent::Kind::position) && moved)
+    post_fix(t, sim_->position(), "simulated");
+  if (e != nullptr) post_event(t, *e);
+  if (battery_wh_) post_battery(t, e != nullptr && e->kind == ScenarioEvent::Kind::battery ? "timeline" : "simulated");
+  if (!outcome_.empty()) {  // no route
+    end(t, outcome_, outcome_message_);
+    return false;
+  }
+  return true;
+}
+
+void Runner::post_event(double t, const ScenarioEvent& e) {
+  json j = record(t, to_string(e.kind));
+  j["timeline"] = e.index;
+  switch (e.kind) {
+    case ScenarioEvent::Kind::forecast: {
+      ForecastSource src;
+      src.files = e.forecast.files;
+      src.analytic = e.forecast.analytic;
+      src.label = e.forecast.label;
+      j["label"] = e.forecast.label;
+      j["source"] = e.forecast.description;
+      if (!e.forecast.files.empty()) {
+        json files = json::array();
+        for (const auto& f : e.forecast.files) files.push_back(fs::path(f).filename().string());
+        j["files"] = files;
       }
+      write(j);
+      say(t, "new forecast: " + (e.forecast.label.empty() ? e.forecast.description
+                                                          : e.forecast.label + " (" + e.forecast.description + ")"));
+      runtime().load_forecast(std::move(src));
+      wait("a forecast", t);
+      return;
     }
-    if (battery_wh_) post_battery(t, e != nullptr && e->kind == ScenarioEvent::Kind::battery ? "timeline" : "simulated");
-    if (!outcome_.empty()) {  // no route
-      end(t, outcome_, outcome_message_);
-      running = false;
-      break;
+    case ScenarioEvent::Kind::position: {
+      const Vec2 p = e.position.value_or(sim_->position());
+      j["source"] = e.position ? "timeline" : "simulated";
+      put_point(j, "position", p);
+      write(j);
+      if (e.position) {
+        sim_->set_position(p);
+        say(t, "position fix " + where(p) + " (the glider is moved there)");
+      }
+      post_fix(t, p, e.position ? "timeline" : "simulated");
+      return;
     }
+    case ScenarioEvent::Kind::battery:
+      j["remaining_wh"] = e.battery_wh;
+      write(j);
+      say(t, "battery reading " + fixed(e.battery_wh, 1) + " Wh (simulated: " +
+                 fixed(battery_wh_.value_or(0.0), 1) + " Wh)");
+      battery_wh_ = e.battery_wh;  // the reading is the truth from here on
+      return;
+    case ScenarioEvent::Kind::goal:
+      put_point(j, "goal", e.goal);
+      write(j);
+      say(t, "new goal " + where(e.goal));
+      runtime().set_goal(e.goal);
+      wait("a new goal", t);
+      return;
   }
-  if (running && fly(sim.end_time))
-    end(sim.end_time, "end_time",
-        "simulation.end_time reached before the glider arrived, at " + where(sim_->position()));
-  const RuntimeCounters counters = runtime().counters();
-  const SessionState st = session_->state();
-  runtime().stop();  // every input was followed by wait(): nothing is left to log
-  const double elapsed_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+}
 
+json Runner::summary(const RuntimeCounters& counters, const SessionState& st, double elapsed_s) {
   json summary;
   summary["scenario"] = s_.name;
   summary["source"] = s_.source;
