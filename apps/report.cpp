@@ -102,8 +102,14 @@ Json interval_json(double lo, double hi) {
   return j;
 }
 
+// TODO(merge): use to_string(ErrorMode) from domain/uncertainty.hpp
 const char* mode_name(ErrorMode m) noexcept {
-  return m == ErrorMode::absolute ? "absolute" : "relative";
+  switch (m) {
+    case ErrorMode::relative: return "relative";
+    case ErrorMode::absolute: return "absolute";
+    case ErrorMode::forecast: return "forecast";
+  }
+  return "unknown";
 }
 
 Json problem_json(const PlanningProblem& problem, const GeoFrame* geo) {

@@ -152,6 +152,18 @@ TEST_CASE("route_json summarises the problem it solved", "[report]") {
   CHECK(p.at("dphi_max_deg").get<double>() == Approx(30.0));
 }
 
+TEST_CASE("route_json names each error mode, forecast included", "[report]") {
+  auto problem = tiny_problem();
+  problem.uncertainty = meander::UncertaintyModel(
+      meander::ErrorBounds{1.0, 1.0, meander::ErrorMode::forecast, 0.02,
+                           meander::ErrorMode::absolute},
+      {});
+  const auto j = nlohmann::json::parse(meander::route_json(problem, found_result(), 0.0));
+  const auto& u = j.at("problem").at("uncertainty");
+  CHECK(u.at("current_mode") == "forecast");
+  CHECK(u.at("speed_mode") == "absolute");
+}
+
 TEST_CASE("route_json writes an unreachable arrival as null and keeps the message", "[report]") {
   const auto text = meander::route_json(tiny_problem(), no_route_result(), 0.01);
   CHECK(text.find("inf") == std::string::npos);
