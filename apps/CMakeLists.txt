@@ -1,7 +1,11 @@
-# Output writers (route.json, route.csv, plot.svg): a library so tests can check them.
+# Output writers (route.json, route.csv, plot.svg, operator files) behind one interface and one
+# list (output_writer.hpp): a library so tests can check them without files.
 add_library(meander_report STATIC
   report.cpp
   operator_outputs.cpp
+  output_writer.cpp
+  report_writers.cpp
+  operator_writers.cpp
 )
 target_include_directories(meander_report PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(meander_report PUBLIC meander_domain PRIVATE nlohmann_json::nlohmann_json meander_options)

@@ -1,6 +1,6 @@
 // `meander plan` and `meander scan`.
 #include "apps/commands.hpp"
-#include "apps/operator_outputs.hpp"
+#include "apps/output_writer.hpp"
 #include "apps/plan_outputs.hpp"
 #include "apps/report.hpp"
 #include "config/mission_config.hpp"
@@ -114,15 +114,9 @@ int run_plan(const PlanOptions& o) {
   const std::filesystem::path dir(o.out_dir);
   const GeoFrame geo = geo_frame(m);
   const GeoFrame* geo_ptr = geo.mapping ? &geo : nullptr;
-  write_file_atomic((dir / "route.json").string(), route_json(problem, r, wall_s, geo_ptr));
-  write_file_atomic((dir / "route.csv").string(), route_csv(r));
-  write_file_atomic((dir / "plot.svg").string(), plot_svg(problem, r, geo_ptr));
-  // Operator files from an earlier run must not outlive a run that does not produce them: a
-  // stale goto list is one upload away from the glider.
-  for (const std::string& f : {std::string("route.geojson"), m.outputs.goto_file, std::string("moos_points.txt")})
-    std::filesystem::remove(dir / f, ec);
-  std::vector<std::string> extra;
-  if (geo_ptr && r.status == SearchStatus::found) extra = write_operator_outputs(dir, m, r, geo);
+  PlanOutputContext outputs = plan_output_context(m, problem, r, geo_ptr);
+  outputs.wall_time_s = wall_s;
+  const WrittenOutputs files = write_plan_outputs(dir, outputs);
 
   const GridGraph& g = *problem.graph;
   std::printf("meander plan: %s\n", m.source.c_str());
@@ -160,9 +154,9 @@ int run_plan(const PlanOptions& o) {
               static_cast<unsigned long long>(r.counters.cfc),
               static_cast<unsigned long long>(r.counters.cmc),
               static_cast<unsigned long long>(r.counters.expanded), wall_s);
-  std::printf("  wrote        %s, %s, %s", (dir / "route.json").c_str(),
-              (dir / "route.csv").c_str(), (dir / "plot.svg").c_str());
-  for (const auto& f : extra) std::printf(", %s", f.c_str());
+  std::printf("  wrote        ");
+  for (std::size_t k = 0; k < files.written.size(); ++k)
+    std::printf("%s%s", k ? ", " : "", files.written[k].c_str());
   std::printf("\n");
   return exit_code(r.status);
 }

@@ -1,7 +1,8 @@
 #pragma once
-/// The operator files of a geographic plan (GeoJSON, the Slocum goto list, the MOOS-IvP points),
-/// shared by `meander plan` and `meander daemon` (moved out of plan_command.cpp unchanged).
+/// A mission's plan outputs: the bridge from MissionConfig to the writers of
+/// apps/output_writer.hpp, shared by `meander plan` and `meander daemon`.
 
+#include "apps/output_writer.hpp"
 #include "config/mission_config.hpp"
 #include "domain/geo_mapping.hpp"
 #include "domain/search.hpp"
@@ -12,9 +13,22 @@
 
 namespace meander::app {
 
+/// The writers' settings from a mission's `outputs` section.
+OutputSettings output_settings(const OutputConfig& outputs);
+
+/// The context for writing `result` of `problem` for mission `m`: its output settings and its
+/// goal (metres and, geographic, WGS84 degrees as the mission file gives it), with `geo`
+/// (null or without a mapping: planar). Wall time, publication stamp and field_is_plans are
+/// left at their defaults (NaN, none, true) for the caller to set. The referenced objects must
+/// outlive the context.
+PlanOutputContext plan_output_context(const MissionConfig& m, const PlanningProblem& problem,
+                                      const SearchResult& result, const GeoFrame* geo);
+
 /// GeoJSON, the Slocum goto list (thinned to the cap, the start dropped: the glider is there)
 /// and the MOOS-IvP points string, each written atomically into `dir`. Returns the file names
 /// written; nothing for a route of fewer than two waypoints. `geo.mapping` must be set.
+/// Kept for `meander daemon` until it calls write_plan_outputs: the same writers, whatever the
+/// result's status.
 std::vector<std::string> write_operator_outputs(const std::filesystem::path& dir,
                                                 const MissionConfig& m, const SearchResult& r,
                                                 const GeoFrame& geo);

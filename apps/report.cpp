@@ -470,7 +470,8 @@ Rect geo_box(const GeoFrame& geo, const Rect& planar) {
 // ---------------------------------------------------------------------------------------------
 
 std::string route_json(const PlanningProblem& problem, const SearchResult& result,
-                       double wall_time_s, const GeoFrame* geo_in) {
+                       double wall_time_s, const GeoFrame* geo_in,
+                       const PublicationStamp* publication) {
   const GeoFrame* geo = usable(geo_in);
   // The profile index means something only when there was a choice of depth bands.
   const bool several_profiles = problem.dive_profiles.size() > 1;
@@ -517,6 +518,16 @@ std::string route_json(const PlanningProblem& problem, const SearchResult& resul
   j["counters"] = std::move(counters);
   j["wall_time_s"] = number(wall_time_s);
   j["problem"] = problem_json(problem, geo);
+  if (publication) {
+    Json d;
+    d["plan_number"] = publication->plan_number;
+    d["published_utc"] = iso8601_utc(publication->published_unix_s);
+    d["forecast_version"] = publication->forecast_version;
+    d["forecast_label"] = publication->forecast_label;
+    d["to_fallback"] = publication->to_fallback;
+    d["pid"] = publication->pid;
+    j["daemon"] = std::move(d);
+  }
   // replace: a field description with invalid UTF-8 must not make the report throw
   return j.dump(2, ' ', false, Json::error_handler_t::replace) + "\n";
 }

@@ -4,9 +4,20 @@
 #include "domain/geo_mapping.hpp"
 #include "domain/search.hpp"
 
+#include <cstdint>
 #include <string>
 
 namespace meander {
+
+/// How the daemon published a plan: route.json's "daemon" block.
+struct PublicationStamp {
+  std::uint64_t plan_number = 0;       ///< 1 for the daemon's first plan written
+  double published_unix_s = 0.0;       ///< wall-clock time of publication (UTC seconds)
+  std::uint64_t forecast_version = 0;  ///< the runtime's version of the forecast the plan ran on
+  std::string forecast_label;          ///< that forecast's label (file name), "" when unknown
+  bool to_fallback = false;            ///< the plan leads to the fallback goal
+  long pid = 0;                        ///< the daemon's process id
+};
 
 /// route.json: status, algorithm, departure_time, arrival_time {min, max}, waypoints
 /// [{x, y, t_min, t_max}], counters {rcfc, cfc, cmc, expanded}, wall_time_s, plus the problem
@@ -17,8 +28,12 @@ namespace meander {
 /// the problem summary the origin and geographic box; x, y stay planning-frame metres and times
 /// seconds after the departure. Waypoints carry "dive_profile" (index) when the leg into them
 /// was flown in a dive profile and the problem has several.
+///
+/// With `publication` (the daemon), route.json ends with a "daemon" object: plan_number,
+/// published_utc (ISO 8601), forecast_version, forecast_label, to_fallback, pid.
 std::string route_json(const PlanningProblem& problem, const SearchResult& result,
-                       double wall_time_s, const GeoFrame* geo = nullptr);
+                       double wall_time_s, const GeoFrame* geo = nullptr,
+                       const PublicationStamp* publication = nullptr);
 
 /// route.csv: header "index,x,y,t_min,t_max" then one line per waypoint.
 std::string route_csv(const SearchResult& result);

@@ -1,3 +1,4 @@
+#include "apps/output_writer.hpp"
 #include "apps/report.hpp"
 #include "domain/fields.hpp"
 
@@ -10,6 +11,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <memory>
@@ -704,4 +706,169 @@ TEST_CASE("plot_svg with a GeoFrame: the map to look at", "[report][geo]") {
   if (const char* out = std::getenv("MEANDER_REPORT_GEO_PLOT")) {  // for looking at it
     meander::write_file_atomic(out, svg);
   }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Output writers
+
+namespace {
+
+std::vector<std::string> file_names(const meander::PlanOutputContext& ctx) {
+  std::vector<std::string> names;
+  for (const auto& w : meander::output_writers()) names.push_back(w->file_name(ctx));
+  return names;
+}
+
+std::vector<std::string> applying(const meander::PlanOutputContext& ctx) {
+  std::vector<std::string> names;
+  for (const auto& w : meander::output_writers())
+    if (w->applies(ctx)) names.push_back(w->file_name(ctx));
+  return names;
+}
+
+const meander::OutputWriter& writer(const meander::PlanOutputContext& ctx, const std::string& file) {
+  for (const auto& w : meander::output_writers())
+    if (w->file_name(ctx) == file) return *w;
+  throw std::logic_error("no writer for " + file);
+}
+
+/// A fresh empty folder under TMPDIR.
+std::filesystem::path fresh_dir(const std::string& name) {
+  const auto dir = std::filesystem::path(temp_dir()) /
+                   ("meander-writers-" + name + "-" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+}  // namespace
+
+TEST_CASE("output_writers lists every plan output once, route.json first", "[report][writers]") {
+  const auto problem = tiny_problem();
+  const auto result = found_result();
+  meander::PlanOutputContext ctx(problem, result);
+  ctx.outputs.goto_file = "goto_l42.ma";
+  CHECK(file_names(ctx) == std::vector<std::string>{"route.json", "route.csv", "plot.svg",
+                                                    "route.geojson", "goto_l42.ma",
+                                                    "moos_points.txt"});
+  std::vector<std::string> operator_files;
+  for (const auto& w : meander::output_writers())
+    if (w->operator_file()) operator_files.push_back(w->file_name(ctx));
+  CHECK(operator_files == std::vector<std::string>{"route.geojson", "goto_l42.ma", "moos_points.txt"});
+}
+
+TEST_CASE("a planar plan has route.json, route.csv and plot.svg only", "[report][writers]") {
+  const auto problem = tiny_problem();
+  const auto result = found_result();
+  meander::PlanOutputContext ctx(problem, result);
+  ctx.wall_time_s = 0.25;
+  CHECK(applying(ctx) == std::vector<std::string>{"route.json", "route.csv", "plot.svg"});
+  CHECK(writer(ctx, "route.json").render(ctx) == meander::route_json(problem, result, 0.25));
+  CHECK(writer(ctx, "route.csv").render(ctx) == meander::route_csv(result));
+  CHECK(writer(ctx, "plot.svg").render(ctx) == meander::plot_svg(problem, result));
+  meander::GeoFrame no_mapping = test_frame();
+  no_mapping.mapping.reset();
+  ctx.geo = &no_mapping;  // a frame that cannot place anything is planar
+  CHECK(applying(ctx) == std::vector<std::string>{"route.json", "route.csv", "plot.svg"});
+}
+
+TEST_CASE("a geographic plan has the operator files only when a route was found", "[report][writers]") {
+  const auto problem = geo_problem();
+  const auto frame = test_frame();
+  const auto found = geo_result();
+  meander::PlanOutputContext ctx(problem, found);
+  ctx.geo = &frame;
+  CHECK(applying(ctx).size() == 6);
+  CHECK(writer(ctx, "route.json").render(ctx) ==
+        meander::route_json(problem, found, ctx.wall_time_s, &frame));
+  const std::string moos = writer(ctx, "moos_points.txt").render(ctx);
+  CHECK(moos.rfind("// LatOrigin = 40.0000000, LongOrigin = -70.0000000\npoints=", 0) == 0);
+  CHECK(moos.find(":16000.0,12000.0\n") != std::string::npos);  // ends at the goal
+  const std::string goto_list = writer(ctx, "goto_l10.ma").render(ctx);
+  CHECK(goto_list.rfind("behavior_name=goto_list\n", 0) == 0);
+  CHECK(goto_list.find("num_waypoints(nodim) 2\n") != std::string::npos);  // the start dropped
+  CHECK(nlohmann::json::parse(writer(ctx, "route.geojson").render(ctx))["type"] == "FeatureCollection");
+
+  const auto none = no_route_result();
+  meander::PlanOutputContext no_route(problem, none);
+  no_route.geo = &frame;
+  CHECK(applying(no_route) == std::vector<std::string>{"route.json", "route.csv", "plot.svg"});
+}
+
+TEST_CASE("the goto list and MOOS points send the glider to the context's goal", "[report][writers]") {
+  const auto problem = geo_problem();
+  const auto frame = test_frame();
+  const auto found = geo_result();
+  meander::PlanOutputContext ctx(problem, found);
+  ctx.geo = &frame;
+  ctx.goal_m = Vec2{16100.0, 12100.0};
+  ctx.goal_lonlat_deg = Vec2{-69.5, 40.5};
+  CHECK(writer(ctx, "moos_points.txt").render(ctx).find(":16100.0,12100.0\n") != std::string::npos);
+  CHECK(writer(ctx, "goto_l10.ma").render(ctx).find("-6930.0000 4030.0000\n<end:waypoints>") !=
+        std::string::npos);
+}
+
+TEST_CASE("route.json with a publication stamp ends with the daemon's block", "[report][writers]") {
+  const auto problem = geo_problem();
+  const auto frame = test_frame();
+  const auto found = geo_result();
+  meander::PlanOutputContext ctx(problem, found);
+  ctx.geo = &frame;
+  meander::PublicationStamp stamp;
+  stamp.plan_number = 3;
+  stamp.published_unix_s = kEpoch_unix_s + 60.0;
+  stamp.forecast_version = 2;
+  stamp.forecast_label = "hycom.nc";
+  stamp.to_fallback = true;
+  stamp.pid = 4242;
+  ctx.publication = stamp;
+  // The bytes the daemon wrote by re-parsing route_json and appending its block.
+  nlohmann::ordered_json j = nlohmann::ordered_json::parse(meander::route_json(problem, found, ctx.wall_time_s, &frame));
+  nlohmann::ordered_json d;
+  d["plan_number"] = std::uint64_t{3};
+  d["published_utc"] = "2024-06-01T12:01:00Z";
+  d["forecast_version"] = std::uint64_t{2};
+  d["forecast_label"] = "hycom.nc";
+  d["to_fallback"] = true;
+  d["pid"] = 4242L;
+  j["daemon"] = d;
+  CHECK(writer(ctx, "route.json").render(ctx) == j.dump(2) + "\n");
+}
+
+TEST_CASE("write_plan_outputs writes what applies and removes what does not", "[report][writers]") {
+  const auto dir = fresh_dir("plan");
+  const auto problem = geo_problem();
+  const auto frame = test_frame();
+  const auto found = geo_result();
+  meander::PlanOutputContext ctx(problem, found);
+  ctx.geo = &frame;
+  const auto first = meander::write_plan_outputs(dir, ctx);
+  REQUIRE(first.written.size() == 6);
+  CHECK(first.written.front() == (dir / "route.json").string());
+  CHECK(first.removed.empty());
+  for (const auto& w : meander::output_writers())
+    CHECK(read_all((dir / w->file_name(ctx)).string()) == w->render(ctx));
+
+  // No route: the operator files of the earlier plan go.
+  const auto none = no_route_result();
+  meander::PlanOutputContext no_route(problem, none);
+  no_route.geo = &frame;
+  const auto second = meander::write_plan_outputs(dir, no_route);
+  CHECK(second.written == std::vector<std::string>{(dir / "route.json").string(),
+                                                   (dir / "route.csv").string(),
+                                                   (dir / "plot.svg").string()});
+  CHECK(second.removed == std::vector<std::string>{(dir / "route.geojson").string(),
+                                                   (dir / "goto_l10.ma").string(),
+                                                   (dir / "moos_points.txt").string()});
+  CHECK_FALSE(std::filesystem::exists(dir / "goto_l10.ma"));
+
+  // A plot of another field must not pass for this plan's.
+  no_route.field_is_plans = false;
+  const auto third = meander::write_plan_outputs(dir, no_route);
+  CHECK(third.removed == std::vector<std::string>{(dir / "plot.svg").string()});
+  CHECK(third.written.size() == 2);
+  std::size_t files = 0;
+  for ([[maybe_unused]] const auto& e : std::filesystem::directory_iterator(dir)) ++files;
+  CHECK(files == 2);  // route.json, route.csv: no temporary left
+  std::filesystem::remove_all(dir);
 }

@@ -1,0 +1,114 @@
+// The operator files of a geographic plan as OutputWriters: GeoJSON, the Slocum goto list (thinned
+// to the cap, the start dropped: the glider is there) and the MOOS-IvP points string (moved here
+// from plan_outputs.cpp unchanged).
+#include "apps/output_writer.hpp"
+
+#include <cstdio>
+
+namespace meander {
+
+namespace {
+
+/// The route in WGS84 and UTC.
+std::vector<GeoWaypoint> geo_route(const SearchResult& r, const GeoFrame& geo) {
+  std::vector<GeoWaypoint> out;
+  for (const auto& w : r.path) {
+    GeoWaypoint g;
+    geo.mapping->to_geographic(w.position.x(), w.position.y(), g.lon_deg, g.lat_deg);
+    g.t_min_unix_s = geo.epoch_unix_s + w.arrival.lo;
+    g.t_max_unix_s = geo.epoch_unix_s + w.arrival.hi;
+    g.dive_profile = w.profile;
+    out.push_back(g);
+  }
+  return out;
+}
+
+/// The waypoints sent to the glider: the route thinned to the goto cap, the start dropped, the
+/// last replaced by the goal itself (the route ends at the grid vertex nearest the goal, within
+/// spacing / sqrt 2).
+struct SentRoute {
+  std::vector<GeoWaypoint> route;        ///< the whole route, WGS84
+  std::vector<GeoWaypoint> goto_points;  ///< for the goto list
+  std::vector<Vec2> moos_m;              ///< the same points in planning metres
+};
+
+SentRoute sent_route(const PlanOutputContext& ctx) {
+  const GeoFrame& geo = *ctx.geographic();
+  const SearchResult& r = ctx.result;
+  SentRoute s;
+  s.route = geo_route(r, geo);
+  std::vector<Vec2> xy;
+  for (const auto& w : r.path) xy.push_back(w.position);
+  const auto keep = thin_route(xy, ctx.outputs.goto_options.max_waypoints + 1);
+  for (std::size_t k = 1; k < keep.size(); ++k) {
+    s.goto_points.push_back(s.route[keep[k]]);
+    s.moos_m.push_back(xy[keep[k]]);
+  }
+  Vec2 goal_lonlat{0.0, 0.0};
+  if (ctx.goal_lonlat_deg) {
+    goal_lonlat = *ctx.goal_lonlat_deg;
+  } else {
+    geo.mapping->to_geographic(ctx.problem.goal.x(), ctx.problem.goal.y(), goal_lonlat.x(),
+                               goal_lonlat.y());
+  }
+  s.goto_points.back().lon_deg = goal_lonlat.x();
+  s.goto_points.back().lat_deg = goal_lonlat.y();
+  s.moos_m.back() = ctx.goal_m ? *ctx.goal_m : ctx.problem.goal;
+  return s;
+}
+
+/// Operator files exist for geographic missions with a found route of at least two waypoints
+/// (start and goal on one vertex: nothing to fly).
+class OperatorWriter : public OutputWriter {
+ public:
+  bool applies(const PlanOutputContext& ctx) const override {
+    return ctx.geographic() && ctx.result.status == SearchStatus::found &&
+           ctx.result.path.size() >= 2;
+  }
+  bool operator_file() const noexcept override { return true; }
+};
+
+class GeojsonWriter final : public OperatorWriter {
+ public:
+  std::string file_name(const PlanOutputContext&) const override { return "route.geojson"; }
+  std::string render(const PlanOutputContext& ctx) const override {
+    const GeoFrame& geo = *ctx.geographic();
+    const RouteMeta meta{name(ctx.result.algorithm), to_string(ctx.result.status), geo.epoch_unix_s};
+    return geojson_route(geo_route(ctx.result, geo), meta);
+  }
+};
+
+class SlocumGotoWriter final : public OperatorWriter {
+ public:
+  std::string file_name(const PlanOutputContext& ctx) const override { return ctx.outputs.goto_file; }
+  std::string render(const PlanOutputContext& ctx) const override {
+    const SentRoute s = sent_route(ctx);
+    const std::string comment =
+        std::string("meander ") + name(ctx.result.algorithm) + " route, departing " +
+        iso8601_utc(ctx.geographic()->epoch_unix_s) + ", arrival " +
+        iso8601_utc(s.route.back().t_min_unix_s) + " .. " + iso8601_utc(s.route.back().t_max_unix_s) +
+        "\n" + std::to_string(s.goto_points.size()) + " of " + std::to_string(s.route.size() - 1) +
+        " route waypoints (shape-preserving thinning); the last is the mission goal";
+    return slocum_goto(s.goto_points, ctx.outputs.goto_options, comment);
+  }
+};
+
+class MoosPointsWriter final : public OperatorWriter {
+ public:
+  std::string file_name(const PlanOutputContext&) const override { return "moos_points.txt"; }
+  std::string render(const PlanOutputContext& ctx) const override {
+    const GeoFrame& geo = *ctx.geographic();
+    char origin[160];
+    std::snprintf(origin, sizeof origin, "// LatOrigin = %.7f, LongOrigin = %.7f\n",
+                  geo.origin_lat_deg, geo.origin_lon_deg);
+    return std::string(origin) + moos_points(sent_route(ctx).moos_m) + "\n";
+  }
+};
+
+}  // namespace
+
+std::unique_ptr<const OutputWriter> make_geojson_writer() { return std::make_unique<GeojsonWriter>(); }
+std::unique_ptr<const OutputWriter> make_slocum_goto_writer() { return std::make_unique<SlocumGotoWriter>(); }
+std::unique_ptr<const OutputWriter> make_moos_points_writer() { return std::make_unique<MoosPointsWriter>(); }
+
+}  // namespace meander
