@@ -2,6 +2,8 @@
 # list (output_writer.hpp): a library so tests can check them without files.
 add_library(meander_report STATIC
   report.cpp
+  svg_canvas.cpp
+  plot_layers.cpp
   operator_outputs.cpp
   output_writer.cpp
   report_writers.cpp

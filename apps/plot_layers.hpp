@@ -1,0 +1,149 @@
+#pragma once
+/// The layers plot.svg is composed of, each drawn onto an svg::Canvas from what it needs: a map
+/// panel (planning frame or longitude/latitude) with the current field (colour and arrows), land,
+/// the route, start and goal markers, axes and frame, a colour bar and legend; the title block;
+/// and the arrival-interval panel. plot_svg (report.cpp) composes them; plots to come (departure
+/// scan, scenario track, small multiples) reuse them. Pure text output, thread-safe.
+
+#include "apps/svg_canvas.hpp"
+#include "domain/geo_mapping.hpp"
+#include "domain/search.hpp"
+
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace meander::plot {
+
+// ---------------------------------------------------------------------------------------------
+// Map projection
+
+/// Planning-frame point -> WGS84 degrees (NaN where the mapping has no image). `geo.mapping` set.
+void lon_lat(const GeoFrame& geo, const Vec2& p, double& lon_deg, double& lat_deg);
+
+/// UTC (ISO 8601) of planning time t_s (seconds after the frame's epoch); empty outside the
+/// four-digit years or when not finite.
+std::string utc_text(const GeoFrame& geo, double t_s);
+
+/// The map's coordinates (u, v): planning-frame x, y, or with a GeoFrame longitude and latitude
+/// in degrees.
+struct MapView {
+  const GeoFrame* geo = nullptr;  ///< null: planar; else its mapping must be set
+  Rect box;                       ///< the area drawn, in map coordinates
+  double u_scale = 1.0;  ///< drawn length of one u unit over one v unit: cos(mid latitude) for geo
+
+  /// Planning-frame point -> map coordinates; false when it has no image.
+  bool to_map(const Vec2& p, double& u, double& v) const;
+  /// Map coordinates -> planning-frame point; false when it has no image.
+  bool to_planning(double u, double v, double& x, double& y) const;
+  /// Drawn height over width of the box.
+  double aspect() const;
+};
+
+/// The view of a plan: the graph's domain (else a box around start, goal and route); with `geo`
+/// the frame's geographic box (else the domain's outline mapped to degrees), true shape at its
+/// mid latitude.
+MapView plan_view(const PlanningProblem& problem, const SearchResult& result, const GeoFrame* geo);
+
+/// A map drawn into the pixel rectangle [x0, x1] x [y0, y1], north up, clipped by the
+/// document's "map-clip" path (begin_document).
+struct MapPanel {
+  MapView view;
+  double x0 = 0.0, y0 = 0.0, w = 0.0, h = 0.0;  ///< pixels: top left corner, size
+  double x1() const { return x0 + w; }
+  double y1() const { return y0 + h; }
+  svg::Axis ax() const { return {view.box.x_min, view.box.x_max, x0, x0 + w}; }
+  svg::Axis ay() const { return {view.box.y_min, view.box.y_max, y0 + h, y0}; }
+};
+
+/// The XML header, the <svg> element of `width` x `height` pixels, the map's clip path and a
+/// white background. end_document closes it.
+void begin_document(svg::Canvas& svg, double width, double height, const MapPanel& map);
+void end_document(svg::Canvas& svg);
+
+// ---------------------------------------------------------------------------------------------
+// Current field
+
+/// The current at one time sampled over a map: |c| on a raster of cell centres (the field's land
+/// status kept), and arrows on a coarser lattice sampled at their own points.
+struct FieldSamples {
+  enum CellKind : unsigned char { kNoData, kCurrent, kFieldLand };
+  struct Arrow {
+    double u, v;    ///< map coordinates of the arrow's centre
+    double speed;   ///< |c|
+    double du, dv;  ///< drawn direction in map units (not normalised)
+  };
+  int ncols = 0, nrows = 0;   ///< raster, row 0 at the bottom
+  std::vector<double> speed;  ///< |c| per cell, NaN where not kCurrent
+  std::vector<unsigned char> kind;
+  int acols = 0, arows = 0;   ///< arrow lattice
+  std::vector<Arrow> arrows;
+  double cmax = 1.0;          ///< top of the colour scale: a tick at or above the largest |c|
+  bool has_field_land() const;
+};
+
+/// Samples `field` (may be null: nothing sampled) at time t over the view, the raster 120 cells
+/// wide, the arrows 20, rows in proportion to the view's aspect. Geographically each cell
+/// centre's longitude and latitude are mapped into the planning frame, where the field lives,
+/// and the arrows turned back to (east, north), east stretched by 1 / cos(lat).
+FieldSamples sample_field(const CurrentField* field, const MapView& view, double t);
+
+/// Layer: the no-data background, then |c| in viridis with runs of equal colour merged.
+void draw_speed(svg::Canvas& svg, const MapPanel& map, const FieldSamples& f);
+
+/// Layer: current arrows, length proportional to speed, the strongest ~0.9 of the lattice spacing.
+void draw_arrows(svg::Canvas& svg, const MapPanel& map, const FieldSamples& f);
+
+// ---------------------------------------------------------------------------------------------
+// Land and grid
+
+/// Layer: the grid's land cells, merged along rows (planar maps).
+void draw_grid_land(svg::Canvas& svg, const MapPanel& map, const GridGraph& g);
+
+/// Layer (geographic maps): cells the field calls land, then the grid's land cells (`g` may be
+/// null), each run of cells along a grid row mapped corner by corner. Nothing without land.
+void draw_geo_land(svg::Canvas& svg, const MapPanel& map, const FieldSamples& f, const GridGraph* g);
+
+/// Layer (geographic maps): the planning grid's outline, dashed white.
+void draw_grid_boundary(svg::Canvas& svg, const MapPanel& map, const GridGraph& g);
+
+// ---------------------------------------------------------------------------------------------
+// Route, markers, axes, legend
+
+/// Layer: the route, a red line over a dark casing, with the inner waypoints as dots (at most 400).
+void draw_route(svg::Canvas& svg, const MapPanel& map, const std::vector<Waypoint>& path);
+
+/// Layer: start (circle) and goal (star), where they have an image.
+void draw_start_goal(svg::Canvas& svg, const MapPanel& map, const Vec2& start, const Vec2& goal);
+
+/// Layer: the map's frame, ticks and axis labels (geographic: signed degrees, negative west/south).
+void draw_map_axes(svg::Canvas& svg, const MapPanel& map);
+
+/// Layer: the colour bar for |c| in [0, cmax] right of the map, titled `label` at x offset
+/// `label_dx` from the bar. Returns the bar's lower edge (pixels).
+double draw_colour_bar(svg::Canvas& svg, const MapPanel& map, double cmax, const std::string& label,
+                       double label_dx);
+
+/// Layer: the legend below the colour bar (x: the bar's left edge, y: below the bar): route,
+/// start, goal, land, no current data, current, and with `planning_grid` the grid's outline.
+void draw_legend(svg::Canvas& svg, double x, double y, bool geographic, bool planning_grid);
+
+// ---------------------------------------------------------------------------------------------
+// Title and interval panel
+
+/// A line of text with its fill colour.
+using TextLine = std::pair<std::string, const char*>;
+
+/// Layer: the title (bold, `title_size` px) at y 26, the summary at 46, then detail lines of
+/// 11 px every 15 px from 63, all starting at x.
+void draw_title(svg::Canvas& svg, double x, const std::string& title, double title_size,
+                const std::string& summary, const std::vector<TextLine>& details);
+
+/// Layer: the arrival interval [t-, t+] at every waypoint of `path` (the paper's Figure 9) in
+/// the pixel rectangle [x0, x1] x [y0, y0 + h], with its title, axes and legend. With `geo`
+/// times are hours after `depart_time` (its UTC in the title), else the field's own time.
+/// A path without finite intervals draws a grey "no route" box.
+void draw_interval_panel(svg::Canvas& svg, double x0, double x1, double y0, double h,
+                         const std::vector<Waypoint>& path, double depart_time, const GeoFrame* geo);
+
+}  // namespace meander::plot
