@@ -11,7 +11,6 @@
 #include "config/mission_config.hpp"
 #include "domain/utc_time.hpp"
 
-#include <nlohmann/json.hpp>
 
 #include <poll.h>
 #include <signal.h>
@@ -115,7 +114,7 @@ class Daemon : private SessionListener {
   void forecast_rejected(const RuntimeEvent& e) override;
   void fallback_triggered(const RuntimeEvent& e) override;
   void plan(const PublishedPlan& p) override;
-  std::string route_json_block(const PublishedPlan& p);
+  void stamp(const PublishedPlan& p, PublicationStamp& s);
   void sync_energy();
   PlannerRuntime& runtime() { return session_->runtime(); }
   void note_error(const std::string& event, const std::string& message, const std::string& rate_key = "");
@@ -151,7 +150,7 @@ void Daemon::start_runtime() {
   frame_ = geo_frame(mission_);
   SessionOutputs outputs;
   outputs.dir = config_.output_dir;
-  outputs.route_json_block = [this](const PublishedPlan& p) { return route_json_block(p); };
+  outputs.stamp = [this](const PublishedPlan& p, PublicationStamp& s) { stamp(p, s); };
   session_ = std::make_unique<PlanSession>(mission_, std::move(outputs));
   status_.geographic = frame_.mapping != nullptr;
   status_.epoch_unix_s = frame_.epoch_unix_s;
@@ -298,29 +297,11 @@ void Daemon::fallback_triggered(const RuntimeEvent& e) {
   log_.warn("fallback_triggered", buf);
 }
 
-std::string Daemon::route_json_block(const PublishedPlan& p) {
-  const RuntimeEvent& e = p.event;
-  using json = nlohmann::ordered_json;
-  auto utc = [](double t) { return std::isfinite(t) ? json(iso8601_utc(t)) : json(); };
-  json d;
+void Daemon::stamp(const PublishedPlan&, PublicationStamp& s) {
   // Numbered across the daemon's whole life (reloads rebuild the session).
-  d["plan_number"] = status_.daemon_counters["plans_written"] + 1;
-  d["published_utc"] = iso8601_utc(now_unix_s());
-  d["forecast_version"] = e.forecast.version;
-  d["forecast_label"] = e.forecast.label;
-  json fc;
-  fc["version"] = e.forecast.version;
-  fc["label"] = e.forecast.label;
-  fc["files"] = e.forecast.files;
-  fc["run_utc"] = utc(e.forecast.run_unix_s);
-  fc["coverage_utc"] = std::isfinite(e.forecast.coverage_begin_unix_s)
-                           ? json::array({iso8601_utc(e.forecast.coverage_begin_unix_s),
-                                          iso8601_utc(e.forecast.coverage_end_unix_s)})
-                           : json();
-  d["forecast"] = fc;
-  d["to_fallback"] = e.to_fallback;
-  d["pid"] = static_cast<long>(getpid());
-  return d.dump();
+  s.plan_number = status_.daemon_counters["plans_written"] + 1;
+  s.published_unix_s = now_unix_s();
+  s.pid = static_cast<long>(getpid());
 }
 
 void Daemon::plan(const PublishedPlan& pp) {

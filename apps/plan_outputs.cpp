@@ -23,19 +23,4 @@ PlanOutputContext plan_output_context(const MissionConfig& m, const PlanningProb
   return ctx;
 }
 
-std::vector<std::string> write_operator_outputs(const std::filesystem::path& dir,
-                                                const MissionConfig& m, const SearchResult& r,
-                                                const GeoFrame& geo) {
-  std::vector<std::string> written;
-  if (r.path.size() < 2 || !geo.mapping) return written;  // start and goal on one vertex: nothing to fly
-  static const PlanningProblem kNoProblem;  // the operator writers read the goal from the context
-  const PlanOutputContext ctx = plan_output_context(m, kNoProblem, r, &geo);
-  for (const auto& w : output_writers()) {
-    if (!w->operator_file()) continue;
-    written.push_back((dir / w->file_name(ctx)).string());
-    write_file_atomic(written.back(), w->render(ctx));
-  }
-  return written;
-}
-
 }  // namespace meander::app

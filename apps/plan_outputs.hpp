@@ -7,9 +7,6 @@
 #include "domain/geo_mapping.hpp"
 #include "domain/search.hpp"
 
-#include <filesystem>
-#include <string>
-#include <vector>
 
 namespace meander::app {
 
@@ -23,14 +20,5 @@ OutputSettings output_settings(const OutputConfig& outputs);
 /// outlive the context.
 PlanOutputContext plan_output_context(const MissionConfig& m, const PlanningProblem& problem,
                                       const SearchResult& result, const GeoFrame* geo);
-
-/// GeoJSON, the Slocum goto list (thinned to the cap, the start dropped: the glider is there)
-/// and the MOOS-IvP points string, each written atomically into `dir`. Returns the file names
-/// written; nothing for a route of fewer than two waypoints. `geo.mapping` must be set.
-/// Kept for `meander daemon` until it calls write_plan_outputs: the same writers, whatever the
-/// result's status.
-std::vector<std::string> write_operator_outputs(const std::filesystem::path& dir,
-                                                const MissionConfig& m, const SearchResult& r,
-                                                const GeoFrame& geo);
 
 }  // namespace meander::app

@@ -1,11 +1,8 @@
 #include "apps/plan_session.hpp"
 
+#include "apps/output_writer.hpp"
 #include "apps/plan_outputs.hpp"
-#include "apps/report.hpp"
 
-#include <nlohmann/json.hpp>
-
-#include <limits>
 #include <system_error>
 #include <utility>
 
@@ -80,7 +77,7 @@ void PlanSession::handle(const RuntimeEvent& e, SessionListener& listener) {
 void PlanSession::publish(PublishedPlan& p) {
   const RuntimeEvent& e = p.event;
   const SearchResult& r = e.plan;
-  const fs::path& dir = outputs_.dir;
+  const MissionConfig& m = runtime_->mission();
   PlanningProblem problem = summary_;
   if (!r.path.empty()) problem.start = r.path.front().position;
   problem.goal = e.goal;
@@ -94,37 +91,35 @@ void PlanSession::publish(PublishedPlan& p) {
     problem.dive_profiles = e.snapshot->dive_profiles;
     problem.graph = e.snapshot->graph;
   }
-  const GeoFrame* geo = frame_.mapping ? &frame_ : nullptr;
+  PlanOutputContext ctx = plan_output_context(m, problem, r, &frame_);
+  ctx.field_is_plans = from_snapshot;  // else plot.svg is removed, not drawn on another field
+  // The operator files send the glider where this plan goes: the mission goal as the file
+  // gives it, the fallback point as energy.fallback gives it, or any other goal mapped.
+  ctx.goal_m = e.goal;
+  if (e.goal != m.goal) {
+    ctx.goal_lonlat_deg.reset();  // the writers map problem.goal
+    if (ctx.geographic() && m.energy.enabled && e.goal == m.energy.fallback)
+      ctx.goal_lonlat_deg = m.energy.fallback_lonlat;
+  }
   p.written_number = state_.plans_written + 1;
+  PublicationStamp stamp;
+  stamp.forecast = e.forecast;
+  stamp.to_fallback = e.to_fallback;
+  if (outputs_.stamp) {
+    outputs_.stamp(p, stamp);
+    ctx.publication = stamp;
+  }
   try {
-    // Operator files first, route.json last: a reader that sees the new route.json finds the
-    // files that go with it. Files of an earlier plan never outlive one that has none.
-    std::error_code ec;
-    const MissionConfig& m = runtime_->mission();
-    for (const std::string& f : {std::string("route.geojson"), m.outputs.goto_file, std::string("moos_points.txt")})
-      if (!geo || r.path.size() < 2) fs::remove(dir / f, ec);
-    if (geo) p.files = write_operator_outputs(dir, m, r, frame_);
-    write_file_atomic((dir / "route.csv").string(), route_csv(r));
-    p.files.push_back("route.csv");
-    if (from_snapshot) {
-      write_file_atomic((dir / "plot.svg").string(), plot_svg(problem, r, geo));
-      p.files.push_back("plot.svg");
-    } else {
-      fs::remove(dir / "plot.svg", ec);  // a plot of an older plan must not pass for this one
-    }
-    std::string text = route_json(problem, r, std::numeric_limits<double>::quiet_NaN(), geo);
-    if (outputs_.route_json_block) {
-      nlohmann::ordered_json j = nlohmann::ordered_json::parse(text);
-      j["daemon"] = nlohmann::ordered_json::parse(outputs_.route_json_block(p));
-      text = j.dump(2) + "\n";
-    }
-    write_file_atomic((dir / "route.json").string(), text);
-    p.files.push_back("route.json");
+    const WrittenOutputs w = write_plan_outputs(outputs_.dir, ctx);
+    // Listed in the order they reached the disk (route.json last).
+    for (auto it = w.written.rbegin(); it != w.written.rend(); ++it)
+      p.files.push_back(fs::path(*it).filename().string());
     p.written = true;
     ++state_.plans_written;
   } catch (const std::exception& x) {
     p.written = false;
     p.written_number = 0;
+    p.files.clear();
     p.write_error = x.what();
   }
 }

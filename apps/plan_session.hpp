@@ -11,6 +11,7 @@
 /// Not thread-safe: one owner calls it (the runtime behind it is thread-safe).
 
 #include "actors/runtime.hpp"
+#include "apps/report.hpp"
 #include "config/mission_config.hpp"
 #include "domain/forecast_id.hpp"
 
@@ -32,7 +33,7 @@ struct PublishedPlan {
   /// The route files were written for it (found, and the session has an output folder).
   bool written = false;
   std::uint64_t written_number = 0;  ///< 1, 2, ... among the plans written; 0 when not written
-  std::vector<std::string> files;    ///< file names written, route.json last
+  std::vector<std::string> files;    ///< file names written, in the order written (route.json last)
   std::string write_error;           ///< why writing failed ("" when it did not, or was not tried)
 };
 
@@ -64,9 +65,9 @@ class SessionListener {
 struct SessionOutputs {
   /// The folder plans are written into; empty: plans are not written (scenarios).
   std::filesystem::path dir;
-  /// Extra top-level block appended to route.json as `"daemon": {...}` (the daemon's plan
-  /// number, forecast identity, pid), as JSON text of an object; null: none.
-  std::function<std::string(const PublishedPlan&)> route_json_block;
+  /// When set, route.json ends with a publication block (`"daemon": {...}`): the session fills
+  /// the stamp's forecast and to_fallback, this completes it (plan number, time, pid).
+  std::function<void(const PublishedPlan&, PublicationStamp&)> stamp;
 };
 
 class PlanSession {
@@ -82,8 +83,8 @@ class PlanSession {
   const SessionState& state() const noexcept { return state_; }
 
   /// Handles every event queued so far (waiting up to `wait` for the first): the state is
-  /// updated, found plans are written (operator files first, route.json last; files of an
-  /// earlier plan that this one has none of are removed), then `listener` is told. Returns the
+  /// updated, found plans are written (write_plan_outputs: the files of writers that do not
+  /// apply are removed, route.json lands last), then `listener` is told. Returns the
   /// number of events handled. A plan that cannot be written is reported in
   /// PublishedPlan::write_error and the session goes on.
   std::size_t drain(SessionListener& listener,

@@ -190,8 +190,19 @@ std::string route_json(const PlanningProblem& problem, const SearchResult& resul
     Json d;
     d["plan_number"] = publication->plan_number;
     d["published_utc"] = iso8601_utc(publication->published_unix_s);
-    d["forecast_version"] = publication->forecast_version;
-    d["forecast_label"] = publication->forecast_label;
+    const ForecastId& f = publication->forecast;
+    d["forecast_version"] = f.version;
+    d["forecast_label"] = f.label;
+    auto utc = [](double t) { return std::isfinite(t) ? Json(iso8601_utc(t)) : Json(nullptr); };
+    Json fc;
+    fc["version"] = f.version;
+    fc["label"] = f.label;
+    fc["files"] = f.files;
+    fc["run_utc"] = utc(f.run_unix_s);
+    fc["coverage_utc"] = std::isfinite(f.coverage_begin_unix_s)
+                             ? Json::array({iso8601_utc(f.coverage_begin_unix_s), iso8601_utc(f.coverage_end_unix_s)})
+                             : Json(nullptr);
+    d["forecast"] = std::move(fc);
     d["to_fallback"] = publication->to_fallback;
     d["pid"] = publication->pid;
     j["daemon"] = std::move(d);

@@ -1,6 +1,7 @@
 #pragma once
 /// Operator outputs of `meander plan`: route.json, route.csv and plot.svg.
 
+#include "domain/forecast_id.hpp"
 #include "domain/geo_mapping.hpp"
 #include "domain/search.hpp"
 
@@ -13,8 +14,9 @@ namespace meander {
 struct PublicationStamp {
   std::uint64_t plan_number = 0;       ///< 1 for the daemon's first plan written
   double published_unix_s = 0.0;       ///< wall-clock time of publication (UTC seconds)
-  std::uint64_t forecast_version = 0;  ///< the runtime's version of the forecast the plan ran on
-  std::string forecast_label;          ///< that forecast's label (file name), "" when unknown
+  /// The forecast the plan ran on (its version, label, files, run time, coverage), written
+  /// as forecast_version, forecast_label and the whole `forecast` object.
+  ForecastId forecast;
   bool to_fallback = false;            ///< the plan leads to the fallback goal
   long pid = 0;                        ///< the daemon's process id
 };

@@ -817,8 +817,12 @@ TEST_CASE("route.json with a publication stamp ends with the daemon's block", "[
   meander::PublicationStamp stamp;
   stamp.plan_number = 3;
   stamp.published_unix_s = kEpoch_unix_s + 60.0;
-  stamp.forecast_version = 2;
-  stamp.forecast_label = "hycom.nc";
+  stamp.forecast.version = 2;
+  stamp.forecast.label = "hycom.nc";
+  stamp.forecast.files = {"/data/hycom.nc"};
+  stamp.forecast.run_unix_s = kEpoch_unix_s;
+  stamp.forecast.coverage_begin_unix_s = kEpoch_unix_s;
+  stamp.forecast.coverage_end_unix_s = kEpoch_unix_s + 3600.0;
   stamp.to_fallback = true;
   stamp.pid = 4242;
   ctx.publication = stamp;
@@ -829,6 +833,13 @@ TEST_CASE("route.json with a publication stamp ends with the daemon's block", "[
   d["published_utc"] = "2024-06-01T12:01:00Z";
   d["forecast_version"] = std::uint64_t{2};
   d["forecast_label"] = "hycom.nc";
+  nlohmann::ordered_json fc;
+  fc["version"] = std::uint64_t{2};
+  fc["label"] = "hycom.nc";
+  fc["files"] = {"/data/hycom.nc"};
+  fc["run_utc"] = "2024-06-01T12:00:00Z";
+  fc["coverage_utc"] = {"2024-06-01T12:00:00Z", "2024-06-01T13:00:00Z"};
+  d["forecast"] = fc;
   d["to_fallback"] = true;
   d["pid"] = 4242L;
   j["daemon"] = d;

@@ -93,9 +93,9 @@ TEST_CASE("a session writes each found plan into its folder, route.json last, wi
   TempDir dir;
   SessionOutputs out;
   out.dir = dir.path;
-  out.route_json_block = [](const PublishedPlan& p) {
-    return "{\"plan_number\": " + std::to_string(p.written_number) + ", \"forecast_label\": \"" +
-           p.event.forecast.label + "\"}";
+  out.stamp = [](const PublishedPlan& p, PublicationStamp& s) {
+    s.plan_number = p.written_number;
+    s.pid = 99;
   };
   PlanSession session(jet_mission(), out);
   Recorder rec;
@@ -109,12 +109,14 @@ TEST_CASE("a session writes each found plan into its folder, route.json last, wi
   CHECK(p.written);
   CHECK(p.written_number == 1);
   CHECK(p.write_error.empty());
-  CHECK(p.files == std::vector<std::string>{"route.csv", "plot.svg", "route.json"});
+  CHECK(p.files == std::vector<std::string>{"plot.svg", "route.csv", "route.json"});
   for (const auto& f : p.files) CHECK(fs::file_size(dir.path / f) > 0);
   const auto j = nlohmann::json::parse(slurp(dir.path / "route.json"));
   CHECK(j["status"] == "found");
   CHECK(j["daemon"]["plan_number"] == 1);
-  CHECK(j["daemon"]["forecast_label"] == "jet1.field.yaml");
+  CHECK(j["daemon"]["forecast_label"] == "jet1.field.yaml");  // filled by the session
+  CHECK(j["daemon"]["forecast"]["version"] == 1);
+  CHECK(j["daemon"]["pid"] == 99);
   // A planar mission writes no operator files.
   CHECK_FALSE(fs::exists(dir.path / "route.geojson"));
 
