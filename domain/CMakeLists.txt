@@ -6,6 +6,7 @@ add_library(meander_domain STATIC
   edge_cost.cpp
   grid_graph.cpp
   search.cpp
+  planner.cpp
   departure_scan.cpp
   gridded_field.cpp
   utc_time.cpp

@@ -2,6 +2,24 @@
 
 namespace meander {
 
+const char* to_string(FieldStatus s) noexcept {
+  switch (s) {
+    case FieldStatus::ok: return "ok";
+    case FieldStatus::outside_space: return "outside_space";
+    case FieldStatus::outside_time: return "outside_time";
+    case FieldStatus::land: return "land";
+  }
+  return "unknown";
+}
+
+template <>
+std::optional<FieldStatus> from_string<FieldStatus>(std::string_view text) noexcept {
+  for (auto s : {FieldStatus::ok, FieldStatus::outside_space, FieldStatus::outside_time,
+                 FieldStatus::land})
+    if (text == to_string(s)) return s;
+  return std::nullopt;
+}
+
 FieldStatus CurrentField::velocity_gradient(double x, double y, double t, Vec2& vel,
                                             FlowGradient& grad,
                                             unsigned long long& evaluations) const noexcept {

@@ -1,6 +1,7 @@
 #pragma once
 /// The interface every ocean-current model implements: analytic test functions, gridded forecasts.
 
+#include "enum_names.hpp"
 #include "geometry.hpp"
 
 #include <string>
@@ -15,6 +16,10 @@ enum class FieldStatus : unsigned char {
   outside_time,   ///< the time lies outside the field's temporal coverage
   land,           ///< the point is land or missing data
 };
+/// The snake_case name: "ok", "outside_space", "outside_time" or "land".
+const char* to_string(FieldStatus s) noexcept;
+template <>
+std::optional<FieldStatus> from_string<FieldStatus>(std::string_view text) noexcept;
 
 /// Spatial velocity gradient in planning-frame units (1/time): du/dx, du/dy, dv/dx, dv/dy.
 struct FlowGradient {

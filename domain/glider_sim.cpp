@@ -104,6 +104,23 @@ const char* to_string(SimStatus s) noexcept {
   return "?";
 }
 
+template <>
+std::optional<SimEvent::Kind> from_string<SimEvent::Kind>(std::string_view text) noexcept {
+  using K = SimEvent::Kind;
+  for (auto k : {K::waypoint_reached, K::goal_reached, K::drift_began, K::drift_ended,
+                 K::field_unavailable})
+    if (text == to_string(k)) return k;
+  return std::nullopt;
+}
+
+template <>
+std::optional<SimStatus> from_string<SimStatus>(std::string_view text) noexcept {
+  for (auto s : {SimStatus::en_route, SimStatus::drifting, SimStatus::no_track,
+                 SimStatus::goal_reached, SimStatus::field_unavailable})
+    if (text == to_string(s)) return s;
+  return std::nullopt;
+}
+
 // ---------------------------------------------------------------------------------------------
 
 GliderSimulator::GliderSimulator(std::vector<std::shared_ptr<const CurrentField>> fields,

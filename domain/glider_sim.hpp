@@ -95,7 +95,10 @@ struct SimEvent {
   std::size_t waypoint = 0;
   FieldStatus field_status = FieldStatus::ok;
 };
+/// The snake_case name, e.g. "waypoint_reached" (as scenario logs write it).
 const char* to_string(SimEvent::Kind k) noexcept;
+template <>
+std::optional<SimEvent::Kind> from_string<SimEvent::Kind>(std::string_view text) noexcept;
 
 /// The state after advance().
 enum class SimStatus {
@@ -105,7 +108,10 @@ enum class SimStatus {
   goal_reached,       ///< reached the end of its track (at SimResult::time, maybe before t1)
   field_unavailable,  ///< stopped where the true field cannot answer (at SimResult::time)
 };
+/// The snake_case name, e.g. "en_route".
 const char* to_string(SimStatus s) noexcept;
+template <>
+std::optional<SimStatus> from_string<SimStatus>(std::string_view text) noexcept;
 
 struct SimResult {
   SimStatus status = SimStatus::en_route;

@@ -10,32 +10,6 @@ namespace meander {
 
 namespace {
 
-struct AlgoInfo {
-  Algorithm a;
-  const char* name;
-  const char* snake;
-  AlgorithmTraits t;
-};
-
-constexpr AlgoInfo kAlgos[] = {
-    {Algorithm::tve, "TVE", "tve", {false, false, false, false}},
-    {Algorithm::astar_tve, "A*TVE", "astar_tve", {false, true, false, true}},
-    {Algorithm::ztve, "ZTVE", "ztve", {false, false, true, true}},
-    {Algorithm::zastar_tve, "ZA*TVE", "zastar_tve", {false, true, true, true}},
-    {Algorithm::rtve, "RTVE", "rtve", {true, false, false, false}},
-    {Algorithm::rastar_tve, "RA*TVE", "rastar_tve", {true, true, false, true}},
-    {Algorithm::rztve, "RZTVE", "rztve", {true, false, true, true}},
-    {Algorithm::rzastar_tve, "RZA*TVE", "rzastar_tve", {true, true, true, true}},
-};
-
-const AlgoInfo& info(Algorithm a) noexcept { return kAlgos[static_cast<int>(a)]; }
-
-std::string lower(std::string_view s) {
-  std::string o(s);
-  for (char& c : o) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return o;
-}
-
 std::string fmt_point(const Vec2& p) {
   std::ostringstream o;
   o << "(" << p.x() << ", " << p.y() << ")";
@@ -43,23 +17,6 @@ std::string fmt_point(const Vec2& p) {
 }
 
 }  // namespace
-
-AlgorithmTraits traits(Algorithm a) noexcept { return info(a).t; }
-const char* name(Algorithm a) noexcept { return info(a).name; }
-
-std::optional<Algorithm> parse_algorithm(std::string_view text) noexcept {
-  const std::string t = lower(text);
-  for (const auto& i : kAlgos)
-    if (t == lower(i.name) || t == i.snake) return i.a;
-  return std::nullopt;
-}
-
-const std::array<Algorithm, 8>& all_algorithms() noexcept {
-  static const std::array<Algorithm, 8> all = {
-      Algorithm::tve,  Algorithm::astar_tve,  Algorithm::ztve,  Algorithm::zastar_tve,
-      Algorithm::rtve, Algorithm::rastar_tve, Algorithm::rztve, Algorithm::rzastar_tve};
-  return all;
-}
 
 const char* to_string(SearchStatus s) noexcept {
   switch (s) {
@@ -71,6 +28,14 @@ const char* to_string(SearchStatus s) noexcept {
     case SearchStatus::invalid_goal: return "invalid_goal";
   }
   return "unknown";
+}
+
+template <>
+std::optional<SearchStatus> from_string<SearchStatus>(std::string_view text) noexcept {
+  for (auto s : {SearchStatus::running, SearchStatus::found, SearchStatus::no_route,
+                 SearchStatus::cancelled, SearchStatus::invalid_start, SearchStatus::invalid_goal})
+    if (text == to_string(s)) return s;
+  return std::nullopt;
 }
 
 std::optional<double> track_keeping_heading(const Vec2& e, const Vec2& c, double speed) noexcept {

@@ -5,6 +5,7 @@
 
 #include "current_field.hpp"
 #include "edge_cost.hpp"
+#include "enum_names.hpp"
 #include "grid_graph.hpp"
 #include "uncertainty.hpp"
 
@@ -31,18 +32,32 @@ struct AlgorithmTraits {
                       ///< Table I run until the queue is empty
 };
 
+// The four functions below are read from the planner registry (planner.hpp, planner.cpp).
+
+/// The traits of `a` (all false for a value with no registry row).
 AlgorithmTraits traits(Algorithm a) noexcept;
-/// The paper's name, e.g. "RZA*TVE".
+/// The paper's name, e.g. "RZA*TVE" ("unknown" for a value with no registry row).
 const char* name(Algorithm a) noexcept;
 /// Accepts the paper's names in any case ("rza*tve") and "rzastar_tve"-style spellings.
 std::optional<Algorithm> parse_algorithm(std::string_view text) noexcept;
-const std::array<Algorithm, 8>& all_algorithms() noexcept;
+/// Every registered algorithm, in enum order.
+const std::vector<Algorithm>& all_algorithms() noexcept;
+/// The paper's name; from_string(to_string(a)) == a. Same as name() / parse_algorithm().
+inline const char* to_string(Algorithm a) noexcept { return name(a); }
+/// Accepts what parse_algorithm accepts.
+template <>
+inline std::optional<Algorithm> from_string<Algorithm>(std::string_view text) noexcept {
+  return parse_algorithm(text);
+}
 
 /// Outcome of a search. Everything but `running` is final.
 enum class SearchStatus : unsigned char {
   running, found, no_route, cancelled, invalid_start, invalid_goal,
 };
+/// The snake_case name, e.g. "no_route" (as route.json and logs write it).
 const char* to_string(SearchStatus s) noexcept;
+template <>
+std::optional<SearchStatus> from_string<SearchStatus>(std::string_view text) noexcept;
 
 struct SearchSettings {
   Algorithm algorithm = Algorithm::rzastar_tve;

@@ -46,6 +46,22 @@ bool same(const Perturbation& a, const Perturbation& b) {
 
 }  // namespace
 
+const char* to_string(ErrorMode m) noexcept {
+  switch (m) {
+    case ErrorMode::relative: return "relative";
+    case ErrorMode::absolute: return "absolute";
+    case ErrorMode::forecast: return "forecast";
+  }
+  return "unknown";
+}
+
+template <>
+std::optional<ErrorMode> from_string<ErrorMode>(std::string_view text) noexcept {
+  for (auto m : {ErrorMode::relative, ErrorMode::absolute, ErrorMode::forecast})
+    if (text == to_string(m)) return m;
+  return std::nullopt;
+}
+
 UncertaintyModel::UncertaintyModel() : sets_{Perturbation{}} {}
 
 UncertaintyModel::UncertaintyModel(const ErrorBounds& bounds,

@@ -2,6 +2,7 @@
 /// The operating domain Q of the robust planner (equations (1)-(3), section III.D of the paper):
 /// current components u, v and vehicle speed through water, each with an error bound.
 
+#include "enum_names.hpp"
 #include "geometry.hpp"
 
 #include <string>
@@ -16,6 +17,11 @@ enum class ErrorMode : unsigned char {
   forecast,  ///< currents only: sigma times the forecast's own error standard deviation at the
              ///< point and time (CurrentField::velocity_and_error), du = sigma * err_u(x, t)
 };
+/// "relative", "absolute" or "forecast": the values of the mission file's `current_mode` and
+/// `speed_mode` keys, and what route.json writes.
+const char* to_string(ErrorMode m) noexcept;
+template <>
+std::optional<ErrorMode> from_string<ErrorMode>(std::string_view text) noexcept;
 
 /// Error bounds ("error variances" in the paper's words) of the three uncertain parameters.
 /// All values are >= 0; zero means the parameter is known exactly.

@@ -1,0 +1,20 @@
+#pragma once
+/// Text names of the domain's enums that reach an output (route.json, logs, status files).
+///
+/// Each such enum `E` has, next to its definition, `const char* to_string(E) noexcept` and a
+/// specialisation of `from_string<E>`, with `from_string<E>(to_string(e)) == e` for every value
+/// (tests/domain_enum_tests.cpp checks). Names are snake_case except the paper's algorithm
+/// names ("RZA*TVE"). to_string of a value outside the enum returns a placeholder that
+/// from_string does not accept.
+
+#include <optional>
+#include <string_view>
+
+namespace meander {
+
+/// The value named `text` (exact, case-sensitive unless the enum's header says otherwise);
+/// nullopt when none is. Declared here, specialised next to each enum.
+template <class E>
+std::optional<E> from_string(std::string_view text) noexcept;
+
+}  // namespace meander

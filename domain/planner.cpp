@@ -1,0 +1,108 @@
+#include "planner.hpp"
+
+#include <cctype>
+#include <stdexcept>
+#include <string>
+
+namespace meander {
+
+namespace {
+
+// The registry: one row per search variant, in `Algorithm` order. Traits follow Tables I and II
+// of the paper: {robust, astar, zermelo, stop_at_goal}.
+constexpr PlannerInfo kPlanners[] = {
+    {Algorithm::tve, "TVE", "tve", {false, false, false, false},
+     "time-varying Dijkstra over the whole graph (Table I)", &solve_with_search},
+    {Algorithm::astar_tve, "A*TVE", "astar_tve", {false, true, false, true},
+     "TVE with an admissible travel-time heuristic, stops at the goal", &solve_with_search},
+    {Algorithm::ztve, "ZTVE", "ztve", {false, false, true, true},
+     "TVE with successor edges pruned to the Zermelo-predicted track cone", &solve_with_search},
+    {Algorithm::zastar_tve, "ZA*TVE", "zastar_tve", {false, true, true, true},
+     "A*TVE with Zermelo pruning", &solve_with_search},
+    {Algorithm::rtve, "RTVE", "rtve", {true, false, false, false},
+     "robust TVE: arrival intervals over the error bounds (Table I)", &solve_with_search},
+    {Algorithm::rastar_tve, "RA*TVE", "rastar_tve", {true, true, false, true},
+     "robust A*TVE", &solve_with_search},
+    {Algorithm::rztve, "RZTVE", "rztve", {true, false, true, true},
+     "robust ZTVE", &solve_with_search},
+    {Algorithm::rzastar_tve, "RZA*TVE", "rzastar_tve", {true, true, true, true},
+     "robust ZA*TVE (Table II)", &solve_with_search},
+};
+
+constexpr bool in_enum_order() {
+  for (std::size_t i = 0; i < std::size(kPlanners); ++i)
+    if (static_cast<std::size_t>(kPlanners[i].algorithm) != i) return false;
+  return true;
+}
+static_assert(in_enum_order(), "planner registry rows must follow the Algorithm enum's order");
+
+std::string lower(std::string_view s) {
+  std::string o(s);
+  for (char& c : o) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return o;
+}
+
+}  // namespace
+
+SearchResult solve_with_search(const PlanningProblem& problem, const CancelChecker& cancel) {
+  return run_search(problem, cancel);
+}
+
+// The one copy every lookup returns (so a row's address identifies it).
+const std::vector<PlannerInfo>& planner_registry() noexcept {
+  static const std::vector<PlannerInfo> all(std::begin(kPlanners), std::end(kPlanners));
+  return all;
+}
+
+const PlannerInfo& planner_info(Algorithm a) {
+  const auto i = static_cast<std::size_t>(a);
+  if (i >= std::size(kPlanners))
+    throw std::invalid_argument("planner: no registered search for algorithm value " +
+                                std::to_string(i));
+  return planner_registry()[i];
+}
+
+const PlannerInfo* find_planner(std::string_view text) noexcept {
+  std::string t;
+  try {
+    t = lower(text);
+  } catch (...) {  // allocation failure: nothing can match
+    return nullptr;
+  }
+  for (const auto& p : planner_registry())
+    if (t == lower(p.name) || t == p.key) return &p;
+  return nullptr;
+}
+
+SearchResult solve(const PlanningProblem& problem, const CancelChecker& cancel) {
+  return planner_info(problem.search.algorithm).solve(problem, cancel);
+}
+
+// The names search.hpp has always offered, read from the registry.
+
+AlgorithmTraits traits(Algorithm a) noexcept {
+  const auto i = static_cast<std::size_t>(a);
+  return i < std::size(kPlanners) ? kPlanners[i].traits : AlgorithmTraits{false, false, false, false};
+}
+
+const char* name(Algorithm a) noexcept {
+  const auto i = static_cast<std::size_t>(a);
+  return i < std::size(kPlanners) ? kPlanners[i].name : "unknown";
+}
+
+std::optional<Algorithm> parse_algorithm(std::string_view text) noexcept {
+  const PlannerInfo* p = find_planner(text);
+  if (!p) return std::nullopt;
+  return p->algorithm;
+}
+
+const std::vector<Algorithm>& all_algorithms() noexcept {
+  static const std::vector<Algorithm> all = [] {
+    std::vector<Algorithm> v;
+    for (const auto& p : kPlanners) v.push_back(p.algorithm);
+    return v;
+  }();
+  return all;
+}
+
+}  // namespace meander
