@@ -7,6 +7,7 @@ add_library(meander_domain STATIC
   grid_graph.cpp
   search.cpp
   planner.cpp
+  paper_problem.cpp
   departure_scan.cpp
   gridded_field.cpp
   utc_time.cpp

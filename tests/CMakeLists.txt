@@ -7,6 +7,7 @@ add_executable(domain_tests
   domain_graph_tests.cpp
   domain_search_tests.cpp
   domain_scan_tests.cpp
+  domain_planner_tests.cpp
   domain_enum_tests.cpp
 )
 target_link_libraries(domain_tests PRIVATE meander_domain Catch2::Catch2WithMain meander_options)

@@ -1,7 +1,7 @@
 #pragma once
 /// Shared by the deterministic actor tests (CAF's test scheduler under Catch2).
 
-#include "domain/fields.hpp"
+#include "domain/paper_problem.hpp"
 #include "domain/search.hpp"
 
 #include <caf/all.hpp>
@@ -13,22 +13,18 @@
 
 namespace meander::test {
 
-/// The small jet problem of tests/domain_search_tests.cpp: 21 x 17 vertices, 16 neighbours,
-/// start (1, -3), goal (9, 3), 5 % relative bounds on u, v and V.
+/// The paper's problem (domain/paper_problem.hpp) on a coarse grid, as in
+/// tests/domain_search_tests.cpp: 21 x 17 vertices (spacing 0.5), 16 neighbours, start SP1
+/// (1, -3), goal (9, 3), 5 % relative bounds on u, v and V; `b0` is the jet's mean meander
+/// amplitude (a different value stands for a newer forecast).
 inline PlanningProblem small_jet_problem(Algorithm a = Algorithm::rzastar_tve, double b0 = 1.2) {
-  PlanningProblem p;
-  MeanderingJetParams jp;
-  jp.B0 = b0;
-  p.field = std::make_shared<MeanderingJet>(jp);
-  p.graph = std::make_shared<GridGraph>(Rect{0, 10, -4, 4}, 0.5, 16);
-  p.vehicle_speed = 0.5;
-  ErrorBounds b;
-  b.current_u = b.current_v = b.speed = 0.05;
-  p.uncertainty = UncertaintyModel(b, {});
-  p.search.algorithm = a;
-  p.start = {1, -3};
-  p.goal = {9, 3};
-  return p;
+  PaperProblemOptions o;
+  o.algorithm = a;
+  o.start = paper_starts()[0].position;
+  o.variance = 0.05;
+  o.spacing = 0.5;
+  o.jet.B0 = b0;
+  return paper_problem(o);
 }
 
 /// Sends `get_atom` to `to`, runs the test scheduler until idle and returns the reply, which

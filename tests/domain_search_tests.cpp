@@ -1,4 +1,5 @@
 #include "domain/fields.hpp"
+#include "domain/paper_problem.hpp"
 #include "domain/search.hpp"
 
 #include <catch2/catch.hpp>
@@ -10,26 +11,9 @@ using namespace meander;
 
 namespace {
 
+/// The paper's problem on a coarse grid (21 x 17 vertices, spacing 0.5) from SP1.
 PlanningProblem small_jet_problem(Algorithm a, double variance = 0.0) {
-  PlanningProblem p;
-  p.field = std::make_shared<MeanderingJet>();
-  p.graph = std::make_shared<GridGraph>(Rect{0, 10, -4, 4}, 0.5, 16);
-  p.vehicle_speed = 0.5;
-  ErrorBounds b;
-  b.current_u = b.current_v = b.speed = variance;
-  p.uncertainty = UncertaintyModel(b, {});
-  p.search.algorithm = a;
-  p.start = {1, -3};
-  p.goal = {9, 3};
-  return p;
-}
-
-PlanningProblem paper_problem(Algorithm a, Vec2 start, double variance) {
-  PlanningProblem p = small_jet_problem(a, variance);
-  p.graph = std::make_shared<GridGraph>(Rect{0, 10, -4, 4}, 0.1, 16);
-  p.start = start;
-  p.goal = {9, 3};
-  return p;
+  return paper_problem(a, paper_starts()[0].position, variance, 0.5);
 }
 
 /// Brute-force time-dependent Dijkstra, written independently of Search: no heap, no pruning,
