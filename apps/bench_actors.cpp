@@ -4,6 +4,7 @@
 //   2. a 16-departure RZA*TVE scan, synchronous vs the departure scanner;
 //   3. the preemption latency: a newer forecast sent mid-search until the old search is dropped.
 // Prints figures (markdown tables); asserts nothing. Every figure is measured.
+#include "apps/bench_harness.hpp"
 #include "apps/commands.hpp"
 
 #include "actors/costing_pool.hpp"
@@ -11,6 +12,7 @@
 #include "actors/search_coordinator.hpp"
 #include "domain/departure_scan.hpp"
 #include "domain/fields.hpp"
+#include "domain/paper_problem.hpp"
 #include "domain/search.hpp"
 
 #include <caf/all.hpp>
@@ -31,7 +33,6 @@ namespace meander::app {
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
 using meander::actors::coordinator_status;
 using meander::actors::costing_pool_actor;
 using meander::actors::departure_scanner_actor;
@@ -42,28 +43,10 @@ using meander::actors::plan_subscriber_actor;
 using meander::actors::scan_request;
 using meander::actors::search_coordinator_actor;
 
-double seconds_since(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
-
-/// The benchmark problem of issue 2: jet with default parameters, domain [0,10] x [-4,4],
-/// spacing 0.1, 16 neighbours, speed 0.5, 5 % relative bounds on u, v and V, start (1, -3),
-/// goal (9, 3), departure 0.
+/// The benchmark problem of issue 2 (domain/paper_problem.hpp): spacing 0.1, 16 neighbours,
+/// 5 % relative bounds on u, v and V, start SP1 (1, -3), goal (9, 3), departure 0.
 PlanningProblem bench_problem(Algorithm a) {
-  static const auto jet = std::make_shared<const MeanderingJet>();
-  static const auto graph = std::make_shared<const GridGraph>(Rect{0, 10, -4, 4}, 0.1, 16);
-  PlanningProblem p;
-  p.field = jet;
-  p.graph = graph;
-  p.vehicle_speed = 0.5;
-  ErrorBounds b;
-  b.current_u = b.current_v = b.speed = 0.05;
-  p.uncertainty = UncertaintyModel(b, {});
-  p.search.algorithm = a;
-  p.start = {1.0, -3.0};
-  p.goal = {9.0, 3.0};
-  p.depart_time = 0.0;
-  return p;
+  return paper_problem(a, paper_starts()[0].position, 0.05);
 }
 
 ScanSettings bench_scan() {
@@ -213,7 +196,7 @@ double interleaved_search(std::vector<ConfigRun>& runs, int reps, const Planning
     caf::scoped_actor self;
     costing_pool_actor pool;
     search_coordinator_actor coordinator;
-    double best = 1e300;
+    BestTime best;
     std::uint64_t version = 0;
   };
   std::vector<std::unique_ptr<Rig>> rigs;
@@ -229,21 +212,21 @@ double interleaved_search(std::vector<ConfigRun>& runs, int reps, const Planning
         rig->sys, cs, rig->pool, caf::actor_cast<plan_subscriber_actor>(rig->self));
     rigs.push_back(std::move(rig));
   }
-  double sync_best = 1e300;
+  BestTime sync_best;
   for (int i = 0; i < reps; ++i) {
-    auto t0 = Clock::now();
+    auto t0 = BenchClock::now();
     const SearchResult again = run_search(rtve);
-    sync_best = std::min(sync_best, seconds_since(t0));
+    sync_best.add(seconds_since(t0));
     if (!result_diff(again, rtve_want).empty()) std::printf("# run_search is not repeatable\n");
     for (std::size_t k = 0; k < rigs.size(); ++k) {
       Rig& rig = *rigs[k];
       ConfigRun& out = runs[k];
       if (!out.failures.empty() || (i > 0 && out.search_check != "identical")) continue;
-      t0 = Clock::now();
+      t0 = BenchClock::now();
       rig.self->send(rig.coordinator, plan_request{++rig.version, rtve});
       rig.self->receive(
           [&](plan_result& r) {
-            rig.best = std::min(rig.best, seconds_since(t0));
+            rig.best.add(seconds_since(t0));
             const std::string d = result_diff(r.result, rtve_want);
             out.search_check = d.empty() ? "identical" : d;
           },
@@ -254,12 +237,12 @@ double interleaved_search(std::vector<ConfigRun>& runs, int reps, const Planning
   }
   for (std::size_t k = 0; k < rigs.size(); ++k) {
     Rig& rig = *rigs[k];
-    if (rig.best < 1e300) runs[k].search_s = rig.best;
+    if (rig.best.measured()) runs[k].search_s = rig.best.s;
     if (const auto st = status_of(rig.self, rig.coordinator)) runs[k].coordinator = *st;
     caf::anon_send_exit(rig.coordinator, caf::exit_reason::user_shutdown);
     caf::anon_send_exit(rig.pool, caf::exit_reason::user_shutdown);
   }
-  return sync_best;  // ~Rig: the scoped actor goes first, then ~actor_system waits for the rest
+  return sync_best.s;  // ~Rig: the scoped actor goes first, then ~actor_system waits for the rest
 }
 
 ConfigRun run_config(std::size_t threads, int search_reps, int reps, int trials,
@@ -283,15 +266,15 @@ ConfigRun run_config(std::size_t threads, int search_reps, int reps, int trials,
     out.lookahead = cs.lookahead_expansions;
     const search_coordinator_actor coordinator = actors::spawn_search_coordinator(
         sys, cs, pool, caf::actor_cast<plan_subscriber_actor>(self));
-    double best = 1e300;
+    BestTime best;
     for (int i = 0; i < search_reps; ++i) {
-      const auto t0 = Clock::now();
+      const auto t0 = BenchClock::now();
       self->send(coordinator, plan_request{++version, rtve});
       bool got = false;
       self->receive(
           [&](plan_result& r) {
             got = true;
-            best = std::min(best, seconds_since(t0));
+            best.add(seconds_since(t0));
             const std::string d = result_diff(r.result, rtve_want);
             out.search_check = d.empty() ? "identical" : d;
           },
@@ -301,7 +284,7 @@ ConfigRun run_config(std::size_t threads, int search_reps, int reps, int trials,
       if (!got) break;
       if (out.search_check != "identical") break;
     }
-    if (best < 1e300) out.search_s = best;
+    if (best.measured()) out.search_s = best.s;
     if (const auto st = status_of(self, coordinator)) out.coordinator = *st;
     caf::anon_send_exit(coordinator, caf::exit_reason::user_shutdown);
     caf::anon_send_exit(pool, caf::exit_reason::user_shutdown);
@@ -313,15 +296,15 @@ ConfigRun run_config(std::size_t threads, int search_reps, int reps, int trials,
     actors::ScannerSettings ss;
     ss.workers = threads;
     const departure_scanner_actor scanner = actors::spawn_departure_scanner(sys, ss);
-    double best = 1e300;
+    BestTime best;
     for (int i = 0; i < reps; ++i) {
-      const auto t0 = Clock::now();
+      const auto t0 = BenchClock::now();
       bool ok = false;
       self->request(scanner, std::chrono::minutes(20), scan_request{rza, bench_scan()})
           .receive(
               [&](ScanResult& r) {
                 ok = true;
-                best = std::min(best, seconds_since(t0));
+                best.add(seconds_since(t0));
                 const std::string d = scan_diff(r, scan_want);
                 out.scan_check = d.empty() ? "identical" : d;
               },
@@ -330,7 +313,7 @@ ConfigRun run_config(std::size_t threads, int search_reps, int reps, int trials,
               });
       if (!ok || out.scan_check != "identical") break;
     }
-    if (best < 1e300) out.scan_s = best;
+    if (best.measured()) out.scan_s = best.s;
     caf::anon_send_exit(scanner, caf::exit_reason::user_shutdown);
   }
 
@@ -360,7 +343,7 @@ ConfigRun run_config(std::size_t threads, int search_reps, int reps, int trials,
       self->send(coordinator, plan_request{++version, rtve});
       // Wait until the fresh search is running.
       std::optional<coordinator_status> running;
-      const auto wait0 = Clock::now();
+      const auto wait0 = BenchClock::now();
       while (seconds_since(wait0) < 30.0) {
         auto s = status_of(self, coordinator);
         if (!s) break;
@@ -375,7 +358,7 @@ ConfigRun run_config(std::size_t threads, int search_reps, int reps, int trials,
         break;
       }
       std::this_thread::sleep_for(std::chrono::duration<double, std::milli>(delay_ms(rng)));
-      const auto t0 = Clock::now();
+      const auto t0 = BenchClock::now();
       self->send(coordinator, forecast_update{++version, newer, {}, nullptr});
       // Same sender, so the coordinator handles the update before this request: the first
       // reply already shows the old search dropped (or, if it had ended, not).
@@ -444,11 +427,11 @@ int bench_actors(bool quick) {
 
   const SearchResult rtve_want = run_search(rtve);  // the reference (and a warm-up)
   ScanResult scan_want;
-  double sync_scan_s = 1e300;
+  BestTime sync_scan;
   for (int i = 0; i < reps; ++i) {
-    const auto t0 = Clock::now();
+    const auto t0 = BenchClock::now();
     scan_want = scan_departures(rza, bench_scan());
-    sync_scan_s = std::min(sync_scan_s, seconds_since(t0));
+    sync_scan.add(seconds_since(t0));
   }
 
   std::vector<ConfigRun> runs(2);
@@ -459,11 +442,12 @@ int bench_actors(bool quick) {
     r = run_config(r.threads, 0, reps, trials, rtve, rtve_want, rza, scan_want, 1000 + r.threads, r);
   // The synchronous runs again after the actor runs, so that neither side gets the warm-up.
   for (int i = 0; i < reps; ++i) {
-    const auto t0 = Clock::now();
+    const auto t0 = BenchClock::now();
     const ScanResult scan_again = scan_departures(rza, bench_scan());
-    sync_scan_s = std::min(sync_scan_s, seconds_since(t0));
+    sync_scan.add(seconds_since(t0));
     if (!scan_diff(scan_again, scan_want).empty()) std::printf("# scan_departures is not repeatable\n");
   }
+  const double sync_scan_s = sync_scan.s;
   const ConfigRun& one = runs[0];
   const ConfigRun& two = runs[1];
 

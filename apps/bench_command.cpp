@@ -1,9 +1,12 @@
 // `meander bench paper | throughput | accuracy`: prints figures; asserts nothing.
+#include "apps/bench_harness.hpp"
 #include "apps/commands.hpp"
 #include "config/geodesy.hpp"
 #include "config/netcdf_forecast.hpp"
 #include "domain/fields.hpp"
 #include "domain/gridded_field.hpp"
+#include "domain/paper_problem.hpp"
+#include "domain/planner.hpp"
 #include "domain/search.hpp"
 
 #include <sys/resource.h>
@@ -25,38 +28,8 @@ namespace meander::app {
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
-
-double seconds_since(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
-
-struct StartPoint {
-  const char* name;
-  Vec2 p;
-};
-const StartPoint kStarts[] = {{"SP1", {1.0, -3.0}}, {"SP2", {1.0, 1.0}}, {"SP3", {4.0, -2.0}},
-                              {"SP4", {5.5, 3.0}},  {"SP5", {8.0, -1.0}}};
-const Vec2 kGoal{9.0, 3.0};
-
-/// The benchmark problem of issue 2: jet with default parameters, domain [0,10] x [-4,4],
-/// speed 0.5, goal (9, 3), departure 0.
-PlanningProblem paper_problem(Algorithm a, Vec2 start, double variance, double spacing = 0.1,
-                              int connectivity = 16) {
-  static const auto jet = std::make_shared<const MeanderingJet>();
-  PlanningProblem p;
-  p.field = jet;
-  p.graph = std::make_shared<const GridGraph>(Rect{0, 10, -4, 4}, spacing, connectivity);
-  p.vehicle_speed = 0.5;
-  ErrorBounds b;
-  b.current_u = b.current_v = b.speed = variance;
-  p.uncertainty = UncertaintyModel(b, {});
-  p.search.algorithm = a;
-  p.start = start;
-  p.goal = kGoal;
-  p.depart_time = 0.0;
-  return p;
-}
+// The benchmark problem of issue 2 and its start points SP1..SP5 (domain/paper_problem.hpp).
+const auto& kStarts = paper_starts();
 
 struct Timed {
   SearchResult r;
@@ -64,13 +37,18 @@ struct Timed {
 };
 
 Timed timed_search(const PlanningProblem& p, int reps) {
-  Timed t{{}, 1e300};
-  for (int i = 0; i < reps; ++i) {
-    const auto t0 = Clock::now();
-    t.r = run_search(p);
-    t.best_s = std::min(t.best_s, seconds_since(t0));
-  }
+  Timed t{{}, 0.0};
+  t.best_s = best_of(reps, [&] { t.r = run_search(p); });
   return t;
+}
+
+/// The robust planners of Table III, in registry order (RTVE first: the others are compared
+/// against it).
+std::vector<Algorithm> robust_planners() {
+  std::vector<Algorithm> out;
+  for (const PlannerInfo& p : planner_registry())
+    if (p.traits.robust) out.push_back(p.algorithm);
+  return out;
 }
 
 std::string interval_text(const SearchResult& r) {
@@ -96,8 +74,8 @@ double path_distance(const SearchResult& a, const SearchResult& b) {
 
 int bench_paper(bool quick) {
   const int reps = quick ? 1 : 3;
-  const Algorithm robust[] = {Algorithm::rtve, Algorithm::rastar_tve, Algorithm::rztve,
-                              Algorithm::rzastar_tve};
+  const std::vector<Algorithm> robust = robust_planners();
+  const int methods = static_cast<int>(robust.size());
   std::printf("# meander bench paper\n# machine: %s\n", machine_description().c_str());
   std::printf("# jet defaults, domain [0,10]x[-4,4], V=0.5, goal (9,3), departure 0, spacing 0.1, "
               "16 neighbours,\n# 5 %% relative variance on u, v and V; wall time = best of %d, one thread\n\n",
@@ -105,10 +83,10 @@ int bench_paper(bool quick) {
   std::printf("## Table III: robust methods\n\n");
   std::printf("| method | start | RCFC | CFC | CMC | expanded | wall s | arrival [d-, d+] |\n");
   std::printf("|---|---|---:|---:|---:|---:|---:|---|\n");
-  std::vector<std::vector<SearchResult>> results(4);
-  for (int m = 0; m < 4; ++m)
+  std::vector<std::vector<SearchResult>> results(robust.size());
+  for (int m = 0; m < methods; ++m)
     for (const auto& sp : kStarts) {
-      const Timed t = timed_search(paper_problem(robust[m], sp.p, 0.05), reps);
+      const Timed t = timed_search(paper_problem(robust[m], sp.position, 0.05), reps);
       const auto& c = t.r.counters;
       std::printf("| %s | %s | %llu | %llu | %llu | %llu | %.3f | %s |\n", name(robust[m]),
                   sp.name, static_cast<unsigned long long>(c.rcfc),
@@ -122,7 +100,7 @@ int bench_paper(bool quick) {
   std::printf("| start | method | CFC RTVE / CFC method | max path distance to RTVE | d+ difference |\n");
   std::printf("|---|---|---:|---:|---:|\n");
   for (std::size_t s = 0; s < std::size(kStarts); ++s)
-    for (int m = 1; m < 4; ++m) {
+    for (int m = 1; m < methods; ++m) {
       const auto& base = results[0][s];
       const auto& r = results[m][s];
       if (base.status != SearchStatus::found || r.status != SearchStatus::found) {
@@ -142,10 +120,10 @@ int bench_paper(bool quick) {
   for (std::size_t i = 0; i < std::size(variances); ++i) std::printf("---|");
   std::printf("\n");
   for (int s = 0; s < 2; ++s)
-    for (int m = 0; m < 4; ++m) {
+    for (int m = 0; m < methods; ++m) {
       std::printf("| %s | %s |", kStarts[s].name, name(robust[m]));
       for (double v : variances) {
-        const SearchResult r = run_search(paper_problem(robust[m], kStarts[s].p, v));
+        const SearchResult r = run_search(paper_problem(robust[m], kStarts[s].position, v));
         std::printf(" %s |", interval_text(r).c_str());
       }
       std::printf("\n");
@@ -160,11 +138,11 @@ int bench_paper(bool quick) {
   std::printf("\n");
   for (double h : {0.2, 0.1, 0.05})
     for (int conn : {16, 32}) {
-      const auto probe = paper_problem(Algorithm::tve, kStarts[0].p, 0.0, h, conn);
+      const auto probe = paper_problem(Algorithm::tve, kStarts[0].position, 0.0, h, conn);
       std::printf("| %.2f | %d | %u |", h, conn, probe.graph->vertex_count());
-      const auto t0 = Clock::now();
+      const auto t0 = BenchClock::now();
       for (const auto& sp : kStarts) {
-        const SearchResult r = run_search(paper_problem(Algorithm::tve, sp.p, 0.0, h, conn));
+        const SearchResult r = run_search(paper_problem(Algorithm::tve, sp.position, 0.0, h, conn));
         if (r.status == SearchStatus::found)
           std::printf(" %.4f |", r.arrival.hi - r.depart_time);
         else
@@ -194,7 +172,7 @@ int bench_throughput(bool quick) {
   {  // raw current-model calls
     const std::size_t n = quick ? 2'000'000 : 40'000'000;
     double sink = 0.0;
-    const auto t0 = Clock::now();
+    const auto t0 = BenchClock::now();
     for (std::size_t i = 0; i < n; ++i) {
       Vec2 c;
       const std::size_t k = i & (kPoints - 1);
@@ -209,7 +187,7 @@ int bench_throughput(bool quick) {
     const std::size_t n = quick ? 1'000'000 : 10'000'000;
     double sink = 0.0;
     unsigned long long evals = 0;
-    const auto t0 = Clock::now();
+    const auto t0 = BenchClock::now();
     for (std::size_t i = 0; i < n; ++i) {
       Vec2 c;
       FlowGradient g;
@@ -229,7 +207,7 @@ int bench_throughput(bool quick) {
     CostCounters c;
     double sink = 0.0;
     const Perturbation nominal;
-    const auto t0 = Clock::now();
+    const auto t0 = BenchClock::now();
     for (std::size_t i = 0; i < n; ++i) {
       const std::size_t k = i & (kPoints - 1);
       const Vec2 a{xs[k], ys[k]};
@@ -250,7 +228,7 @@ int bench_throughput(bool quick) {
     const std::size_t n = quick ? 20'000 : 400'000;
     CostCounters c;
     double sink = 0.0;
-    const auto t0 = Clock::now();
+    const auto t0 = BenchClock::now();
     for (std::size_t i = 0; i < n; ++i) {
       const std::size_t k = i & (kPoints - 1);
       const Vec2 a{xs[k], ys[k]};
@@ -321,7 +299,7 @@ int bench_accuracy(bool quick) {
   std::printf("\n## Route level: TVE travel time with 1 sub-step per edge against max sub-step 0.005\n\n");
   std::printf("| start | 1 sub-step | sub-steps <= 0.005 | difference |\n|---|---:|---:|---:|\n");
   for (const auto& sp : kStarts) {
-    PlanningProblem p = paper_problem(Algorithm::tve, sp.p, 0.0);
+    PlanningProblem p = paper_problem(Algorithm::tve, sp.position, 0.0);
     p.search.stop_at_goal = true;
     const SearchResult coarse = run_search(p);
     p.cost.max_substep_length = 0.005;
@@ -377,7 +355,7 @@ int bench_forecast(bool quick) {
                                      0.2 * d * std::cos(0.5 * lon) * std::sin(1.1 * lat - 2e-5 * t)};
   };
   spec.is_land = [](double lon, double lat) { return lon + 0.5 * lat < 285.0 + 0.5 * 36.0 + 0.3; };
-  auto t0 = Clock::now();
+  auto t0 = BenchClock::now();
   write_synthetic_forecast(file, spec);
   const double write_s = seconds_since(t0);
   const double raw_mib = 2.0 * nlon * nlat * ndepth * ntime * sizeof(short) / 1048576.0;
@@ -389,7 +367,7 @@ int bench_forecast(bool quick) {
 
   const double base = rss_mib().first;
   reset_peak_rss();
-  t0 = Clock::now();
+  t0 = BenchClock::now();
   ForecastGrid all = read_forecast(file);
   const double read_all_s = seconds_since(t0);
   const double held_all = static_cast<double>((all.u_mps.size() + all.v_mps.size()) * sizeof(float)) / 1048576.0;
@@ -404,7 +382,7 @@ int bench_forecast(bool quick) {
   box.lat_max_deg = 36.0 + 0.04 * nlat * 0.625;
   box.depth_max_m = 100.0;
   reset_peak_rss();
-  t0 = Clock::now();
+  t0 = BenchClock::now();
   const ForecastGrid sub = read_forecast(file, box);
   const double read_box_s = seconds_since(t0);
   const double held_box = static_cast<double>((sub.u_mps.size() + sub.v_mps.size()) * sizeof(float)) / 1048576.0;
@@ -418,7 +396,7 @@ int bench_forecast(bool quick) {
   const Rect bounds{-half_m, half_m, -half_m, half_m};
   GriddedFieldOptions go;
   go.epoch_unix_s = 1717200000.0;
-  t0 = Clock::now();
+  t0 = BenchClock::now();
   const GriddedField field(sub, DepthBand{0.0, 100.0}, map, bounds, go);
   const double build_s = seconds_since(t0);
   std::printf("| build one dive-profile field (band 0-100 m) | %.2f | %.1f | - |\n\n", build_s,
@@ -438,7 +416,7 @@ int bench_forecast(bool quick) {
   const std::size_t n = quick ? 1'000'000 : 10'000'000;
   double sink = 0.0;
   std::size_t ok = 0;
-  t0 = Clock::now();
+  t0 = BenchClock::now();
   for (std::size_t i = 0; i < n; ++i) {
     Vec2 c;
     const std::size_t k = i & (kPts - 1);
@@ -448,7 +426,7 @@ int bench_forecast(bool quick) {
     }
   }
   const double rnd_s = seconds_since(t0);
-  t0 = Clock::now();
+  t0 = BenchClock::now();
   for (std::size_t i = 0; i < n; ++i) {
     Vec2 c;
     const std::size_t k = (i >> 6) & (kPts - 1);
@@ -457,7 +435,7 @@ int bench_forecast(bool quick) {
   }
   const double walk_s = seconds_since(t0);
   const MeanderingJet jet;
-  t0 = Clock::now();
+  t0 = BenchClock::now();
   for (std::size_t i = 0; i < n; ++i) {
     Vec2 c;
     const std::size_t k = i & (kPts - 1);
