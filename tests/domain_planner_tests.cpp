@@ -5,6 +5,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <memory>
 #include <set>
 #include <string>
 
@@ -93,4 +94,24 @@ TEST_CASE("the paper problem is the benchmark of the paper", "[planner][fixture]
   CHECK(p.search.algorithm == Algorithm::rtve);
   CHECK_FALSE(p.uncertainty.is_nominal());
   CHECK(paper_problem(Algorithm::tve, sp[0].position, 0.0).uncertainty.is_nominal());
+}
+
+TEST_CASE("every planner crosses still water at the vehicle's speed", "[planner]") {
+  for (const PlannerInfo& info : planner_registry()) {
+    INFO(info.name);
+    PlanningProblem p = paper_problem(info.algorithm, {0.0, 0.0}, 0.0);
+    p.field = std::make_shared<UniformField>(Vec2{0, 0});
+    p.graph = std::make_shared<GridGraph>(Rect{0, 4, -2, 2}, 0.25, 32);
+    p.goal = {3, 1};  // a lattice direction of the 32-neighbour grid: the straight line
+    const SearchResult r = solve(p);
+    REQUIRE(r.status == SearchStatus::found);
+    const double exact = std::hypot(3.0, 1.0) / p.vehicle_speed;
+    CHECK(r.arrival.lo == r.arrival.hi);
+    if (!info.traits.zermelo) {
+      CHECK(r.arrival.hi == Approx(exact).epsilon(1e-12));
+    } else {  // the Zermelo cone may prune the optimum; stated tolerance 2 %
+      CHECK(r.arrival.hi >= exact - 1e-9);
+      CHECK(r.arrival.hi <= exact * 1.02);
+    }
+  }
 }
