@@ -6,6 +6,8 @@ add_library(meander_domain STATIC
   edge_cost.cpp
   grid_graph.cpp
   search.cpp
+  planner.cpp
+  paper_problem.cpp
   departure_scan.cpp
   gridded_field.cpp
   utc_time.cpp
