@@ -70,16 +70,6 @@ Json interval_json(double lo, double hi) {
   return j;
 }
 
-// TODO(merge): use to_string(ErrorMode) from domain/uncertainty.hpp
-const char* mode_name(ErrorMode m) noexcept {
-  switch (m) {
-    case ErrorMode::relative: return "relative";
-    case ErrorMode::absolute: return "absolute";
-    case ErrorMode::forecast: return "forecast";
-  }
-  return "unknown";
-}
-
 Json problem_json(const PlanningProblem& problem, const GeoFrame* geo) {
   Json p;
   p["frame"] = geo ? "geographic" : "planar";
@@ -124,9 +114,9 @@ Json problem_json(const PlanningProblem& problem, const GeoFrame* geo) {
   unc["description"] = u.describe();
   unc["current_u"] = number(b.current_u);
   unc["current_v"] = number(b.current_v);
-  unc["current_mode"] = mode_name(b.current_mode);
+  unc["current_mode"] = to_string(b.current_mode);
   unc["speed"] = number(b.speed);
-  unc["speed_mode"] = mode_name(b.speed_mode);
+  unc["speed_mode"] = to_string(b.speed_mode);
   unc["parameter_sets"] = u.sets().size();
   p["uncertainty"] = std::move(unc);
   p["dphi_max_deg"] = number(problem.search.dphi_max_rad * 180.0 / kPi);
