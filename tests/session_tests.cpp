@@ -4,6 +4,7 @@
 // (timeouts are only hang guards).
 #include "apps/plan_session.hpp"
 #include "config/mission_config.hpp"
+#include "config/netcdf_forecast.hpp"
 
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
@@ -11,6 +12,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -226,4 +228,65 @@ TEST_CASE("stopping a session hands over the events already queued") {
   REQUIRE(session.runtime().wait_idle(kHangGuard));
   session.stop(rec);  // not drained before: stop() drains
   CHECK(rec.calls == std::vector<std::string>{"loaded j", "plan found"});
+}
+
+TEST_CASE("a geographic plan to the battery fallback sends the goto list and MOOS points to the fallback") {
+  TempDir dir;
+  // A uniform 0.1 m/s eastward current over [-74, -73] x [39, 40], hourly for two days.
+  const fs::path nc = dir.path / "uniform.nc";
+  SyntheticForecastSpec spec;
+  spec.layout = SyntheticForecastSpec::Layout::hycom;
+  spec.lon0_deg = -74.0;
+  spec.lon1_deg = -73.0;
+  spec.lat0_deg = 39.0;
+  spec.lat1_deg = 40.0;
+  spec.nlon = 21;
+  spec.nlat = 21;
+  spec.depths_m = {0.0, 10.0};
+  spec.ntimes = 48;
+  spec.start_hours = (1717200000.0 - 946684800.0) / 3600.0;  // 2024-06-01T00Z
+  spec.velocity_mps = [](double, double, double, double) { return std::pair<double, double>{0.1, 0.0}; };
+  write_synthetic_forecast(nc.string(), spec);
+  const fs::path out_dir = dir.path / "out";
+  fs::create_directories(out_dir);
+  const MissionConfig m = parse_mission_config(
+      "field: { kind: forecast, files: [" + nc.string() + "] }\n"
+      "vehicle: { speed: 0.3 }\n"
+      "domain: { lon: [-73.95, -73.05], lat: [39.2, 39.8] }\n"
+      "graph: { spacing: 4000, connectivity: 16 }\n"
+      "search: { algorithm: A*TVE }\n"
+      "mission: { start: { lon: -73.8, lat: 39.5 }, goal: { lon: -73.2, lat: 39.6 }, "
+      "departure_time: \"2024-06-01T02:00:00Z\" }\n"
+      "energy: { reserve_wh: 100, fallback: { lon: -73.7, lat: 39.3 } }\n"
+      "runtime: { threads: 2 }\n",
+      (dir.path / "m.yaml").string());
+  SessionOutputs out;
+  out.dir = out_dir;
+  PlanSession session(m, out);
+  Recorder rec;
+  ForecastSource src;
+  src.files = {nc.string()};
+  session.runtime().load_forecast(src);
+  REQUIRE(session.wait_idle_and_drain(rec, kHangGuard));
+  REQUIRE(rec.plans.size() == 1);
+  REQUIRE(rec.plans[0].written);
+  const std::string to_goal = slurp(out_dir / "goto_l10.ma");
+  CHECK(to_goal.find("-7312.0000 3936.0000\n<end:waypoints>") != std::string::npos);  // the goal
+
+  // Too little energy for the plan: the monitor diverts to the fallback, which is planned.
+  session.runtime().battery_reading(0.0, 100.5);
+  REQUIRE(session.wait_idle_and_drain(rec, kHangGuard));
+  REQUIRE(session.state().fallbacks == 1);
+  REQUIRE(rec.plans.size() >= 2);
+  const PublishedPlan& last = rec.plans.back();
+  REQUIRE(last.event.to_fallback);
+  REQUIRE(last.written);
+  const std::string to_fallback = slurp(out_dir / "goto_l10.ma");
+  // Its last waypoint is energy.fallback as given (-73.7, 39.3 = -7342.0000 3918.0000).
+  CHECK(to_fallback.find("-7342.0000 3918.0000\n<end:waypoints>") != std::string::npos);
+  CHECK(to_fallback.find("-7312.0000 3936.0000") == std::string::npos);
+  const std::string moos = slurp(out_dir / "moos_points.txt");
+  char last_point[64];
+  std::snprintf(last_point, sizeof last_point, ":%.1f,%.1f", m.energy.fallback.x(), m.energy.fallback.y());
+  CHECK(moos.find(last_point) != std::string::npos);
 }
