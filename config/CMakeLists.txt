@@ -1,12 +1,14 @@
-# YAML mission configuration -> domain values.
+# YAML mission configuration -> typed settings (MissionConfig) -> the planning problem.
+# meander_forecast (forecast.cmake): netCDF reading and forecast snapshots, no YAML.
 add_library(meander_config STATIC
   mission_config.cpp
+  problem_builder.cpp
   yaml_reader.cpp
   daemon_config.cpp
   scenario_config.cpp
 )
 target_include_directories(meander_config PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(meander_config PUBLIC meander_domain meander_geodesy meander_netcdf
+target_link_libraries(meander_config PUBLIC meander_domain meander_geodesy meander_forecast
                       PRIVATE yaml-cpp meander_options)
 
 include(${CMAKE_CURRENT_SOURCE_DIR}/forecast.cmake)

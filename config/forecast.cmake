@@ -1,5 +1,7 @@
-# The netCDF forecast reader (meander_netcdf): forecast files -> ForecastGrid. Included from
-# config/CMakeLists.txt.
+# The forecast module (meander_forecast): netCDF forecast files -> ForecastGrid
+# (netcdf_forecast.cpp), and a forecast mission's snapshots, fields per dive profile and
+# land-masked grid (forecast_snapshot.cpp). No YAML. meander_netcdf is its old name, kept as an
+# alias. Included from config/CMakeLists.txt.
 #
 # netCDF-C is found through its CMake package when that package is usable, else pkg-config, else
 # a plain find_library/find_path. Debian's netCDFTargets.cmake hard-codes absolute paths of
@@ -56,6 +58,9 @@ if(NOT TARGET meander_netcdf_c)
   message(STATUS "netCDF-C: ${_meander_netcdf_how}")
 endif()
 
-add_library(meander_netcdf STATIC ${CMAKE_CURRENT_SOURCE_DIR}/netcdf_forecast.cpp)
-target_include_directories(meander_netcdf PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(meander_netcdf PUBLIC meander_domain PRIVATE meander_netcdf_c meander_options ${CMAKE_DL_LIBS})
+add_library(meander_forecast STATIC
+  ${CMAKE_CURRENT_SOURCE_DIR}/netcdf_forecast.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/forecast_snapshot.cpp)
+target_include_directories(meander_forecast PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(meander_forecast PUBLIC meander_domain PRIVATE meander_netcdf_c meander_options ${CMAKE_DL_LIBS})
+add_library(meander_netcdf ALIAS meander_forecast)

@@ -15,6 +15,7 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 namespace meander {
@@ -24,7 +25,10 @@ namespace meander {
 /// file as a whole (unreadable, empty, YAML syntax) have an empty key and read "<file>: <reason>".
 class ConfigError : public std::runtime_error {
  public:
-  ConfigError(std::string file, std::string key, const std::string& reason);
+  ConfigError(std::string file, std::string key, const std::string& reason)
+      : std::runtime_error(key.empty() ? file + ": " + reason : file + ": " + key + ": " + reason),
+        file_(std::move(file)),
+        key_(std::move(key)) {}
   const std::string& file() const noexcept { return file_; }
   const std::string& key() const noexcept { return key_; }
 
@@ -156,71 +160,13 @@ const std::string& default_mission_yaml();
 /// A commented example configuration listing every key with its default.
 const std::string& example_config_yaml();
 
-/// Builds the current field described by `f`.
-std::shared_ptr<const CurrentField> make_field(const FieldConfig& f);
-
-/// Builds the planning problem (field, grid with land, uncertainty, settings) for a mission.
-/// The grid's cells whose centre lies in (or on the edge of) a graph.forbidden rectangle are land.
-/// A MissionConfig from parse_mission_config always builds; one assembled in code that breaks a
-/// domain invariant makes the domain constructors throw std::invalid_argument.
-/// For a forecast mission this reads the netCDF files (only the mission's box, depths and
-/// times) and throws ForecastError (config/netcdf_forecast.hpp) for files it cannot use, and
-/// ConfigError for a mission the forecast does not cover (start or goal outside it or on land,
-/// departure outside its times, a dive profile outside its depths).
-PlanningProblem make_problem(const MissionConfig& m);
-
-/// Everything of make_problem but the field, the dive profiles and the graph (all null): the
-/// mission's uncertainty, speed, settings, start, goal and departure. Reads no file.
-PlanningProblem mission_settings(const MissionConfig& m);
-
-/// A forecast for a mission that is already under way: what a new forecast changes in its
-/// PlanningProblem. Immutable once built; share it through shared_ptr<const ForecastSnapshot>.
-struct ForecastSnapshot {
-  /// The field (with dive profiles: the first profile's). Never null.
-  std::shared_ptr<const CurrentField> field;
-  /// One field per dive profile when the mission has more than one, else empty
-  /// (PlanningProblem::dive_profiles).
-  std::vector<std::shared_ptr<const CurrentField>> dive_profiles;
-  /// The mission's grid, masked with this forecast's land (and graph.forbidden). Never null.
-  std::shared_ptr<const GridGraph> graph;
-  /// Which forecast this is. make_forecast_snapshot fills everything but `version` (0), which
-  /// the runtime's ingestion sets when it accepts the snapshot.
-  ForecastId id;
-};
-
-/// Builds a snapshot for the existing mission `m` (a forecast mission) from the netCDF `files`,
-/// read with `m.field.forecast`'s settings (variables, dive profiles, hold_last_slice,
-/// table_spacing_m). The field's time origin stays the mission's departure (planning time 0 is
-/// `m.geo.depart_unix_s`); the forecast must cover `coverage_time_s` (planning seconds after
-/// the departure: the vehicle's latest time) instead of the departure. The goal (and the
-/// energy fallback when enabled) must lie in the forecast's water; the start is not checked:
-/// the vehicle is elsewhere by now, and a start on land is the search's `invalid_start` status.
-/// Throws ForecastError (config/netcdf_forecast.hpp) for a file it cannot use (it names the
-/// file and why), ConfigError (file = the forecast files, key = the mission key concerned) for
-/// a forecast that does not cover the mission, std::invalid_argument when `m` is not a forecast
-/// mission or `files` is empty. `label` empty: the file names.
-ForecastSnapshot make_forecast_snapshot(const MissionConfig& m, const std::vector<std::string>& files,
-                                        double coverage_time_s, const std::string& label = "");
-
-/// The same for an analytic field (kind meandering_jet, uniform or linear) of a planar mission:
-/// the field from `f` (a linear field's bounds become the mission's domain), the mission's grid
-/// with its land rectangles. Throws ConfigError (key `field.kind`) for a forecast kind or a
-/// geographic mission; std::invalid_argument for field parameters the field rejects.
-ForecastSnapshot make_forecast_snapshot(const MissionConfig& m, const FieldConfig& f,
-                                        const std::string& label = "");
-
-/// The planning problem of mission `m` on snapshot `s`: make_problem's settings (speed,
-/// uncertainty, cost, robust, search, start, goal, departure) with `s`'s field, profiles and
-/// graph. make_problem(m) equals make_problem(m, make_forecast_snapshot(m, m.field)) for an
-/// analytic mission.
-PlanningProblem make_problem(const MissionConfig& m, const ForecastSnapshot& s);
-
-/// The geographic frame of a forecast mission (mapping, UTC epoch, box, origin); for a planar
-/// mission the frame's mapping is null.
-GeoFrame geo_frame(const MissionConfig& m);
-
 /// Seconds since 1970-01-01T00:00:00Z of an ISO 8601 UTC time ("2024-06-01T06:00:00Z",
 /// "2024-06-01 06:00", "2024-06-01T06:00:00+02:00"). Throws std::invalid_argument.
 double parse_utc(const std::string& text);
 
 }  // namespace meander
+
+// Compatibility: the builders (make_problem, make_forecast_snapshot, make_field, geo_frame,
+// mission_settings) and ForecastSnapshot used to be declared here; new code includes
+// config/problem_builder.hpp (or config/forecast_snapshot.hpp) itself.
+#include "config/problem_builder.hpp"

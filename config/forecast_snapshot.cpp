@@ -1,0 +1,165 @@
+// Forecast snapshots from netCDF files (see forecast_snapshot.hpp): moved unchanged out of
+// mission_config.cpp's former make_forecast_parts.
+#include "config/forecast_snapshot.hpp"
+
+#include "config/mission_config.hpp"
+#include "config/netcdf_forecast.hpp"
+#include "domain/gridded_field.hpp"
+#include "domain/utc_time.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <utility>
+
+namespace meander {
+
+namespace {
+
+std::string format_number(double v) {
+  std::ostringstream os;
+  os.precision(12);
+  os << v;
+  return os.str();
+}
+
+/// `lon` shifted by whole turns to lie within 180 degrees of `ref` (as the mission parser).
+double lon_near(double lon, double ref) { return lon + 360.0 * std::round((ref - lon) / 360.0); }
+
+std::string files_text(const std::vector<std::string>& files) {
+  std::string out;
+  for (std::size_t i = 0; i < files.size(); ++i) out += (i > 0 ? ", " : "") + files[i];
+  return out;
+}
+
+}  // namespace
+
+ForecastSnapshot read_forecast_snapshot(const MissionConfig& m, const std::vector<std::string>& in_files,
+                                        const ForecastUse& use) {
+  const ForecastFieldConfig& fc = m.field.forecast;
+  const GeoMissionConfig& g = m.geo;
+  ForecastReadOptions o;
+  o.u_var = fc.u_var;
+  o.v_var = fc.v_var;
+  o.u_err_var = fc.u_err_var;
+  o.v_err_var = fc.v_err_var;
+  // Only the mission's box (the planar rectangle's geographic outline, plus the reader's one
+  // cell of margin), the depths the dive profiles need and the times from the departure on.
+  double lon_lo = g.lon_min_deg, lon_hi = g.lon_max_deg, lat_lo = g.lat_min_deg, lat_hi = g.lat_max_deg;
+  for (double x : {m.domain.x_min, m.domain.x_max})
+    for (double y : {m.domain.y_min, m.domain.y_max}) {
+      double lon, lat;
+      g.mapping->to_geographic(x, y, lon, lat);
+      lon = lon_near(lon, 0.5 * (g.lon_min_deg + g.lon_max_deg));
+      lon_lo = std::min(lon_lo, lon);
+      lon_hi = std::max(lon_hi, lon);
+      lat_lo = std::min(lat_lo, lat);
+      lat_hi = std::max(lat_hi, lat);
+    }
+  o.lon_min_deg = lon_lo;
+  o.lon_max_deg = lon_hi;
+  o.lat_min_deg = lat_lo;
+  o.lat_max_deg = lat_hi;
+  double depth_max = 0.0;
+  for (const auto& b : fc.dive_profiles) depth_max = std::max(depth_max, b.bottom_m);
+  o.depth_max_m = depth_max;
+  // The mission's own plan: from the earliest departure a scan may ask for (scan.window is
+  // relative to the departure). A snapshot: from the vehicle's latest time on.
+  const double from_unix_s = use.snapshot ? g.depart_unix_s + use.coverage_time_s
+                                          : g.depart_unix_s + std::min(0.0, m.scan.window_begin);
+  o.time_min_s = from_unix_s;
+  const ForecastGrid grid = read_forecast_series(in_files, o);
+
+  const std::string files = files_text(in_files);
+  // Errors about the mission's own plan name the mission file; a snapshot's name its files.
+  const std::string& error_file = use.snapshot ? files : m.source;
+  const std::string forecast_note = use.snapshot ? std::string() : " (forecast " + files + ")";
+  const std::string in_files_note = use.snapshot ? std::string() : " in " + files;
+  // A departure at (or after) the last forecast time could not leave: the forecast must cover
+  // some time after it, unless the last slice is held on purpose.
+  const double need_unix_s = use.snapshot ? g.depart_unix_s + use.coverage_time_s : g.depart_unix_s;
+  if (!fc.hold_last_slice && (need_unix_s < grid.time_s.front() || !(need_unix_s < grid.time_s.back()))) {
+    if (!use.snapshot)
+      throw ConfigError(m.source, "mission.departure_time",
+                        iso8601_utc(g.depart_unix_s) + " is outside the forecast's times [" +
+                            iso8601_utc(grid.time_s.front()) + ", " + iso8601_utc(grid.time_s.back()) +
+                            ") in " + files + " (field.hold_last_slice holds the first and last times)");
+    throw ConfigError(files, "",
+                      "does not cover the vehicle's time " + iso8601_utc(need_unix_s) + " (" +
+                          format_number(use.coverage_time_s) +
+                          " s after the departure): the forecast's times are [" +
+                          iso8601_utc(grid.time_s.front()) + ", " + iso8601_utc(grid.time_s.back()) +
+                          ") (field.hold_last_slice holds the first and last times)");
+  }
+
+  GriddedFieldOptions go;
+  go.epoch_unix_s = g.depart_unix_s;
+  go.hold_last_slice = fc.hold_last_slice;
+  go.table_spacing_m = fc.table_spacing_m;
+  std::vector<std::shared_ptr<const CurrentField>> profiles;
+  std::shared_ptr<const GriddedField> first;
+  for (std::size_t i = 0; i < fc.dive_profiles.size(); ++i) {
+    try {
+      auto f = std::make_shared<const GriddedField>(grid, fc.dive_profiles[i], *g.mapping, m.domain, go);
+      if (!first) first = f;
+      profiles.push_back(std::move(f));
+    } catch (const std::invalid_argument& e) {
+      throw ConfigError(error_file, "field.dive_profiles[" + std::to_string(i) + "]",
+                        std::string(e.what()) + forecast_note);
+    }
+  }
+  ForecastSnapshot out;
+  out.field = first;
+  if (profiles.size() > 1) out.dive_profiles = profiles;
+
+  // Water is water in any dive profile (a shallow band may fit where a deep one does not).
+  auto land_everywhere = [&](double x, double y) {
+    return std::all_of(profiles.begin(), profiles.end(), [&](const auto& f) {
+      return static_cast<const GriddedField&>(*f).is_land(x, y);
+    });
+  };
+  // The points a plan must reach (and, for the mission's own plan, leave) must be in the
+  // forecast's water.
+  std::vector<std::pair<const char*, Vec2>> points;
+  if (!use.snapshot) points.emplace_back("mission.start", m.start);
+  points.emplace_back("mission.goal", m.goal);
+  if (use.snapshot && m.energy.enabled) points.emplace_back("energy.fallback", m.energy.fallback);
+  const double check_t = use.snapshot ? use.coverage_time_s : 0.0;
+  for (const auto& [key, xy] : points) {
+    bool covered = false, water = false;
+    for (const auto& f : profiles) {
+      Vec2 c;
+      const FieldStatus st = f->velocity(xy.x(), xy.y(), check_t, c);
+      covered = covered || st != FieldStatus::outside_space;
+      water = water || st == FieldStatus::ok;
+    }
+    if (!covered)
+      throw ConfigError(error_file, key, "lies outside the forecast's coverage" + in_files_note);
+    if (!water || land_everywhere(xy.x(), xy.y()))
+      throw ConfigError(error_file, key,
+                        "lies on land (or missing data) in every dive profile of the forecast" +
+                            (use.snapshot ? std::string() : " " + files));
+  }
+
+  auto graph = std::make_shared<GridGraph>(m.domain, m.spacing, m.connectivity);
+  graph->mark_land([&](const Vec2& centre) {
+    if (land_everywhere(centre.x(), centre.y())) return true;
+    if (g.forbidden_lonlat.empty()) return false;
+    double lon, lat;
+    g.mapping->to_geographic(centre.x(), centre.y(), lon, lat);
+    return std::any_of(g.forbidden_lonlat.begin(), g.forbidden_lonlat.end(),
+                       [&](const Rect& r) {
+                         return r.contains({lon_near(lon, 0.5 * (r.x_min + r.x_max)), lat});
+                       });
+  });
+  out.graph = std::move(graph);
+  out.id.label = files;
+  out.id.files = grid.sources;
+  out.id.run_unix_s = grid.run_time_s;
+  out.id.coverage_begin_unix_s = grid.time_s.front();
+  out.id.coverage_end_unix_s = grid.time_s.back();
+  return out;
+}
+
+
+}  // namespace meander
