@@ -3,6 +3,9 @@
 add_library(meander_config STATIC
   mission_config.cpp
   problem_builder.cpp
+  field_sources.cpp
+  analytic_field_sources.cpp
+  forecast_field_source.cpp
   yaml_reader.cpp
   daemon_config.cpp
   scenario_config.cpp

@@ -1,5 +1,6 @@
 #include "config/mission_config.hpp"
 
+#include "config/field_sources.hpp"
 #include "config/geodesy.hpp"
 #include "config/netcdf_forecast.hpp"
 #include "config/yaml_reader.hpp"
@@ -38,54 +39,6 @@ std::string format_number(double v) {
 using namespace yaml;  // Reader, describe, join, child_key, ... (config/yaml_reader.hpp)
 
 
-/// A map section being read. A null section (a key with nothing after it) reads as empty.
-class Section {
- public:
-  Section(const Reader& r, YAML::Node node, std::string prefix)
-      : r_(r), node_(std::move(node)), prefix_(std::move(prefix)) {}
-
-  std::string key(const std::string& k) const { return child_key(prefix_, k); }
-  const YAML::Node& node() const noexcept { return node_; }
-
-  /// The value of `k`, undefined when absent.
-  YAML::Node find(const std::string& k) const {
-    if (!node_.IsMap()) return YAML::Node(YAML::NodeType::Undefined);
-    const YAML::Node& self = node_;  // const access never inserts
-    return self[k];
-  }
-  bool has(const std::string& k) const { return find(k).IsDefined(); }
-
-  YAML::Node require(const std::string& k, const std::string& what) const {
-    YAML::Node n = find(k);
-    if (!n.IsDefined()) r_.fail(key(k), "required key is missing (" + what + ")", &node_);
-    return n;
-  }
-
-  double number(const std::string& k, double fallback) const {
-    const YAML::Node n = find(k);
-    return n.IsDefined() ? r_.number(n, key(k)) : fallback;
-  }
-  double required_number(const std::string& k, const std::string& what) const {
-    return r_.number(require(k, what), key(k));
-  }
-  int integer(const std::string& k, int fallback, long long lo, long long hi = INT_MAX) const {
-    const YAML::Node n = find(k);
-    return n.IsDefined() ? r_.integer(n, key(k), lo, hi) : fallback;
-  }
-
-  /// Fails for `k` unless `ok`, pointing at the value's line.
-  void check(bool ok, const std::string& k, const std::string& reason) const {
-    if (ok) return;
-    const YAML::Node n = find(k);
-    r_.fail(key(k), reason, n.IsDefined() ? &n : &node_);
-  }
-
- private:
-  const Reader& r_;
-  YAML::Node node_;
-  std::string prefix_;
-};
-
 // ---------------------------------------------------------------------------------------------
 // Sections
 
@@ -93,14 +46,6 @@ const std::vector<std::string> kSections{"field",  "vehicle", "uncertainty", "do
                                          "graph",  "search",  "cost",        "robust",
                                          "mission", "scan",   "outputs",     "runtime",
                                          "energy",  "daemon"};
-const std::vector<std::string> kForecastKeys{"kind",      "files",           "u_var",
-                                             "v_var",     "u_err_var",       "v_err_var",
-                                             "hold_last_slice", "dive_profiles", "table_spacing_m"};
-const std::vector<std::string> kJetKeys{"kind", "B0", "epsilon", "omega", "theta", "k", "c"};
-const std::vector<std::string> kUniformKeys{"kind", "u", "v"};
-const std::vector<std::string> kLinearKeys{"kind",  "u0",    "v0",    "du_dx",
-                                           "du_dy", "dv_dx", "dv_dy", "origin"};
-
 std::string got(double v) { return " (got " + format_number(v) + ")"; }
 
 /// `lon` shifted by whole turns to lie within 180 degrees of `ref`: compares longitudes written
@@ -131,83 +76,8 @@ void read_field(const Reader& r, const YAML::Node& root, MissionConfig& m) {
            n.IsDefined() ? &n : nullptr);
   if (!n.IsMap())
     r.fail("field", "must be a map of keys (kind, ...), got " + describe(n), &n);
-  Section s(r, n, "field");
-  const YAML::Node kind_node = s.require("kind", "one of meandering_jet, uniform, linear, forecast");
-  const std::string kind = r.text(kind_node, "field.kind");
-  FieldConfig& f = m.field;
-  if (kind == "meandering_jet") {
-    r.check_keys(n, "field", kJetKeys, "not a key of field kind meandering_jet");
-    f.kind = FieldConfig::Kind::meandering_jet;
-    MeanderingJetParams& p = f.jet;
-    p.B0 = s.number("B0", p.B0);
-    p.epsilon = s.number("epsilon", p.epsilon);
-    p.omega = s.number("omega", p.omega);
-    p.theta = s.number("theta", p.theta);
-    p.k = s.number("k", p.k);
-    p.c = s.number("c", p.c);
-  } else if (kind == "uniform") {
-    r.check_keys(n, "field", kUniformKeys, "not a key of field kind uniform");
-    f.kind = FieldConfig::Kind::uniform;
-    f.velocity = Vec2(s.required_number("u", "eastward current, velocity units"),
-                      s.required_number("v", "northward current, velocity units"));
-  } else if (kind == "linear") {
-    r.check_keys(n, "field", kLinearKeys, "not a key of field kind linear");
-    f.kind = FieldConfig::Kind::linear;
-    f.velocity = Vec2(s.number("u0", 0.0), s.number("v0", 0.0));
-    f.gradient << s.number("du_dx", 0.0), s.number("du_dy", 0.0), s.number("dv_dx", 0.0),
-        s.number("dv_dy", 0.0);
-    if (s.has("origin")) {
-      const auto o = r.numbers(s.find("origin"), "field.origin", 2, "[x, y]");
-      f.origin = Vec2(o[0], o[1]);
-    } else {
-      f.origin = Vec2(0.0, 0.0);
-    }
-  } else if (kind == "forecast") {
-    r.check_keys(n, "field", kForecastKeys, "not a key of field kind forecast");
-    f.kind = FieldConfig::Kind::forecast;
-    ForecastFieldConfig& fc = f.forecast;
-    const YAML::Node files = s.require("files", "list of netCDF forecast files");
-    for (const auto& [item, item_key] : r.one_or_more(files, s.key("files"), "a file name", "file names"))
-      fc.files.push_back(r.resolve_path(r.text(item, item_key)));
-    auto opt_text = [&](const char* k) { return s.has(k) ? r.text(s.find(k), s.key(k)) : std::string(); };
-    fc.u_var = opt_text("u_var");
-    fc.v_var = opt_text("v_var");
-    fc.u_err_var = opt_text("u_err_var");
-    fc.v_err_var = opt_text("v_err_var");
-    s.check(fc.u_err_var.empty() == fc.v_err_var.empty(), fc.u_err_var.empty() ? "v_err_var" : "u_err_var",
-            "set both u_err_var and v_err_var, or neither");
-    s.check(fc.u_var.empty() == fc.v_var.empty(), fc.u_var.empty() ? "v_var" : "u_var",
-            "set both u_var and v_var, or neither");
-    if (s.has("hold_last_slice"))
-      fc.hold_last_slice = r.boolean(s.find("hold_last_slice"), s.key("hold_last_slice"));
-    fc.table_spacing_m = s.number("table_spacing_m", fc.table_spacing_m);
-    s.check(fc.table_spacing_m > 0.0, "table_spacing_m", "must be > 0" + got(fc.table_spacing_m));
-    if (s.has("dive_profiles")) {
-      const YAML::Node list = s.find("dive_profiles");
-      const std::string key = s.key("dive_profiles");
-      if (!list.IsSequence() || list.size() == 0)
-        r.fail(key, "must be a non-empty list of depth bands [top_m, bottom_m] (got " + describe(list) + ")",
-               &list);
-      if (list.size() > 255) r.fail(key, "at most 255 dive profiles", &list);
-      fc.dive_profiles.clear();
-      for (std::size_t i = 0; i < list.size(); ++i) {
-        const std::string item_key = index_key(key, i);
-        const auto b = r.numbers(list[i], item_key, 2, "[top_m, bottom_m]");
-        if (!(b[0] >= 0.0 && b[1] >= b[0])) {
-          const YAML::Node item = list[i];
-          r.fail(item_key, "must be [top_m, bottom_m] with 0 <= top_m <= bottom_m (got [" +
-                               format_number(b[0]) + ", " + format_number(b[1]) + "])",
-                 &item);
-        }
-        fc.dive_profiles.push_back(DepthBand{b[0], b[1]});
-      }
-    }
-    m.geo.enabled = true;
-  } else {
-    r.fail("field.kind",
-           "unknown field kind '" + kind + "' (valid kinds: meandering_jet, uniform, linear, forecast)",
-           &kind_node);
-  }
+  // The field's kind, its keys and their reading: the registry (config/field_sources.hpp).
+  if (read_field_map(r, n, m.field).geographic) m.geo.enabled = true;
 }
 
 void read_vehicle(const Reader& r, const YAML::Node& root, MissionConfig& m) {
@@ -847,23 +717,6 @@ runtime:                  # optional: the actor runtime (meander scenario, meand
 double parse_utc(const std::string& text) {
   // CF's reference-time grammar is exactly the ISO 8601 subset operators write.
   return parse_cf_time_units("seconds since " + text).second;
-}
-
-const char* to_string(FieldConfig::Kind k) noexcept {
-  switch (k) {
-    case FieldConfig::Kind::meandering_jet: return "meandering_jet";
-    case FieldConfig::Kind::uniform: return "uniform";
-    case FieldConfig::Kind::linear: return "linear";
-    case FieldConfig::Kind::forecast: return "forecast";
-  }
-  return "field";
-}
-
-std::optional<FieldConfig::Kind> field_kind_from_string(std::string_view text) noexcept {
-  for (auto k : {FieldConfig::Kind::meandering_jet, FieldConfig::Kind::uniform,
-                 FieldConfig::Kind::linear, FieldConfig::Kind::forecast})
-    if (text == to_string(k)) return k;
-  return std::nullopt;
 }
 
 }  // namespace meander

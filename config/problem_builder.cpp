@@ -1,39 +1,21 @@
 // The problem builder (see problem_builder.hpp): moved out of mission_config.cpp.
 #include "config/problem_builder.hpp"
 
+#include "config/field_sources.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
 namespace meander {
 
-namespace {
-
-/// The planar mission's grid with its land rectangles.
-std::shared_ptr<const GridGraph> planar_graph(const MissionConfig& m) {
-  auto graph = std::make_shared<GridGraph>(m.domain, m.spacing, m.connectivity);
-  if (!m.forbidden.empty())
-    graph->mark_land([&](const Vec2& centre) {
-      return std::any_of(m.forbidden.begin(), m.forbidden.end(),
-                         [&](const Rect& land) { return land.contains(centre); });
-    });
-  return graph;
-}
-
-}  // namespace
-
 std::shared_ptr<const CurrentField> make_field(const FieldConfig& f) {
-  switch (f.kind) {
-    case FieldConfig::Kind::meandering_jet:
-      return std::make_shared<MeanderingJet>(f.jet);
-    case FieldConfig::Kind::uniform:
-      return std::make_shared<UniformField>(f.velocity);
-    case FieldConfig::Kind::linear:
-      return std::make_shared<LinearField>(f.velocity, f.gradient, f.origin, f.bounds);
-    case FieldConfig::Kind::forecast:
-      throw std::invalid_argument("make_field: a forecast field needs its mission (make_problem)");
-  }
-  throw std::invalid_argument("make_field: unknown field kind");
+  const FieldSource* source = find_field_source(f.kind);
+  if (source == nullptr) throw std::invalid_argument("make_field: unknown field kind");
+  if (source->make_field == nullptr)
+    throw std::invalid_argument("make_field: a " + std::string(source->name) +
+                                " field needs its mission (make_problem)");
+  return source->make_field(f);
 }
 
 GeoFrame geo_frame(const MissionConfig& m) {
@@ -68,17 +50,18 @@ ForecastSnapshot make_forecast_snapshot(const MissionConfig& m, const std::vecto
 
 ForecastSnapshot make_forecast_snapshot(const MissionConfig& m, const FieldConfig& f,
                                         const std::string& label) {
-  if (f.kind == FieldConfig::Kind::forecast)
+  const FieldSource* source = find_field_source(f.kind);
+  if (source != nullptr && source->geographic)
     throw ConfigError(m.source, "field.kind",
-                      "an analytic forecast must be meandering_jet, uniform or linear (got forecast)");
+                      "an analytic forecast must be " + field_source_names(" or ", false) + " (got " +
+                          source->name + ")");
   if (m.geo.enabled)
     throw ConfigError(m.source, "field.kind",
                       "a geographic mission takes forecasts from netCDF files, not analytic fields");
   FieldConfig bounded = f;
   bounded.bounds = m.domain;  // as the parser does for the mission's own field
-  ForecastSnapshot s;
-  s.field = make_field(bounded);
-  s.graph = planar_graph(m);
+  if (source == nullptr) make_field(bounded);  // throws: unknown field kind
+  ForecastSnapshot s = source->mission_snapshot(m, bounded);
   s.id.label = label.empty() ? std::string(to_string(f.kind)) : label;
   return s;
 }
@@ -107,12 +90,9 @@ PlanningProblem make_problem(const MissionConfig& m, const ForecastSnapshot& s) 
 }
 
 PlanningProblem make_problem(const MissionConfig& m) {
-  if (m.field.kind == FieldConfig::Kind::forecast)
-    return make_problem(m, read_forecast_snapshot(m, m.field.forecast.files, ForecastUse{}));
-  ForecastSnapshot s;
-  s.field = make_field(m.field);
-  s.graph = planar_graph(m);
-  return make_problem(m, s);
+  const FieldSource* source = find_field_source(m.field.kind);
+  if (source == nullptr) make_field(m.field);  // throws: unknown field kind
+  return make_problem(m, source->mission_snapshot(m, m.field));
 }
 
 }  // namespace meander

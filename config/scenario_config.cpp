@@ -7,6 +7,7 @@
 
 #include "config/scenario_config.hpp"
 
+#include "config/field_sources.hpp"
 #include "config/yaml_reader.hpp"
 
 #include "domain/glider_sim.hpp"
@@ -272,25 +273,7 @@ ScenarioField read_field(Context& c, const YAML::Node& node, const std::string& 
     if (k == "field") r.fail(key, bare_reason(e), &node);
     r.fail(key, "with this field the mission fails: " + k + ": " + bare_reason(e), &node);
   }
-  std::ostringstream os;
-  os.precision(6);
-  const FieldConfig& a = *f.analytic;
-  switch (a.kind) {
-    case FieldConfig::Kind::meandering_jet:
-      os << "meandering jet (B0=" << a.jet.B0 << ", epsilon=" << a.jet.epsilon << ", omega=" << a.jet.omega
-         << ", theta=" << a.jet.theta << ", k=" << a.jet.k << ", c=" << a.jet.c << ")";
-      break;
-    case FieldConfig::Kind::uniform:
-      os << "uniform (u=" << a.velocity.x() << ", v=" << a.velocity.y() << ")";
-      break;
-    case FieldConfig::Kind::linear:
-      os << "linear (u0=" << a.velocity.x() << ", v0=" << a.velocity.y() << ")";
-      break;
-    case FieldConfig::Kind::forecast:
-      os << "forecast";
-      break;
-  }
-  f.description = os.str();
+  f.description = find_field_source(f.analytic->kind)->describe(*f.analytic);
   return f;
 }
 

@@ -187,4 +187,52 @@ class Reader {
   std::string file_;
 };
 
+/// A map section being read. A null section (a key with nothing after it) reads as empty.
+class Section {
+ public:
+  Section(const Reader& r, YAML::Node node, std::string prefix)
+      : r_(r), node_(std::move(node)), prefix_(std::move(prefix)) {}
+
+  std::string key(const std::string& k) const { return child_key(prefix_, k); }
+  const YAML::Node& node() const noexcept { return node_; }
+
+  /// The value of `k`, undefined when absent.
+  YAML::Node find(const std::string& k) const {
+    if (!node_.IsMap()) return YAML::Node(YAML::NodeType::Undefined);
+    const YAML::Node& self = node_;  // const access never inserts
+    return self[k];
+  }
+  bool has(const std::string& k) const { return find(k).IsDefined(); }
+
+  YAML::Node require(const std::string& k, const std::string& what) const {
+    YAML::Node n = find(k);
+    if (!n.IsDefined()) r_.fail(key(k), "required key is missing (" + what + ")", &node_);
+    return n;
+  }
+
+  double number(const std::string& k, double fallback) const {
+    const YAML::Node n = find(k);
+    return n.IsDefined() ? r_.number(n, key(k)) : fallback;
+  }
+  double required_number(const std::string& k, const std::string& what) const {
+    return r_.number(require(k, what), key(k));
+  }
+  int integer(const std::string& k, int fallback, long long lo, long long hi = INT_MAX) const {
+    const YAML::Node n = find(k);
+    return n.IsDefined() ? r_.integer(n, key(k), lo, hi) : fallback;
+  }
+
+  /// Fails for `k` unless `ok`, pointing at the value's line.
+  void check(bool ok, const std::string& k, const std::string& reason) const {
+    if (ok) return;
+    const YAML::Node n = find(k);
+    r_.fail(key(k), reason, n.IsDefined() ? &n : &node_);
+  }
+
+ private:
+  const Reader& r_;
+  YAML::Node node_;
+  std::string prefix_;
+};
+
 }  // namespace meander::yaml
