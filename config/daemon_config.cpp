@@ -2,6 +2,7 @@
 // name the key and its line), paths made absolute against the config file's folder.
 #include "config/daemon_config.hpp"
 
+#include "config/field_sources.hpp"
 #include "config/yaml_reader.hpp"
 
 #include <yaml-cpp/yaml.h>
@@ -14,7 +15,6 @@
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
-#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -250,23 +250,23 @@ FieldConfig load_analytic_forecast(const std::string& path, const MissionConfig&
   const YAML::Node f = root["field"];
   if (!f.IsDefined()) throw ConfigError(path, "field", "required section is missing");
   if (!f.IsMap()) r.fail("field", "must be a map (kind: meandering_jet, uniform or linear, ...)", &f);
-  if (const YAML::Node k = f["kind"]; k.IsDefined() && k.IsScalar() && k.Scalar() == "forecast")
-    r.fail("field.kind", "an analytic forecast file cannot be of kind forecast (drop the netCDF file itself into the folder)", &k);
+  if (const YAML::Node k = f["kind"]; k.IsDefined() && k.IsScalar()) {
+    const FieldSource* source = find_field_source(k.Scalar());
+    if (source != nullptr && source->geographic)
+      r.fail("field.kind", "an analytic forecast file cannot be of kind " + k.Scalar() +
+                               " (drop the netCDF file itself into the folder)",
+             &k);
+  }
   if (mission.geo.enabled)
     throw ConfigError(path, "", "an analytic forecast needs a planar mission; " + mission.source +
                                     " is geographic (give it netCDF forecast files)");
-  // The mission parser reads the field exactly as in a mission file: the file's own text comes
-  // first, so its messages and line numbers point into it, followed by the mission's frame.
-  char tail[1024];
-  std::snprintf(tail, sizeof tail,
-                "\nvehicle: {speed: %.17g}\ndomain: {x: [%.17g, %.17g], y: [%.17g, %.17g]}\n"
-                "graph: {spacing: %.17g, connectivity: %d}\n"
-                "mission: {start: [%.17g, %.17g], goal: [%.17g, %.17g], departure_time: %.17g}\n",
-                mission.vehicle_speed, mission.domain.x_min, mission.domain.x_max,
-                mission.domain.y_min, mission.domain.y_max, mission.spacing, mission.connectivity,
-                mission.start.x(), mission.start.y(), mission.goal.x(), mission.goal.y(),
-                mission.departure_time);
-  return parse_mission_config(text + tail, path).field;
+  // The field is read exactly as in a mission file (the registry's reader, on the file's own
+  // nodes, so messages and line numbers point into it); a linear field covers the mission's
+  // domain.
+  FieldConfig field;
+  read_field_map(r, f, field);
+  field.bounds = mission.domain;
+  return field;
 }
 
 }  // namespace meander

@@ -2,6 +2,7 @@
 
 #include "config/field_sources.hpp"
 #include "config/geodesy.hpp"
+#include "config/mission_yaml.hpp"
 #include "config/netcdf_forecast.hpp"
 #include "config/yaml_reader.hpp"
 #include "domain/utc_time.hpp"
@@ -547,12 +548,22 @@ void read_energy(const Reader& r, const YAML::Node& root, MissionConfig& m) {
 
 // ---------------------------------------------------------------------------------------------
 
+namespace {
+const char* const kEmptyMissionHint =
+    "a mission needs the sections field, vehicle, domain, graph and mission (`meander plan "
+    "--example-config` prints an example)";
+}  // namespace
+
 MissionConfig parse_mission_config(const std::string& yaml_text, const std::string& source_name) {
-  const Reader r(source_name);
-  const YAML::Node root = load_document(
-      yaml_text, source_name, "a mission",
-      "a mission needs the sections field, vehicle, domain, graph and mission (`meander plan "
-      "--example-config` prints an example)");
+  const YAML::Node root = load_document(yaml_text, source_name, "a mission", kEmptyMissionHint);
+  return parse_mission_node(root, source_name, std::filesystem::path(source_name).parent_path().string());
+}
+
+MissionConfig parse_mission_node(const YAML::Node& root, const std::string& source_name,
+                                 const std::string& base_dir) {
+  const Reader r(source_name, base_dir);
+  if (!root.IsDefined() || root.IsNull())
+    throw ConfigError(source_name, "", std::string("is empty: ") + kEmptyMissionHint);
   r.check_keys(root, "", kSections, "unknown section", "sections");
 
   MissionConfig m;

@@ -1,13 +1,15 @@
 // The scenario file format of `meander scenario` (see scenario_config.hpp, docs/scenarios.md).
 //
-// The mission inside a scenario is read by the mission parser itself (load_mission_config /
-// parse_mission_config): `mission.override` is merged over the mission file's YAML and the
-// result parsed again, and an analytic forecast is the mission with its `field` replaced. Errors
-// from those parses are mapped back to the scenario's own keys and lines.
+// The mission inside a scenario is read by the mission parser itself (load_mission_config, and
+// parse_mission_node for merged documents): `mission.override` is merged node by node over the
+// mission file's YAML and the merged document parsed (never re-emitted as text), and an
+// analytic forecast is the mission with its `field` replaced. Errors from those parses are
+// mapped back to the scenario's own keys and lines.
 
 #include "config/scenario_config.hpp"
 
 #include "config/field_sources.hpp"
+#include "config/mission_yaml.hpp"
 #include "config/yaml_reader.hpp"
 
 #include "domain/glider_sim.hpp"
@@ -59,7 +61,7 @@ int line_of(const YAML::Node& n) {
 }
 
 /// The reason of a ConfigError without its "<file>: <key>: " prefix and "(line N)" suffix (the
-/// line of a re-parsed, merged text means nothing to the operator).
+/// line of a merged, partly cloned document means nothing to the operator).
 std::string bare_reason(const ConfigError& e) {
   std::string s = e.what();
   const std::size_t prefix = e.file().size() + 2 + (e.key().empty() ? 0 : e.key().size() + 2);
@@ -121,10 +123,9 @@ YAML::Node merge(const YAML::Node& base, const YAML::Node& over) {
   return out;
 }
 
-std::string emit(const YAML::Node& n) {
-  YAML::Emitter e;
-  e << n;
-  return e.c_str();
+/// The mission document `root` parsed as `source` (relative paths: that file's folder).
+MissionConfig parse_merged_mission(const YAML::Node& root, const std::string& source) {
+  return parse_mission_node(root, source, fs::path(source).parent_path().string());
 }
 
 
@@ -192,7 +193,7 @@ void read_mission(Context& c, const YAML::Node& node) {
   }
   if (!over.IsMap()) r.fail("mission.override", "must be a map of mission sections (got " + describe(over) + ")", &over);
   try {
-    s.mission = parse_mission_config(emit(c.mission_root), c.mission_source);
+    s.mission = parse_merged_mission(c.mission_root, c.mission_source);
   } catch (const ConfigError& e) {
     bool exact = false;
     const YAML::Node at = find_path(over, e.key(), exact);
@@ -261,7 +262,7 @@ ScenarioField read_field(Context& c, const YAML::Node& node, const std::string& 
                           base_kind.IsScalar() && kind.Scalar() != base_kind.Scalar();
   root["field"] = other_kind ? YAML::Clone(node) : merge(base, node);
   try {
-    const MissionConfig fm = parse_mission_config(emit(root), c.mission_source);
+    const MissionConfig fm = parse_merged_mission(root, c.mission_source);
     f.analytic = fm.field;
   } catch (const ConfigError& e) {
     const std::string k = e.key();

@@ -45,9 +45,14 @@ YAML::Node load_document(const std::string& text, const std::string& source,
 
 class Reader {
  public:
-  explicit Reader(std::string file) : file_(std::move(file)) {}
+  /// Reads `file`; relative paths in it are relative to its folder.
+  explicit Reader(std::string file)
+      : file_(std::move(file)), base_dir_(std::filesystem::path(file_).parent_path().string()) {}
+  /// Reads `file`; relative paths in it are relative to `base_dir` (empty: as written).
+  Reader(std::string file, std::string base_dir) : file_(std::move(file)), base_dir_(std::move(base_dir)) {}
 
   const std::string& file() const noexcept { return file_; }
+  const std::string& base_dir() const noexcept { return base_dir_; }
 
   [[noreturn]] void fail(const std::string& key, std::string reason,
                          const YAML::Node* at = nullptr) const {
@@ -141,10 +146,11 @@ class Reader {
     return out;
   }
 
-  /// A path as written in the file being read: absolute as it is, relative to that file's folder.
+  /// A path as written in the file being read: absolute as it is, relative to base_dir() (by
+  /// default that file's folder).
   std::string resolve_path(const std::string& name) const {
     const std::filesystem::path p(name);
-    const std::filesystem::path base = std::filesystem::path(file_).parent_path();
+    const std::filesystem::path base(base_dir_);
     return (p.is_absolute() || base.empty() ? p : base / p).string();
   }
 
@@ -185,6 +191,7 @@ class Reader {
   }
 
   std::string file_;
+  std::string base_dir_;
 };
 
 /// A map section being read. A null section (a key with nothing after it) reads as empty.
