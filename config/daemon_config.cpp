@@ -249,7 +249,8 @@ FieldConfig load_analytic_forecast(const std::string& path, const MissionConfig&
   r.check_keys(root, "", {"field"});
   const YAML::Node f = root["field"];
   if (!f.IsDefined()) throw ConfigError(path, "field", "required section is missing");
-  if (!f.IsMap()) r.fail("field", "must be a map (kind: meandering_jet, uniform or linear, ...)", &f);
+  if (!f.IsMap())
+    r.fail("field", "must be a map (kind: " + field_source_names(" or ", false) + ", ...)", &f);
   if (const YAML::Node k = f["kind"]; k.IsDefined() && k.IsScalar()) {
     const FieldSource* source = find_field_source(k.Scalar());
     if (source != nullptr && source->geographic)

@@ -1,7 +1,10 @@
 // Tests of the YAML mission configuration (config/mission_config.hpp).
 
+#include "config/daemon_config.hpp"
 #include "config/mission_config.hpp"
 #include "config/netcdf_forecast.hpp"
+#include "config/problem_builder.hpp"
+#include "config/scenario_config.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -1208,4 +1211,62 @@ TEST_CASE("the example configuration shows the runtime defaults and leaves energ
     INFO(leaf);
     CHECK(text.find(leaf) != std::string::npos);
   }
+}
+
+// --- field sources and merged sub-documents ----------------------------------------------------
+
+TEST_CASE("every field kind's YAML name round-trips through the registry") {
+  using K = meander::FieldConfig::Kind;
+  for (K k : {K::meandering_jet, K::uniform, K::linear, K::forecast}) {
+    INFO(meander::to_string(k));
+    CHECK(meander::field_kind_from_string(meander::to_string(k)) == k);
+  }
+  CHECK(std::string(meander::to_string(K::linear)) == "linear");
+  CHECK_FALSE(meander::field_kind_from_string("jet").has_value());
+  CHECK_FALSE(meander::field_kind_from_string("").has_value());
+  // The parser lists the registered kinds.
+  require_error(mission_yaml({{"field", "{ kind: swirl }"}}), "field.kind",
+                "unknown field kind 'swirl' (valid kinds: meandering_jet, uniform, linear, forecast)");
+  // make_field builds every analytic kind and refuses the one that needs its mission.
+  meander::FieldConfig f;
+  for (K k : {K::meandering_jet, K::uniform, K::linear}) {
+    f.kind = k;
+    f.bounds = meander::Rect{0.0, 1.0, 0.0, 1.0};
+    CHECK(meander::make_field(f) != nullptr);
+  }
+  f.kind = K::forecast;
+  CHECK_THROWS_WITH(meander::make_field(f), "make_field: a forecast field needs its mission (make_problem)");
+}
+
+TEST_CASE("an analytic forecast file is read on its own nodes, not glued to mission text") {
+  TempDir dir;
+  const MissionConfig m = parse(mission_yaml());
+  // A flow-style document could not take the mission's sections appended as text.
+  const meander::FieldConfig f =
+      meander::load_analytic_forecast(dir.write("a.field.yaml", "{field: {kind: uniform, u: 0.3, v: -0.1}}"), m);
+  CHECK(f.kind == meander::FieldConfig::Kind::uniform);
+  CHECK(f.velocity.x() == 0.3);
+  const meander::FieldConfig lin =
+      meander::load_analytic_forecast(dir.write("b.field.yaml", "field: {kind: linear, du_dx: 0.1}\n"), m);
+  CHECK(lin.bounds.x_min == m.domain.x_min);
+  CHECK(lin.bounds.y_max == m.domain.y_max);
+  const std::string c = dir.write("c.field.yaml", "field:\n  kind: linear\n  origin: [1]\n");
+  CHECK_THROWS_WITH(meander::load_analytic_forecast(c, m),
+                    c + ": field.origin: must be a list [x, y] of 2 numbers (got 1 elements) (line 3)");
+}
+
+TEST_CASE("a scenario's mission override is merged as YAML nodes and read as written") {
+  TempDir dir;
+  const std::string mission = dir.write("m.yaml", mission_yaml());
+  const std::string tail =
+      "simulation: { step: 0.1, end_time: 20 }\n"
+      "timeline:\n  - { at: 0, forecast: mission }\n";
+  const meander::ScenarioConfig s = meander::load_scenario_config(
+      dir.write("s.yaml", "mission: { file: m.yaml, override: { vehicle: { speed: 0.25 } } }\n" + tail));
+  CHECK(s.mission.vehicle_speed == 0.25);
+  CHECK(s.mission.field.kind == meander::FieldConfig::Kind::uniform);
+  // A quoted number stays quoted text (it was re-emitted as a plain number before).
+  const std::string bad = dir.write("bad.yaml", "mission: { file: m.yaml, override: { vehicle: { speed: \"0.25\" } } }\n" + tail);
+  CHECK_THROWS_WITH(meander::load_scenario_config(bad),
+                    bad + ": mission.override.vehicle.speed: must be a number, not the quoted text '0.25' (line 1)");
 }
