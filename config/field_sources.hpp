@@ -37,6 +37,10 @@ struct FieldSource {
   /// Mission `m`'s own snapshot for field `f` (make_problem): field, dive profiles and the
   /// land-masked grid. `id.label` left empty.
   ForecastSnapshot (*mission_snapshot)(const MissionConfig& m, const FieldConfig& f) = nullptr;
+  /// Mission `m`'s snapshot from forecast `files` (make_forecast_snapshot, and the mission's own
+  /// plan with its own files); null for an analytic source.
+  ForecastSnapshot (*file_snapshot)(const MissionConfig& m, const std::vector<std::string>& files,
+                                    const ForecastUse& use) = nullptr;
   /// One line naming the field and its parameters, for scenario logs ("uniform (u=1, v=0)").
   std::string (*describe)(const FieldConfig& f) = nullptr;
 };

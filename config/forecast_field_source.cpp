@@ -68,6 +68,7 @@ FieldSource forecast_field_source() {
                  "dive_profiles", "table_spacing_m"}};
   s.geographic = true;
   s.read = read_forecast_field;
+  s.file_snapshot = read_forecast_snapshot;
   s.mission_snapshot = [](const MissionConfig& m, const FieldConfig& f) {
     return read_forecast_snapshot(m, f.forecast.files, ForecastUse{});
   };

@@ -34,7 +34,8 @@ GeoFrame geo_frame(const MissionConfig& m) {
 
 ForecastSnapshot make_forecast_snapshot(const MissionConfig& m, const std::vector<std::string>& files,
                                         double coverage_time_s, const std::string& label) {
-  if (m.field.kind != FieldConfig::Kind::forecast || !m.geo.enabled || !m.geo.mapping)
+  const FieldSource* source = find_field_source(m.field.kind);
+  if (source == nullptr || source->file_snapshot == nullptr || !m.geo.enabled || !m.geo.mapping)
     throw std::invalid_argument("make_forecast_snapshot: " + m.source +
                                 " is not a forecast mission (field.kind forecast)");
   if (files.empty()) throw std::invalid_argument("make_forecast_snapshot: no forecast files given");
@@ -43,7 +44,7 @@ ForecastSnapshot make_forecast_snapshot(const MissionConfig& m, const std::vecto
   ForecastUse use;
   use.snapshot = true;
   use.coverage_time_s = coverage_time_s;
-  ForecastSnapshot s = read_forecast_snapshot(m, files, use);
+  ForecastSnapshot s = source->file_snapshot(m, files, use);
   if (!label.empty()) s.id.label = label;
   return s;
 }
