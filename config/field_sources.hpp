@@ -7,8 +7,9 @@
 /// through it.
 ///
 /// Adding a source: a FieldConfig::Kind value and its parameters in FieldConfig
-/// (mission_config.hpp), one file defining `FieldSource <name>_field_source()`, and one line in
-/// field_sources() (field_sources.cpp).
+/// (mission_config.hpp), one file defining `FieldSource <name>_field_source()` (listed in
+/// config/CMakeLists.txt), and one line in field_sources() (field_sources.cpp) with its
+/// declaration below.
 
 #include "config/forecast_snapshot.hpp"
 #include "config/mission_config.hpp"

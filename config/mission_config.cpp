@@ -5,7 +5,6 @@
 #include "config/mission_yaml.hpp"
 #include "config/netcdf_forecast.hpp"
 #include "config/yaml_reader.hpp"
-#include "domain/utc_time.hpp"
 
 #include <yaml-cpp/yaml.h>
 
@@ -14,7 +13,6 @@
 #include <cerrno>
 #include <climits>
 #include <cmath>
-#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>

@@ -1,5 +1,7 @@
 #pragma once
-/// Mission configuration: the YAML file format of `meander plan`, turned into domain values.
+/// Mission configuration: the YAML file format of `meander plan`, parsed into typed settings
+/// (MissionConfig). Parsing only: config/problem_builder.hpp turns a MissionConfig into the
+/// PlanningProblem and forecast snapshots, config/forecast_snapshot.hpp reads forecast files.
 /// docs/config.md documents every key; `meander plan --example-config` prints a commented example.
 
 #include "domain/departure_scan.hpp"
