@@ -1,9 +1,10 @@
 #include "config/mission_config.hpp"
 
+#include "config/field_sources.hpp"
 #include "config/geodesy.hpp"
+#include "config/mission_yaml.hpp"
 #include "config/netcdf_forecast.hpp"
 #include "config/yaml_reader.hpp"
-#include "domain/utc_time.hpp"
 
 #include <yaml-cpp/yaml.h>
 
@@ -12,7 +13,6 @@
 #include <cerrno>
 #include <climits>
 #include <cmath>
-#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -22,11 +22,6 @@
 #include <utility>
 
 namespace meander {
-
-ConfigError::ConfigError(std::string file, std::string key, const std::string& reason)
-    : std::runtime_error(key.empty() ? file + ": " + reason : file + ": " + key + ": " + reason),
-      file_(std::move(file)),
-      key_(std::move(key)) {}
 
 namespace {
 
@@ -43,54 +38,6 @@ std::string format_number(double v) {
 using namespace yaml;  // Reader, describe, join, child_key, ... (config/yaml_reader.hpp)
 
 
-/// A map section being read. A null section (a key with nothing after it) reads as empty.
-class Section {
- public:
-  Section(const Reader& r, YAML::Node node, std::string prefix)
-      : r_(r), node_(std::move(node)), prefix_(std::move(prefix)) {}
-
-  std::string key(const std::string& k) const { return child_key(prefix_, k); }
-  const YAML::Node& node() const noexcept { return node_; }
-
-  /// The value of `k`, undefined when absent.
-  YAML::Node find(const std::string& k) const {
-    if (!node_.IsMap()) return YAML::Node(YAML::NodeType::Undefined);
-    const YAML::Node& self = node_;  // const access never inserts
-    return self[k];
-  }
-  bool has(const std::string& k) const { return find(k).IsDefined(); }
-
-  YAML::Node require(const std::string& k, const std::string& what) const {
-    YAML::Node n = find(k);
-    if (!n.IsDefined()) r_.fail(key(k), "required key is missing (" + what + ")", &node_);
-    return n;
-  }
-
-  double number(const std::string& k, double fallback) const {
-    const YAML::Node n = find(k);
-    return n.IsDefined() ? r_.number(n, key(k)) : fallback;
-  }
-  double required_number(const std::string& k, const std::string& what) const {
-    return r_.number(require(k, what), key(k));
-  }
-  int integer(const std::string& k, int fallback, long long lo, long long hi = INT_MAX) const {
-    const YAML::Node n = find(k);
-    return n.IsDefined() ? r_.integer(n, key(k), lo, hi) : fallback;
-  }
-
-  /// Fails for `k` unless `ok`, pointing at the value's line.
-  void check(bool ok, const std::string& k, const std::string& reason) const {
-    if (ok) return;
-    const YAML::Node n = find(k);
-    r_.fail(key(k), reason, n.IsDefined() ? &n : &node_);
-  }
-
- private:
-  const Reader& r_;
-  YAML::Node node_;
-  std::string prefix_;
-};
-
 // ---------------------------------------------------------------------------------------------
 // Sections
 
@@ -98,14 +45,6 @@ const std::vector<std::string> kSections{"field",  "vehicle", "uncertainty", "do
                                          "graph",  "search",  "cost",        "robust",
                                          "mission", "scan",   "outputs",     "runtime",
                                          "energy",  "daemon"};
-const std::vector<std::string> kForecastKeys{"kind",      "files",           "u_var",
-                                             "v_var",     "u_err_var",       "v_err_var",
-                                             "hold_last_slice", "dive_profiles", "table_spacing_m"};
-const std::vector<std::string> kJetKeys{"kind", "B0", "epsilon", "omega", "theta", "k", "c"};
-const std::vector<std::string> kUniformKeys{"kind", "u", "v"};
-const std::vector<std::string> kLinearKeys{"kind",  "u0",    "v0",    "du_dx",
-                                           "du_dy", "dv_dx", "dv_dy", "origin"};
-
 std::string got(double v) { return " (got " + format_number(v) + ")"; }
 
 /// `lon` shifted by whole turns to lie within 180 degrees of `ref`: compares longitudes written
@@ -136,83 +75,8 @@ void read_field(const Reader& r, const YAML::Node& root, MissionConfig& m) {
            n.IsDefined() ? &n : nullptr);
   if (!n.IsMap())
     r.fail("field", "must be a map of keys (kind, ...), got " + describe(n), &n);
-  Section s(r, n, "field");
-  const YAML::Node kind_node = s.require("kind", "one of meandering_jet, uniform, linear, forecast");
-  const std::string kind = r.text(kind_node, "field.kind");
-  FieldConfig& f = m.field;
-  if (kind == "meandering_jet") {
-    r.check_keys(n, "field", kJetKeys, "not a key of field kind meandering_jet");
-    f.kind = FieldConfig::Kind::meandering_jet;
-    MeanderingJetParams& p = f.jet;
-    p.B0 = s.number("B0", p.B0);
-    p.epsilon = s.number("epsilon", p.epsilon);
-    p.omega = s.number("omega", p.omega);
-    p.theta = s.number("theta", p.theta);
-    p.k = s.number("k", p.k);
-    p.c = s.number("c", p.c);
-  } else if (kind == "uniform") {
-    r.check_keys(n, "field", kUniformKeys, "not a key of field kind uniform");
-    f.kind = FieldConfig::Kind::uniform;
-    f.velocity = Vec2(s.required_number("u", "eastward current, velocity units"),
-                      s.required_number("v", "northward current, velocity units"));
-  } else if (kind == "linear") {
-    r.check_keys(n, "field", kLinearKeys, "not a key of field kind linear");
-    f.kind = FieldConfig::Kind::linear;
-    f.velocity = Vec2(s.number("u0", 0.0), s.number("v0", 0.0));
-    f.gradient << s.number("du_dx", 0.0), s.number("du_dy", 0.0), s.number("dv_dx", 0.0),
-        s.number("dv_dy", 0.0);
-    if (s.has("origin")) {
-      const auto o = r.numbers(s.find("origin"), "field.origin", 2, "[x, y]");
-      f.origin = Vec2(o[0], o[1]);
-    } else {
-      f.origin = Vec2(0.0, 0.0);
-    }
-  } else if (kind == "forecast") {
-    r.check_keys(n, "field", kForecastKeys, "not a key of field kind forecast");
-    f.kind = FieldConfig::Kind::forecast;
-    ForecastFieldConfig& fc = f.forecast;
-    const YAML::Node files = s.require("files", "list of netCDF forecast files");
-    for (const auto& [item, item_key] : r.one_or_more(files, s.key("files"), "a file name", "file names"))
-      fc.files.push_back(r.resolve_path(r.text(item, item_key)));
-    auto opt_text = [&](const char* k) { return s.has(k) ? r.text(s.find(k), s.key(k)) : std::string(); };
-    fc.u_var = opt_text("u_var");
-    fc.v_var = opt_text("v_var");
-    fc.u_err_var = opt_text("u_err_var");
-    fc.v_err_var = opt_text("v_err_var");
-    s.check(fc.u_err_var.empty() == fc.v_err_var.empty(), fc.u_err_var.empty() ? "v_err_var" : "u_err_var",
-            "set both u_err_var and v_err_var, or neither");
-    s.check(fc.u_var.empty() == fc.v_var.empty(), fc.u_var.empty() ? "v_var" : "u_var",
-            "set both u_var and v_var, or neither");
-    if (s.has("hold_last_slice"))
-      fc.hold_last_slice = r.boolean(s.find("hold_last_slice"), s.key("hold_last_slice"));
-    fc.table_spacing_m = s.number("table_spacing_m", fc.table_spacing_m);
-    s.check(fc.table_spacing_m > 0.0, "table_spacing_m", "must be > 0" + got(fc.table_spacing_m));
-    if (s.has("dive_profiles")) {
-      const YAML::Node list = s.find("dive_profiles");
-      const std::string key = s.key("dive_profiles");
-      if (!list.IsSequence() || list.size() == 0)
-        r.fail(key, "must be a non-empty list of depth bands [top_m, bottom_m] (got " + describe(list) + ")",
-               &list);
-      if (list.size() > 255) r.fail(key, "at most 255 dive profiles", &list);
-      fc.dive_profiles.clear();
-      for (std::size_t i = 0; i < list.size(); ++i) {
-        const std::string item_key = index_key(key, i);
-        const auto b = r.numbers(list[i], item_key, 2, "[top_m, bottom_m]");
-        if (!(b[0] >= 0.0 && b[1] >= b[0])) {
-          const YAML::Node item = list[i];
-          r.fail(item_key, "must be [top_m, bottom_m] with 0 <= top_m <= bottom_m (got [" +
-                               format_number(b[0]) + ", " + format_number(b[1]) + "])",
-                 &item);
-        }
-        fc.dive_profiles.push_back(DepthBand{b[0], b[1]});
-      }
-    }
-    m.geo.enabled = true;
-  } else {
-    r.fail("field.kind",
-           "unknown field kind '" + kind + "' (valid kinds: meandering_jet, uniform, linear, forecast)",
-           &kind_node);
-  }
+  // The field's kind, its keys and their reading: the registry (config/field_sources.hpp).
+  if (read_field_map(r, n, m.field).geographic) m.geo.enabled = true;
 }
 
 void read_vehicle(const Reader& r, const YAML::Node& root, MissionConfig& m) {
@@ -682,12 +546,22 @@ void read_energy(const Reader& r, const YAML::Node& root, MissionConfig& m) {
 
 // ---------------------------------------------------------------------------------------------
 
+namespace {
+const char* const kEmptyMissionHint =
+    "a mission needs the sections field, vehicle, domain, graph and mission (`meander plan "
+    "--example-config` prints an example)";
+}  // namespace
+
 MissionConfig parse_mission_config(const std::string& yaml_text, const std::string& source_name) {
-  const Reader r(source_name);
-  const YAML::Node root = load_document(
-      yaml_text, source_name, "a mission",
-      "a mission needs the sections field, vehicle, domain, graph and mission (`meander plan "
-      "--example-config` prints an example)");
+  const YAML::Node root = load_document(yaml_text, source_name, "a mission", kEmptyMissionHint);
+  return parse_mission_node(root, source_name, std::filesystem::path(source_name).parent_path().string());
+}
+
+MissionConfig parse_mission_node(const YAML::Node& root, const std::string& source_name,
+                                 const std::string& base_dir) {
+  const Reader r(source_name, base_dir);
+  if (!root.IsDefined() || root.IsNull())
+    throw ConfigError(source_name, "", std::string("is empty: ") + kEmptyMissionHint);
   r.check_keys(root, "", kSections, "unknown section", "sections");
 
   MissionConfig m;
@@ -849,275 +723,9 @@ runtime:                  # optional: the actor runtime (meander scenario, meand
 
 // ---------------------------------------------------------------------------------------------
 
-std::shared_ptr<const CurrentField> make_field(const FieldConfig& f) {
-  switch (f.kind) {
-    case FieldConfig::Kind::meandering_jet:
-      return std::make_shared<MeanderingJet>(f.jet);
-    case FieldConfig::Kind::uniform:
-      return std::make_shared<UniformField>(f.velocity);
-    case FieldConfig::Kind::linear:
-      return std::make_shared<LinearField>(f.velocity, f.gradient, f.origin, f.bounds);
-    case FieldConfig::Kind::forecast:
-      throw std::invalid_argument("make_field: a forecast field needs its mission (make_problem)");
-  }
-  throw std::invalid_argument("make_field: unknown field kind");
-}
-
 double parse_utc(const std::string& text) {
   // CF's reference-time grammar is exactly the ISO 8601 subset operators write.
   return parse_cf_time_units("seconds since " + text).second;
-}
-
-GeoFrame geo_frame(const MissionConfig& m) {
-  GeoFrame f;
-  if (!m.geo.enabled) return f;
-  f.mapping = m.geo.mapping;
-  f.epoch_unix_s = m.geo.depart_unix_s;
-  f.lon_min_deg = m.geo.lon_min_deg;
-  f.lon_max_deg = m.geo.lon_max_deg;
-  f.lat_min_deg = m.geo.lat_min_deg;
-  f.lat_max_deg = m.geo.lat_max_deg;
-  f.origin_lon_deg = m.geo.origin_lon_deg;
-  f.origin_lat_deg = m.geo.origin_lat_deg;
-  return f;
-}
-
-namespace {
-
-std::string files_text(const std::vector<std::string>& files) {
-  return files.size() == 1 ? files[0] : join(files);
-}
-
-/// What the forecast part of a problem is built for: the mission's own first plan
-/// (make_problem: the departure must be covered, start and goal checked, errors name the
-/// mission file) or a new forecast for a mission under way (make_forecast_snapshot: the
-/// vehicle's latest time must be covered, the goal and fallback checked, errors name the files).
-struct ForecastUse {
-  bool snapshot = false;
-  double coverage_time_s = 0.0;  // snapshot only: planning seconds after the departure
-};
-
-/// The forecast mission's fields, one per dive profile, and its land-masked graph.
-ForecastSnapshot make_forecast_parts(const MissionConfig& m, const std::vector<std::string>& in_files,
-                                     const ForecastUse& use) {
-  const ForecastFieldConfig& fc = m.field.forecast;
-  const GeoMissionConfig& g = m.geo;
-  ForecastReadOptions o;
-  o.u_var = fc.u_var;
-  o.v_var = fc.v_var;
-  o.u_err_var = fc.u_err_var;
-  o.v_err_var = fc.v_err_var;
-  // Only the mission's box (the planar rectangle's geographic outline, plus the reader's one
-  // cell of margin), the depths the dive profiles need and the times from the departure on.
-  double lon_lo = g.lon_min_deg, lon_hi = g.lon_max_deg, lat_lo = g.lat_min_deg, lat_hi = g.lat_max_deg;
-  for (double x : {m.domain.x_min, m.domain.x_max})
-    for (double y : {m.domain.y_min, m.domain.y_max}) {
-      double lon, lat;
-      g.mapping->to_geographic(x, y, lon, lat);
-      lon = lon_near(lon, 0.5 * (g.lon_min_deg + g.lon_max_deg));
-      lon_lo = std::min(lon_lo, lon);
-      lon_hi = std::max(lon_hi, lon);
-      lat_lo = std::min(lat_lo, lat);
-      lat_hi = std::max(lat_hi, lat);
-    }
-  o.lon_min_deg = lon_lo;
-  o.lon_max_deg = lon_hi;
-  o.lat_min_deg = lat_lo;
-  o.lat_max_deg = lat_hi;
-  double depth_max = 0.0;
-  for (const auto& b : fc.dive_profiles) depth_max = std::max(depth_max, b.bottom_m);
-  o.depth_max_m = depth_max;
-  // The mission's own plan: from the earliest departure a scan may ask for (scan.window is
-  // relative to the departure). A snapshot: from the vehicle's latest time on.
-  const double from_unix_s = use.snapshot ? g.depart_unix_s + use.coverage_time_s
-                                          : g.depart_unix_s + std::min(0.0, m.scan.window_begin);
-  o.time_min_s = from_unix_s;
-  const ForecastGrid grid = read_forecast_series(in_files, o);
-
-  const std::string files = files_text(in_files);
-  // Errors about the mission's own plan name the mission file; a snapshot's name its files.
-  const std::string& error_file = use.snapshot ? files : m.source;
-  const std::string forecast_note = use.snapshot ? std::string() : " (forecast " + files + ")";
-  const std::string in_files_note = use.snapshot ? std::string() : " in " + files;
-  // A departure at (or after) the last forecast time could not leave: the forecast must cover
-  // some time after it, unless the last slice is held on purpose.
-  const double need_unix_s = use.snapshot ? g.depart_unix_s + use.coverage_time_s : g.depart_unix_s;
-  if (!fc.hold_last_slice && (need_unix_s < grid.time_s.front() || !(need_unix_s < grid.time_s.back()))) {
-    if (!use.snapshot)
-      throw ConfigError(m.source, "mission.departure_time",
-                        iso8601_utc(g.depart_unix_s) + " is outside the forecast's times [" +
-                            iso8601_utc(grid.time_s.front()) + ", " + iso8601_utc(grid.time_s.back()) +
-                            ") in " + files + " (field.hold_last_slice holds the first and last times)");
-    throw ConfigError(files, "",
-                      "does not cover the vehicle's time " + iso8601_utc(need_unix_s) + " (" +
-                          format_number(use.coverage_time_s) +
-                          " s after the departure): the forecast's times are [" +
-                          iso8601_utc(grid.time_s.front()) + ", " + iso8601_utc(grid.time_s.back()) +
-                          ") (field.hold_last_slice holds the first and last times)");
-  }
-
-  GriddedFieldOptions go;
-  go.epoch_unix_s = g.depart_unix_s;
-  go.hold_last_slice = fc.hold_last_slice;
-  go.table_spacing_m = fc.table_spacing_m;
-  std::vector<std::shared_ptr<const CurrentField>> profiles;
-  std::shared_ptr<const GriddedField> first;
-  for (std::size_t i = 0; i < fc.dive_profiles.size(); ++i) {
-    try {
-      auto f = std::make_shared<const GriddedField>(grid, fc.dive_profiles[i], *g.mapping, m.domain, go);
-      if (!first) first = f;
-      profiles.push_back(std::move(f));
-    } catch (const std::invalid_argument& e) {
-      throw ConfigError(error_file, "field.dive_profiles[" + std::to_string(i) + "]",
-                        std::string(e.what()) + forecast_note);
-    }
-  }
-  ForecastSnapshot out;
-  out.field = first;
-  if (profiles.size() > 1) out.dive_profiles = profiles;
-
-  // Water is water in any dive profile (a shallow band may fit where a deep one does not).
-  auto land_everywhere = [&](double x, double y) {
-    return std::all_of(profiles.begin(), profiles.end(), [&](const auto& f) {
-      return static_cast<const GriddedField&>(*f).is_land(x, y);
-    });
-  };
-  // The points a plan must reach (and, for the mission's own plan, leave) must be in the
-  // forecast's water.
-  std::vector<std::pair<const char*, Vec2>> points;
-  if (!use.snapshot) points.emplace_back("mission.start", m.start);
-  points.emplace_back("mission.goal", m.goal);
-  if (use.snapshot && m.energy.enabled) points.emplace_back("energy.fallback", m.energy.fallback);
-  const double check_t = use.snapshot ? use.coverage_time_s : 0.0;
-  for (const auto& [key, xy] : points) {
-    bool covered = false, water = false;
-    for (const auto& f : profiles) {
-      Vec2 c;
-      const FieldStatus st = f->velocity(xy.x(), xy.y(), check_t, c);
-      covered = covered || st != FieldStatus::outside_space;
-      water = water || st == FieldStatus::ok;
-    }
-    if (!covered)
-      throw ConfigError(error_file, key, "lies outside the forecast's coverage" + in_files_note);
-    if (!water || land_everywhere(xy.x(), xy.y()))
-      throw ConfigError(error_file, key,
-                        "lies on land (or missing data) in every dive profile of the forecast" +
-                            (use.snapshot ? std::string() : " " + files));
-  }
-
-  auto graph = std::make_shared<GridGraph>(m.domain, m.spacing, m.connectivity);
-  graph->mark_land([&](const Vec2& centre) {
-    if (land_everywhere(centre.x(), centre.y())) return true;
-    if (g.forbidden_lonlat.empty()) return false;
-    double lon, lat;
-    g.mapping->to_geographic(centre.x(), centre.y(), lon, lat);
-    return std::any_of(g.forbidden_lonlat.begin(), g.forbidden_lonlat.end(),
-                       [&](const Rect& r) {
-                         return r.contains({lon_near(lon, 0.5 * (r.x_min + r.x_max)), lat});
-                       });
-  });
-  out.graph = std::move(graph);
-  out.id.label = files;
-  out.id.files = grid.sources;
-  out.id.run_unix_s = grid.run_time_s;
-  out.id.coverage_begin_unix_s = grid.time_s.front();
-  out.id.coverage_end_unix_s = grid.time_s.back();
-  return out;
-}
-
-/// The planar mission's grid with its land rectangles.
-std::shared_ptr<const GridGraph> planar_graph(const MissionConfig& m) {
-  auto graph = std::make_shared<GridGraph>(m.domain, m.spacing, m.connectivity);
-  if (!m.forbidden.empty())
-    graph->mark_land([&](const Vec2& centre) {
-      return std::any_of(m.forbidden.begin(), m.forbidden.end(),
-                         [&](const Rect& land) { return land.contains(centre); });
-    });
-  return graph;
-}
-
-}  // namespace
-
-const char* to_string(FieldConfig::Kind k) noexcept {
-  switch (k) {
-    case FieldConfig::Kind::meandering_jet: return "meandering_jet";
-    case FieldConfig::Kind::uniform: return "uniform";
-    case FieldConfig::Kind::linear: return "linear";
-    case FieldConfig::Kind::forecast: return "forecast";
-  }
-  return "field";
-}
-
-std::optional<FieldConfig::Kind> field_kind_from_string(std::string_view text) noexcept {
-  for (auto k : {FieldConfig::Kind::meandering_jet, FieldConfig::Kind::uniform,
-                 FieldConfig::Kind::linear, FieldConfig::Kind::forecast})
-    if (text == to_string(k)) return k;
-  return std::nullopt;
-}
-
-ForecastSnapshot make_forecast_snapshot(const MissionConfig& m, const std::vector<std::string>& files,
-                                        double coverage_time_s, const std::string& label) {
-  if (m.field.kind != FieldConfig::Kind::forecast || !m.geo.enabled || !m.geo.mapping)
-    throw std::invalid_argument("make_forecast_snapshot: " + m.source +
-                                " is not a forecast mission (field.kind forecast)");
-  if (files.empty()) throw std::invalid_argument("make_forecast_snapshot: no forecast files given");
-  if (!std::isfinite(coverage_time_s))
-    throw std::invalid_argument("make_forecast_snapshot: the coverage time must be finite");
-  ForecastUse use;
-  use.snapshot = true;
-  use.coverage_time_s = coverage_time_s;
-  ForecastSnapshot s = make_forecast_parts(m, files, use);
-  if (!label.empty()) s.id.label = label;
-  return s;
-}
-
-ForecastSnapshot make_forecast_snapshot(const MissionConfig& m, const FieldConfig& f,
-                                        const std::string& label) {
-  if (f.kind == FieldConfig::Kind::forecast)
-    throw ConfigError(m.source, "field.kind",
-                      "an analytic forecast must be meandering_jet, uniform or linear (got forecast)");
-  if (m.geo.enabled)
-    throw ConfigError(m.source, "field.kind",
-                      "a geographic mission takes forecasts from netCDF files, not analytic fields");
-  FieldConfig bounded = f;
-  bounded.bounds = m.domain;  // as the parser does for the mission's own field
-  ForecastSnapshot s;
-  s.field = make_field(bounded);
-  s.graph = planar_graph(m);
-  s.id.label = label.empty() ? std::string(to_string(f.kind)) : label;
-  return s;
-}
-
-PlanningProblem mission_settings(const MissionConfig& m) {
-  PlanningProblem p;
-  p.uncertainty = UncertaintyModel(m.errors, m.interior_points);
-  p.vehicle_speed = m.vehicle_speed;
-  p.cost = m.cost;
-  p.robust = m.robust;
-  p.search = m.search;
-  p.start = m.start;
-  p.goal = m.goal;
-  p.depart_time = m.departure_time;
-  return p;
-}
-
-PlanningProblem make_problem(const MissionConfig& m, const ForecastSnapshot& s) {
-  if (!s.field || !s.graph)
-    throw std::invalid_argument("make_problem: the forecast snapshot has no field or no graph");
-  PlanningProblem p = mission_settings(m);
-  p.field = s.field;
-  p.dive_profiles = s.dive_profiles;
-  p.graph = s.graph;
-  return p;
-}
-
-PlanningProblem make_problem(const MissionConfig& m) {
-  if (m.field.kind == FieldConfig::Kind::forecast)
-    return make_problem(m, make_forecast_parts(m, m.field.forecast.files, ForecastUse{}));
-  ForecastSnapshot s;
-  s.field = make_field(m.field);
-  s.graph = planar_graph(m);
-  return make_problem(m, s);
 }
 
 }  // namespace meander

@@ -45,9 +45,14 @@ YAML::Node load_document(const std::string& text, const std::string& source,
 
 class Reader {
  public:
-  explicit Reader(std::string file) : file_(std::move(file)) {}
+  /// Reads `file`; relative paths in it are relative to its folder.
+  explicit Reader(std::string file)
+      : file_(std::move(file)), base_dir_(std::filesystem::path(file_).parent_path().string()) {}
+  /// Reads `file`; relative paths in it are relative to `base_dir` (empty: as written).
+  Reader(std::string file, std::string base_dir) : file_(std::move(file)), base_dir_(std::move(base_dir)) {}
 
   const std::string& file() const noexcept { return file_; }
+  const std::string& base_dir() const noexcept { return base_dir_; }
 
   [[noreturn]] void fail(const std::string& key, std::string reason,
                          const YAML::Node* at = nullptr) const {
@@ -141,10 +146,11 @@ class Reader {
     return out;
   }
 
-  /// A path as written in the file being read: absolute as it is, relative to that file's folder.
+  /// A path as written in the file being read: absolute as it is, relative to base_dir() (by
+  /// default that file's folder).
   std::string resolve_path(const std::string& name) const {
     const std::filesystem::path p(name);
-    const std::filesystem::path base = std::filesystem::path(file_).parent_path();
+    const std::filesystem::path base(base_dir_);
     return (p.is_absolute() || base.empty() ? p : base / p).string();
   }
 
@@ -185,6 +191,55 @@ class Reader {
   }
 
   std::string file_;
+  std::string base_dir_;
+};
+
+/// A map section being read. A null section (a key with nothing after it) reads as empty.
+class Section {
+ public:
+  Section(const Reader& r, YAML::Node node, std::string prefix)
+      : r_(r), node_(std::move(node)), prefix_(std::move(prefix)) {}
+
+  std::string key(const std::string& k) const { return child_key(prefix_, k); }
+  const YAML::Node& node() const noexcept { return node_; }
+
+  /// The value of `k`, undefined when absent.
+  YAML::Node find(const std::string& k) const {
+    if (!node_.IsMap()) return YAML::Node(YAML::NodeType::Undefined);
+    const YAML::Node& self = node_;  // const access never inserts
+    return self[k];
+  }
+  bool has(const std::string& k) const { return find(k).IsDefined(); }
+
+  YAML::Node require(const std::string& k, const std::string& what) const {
+    YAML::Node n = find(k);
+    if (!n.IsDefined()) r_.fail(key(k), "required key is missing (" + what + ")", &node_);
+    return n;
+  }
+
+  double number(const std::string& k, double fallback) const {
+    const YAML::Node n = find(k);
+    return n.IsDefined() ? r_.number(n, key(k)) : fallback;
+  }
+  double required_number(const std::string& k, const std::string& what) const {
+    return r_.number(require(k, what), key(k));
+  }
+  int integer(const std::string& k, int fallback, long long lo, long long hi = INT_MAX) const {
+    const YAML::Node n = find(k);
+    return n.IsDefined() ? r_.integer(n, key(k), lo, hi) : fallback;
+  }
+
+  /// Fails for `k` unless `ok`, pointing at the value's line.
+  void check(bool ok, const std::string& k, const std::string& reason) const {
+    if (ok) return;
+    const YAML::Node n = find(k);
+    r_.fail(key(k), reason, n.IsDefined() ? &n : &node_);
+  }
+
+ private:
+  const Reader& r_;
+  YAML::Node node_;
+  std::string prefix_;
 };
 
 }  // namespace meander::yaml
