@@ -51,8 +51,12 @@ std::pair<double, double> nj_shelf_velocity(double lon, double lat, double depth
 
 int run_forecast_synth(const ForecastSynthOptions& o) {
   SyntheticForecastSpec s;
-  s.layout = o.layout == "copernicus" ? SyntheticForecastSpec::Layout::copernicus
-                                      : SyntheticForecastSpec::Layout::hycom;
+  const auto layout = from_string<SyntheticForecastSpec::Layout>(o.layout);
+  if (!layout) {
+    std::cerr << "meander: forecast synth: --layout: must be hycom or copernicus (got '" << o.layout << "')\n";
+    return kExitBadInput;
+  }
+  s.layout = *layout;
   if (o.kind == "nj-shelf") {
     s.lon0_deg = -74.8;
     s.lon1_deg = -72.2;

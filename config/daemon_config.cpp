@@ -143,10 +143,8 @@ DaemonConfig parse_daemon_config(const std::string& yaml_text, const std::string
   }
   if (const YAML::Node n = d["forecast_watch"]; n.IsDefined()) {
     const std::string w = r.text(n, key_of("forecast_watch"));
-    if (w == "inotify")
-      c.watch = DaemonConfig::Watch::inotify;
-    else if (w == "poll")
-      c.watch = DaemonConfig::Watch::poll;
+    if (const auto watch = from_string<DaemonConfig::Watch>(w))
+      c.watch = *watch;
     else
       r.fail(key_of("forecast_watch"), "must be inotify or poll (got '" + w + "')", &n);
   }
@@ -268,6 +266,34 @@ FieldConfig load_analytic_forecast(const std::string& path, const MissionConfig&
   read_field_map(r, f, field);
   field.bounds = mission.domain;
   return field;
+}
+
+const char* to_string(TelemetryConfig::Kind k) noexcept {
+  switch (k) {
+    case TelemetryConfig::Kind::fifo: return "fifo";
+    case TelemetryConfig::Kind::socket: return "socket";
+  }
+  return "?";
+}
+
+template <>
+std::optional<TelemetryConfig::Kind> from_string<TelemetryConfig::Kind>(std::string_view text) noexcept {
+  constexpr TelemetryConfig::Kind all[] = {TelemetryConfig::Kind::fifo, TelemetryConfig::Kind::socket};
+  return find_by_name(all, text);
+}
+
+const char* to_string(DaemonConfig::Watch w) noexcept {
+  switch (w) {
+    case DaemonConfig::Watch::inotify: return "inotify";
+    case DaemonConfig::Watch::poll: return "poll";
+  }
+  return "?";
+}
+
+template <>
+std::optional<DaemonConfig::Watch> from_string<DaemonConfig::Watch>(std::string_view text) noexcept {
+  constexpr DaemonConfig::Watch all[] = {DaemonConfig::Watch::inotify, DaemonConfig::Watch::poll};
+  return find_by_name(all, text);
 }
 
 }  // namespace meander

@@ -4,16 +4,19 @@
 /// load_mission_config (config/mission_config.hpp), which accepts `daemon:` without reading it.
 
 #include "config/mission_config.hpp"
+#include "domain/enum_names.hpp"
 
 #include <cstdint>
+#include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace meander {
 
 /// Where telemetry lines come from: a named pipe or a TCP listening socket.
 struct TelemetryConfig {
-  enum class Kind { fifo, socket };
+  enum class Kind { fifo, socket };  ///< to_string: the YAML key ("fifo", "socket")
   Kind kind = Kind::fifo;
   std::string fifo_path;         ///< kind fifo: absolute path (created as a FIFO when absent)
   std::string bind_address = "127.0.0.1";  ///< kind socket: IPv4 address to listen on
@@ -35,7 +38,7 @@ struct DaemonConfig {
   /// Globs (fnmatch, no path separators) a forecast file's name must match; default
   /// {"*.nc", "*.field.yaml"}. Dotfiles and names ending .tmp, .part, .partial, ~ never match.
   std::vector<std::string> forecast_patterns{"*.nc", "*.field.yaml"};
-  enum class Watch { inotify, poll };
+  enum class Watch { inotify, poll };  ///< to_string: the YAML value of daemon.forecast_watch
   Watch watch = Watch::inotify;  ///< forecast_watch: inotify, or poll the directory
   TelemetryConfig telemetry;
   double heartbeat_s = 10.0;     ///< status.json rewritten at least this often (0.1 .. 3600 s)
@@ -74,5 +77,14 @@ bool is_analytic_forecast_name(const std::string& name);
 /// the mission's domain). Only for planar missions. Throws ConfigError naming the file, the key
 /// and the reason (the mission parser's messages and line numbers).
 FieldConfig load_analytic_forecast(const std::string& path, const MissionConfig& mission);
+
+/// "fifo" or "socket" (the keys of daemon.telemetry).
+const char* to_string(TelemetryConfig::Kind k) noexcept;
+template <>
+std::optional<TelemetryConfig::Kind> from_string<TelemetryConfig::Kind>(std::string_view text) noexcept;
+/// "inotify" or "poll" (the values of daemon.forecast_watch).
+const char* to_string(DaemonConfig::Watch w) noexcept;
+template <>
+std::optional<DaemonConfig::Watch> from_string<DaemonConfig::Watch>(std::string_view text) noexcept;
 
 }  // namespace meander

@@ -89,9 +89,9 @@ ErrorMode read_mode(const Reader& r, const Section& s, const std::string& k) {
   if (!s.has(k)) return ErrorMode::relative;
   const YAML::Node n = s.find(k);
   const std::string v = r.text(n, s.key(k));
-  if (v == "relative") return ErrorMode::relative;
-  if (v == "absolute") return ErrorMode::absolute;
-  if (v == "forecast" && k == "current_mode") return ErrorMode::forecast;
+  // forecast-error bounds exist for the currents only
+  if (const auto mode = from_string<ErrorMode>(v); mode && (*mode != ErrorMode::forecast || k == "current_mode"))
+    return *mode;
   r.fail(s.key(k),
          std::string("must be relative") + (k == "current_mode" ? ", absolute or forecast" : " or absolute") +
              " (got '" + v + "')",

@@ -1953,4 +1953,19 @@ void write_synthetic_forecast(const std::string& path, const SyntheticForecastSp
   w.close();
 }
 
+const char* to_string(SyntheticForecastSpec::Layout l) noexcept {
+  switch (l) {
+    case SyntheticForecastSpec::Layout::hycom: return "hycom";
+    case SyntheticForecastSpec::Layout::copernicus: return "copernicus";
+  }
+  return "?";
+}
+
+template <>
+std::optional<SyntheticForecastSpec::Layout> from_string<SyntheticForecastSpec::Layout>(std::string_view text) noexcept {
+  constexpr SyntheticForecastSpec::Layout all[] = {SyntheticForecastSpec::Layout::hycom,
+                                                   SyntheticForecastSpec::Layout::copernicus};
+  return find_by_name(all, text);
+}
+
 }  // namespace meander

@@ -10,9 +10,11 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
+#include "domain/enum_names.hpp"
 #include "domain/forecast_grid.hpp"
 
 namespace meander {
@@ -137,5 +139,10 @@ struct SyntheticForecastSpec {
 /// the hycom layout are clamped. Throws std::invalid_argument for an inconsistent spec and
 /// ForecastError when the file cannot be written.
 void write_synthetic_forecast(const std::string& path, const SyntheticForecastSpec& spec);
+
+/// "hycom" or "copernicus" (`meander forecast synth --layout`).
+const char* to_string(SyntheticForecastSpec::Layout l) noexcept;
+template <>
+std::optional<SyntheticForecastSpec::Layout> from_string<SyntheticForecastSpec::Layout>(std::string_view text) noexcept;
 
 }  // namespace meander

@@ -37,6 +37,13 @@ const char* to_string(ScenarioEvent::Kind k) noexcept {
   return "?";
 }
 
+template <>
+std::optional<ScenarioEvent::Kind> from_string<ScenarioEvent::Kind>(std::string_view text) noexcept {
+  constexpr ScenarioEvent::Kind all[] = {ScenarioEvent::Kind::forecast, ScenarioEvent::Kind::position,
+                                         ScenarioEvent::Kind::battery, ScenarioEvent::Kind::goal};
+  return find_by_name(all, text);
+}
+
 namespace {
 
 using namespace yaml;  // Reader, describe, join, child_key, ... (config/yaml_reader.hpp)

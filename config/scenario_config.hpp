@@ -13,6 +13,7 @@
 /// Positions: planning frame; a geographic mission writes them {lon, lat}.
 
 #include "config/mission_config.hpp"
+#include "domain/enum_names.hpp"
 
 #include <cstddef>
 #include <optional>
@@ -61,7 +62,10 @@ struct ScenarioEvent {
   Vec2 goal{0.0, 0.0};      ///< kind goal (planning frame)
   Vec2 lonlat{0.0, 0.0};    ///< geographic missions: the position or goal as written (degrees)
 };
+/// "forecast", "position", "battery", "goal": the timeline keys and the event log's names.
 const char* to_string(ScenarioEvent::Kind k) noexcept;
+template <>
+std::optional<ScenarioEvent::Kind> from_string<ScenarioEvent::Kind>(std::string_view text) noexcept;
 
 struct ScenarioConfig {
   std::string source;        ///< the scenario file's name

@@ -7,6 +7,7 @@
 /// names ("RZA*TVE"). to_string of a value outside the enum returns a placeholder that
 /// from_string does not accept.
 
+#include <cstddef>
 #include <optional>
 #include <string_view>
 
@@ -16,5 +17,14 @@ namespace meander {
 /// nullopt when none is. Declared here, specialised next to each enum.
 template <class E>
 std::optional<E> from_string(std::string_view text) noexcept;
+
+/// The value of `values` (every value of an enum) whose to_string is `text`: the body of most
+/// from_string specialisations.
+template <class E, std::size_t N>
+std::optional<E> find_by_name(const E (&values)[N], std::string_view text) noexcept {
+  for (E v : values)
+    if (text == to_string(v)) return v;
+  return std::nullopt;
+}
 
 }  // namespace meander

@@ -14,6 +14,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -137,6 +138,45 @@ const std::vector<std::string> kAllKeys{
 
 // ---------------------------------------------------------------------------------------------
 // Defaults and parsing
+
+namespace {
+
+/// Every value of `values` round-trips through to_string/from_string, and the names differ.
+template <class E, std::size_t N>
+void check_names(const E (&values)[N]) {
+  std::vector<std::string> names;
+  for (E v : values) {
+    const std::string n = meander::to_string(v);
+    INFO(n);
+    CHECK_FALSE(n.empty());
+    CHECK(meander::from_string<E>(n) == std::optional<E>(v));
+    names.push_back(n);
+  }
+  std::sort(names.begin(), names.end());
+  CHECK(std::adjacent_find(names.begin(), names.end()) == names.end());
+  CHECK_FALSE(meander::from_string<E>("no such name").has_value());
+}
+
+}  // namespace
+
+TEST_CASE("config enums that reach an output round-trip through to_string and from_string") {
+  using meander::DaemonConfig;
+  using meander::ScenarioEvent;
+  using meander::SyntheticForecastSpec;
+  using meander::TelemetryConfig;
+  const TelemetryConfig::Kind telemetry[] = {TelemetryConfig::Kind::fifo, TelemetryConfig::Kind::socket};
+  check_names(telemetry);
+  const DaemonConfig::Watch watch[] = {DaemonConfig::Watch::inotify, DaemonConfig::Watch::poll};
+  check_names(watch);
+  const ScenarioEvent::Kind events[] = {ScenarioEvent::Kind::forecast, ScenarioEvent::Kind::position,
+                                        ScenarioEvent::Kind::battery, ScenarioEvent::Kind::goal};
+  check_names(events);
+  const SyntheticForecastSpec::Layout layouts[] = {SyntheticForecastSpec::Layout::hycom,
+                                                   SyntheticForecastSpec::Layout::copernicus};
+  check_names(layouts);
+  CHECK(std::string(meander::to_string(TelemetryConfig::Kind::socket)) == "socket");
+  CHECK(std::string(meander::to_string(DaemonConfig::Watch::poll)) == "poll");
+}
 
 TEST_CASE("the embedded default mission is the paper's SP1 jet mission planned with RZA*TVE") {
   const MissionConfig m = parse_mission_config(meander::default_mission_yaml(),
