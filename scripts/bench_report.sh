@@ -58,6 +58,8 @@ NOTES
   "$exe" bench forecast | sed 's/^# /    /'
   echo
   "$exe" bench actors | sed 's/^# /    /'
+  # Side-by-side comparisons of two builds (scripts/bench_compare.sh) are kept as they were.
+  if [ -f "$out" ]; then sed -n '/^## Before and after:/,$p' "$out"; fi
 } > "$out.tmp"
 mv "$out.tmp" "$out"
 echo "wrote $out"
