@@ -1,6 +1,7 @@
 // The forecast ingestion actor (see forecast_ingest.hpp for the behaviour). Thin: the reading
 // and building is make_forecast_snapshot's.
 
+#include "config/problem_builder.hpp"
 #include "actors/forecast_ingest.hpp"
 
 #include <caf/actor_system.hpp>

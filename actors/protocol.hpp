@@ -29,6 +29,7 @@
 /// | runtime relay (actors/runtime.cpp) | `forecast_snapshot`, `forecast_rejected`, `plan_result`, `fallback_triggered`, `position_update`, `goal_update`, `battery_reading`, `idle_atom` | sends `plan_request` / `forecast_update` / `position_update` / `goal_update` to the coordinator, `plan_published` to the battery monitor; replies whether the runtime is idle |
 
 #include "config/mission_config.hpp"
+#include "config/forecast_snapshot.hpp"
 #include "domain/departure_scan.hpp"
 #include "domain/energy_model.hpp"
 #include "domain/search.hpp"

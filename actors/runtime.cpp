@@ -25,6 +25,7 @@
 // and answers idle only if the coordinator was not searching and nothing reached the relay
 // meanwhile.
 
+#include "config/problem_builder.hpp"
 #include "actors/runtime.hpp"
 
 #include "actors/battery_monitor.hpp"

@@ -28,6 +28,7 @@
 /// - stop() (or the destructor) abandons any search within one slice and joins the actors.
 
 #include "config/mission_config.hpp"
+#include "config/forecast_snapshot.hpp"
 #include "domain/energy_model.hpp"
 #include "domain/search.hpp"
 

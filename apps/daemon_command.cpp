@@ -9,6 +9,7 @@
 #include "apps/report.hpp"
 #include "config/daemon_config.hpp"
 #include "config/mission_config.hpp"
+#include "config/problem_builder.hpp"
 #include "domain/utc_time.hpp"
 
 

@@ -4,6 +4,7 @@
 /// its reading back on restart, and the daemon's log. docs/daemon.md describes the formats.
 
 #include "config/mission_config.hpp"
+#include "config/problem_builder.hpp"
 #include "domain/geo_mapping.hpp"
 
 #include <cstdint>

@@ -4,6 +4,7 @@
 #include "apps/plan_outputs.hpp"
 #include "apps/report.hpp"
 #include "config/mission_config.hpp"
+#include "config/problem_builder.hpp"
 #include "config/netcdf_forecast.hpp"
 #include "domain/departure_scan.hpp"
 

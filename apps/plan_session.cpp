@@ -1,3 +1,4 @@
+#include "config/problem_builder.hpp"
 #include "apps/plan_session.hpp"
 
 #include "apps/output_writer.hpp"

@@ -1,6 +1,7 @@
 // The forecast field source: a geographic mission planned from netCDF forecast files
 // (registered in field_sources.cpp; snapshots built by the forecast module,
 // forecast_snapshot.cpp).
+#include "config/number_text.hpp"
 #include "config/field_sources.hpp"
 
 #include <sstream>
@@ -9,14 +10,8 @@ namespace meander {
 
 namespace {
 
-std::string format_number(double v) {
-  std::ostringstream os;
-  os.precision(12);
-  os << v;
-  return os.str();
-}
-
-std::string got(double v) { return " (got " + format_number(v) + ")"; }
+using config_text::format_number;
+using config_text::got;
 
 void read_forecast_field(const yaml::Reader& r, const yaml::Section& in, FieldConfig& f) {
   using yaml::describe;

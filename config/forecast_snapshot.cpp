@@ -2,6 +2,7 @@
 // mission_config.cpp's former make_forecast_parts.
 #include "config/forecast_snapshot.hpp"
 
+#include "config/number_text.hpp"
 #include "config/mission_config.hpp"
 #include "config/netcdf_forecast.hpp"
 #include "domain/gridded_field.hpp"
@@ -16,12 +17,7 @@ namespace meander {
 
 namespace {
 
-std::string format_number(double v) {
-  std::ostringstream os;
-  os.precision(12);
-  os << v;
-  return os.str();
-}
+using config_text::format_number;
 
 /// `lon` shifted by whole turns to lie within 180 degrees of `ref` (as the mission parser).
 double lon_near(double lon, double ref) { return lon + 360.0 * std::round((ref - lon) / 360.0); }

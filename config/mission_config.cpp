@@ -1,5 +1,6 @@
 #include "config/mission_config.hpp"
 
+#include "config/number_text.hpp"
 #include "config/field_sources.hpp"
 #include "config/geodesy.hpp"
 #include "config/mission_yaml.hpp"
@@ -28,12 +29,8 @@ namespace {
 // ---------------------------------------------------------------------------------------------
 // Text helpers
 
-std::string format_number(double v) {
-  std::ostringstream os;
-  os.precision(12);
-  os << v;
-  return os.str();
-}
+using config_text::format_number;
+using config_text::got;
 
 using namespace yaml;  // Reader, describe, join, child_key, ... (config/yaml_reader.hpp)
 
@@ -45,8 +42,6 @@ const std::vector<std::string> kSections{"field",  "vehicle", "uncertainty", "do
                                          "graph",  "search",  "cost",        "robust",
                                          "mission", "scan",   "outputs",     "runtime",
                                          "energy",  "daemon"};
-std::string got(double v) { return " (got " + format_number(v) + ")"; }
-
 /// `lon` shifted by whole turns to lie within 180 degrees of `ref`: compares longitudes written
 /// in different conventions (0..360 and -180..180) and across the antimeridian.
 double lon_near(double lon, double ref) { return lon + 360.0 * std::round((ref - lon) / 360.0); }

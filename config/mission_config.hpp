@@ -168,7 +168,3 @@ double parse_utc(const std::string& text);
 
 }  // namespace meander
 
-// Compatibility: the builders (make_problem, make_forecast_snapshot, make_field, geo_frame,
-// mission_settings) and ForecastSnapshot used to be declared here; new code includes
-// config/problem_builder.hpp (or config/forecast_snapshot.hpp) itself.
-#include "config/problem_builder.hpp"

@@ -6,6 +6,8 @@
 // analytic forecast is the mission with its `field` replaced. Errors from those parses are
 // mapped back to the scenario's own keys and lines.
 
+#include "config/problem_builder.hpp"
+#include "config/number_text.hpp"
 #include "config/scenario_config.hpp"
 
 #include "config/field_sources.hpp"
@@ -51,12 +53,7 @@ using namespace yaml;  // Reader, describe, join, child_key, ... (config/yaml_re
 
 namespace fs = std::filesystem;
 
-std::string format_number(double v) {
-  std::ostringstream os;
-  os.precision(12);
-  os << v;
-  return os.str();
-}
+using config_text::format_number;
 
 
 

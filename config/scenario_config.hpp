@@ -13,6 +13,7 @@
 /// Positions: planning frame; a geographic mission writes them {lon, lat}.
 
 #include "config/mission_config.hpp"
+#include "config/problem_builder.hpp"
 #include "domain/enum_names.hpp"
 
 #include <cstddef>

@@ -2,6 +2,7 @@
 // input, and planning on a file that samples the analytic jet against the jet itself.
 #include "config/geodesy.hpp"
 #include "config/mission_config.hpp"
+#include "config/problem_builder.hpp"
 #include "config/netcdf_forecast.hpp"
 #include "domain/fields.hpp"
 #include "domain/gridded_field.hpp"

@@ -9,6 +9,7 @@
 #include "actors/runtime.hpp"
 #include "actors/search_coordinator.hpp"
 #include "config/mission_config.hpp"
+#include "config/problem_builder.hpp"
 #include "config/netcdf_forecast.hpp"
 
 #include <caf/all.hpp>
