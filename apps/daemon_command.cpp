@@ -96,6 +96,9 @@ class Daemon : private SessionListener {
   /// resumes; the exit code when it cannot.
   std::optional<int> start();
   bool lock_output_dir();
+  /// Removes `<file>.tmp.<pid>` files an interrupted atomic write (kill -9, power loss) left in
+  /// the output folder. Only this daemon writes there (it holds the lock), so any is stale.
+  void remove_stale_temporaries();
   /// One turn of the loop: waits for a signal, a forecast or telemetry (at most poll_ms) and
   /// handles what came, then the runtime's events.
   void poll_once();
@@ -533,6 +536,19 @@ bool Daemon::lock_output_dir() {
   return true;
 }
 
+void Daemon::remove_stale_temporaries() {
+  std::error_code ec;
+  for (fs::directory_iterator it(config_.output_dir, ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    const auto at = name.rfind(".tmp.");
+    if (at == std::string::npos || at == 0 || at + 5 == name.size()) continue;
+    if (name.find_first_not_of("0123456789", at + 5) != std::string::npos) continue;
+    std::error_code rm;
+    if (it->is_regular_file(rm) && fs::remove(it->path(), rm))
+      log_.warn("start", it->path().string() + ": removed a temporary file an interrupted write left");
+  }
+}
+
 std::optional<int> Daemon::start() {
   try {
     log_.open(config_.log_path);
@@ -541,6 +557,7 @@ std::optional<int> Daemon::start() {
     return kExitIo;
   }
   if (!lock_output_dir()) return kExitIo;
+  remove_stale_temporaries();
   status_.pid = static_cast<long>(getpid());
   std::error_code ec;
   const fs::path abs = fs::absolute(config_path_, ec);

@@ -93,13 +93,18 @@ bool is_blank(const std::string& line) {
   return true;
 }
 
-std::optional<std::string> parse_telemetry_line(const std::string& line, const GeoFrame& frame,
-                                                TelemetryRecord& out) {
+namespace {
+
+/// parse_telemetry_line's work; may throw whatever the JSON library throws.
+std::optional<std::string> read_telemetry_line(const std::string& line, const GeoFrame& frame,
+                                               TelemetryRecord& out) {
   Json j;
   try {
     j = Json::parse(line);
   } catch (const Json::parse_error& e) {
     return std::string("not JSON: ") + e.what();
+  } catch (const Json::out_of_range& e) {  // 1e999, a 400-digit integer: "number overflow"
+    return std::string("a number is out of range: ") + e.what();
   }
   if (!j.is_object()) return "not a JSON object (got " + std::string(j.type_name()) + ")";
   static const char* const kKeys[] = {"time", "lon", "lat", "x", "y", "battery_wh"};
@@ -162,6 +167,18 @@ std::optional<std::string> parse_telemetry_line(const std::string& line, const G
     return std::string("holds neither a position (lon/lat or x/y) nor battery_wh");
   out = r;
   return std::nullopt;
+}
+
+}  // namespace
+
+std::optional<std::string> parse_telemetry_line(const std::string& line, const GeoFrame& frame,
+                                                TelemetryRecord& out) {
+  // Total: a line from outside can never stop the daemon, whatever the JSON library throws.
+  try {
+    return read_telemetry_line(line, frame, out);
+  } catch (const std::exception& e) {
+    return std::string("cannot be used: ") + e.what();
+  }
 }
 
 void LineBuffer::feed(const char* data, std::size_t size, std::vector<std::string>& lines,
@@ -289,13 +306,18 @@ std::string status_json(const DaemonStatus& s, double now, const GeoFrame& f) {
   return j.dump(2, ' ', false, Json::error_handler_t::replace) + "\n";
 }
 
-std::optional<std::string> parse_resume_state(const std::string& text, const GeoFrame& f,
-                                              ResumeState& out) {
+namespace {
+
+/// parse_resume_state's work; may throw whatever the JSON library throws.
+std::optional<std::string> read_resume_state(const std::string& text, const GeoFrame& f,
+                                             ResumeState& out) {
   Json j;
   try {
     j = Json::parse(text);
   } catch (const Json::parse_error& e) {
     return std::string("not JSON: ") + e.what();
+  } catch (const Json::out_of_range& e) {
+    return std::string("a number is out of range: ") + e.what();
   }
   if (!j.is_object()) return std::string("not a JSON object");
   ResumeState r;
@@ -366,6 +388,18 @@ std::optional<std::string> parse_resume_state(const std::string& text, const Geo
   }
   out = std::move(r);
   return std::nullopt;
+}
+
+}  // namespace
+
+std::optional<std::string> parse_resume_state(const std::string& text, const GeoFrame& f,
+                                              ResumeState& out) {
+  // Total: a damaged status.json is logged and the daemon starts fresh; it never stops a start.
+  try {
+    return read_resume_state(text, f, out);
+  } catch (const std::exception& e) {
+    return std::string("cannot be used: ") + e.what();
+  }
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -35,7 +35,8 @@ struct TelemetryRecord {
 /// - "battery_wh", optional, >= 0;
 /// and nothing else. At least one of position and battery must be present. Returns the reason
 /// when the line cannot be used (naming the key), nothing on success. `frame` is
-/// geo_frame(mission): a null mapping means a planar mission.
+/// geo_frame(mission): a null mapping means a planar mission. Total: never throws, whatever
+/// the line holds (numbers that overflow a double, deep nesting, invalid UTF-8, ...).
 std::optional<std::string> parse_telemetry_line(const std::string& line, const GeoFrame& frame,
                                                 TelemetryRecord& out);
 
@@ -154,6 +155,7 @@ struct ResumeState {
 /// Reads a status.json written by status_json. Geographic positions and times are read from
 /// their lon/lat and UTC fields and converted with `frame`, so a restart with a moved mission
 /// origin still resumes at the right place. Returns the reason when the text cannot be used.
+/// Total: never throws, whatever the file holds.
 std::optional<std::string> parse_resume_state(const std::string& json_text, const GeoFrame& frame,
                                               ResumeState& out);
 

@@ -19,6 +19,8 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cctype>
+#include <random>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -440,6 +442,121 @@ TEST_CASE("a restart reads back forecast, position, battery and the fallback fro
   CHECK_THAT(*parse_resume_state(status_json(s, 1717221830.0, geo), GeoFrame{}, r),
              Contains("written for a geographic mission, this one is planar"));
   CHECK_THAT(*parse_resume_state("{\"frame\": ", geo, r), Contains("not JSON"));
+}
+
+// ---------------------------------------------------------------------------------------------
+// Outside data never throws: telemetry lines and status.json as properties over random inputs
+
+namespace {
+
+/// Numbers a JSON library may choke on: overflowing exponents, huge integers, negative zero.
+const std::vector<std::string>& hostile_numbers() {
+  static const std::vector<std::string> n = {
+      "1e999", "-1e400", "1e-999", std::string(400, '9'), "-" + std::string(300, '7'),
+      "18446744073709551616", "-9223372036854775809", "0.0000000000000000000000001e-330",
+      "-0", "1E+308", "2e308", "NaN", "Infinity", "0x10", "1.", ".5", "01", "+1"};
+  return n;
+}
+
+/// A random mutation of `base`: a number replaced by a hostile one, a byte changed, inserted
+/// or dropped, a cut, deep nesting, invalid UTF-8 or a stray escape.
+std::string mutate(const std::string& base, std::mt19937& rng) {
+  std::string s = base;
+  auto pick = [&](std::size_t n) { return static_cast<std::size_t>(std::uniform_int_distribution<std::size_t>(0, n - 1)(rng)); };
+  const int rounds = 1 + static_cast<int>(pick(3));
+  for (int k = 0; k < rounds && !s.empty(); ++k) {
+    switch (pick(8)) {
+      case 0: {  // replace the digits run at a random place with a hostile number
+        std::size_t i = pick(s.size());
+        while (i < s.size() && !std::isdigit(static_cast<unsigned char>(s[i]))) ++i;
+        std::size_t j = i;
+        while (j < s.size() && (std::isdigit(static_cast<unsigned char>(s[j])) || s[j] == '.' || s[j] == 'e' || s[j] == '-')) ++j;
+        if (i < s.size()) s.replace(i, j - i, hostile_numbers()[pick(hostile_numbers().size())]);
+        break;
+      }
+      case 1: s[pick(s.size())] = static_cast<char>(pick(256)); break;
+      case 2: s.insert(pick(s.size() + 1), 1, static_cast<char>(pick(256))); break;
+      case 3: s.erase(pick(s.size()), 1); break;
+      case 4: s.resize(pick(s.size() + 1)); break;
+      case 5: s = std::string(200 + pick(2000), '[') + s; break;
+      case 6: s.insert(pick(s.size() + 1), "\xff\xfe\xc3"); break;
+      default: s.insert(pick(s.size() + 1), "\"\\ud800\\u0000\":"); break;
+    }
+  }
+  return s;
+}
+
+}  // namespace
+
+TEST_CASE("no telemetry line makes the parser throw: 20000 random hostile lines", "[daemon][telemetry][property]") {
+  const GeoFrame planar;
+  const GeoFrame geo = geographic_frame();
+  // The lines that killed the daemon (issue 12): a reason, never an exception.
+  for (const char* line : {R"({"time": 2, "x": 1e999, "y": 0})", R"({"time": 1e999, "x": 1, "y": 0})",
+                           R"({"time": 2, "battery_wh": -1e400})"}) {
+    TelemetryRecord r;
+    std::optional<std::string> why;
+    REQUIRE_NOTHROW(why = parse_telemetry_line(line, planar, r));
+    REQUIRE(why);
+    CHECK_THAT(*why, Contains("out of range"));
+  }
+  const std::string huge = R"({"time": )" + std::string(400, '9') + R"(, "x": 1, "y": 2})";
+  TelemetryRecord r0;
+  CHECK_NOTHROW(parse_telemetry_line(huge, planar, r0));
+
+  const std::vector<std::string> seeds = {
+      R"({"time": 2.5, "x": 3, "y": 4, "battery_wh": 120.5})",
+      R"({"time": "2024-06-01T09:00:00Z", "lon": -74.0, "lat": 39.42, "battery_wh": 800})",
+      R"({"time": 3, "battery_wh": 99})", R"({"time": 7200, "lon": -73.5, "lat": 39.5})"};
+  std::mt19937 rng(20261215);
+  std::size_t accepted = 0, refused = 0;
+  for (int i = 0; i < 20000; ++i) {
+    const std::string line = mutate(seeds[static_cast<std::size_t>(i) % seeds.size()], rng);
+    for (const GeoFrame* f : {&planar, &geo}) {
+      TelemetryRecord r;
+      std::optional<std::string> why;
+      INFO(line);
+      REQUIRE_NOTHROW(why = parse_telemetry_line(line, *f, r));
+      if (why) {
+        ++refused;
+        CHECK_FALSE(why->empty());
+      } else {
+        ++accepted;  // whatever is accepted is finite and in range
+        CHECK(std::isfinite(r.time));
+        if (r.position) CHECK((std::isfinite(r.position->x()) && std::isfinite(r.position->y())));
+        if (r.battery_wh) CHECK((std::isfinite(*r.battery_wh) && *r.battery_wh >= 0.0));
+      }
+    }
+  }
+  CHECK(refused > 0);
+  CHECK(accepted > 0);  // the mutations leave some lines valid: the property is not vacuous
+}
+
+TEST_CASE("no status.json makes the restart reader throw: 5000 random damaged files", "[daemon][status][property]") {
+  const GeoFrame geo = geographic_frame();
+  DaemonStatus s = sample_status();
+  s.fallback_active = true;
+  s.fallback_goal = Vec2(-2000.0, 100.0);
+  const std::string good = status_json(s, 1717221830.0, geo);
+  ResumeState r;
+  // The file that stopped every restart (issue 12): an overflowing number.
+  std::string overflow = good;
+  overflow.replace(overflow.find("480"), 3, "1e999");
+  std::optional<std::string> why;
+  REQUIRE_NOTHROW(why = parse_resume_state(overflow, geo, r));
+  REQUIRE(why);
+  CHECK_THAT(*why, Contains("out of range"));
+
+  std::mt19937 rng(7);
+  std::size_t refused = 0;
+  for (int i = 0; i < 5000; ++i) {
+    const std::string text = mutate(good, rng);
+    ResumeState out;
+    INFO(text.substr(0, 200));
+    REQUIRE_NOTHROW(why = parse_resume_state(text, geo, out));
+    if (why) ++refused;
+  }
+  CHECK(refused > 0);
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -79,8 +79,12 @@ pass "telemetry fix -> replan departing 1.5, battery margin $(json_value battery
 # --- bad telemetry: logged, skipped, still running ------------------------------------------
 send 'this is not json'
 send '{"time": 2, "x": 2}'
-wait_until 5 value_at_least telemetry_rejected 2 "$STATUS" || fail "bad telemetry lines not counted"
+send '{"time": 2, "x": 1e999, "y": 0}'
+send '{"time": 1e999, "x": 1, "y": 0}'
+send '{"time": 2, "battery_wh": -1e400}'
+wait_until 5 value_at_least telemetry_rejected 5 "$STATUS" || fail "bad telemetry lines not counted"
 log_has 'telemetry_rejected: y: missing' || fail "the log does not give the reason for a bad line"
+log_has 'telemetry_rejected: a number is out of range' || fail "an overflowing number is not rejected with its reason"
 alive || fail "the daemon died on bad telemetry"
 pass "bad telemetry lines logged with the reason and skipped"
 
@@ -130,8 +134,11 @@ pass "SIGTERM: clean stop"
 # A forecast arrives while the daemon is down: the restart reloads the last one, then this one.
 last_label=$(json_value label "$STATUS")
 drop "$WORK/jet4.yaml" jet4.field.yaml
+echo 'partial' >"$WORK/out/status.json.tmp.99999"  # what a kill -9 mid-write leaves
 start_daemon "$CONFIG"
 wait_until 10 bash -c "grep -q '\"pid\": $DAEMON_PID' '$STATUS'" || fail "the restarted daemon wrote no status.json"
+[ ! -e "$WORK/out/status.json.tmp.99999" ] || fail "a stale temporary file survived the restart"
+log_has 'removed a temporary file an interrupted write left' || fail "the stale temporary file's removal is not logged"
 wait_until 10 value_is label jet4.field.yaml "$STATUS" || fail "the restart did not load the forecast that arrived while it was down"
 wait_until 10 bash -c "grep -A4 '\"last_plan\"' '$STATUS' | grep -q '\"forecast_version\": 2'" || fail "no plan on the newer forecast after the restart"
 log_has 'resume: carrying on from' || fail "the restart did not resume from status.json"
