@@ -627,6 +627,10 @@ void Daemon::poll_once() {
     note_error("telemetry", e.what(), "telemetry_io");
   }
   for (const auto& n : notes) note_error("telemetry", n, "telemetry");
+  for (const auto& r : telemetry_->take_refusals()) {  // rate-limited apart from bad lines
+    count("telemetry_clients_refused");
+    log_.warn("telemetry_refused", r, "telemetry_refused");
+  }
   for (const auto& l : lines) handle_line(l);
   drain_events();
 }

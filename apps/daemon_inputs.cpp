@@ -251,14 +251,19 @@ void TelemetryInput::handle(const std::vector<pollfd>& ready, std::vector<std::s
       bool eof = false;
       read_from(fd_, fifo_buffer_, eof, lines, notes);
       if (eof) {
-        // Every writer has closed: reopen, or poll() would report POLLHUP for ever.
-        close(fd_);
+        // Every writer has closed: poll() would report POLLHUP for ever on this descriptor, so
+        // it is replaced, the new one opened before the old one is closed: the FIFO never has
+        // no reader, so a writer that opened it meanwhile never sees EPIPE, and what it wrote
+        // stays in the pipe for the new descriptor (a new descriptor sees POLLHUP only after a
+        // writer that came after it has gone).
+        const int old = fd_;
         fd_ = -1;
         try {
           open_fifo();
         } catch (const std::runtime_error& e) {
           notes.push_back(e.what());
         }
+        close(old);
       }
     } else if (p.fd == fd_) {
       for (;;) {
@@ -274,8 +279,23 @@ void TelemetryInput::handle(const std::vector<pollfd>& ready, std::vector<std::s
         inet_ntop(AF_INET, &peer.sin_addr, text, sizeof text);
         const std::string name = std::string(text) + ":" + std::to_string(ntohs(peer.sin_port));
         if (static_cast<int>(clients_.size()) >= config_.max_clients) {
-          notes.push_back("telemetry client " + name + " refused: already " +
-                          std::to_string(clients_.size()) + " clients (max_clients)");
+          // Clients count while connected only: read what the others sent and drop those that
+          // have closed (a burst of short connections is often all closed by now).
+          for (auto it = clients_.begin(); it != clients_.end();) {
+            bool eof = false;
+            read_from(it->first, it->second.buffer, eof, lines, notes);
+            if (eof) {
+              close(it->first);
+              it = clients_.erase(it);
+            } else {
+              ++it;
+            }
+          }
+        }
+        if (static_cast<int>(clients_.size()) >= config_.max_clients) {
+          ++refused_;
+          refusals_.push_back("telemetry client " + name + " refused: already " +
+                              std::to_string(clients_.size()) + " clients connected (max_clients)");
           close(c);
           continue;
         }

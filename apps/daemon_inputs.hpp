@@ -10,6 +10,7 @@
 #include <sys/types.h>
 
 #include <ctime>
+#include <cstdint>
 #include <map>
 #include <optional>
 #include <string>
@@ -79,6 +80,11 @@ class TelemetryInput {
   /// retried here.
   void handle(const std::vector<pollfd>& ready, std::vector<std::string>& lines,
               std::vector<std::string>& notes);
+  /// TCP clients refused because `max_clients` were connected, since construction; and the
+  /// refusal messages since the last call (handle() keeps them apart from `notes`, so that
+  /// they are logged and rate-limited on their own).
+  std::uint64_t refused() const noexcept { return refused_; }
+  std::vector<std::string> take_refusals() { return std::move(refusals_); }
 
  private:
   void open_fifo();
@@ -93,6 +99,8 @@ class TelemetryInput {
     std::string peer;
   };
   std::map<int, Client> clients_;
+  std::uint64_t refused_ = 0;
+  std::vector<std::string> refusals_;
 };
 
 }  // namespace meander::daemon

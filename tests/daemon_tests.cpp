@@ -18,6 +18,9 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <atomic>
+#include <csignal>
 #include <chrono>
 #include <cctype>
 #include <random>
@@ -628,6 +631,82 @@ TEST_CASE("FIFO telemetry reads lines from successive writers", "[daemon][inputs
     CHECK(lines[1] == "no newline at close");
   }
   fs::remove_all(dir);
+}
+
+TEST_CASE("FIFO telemetry loses no line and no writer sees EPIPE: 3000 writers one after another", "[daemon][inputs][property]") {
+  const fs::path dir = temp_dir("fifo_burst");
+  TelemetryConfig t;
+  t.kind = TelemetryConfig::Kind::fifo;
+  t.fifo_path = (dir / "telemetry").string();
+  TelemetryInput in(t);
+  signal(SIGPIPE, SIG_IGN);  // as the daemon does: a lost reader shows as EPIPE, counted below
+  constexpr int kWriters = 3000;
+  std::atomic<int> epipe{0}, failed_open{0};
+  std::thread writers([&] {
+    for (int i = 0; i < kWriters; ++i) {
+      const int w = open(t.fifo_path.c_str(), O_WRONLY | O_CLOEXEC);  // blocks until a reader exists
+      if (w < 0) {
+        ++failed_open;
+        continue;
+      }
+      const std::string line = "{\"n\": " + std::to_string(i) + "}\n";
+      if (write(w, line.data(), line.size()) < 0 && errno == EPIPE) ++epipe;
+      close(w);
+    }
+  });
+  std::vector<std::string> lines, notes;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (static_cast<int>(lines.size()) < kWriters && std::chrono::steady_clock::now() < deadline) {
+    std::vector<pollfd> fds;
+    in.add_fds(fds);
+    if (poll(fds.data(), fds.size(), 50) > 0) in.handle(fds, lines, notes);
+  }
+  writers.join();
+  CHECK(epipe == 0);
+  CHECK(failed_open == 0);
+  REQUIRE(lines.size() == static_cast<std::size_t>(kWriters));
+  for (int i = 0; i < kWriters; ++i) CHECK(lines[static_cast<std::size_t>(i)] == "{\"n\": " + std::to_string(i) + "}");
+  fs::remove_all(dir);
+}
+
+TEST_CASE("socket telemetry loses no line from 1000 short clients one after another", "[daemon][inputs][property]") {
+  TelemetryConfig t;
+  t.kind = TelemetryConfig::Kind::socket;
+  t.bind_address = "127.0.0.1";
+  t.port = 0;  // any free port
+  t.max_clients = 2;
+  TelemetryInput in(t);
+  const int port = in.bound_port();
+  REQUIRE(port > 0);
+  constexpr int kClients = 1000;
+  std::atomic<int> failed{0};
+  std::thread clients([&] {
+    for (int i = 0; i < kClients; ++i) {
+      const int c = socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0);
+      sockaddr_in a{};
+      a.sin_family = AF_INET;
+      a.sin_port = htons(static_cast<std::uint16_t>(port));
+      a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+      const std::string line = "{\"n\": " + std::to_string(i) + "}\n";
+      if (c < 0 || connect(c, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0 ||
+          send(c, line.data(), line.size(), MSG_NOSIGNAL) != static_cast<ssize_t>(line.size()))
+        ++failed;
+      if (c >= 0) close(c);
+    }
+  });
+  std::vector<std::string> lines, notes;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (static_cast<int>(lines.size()) < kClients && std::chrono::steady_clock::now() < deadline) {
+    std::vector<pollfd> fds;
+    in.add_fds(fds);
+    if (poll(fds.data(), fds.size(), 50) > 0) in.handle(fds, lines, notes);
+  }
+  clients.join();
+  CHECK(failed == 0);
+  CHECK(lines.size() == static_cast<std::size_t>(kClients));  // every line, in any order
+  std::sort(lines.begin(), lines.end());
+  CHECK(std::adjacent_find(lines.begin(), lines.end()) == lines.end());
+  CHECK(in.refused() == 0);  // closed clients never count against max_clients
 }
 
 TEST_CASE("socket telemetry listens on loopback and serves several clients", "[daemon][inputs]") {
