@@ -91,8 +91,9 @@ std::string slocum_goto(const std::vector<GeoWaypoint>& waypoints, const GotoOpt
 }
 
 std::vector<std::size_t> thin_route(const std::vector<Vec2>& xy, std::size_t max_points,
-                                    double tolerance_m) {
+                                    double tolerance_m, const ShortcutClear& clear) {
   const std::size_t n = xy.size();
+  auto is_clear = [&](std::size_t a, std::size_t b) { return b == a + 1 || !clear || clear(a, b); };
   if (n <= 2 || max_points >= n) {
     std::vector<std::size_t> all(n);
     for (std::size_t i = 0; i < n; ++i) all[i] = i;
@@ -108,30 +109,102 @@ std::vector<std::size_t> thin_route(const std::vector<Vec2>& xy, std::size_t max
     const double t = len2 > 0.0 ? std::clamp((xy[i] - xy[a]).dot(ab) / len2, 0.0, 1.0) : 0.0;
     return (xy[i] - (xy[a] + t * ab)).norm();
   };
-  while (kept < max_points) {
-    // The point farthest from the segment of kept points that brackets it.
-    double best = -1.0;
-    std::size_t best_i = 0;
+  // Clearance of each kept shortcut, by its start index (tested once per shortcut).
+  std::vector<signed char> shortcut_clear(n, -1);
+  for (;;) {
+    // The point farthest from the segment of kept points that brackets it, over every kept
+    // shortcut and over the ones that are not clear.
+    double best = -1.0, best_blocked = -1.0;
+    std::size_t best_i = 0, best_blocked_i = 0;
     std::size_t a = 0;
     for (std::size_t b = 1; b < n; ++b) {
       if (!keep[b]) continue;
-      for (std::size_t i = a + 1; i < b; ++i) {
-        const double d = dist_to_segment(i, a, b);
-        if (d > best) {
-          best = d;
-          best_i = i;
+      if (b > a + 1) {
+        if (shortcut_clear[a] < 0) shortcut_clear[a] = is_clear(a, b) ? 1 : 0;
+        for (std::size_t i = a + 1; i < b; ++i) {
+          const double d = dist_to_segment(i, a, b);
+          if (d > best) {
+            best = d;
+            best_i = i;
+          }
+          if (shortcut_clear[a] == 0 && d > best_blocked) {
+            best_blocked = d;
+            best_blocked_i = i;
+          }
         }
       }
       a = b;
     }
-    if (best <= tolerance_m) break;
-    keep[best_i] = true;
+    std::size_t add = 0;
+    if (best_blocked >= 0.0) {
+      add = best_blocked_i;
+    } else if (kept < max_points && best > tolerance_m) {
+      add = best_i;
+    } else {
+      break;
+    }
+    // The shortcut around `add` is split: both halves are new shortcuts.
+    std::size_t before = add;
+    while (!keep[--before]) {
+    }
+    shortcut_clear[before] = -1;
+    shortcut_clear[add] = -1;
+    keep[add] = true;
     ++kept;
   }
   std::vector<std::size_t> out;
   for (std::size_t i = 0; i < n; ++i)
     if (keep[i]) out.push_back(i);
-  return out;
+  if (out.size() <= max_points) return out;
+
+  // The greedy splits need more than the cap: the fewest points with every shortcut clear
+  // (breadth-first, each level reaching as far as it can), then the cap holds or cannot.
+  std::vector<std::size_t> parent(n, n);
+  std::vector<std::size_t> level{0};
+  parent[0] = 0;
+  while (parent[n - 1] == n && !level.empty()) {
+    std::vector<std::size_t> next;
+    for (const std::size_t i : level) {
+      for (std::size_t j = n - 1; j > i; --j) {
+        if (parent[j] != n || !is_clear(i, j)) continue;
+        parent[j] = i;
+        next.push_back(j);
+      }
+    }
+    level = std::move(next);
+  }
+  std::vector<std::size_t> fewest;
+  for (std::size_t v = n - 1;; v = parent[v]) {
+    fewest.push_back(v);
+    if (v == 0) break;
+  }
+  std::reverse(fewest.begin(), fewest.end());
+  if (fewest.size() > max_points) {
+    throw std::runtime_error("thinning to " + std::to_string(max_points) +
+                             " points: no shortcut set that keeps clear of land has fewer than " +
+                             std::to_string(fewest.size()) + " points");
+  }
+  return fewest;
+}
+
+std::vector<std::size_t> thin_route_clear_of_land(const std::vector<Waypoint>& path,
+                                                  const std::vector<const CurrentField*>& fields,
+                                                  std::size_t max_points) {
+  std::vector<Vec2> xy;
+  for (const auto& w : path) xy.push_back(w.position);
+  auto clear = [&](std::size_t i, std::size_t j) {
+    for (std::size_t k = i + 1; k <= j; ++k) {
+      const int p = path[k].profile;
+      if (p >= 0 && static_cast<std::size_t>(p) < fields.size()) {
+        if (!fields[p]->segment_clear(xy[i], xy[j])) return false;
+      } else {
+        for (const auto* f : fields)
+          if (!f->segment_clear(xy[i], xy[j])) return false;
+      }
+    }
+    return true;
+  };
+  return thin_route(xy, max_points, 0.0, clear);
 }
 
 std::string moos_points(const std::vector<Vec2>& xy) {

@@ -3,10 +3,13 @@
 /// file, and the MOOS-IvP `points=` string. Pure text formatting: coordinates come in already
 /// converted (longitude/latitude in WGS84 degrees, planar metres about the mission origin).
 
+#include "domain/current_field.hpp"
 #include "domain/geometry.hpp"
+#include "domain/search.hpp"
 #include "domain/utc_time.hpp"
 
 #include <cstddef>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -52,12 +55,35 @@ struct GotoOptions {
 std::string slocum_goto(const std::vector<GeoWaypoint>& waypoints, const GotoOptions& options,
                         const std::string& comment);
 
+/// Whether the shortcut from point i to point j (i < j) of a polyline may be flown: e.g. it
+/// keeps out of land in every dive profile the legs i -> ... -> j it replaces were flown in.
+/// Must be true for every original leg (j == i + 1).
+using ShortcutClear = std::function<bool(std::size_t i, std::size_t j)>;
+
 /// Shape-preserving thinning: indices (ascending, first and last always kept) of at most
 /// `max_points` points of the polyline, chosen greedily as in Douglas-Peucker: start from the
 /// end points and repeatedly add the point farthest from the current simplified line until the
 /// cap is reached or every remaining point lies within `tolerance_m` of it. Planar metres.
+///
+/// With `clear` (empty: every shortcut is clear, the plain greedy thinning above), no kept
+/// shortcut may fail it: before each greedy addition, a kept shortcut that is not clear is split
+/// at its farthest point first (that addition counts against the cap like any other). When
+/// that needs more than `max_points`, the fewest points whose every shortcut is clear are
+/// taken instead (breadth-first over the clear shortcuts, ties to the farthest reach); when
+/// even those exceed the cap, throws std::runtime_error naming the number needed. Throws
+/// std::invalid_argument for max_points < 2 (with more than 2 points).
 std::vector<std::size_t> thin_route(const std::vector<Vec2>& xy_m, std::size_t max_points,
-                                    double tolerance_m = 0.0);
+                                    double tolerance_m = 0.0, const ShortcutClear& clear = {});
+
+/// The thinning the operator files use: thin_route over the planning positions of a found
+/// route's `path` to at most `max_points`, a shortcut i -> j allowed only when it is clear
+/// (CurrentField::segment_clear) in the field of every dive profile flown on the legs it
+/// replaces (path[i + 1 .. j].profile; a profile index `fields` does not have: every field).
+/// Whichever of those profiles the glider flies on the shortcut, it keeps off land. `fields`:
+/// the plan's profile fields (profile_fields(problem)). Throws as thin_route.
+std::vector<std::size_t> thin_route_clear_of_land(const std::vector<Waypoint>& path,
+                                                  const std::vector<const CurrentField*>& fields,
+                                                  std::size_t max_points);
 
 /// The MOOS-IvP waypoint update "points=x1,y1:x2,y2:..." in local metres (one decimal).
 std::string moos_points(const std::vector<Vec2>& xy_m);

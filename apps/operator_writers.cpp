@@ -4,6 +4,7 @@
 #include "apps/output_writer.hpp"
 
 #include <cstdio>
+#include <stdexcept>
 
 namespace meander {
 
@@ -25,7 +26,11 @@ std::vector<GeoWaypoint> geo_route(const SearchResult& r, const GeoFrame& geo) {
 
 /// The waypoints sent to the glider: the route thinned to the goto cap, the start dropped, the
 /// last replaced by the goal itself (the route ends at the grid vertex nearest the goal, within
-/// spacing / sqrt 2).
+/// spacing / sqrt 2). Every thinned leg keeps clear of land (GriddedField::segment_clear) in
+/// every dive profile flown on the route legs it replaces; when the cap cannot be met so, the
+/// writer throws naming outputs.goto_max_waypoints (the cap is a firmware limit, never
+/// exceeded). The final hop from the goal vertex to the goal itself is not checked (the goal
+/// connector, issue 9).
 struct SentRoute {
   std::vector<GeoWaypoint> route;        ///< the whole route, WGS84
   std::vector<GeoWaypoint> goto_points;  ///< for the goto list
@@ -39,7 +44,16 @@ SentRoute sent_route(const PlanOutputContext& ctx) {
   s.route = geo_route(r, geo);
   std::vector<Vec2> xy;
   for (const auto& w : r.path) xy.push_back(w.position);
-  const auto keep = thin_route(xy, ctx.outputs.goto_options.max_waypoints + 1);
+  std::vector<std::size_t> keep;
+  try {
+    keep = thin_route_clear_of_land(r.path, profile_fields(ctx.problem),
+                                    ctx.outputs.goto_options.max_waypoints + 1);
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error(
+        "outputs.goto_max_waypoints " + std::to_string(ctx.outputs.goto_options.max_waypoints) +
+        ": the goto list cannot keep every leg clear of land (" + e.what() +
+        ", the start included); raise the cap (the firmware's limit allowing) or plan a simpler route");
+  }
   for (std::size_t k = 1; k < keep.size(); ++k) {
     s.goto_points.push_back(s.route[keep[k]]);
     s.moos_m.push_back(xy[keep[k]]);

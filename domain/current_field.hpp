@@ -70,6 +70,19 @@ class CurrentField {
   /// costing spaces additional start times as a fraction of it (equation (5) of the paper).
   virtual double time_scale() const noexcept = 0;
 
+  /// Exact clearance: true when the straight planning-frame segment a -> b (length units) does
+  /// not enter the interior of any cell where the field would answer `land`, false when it does
+  /// (or, for fields that cannot vouch for a segment, e.g. one leaving their coverage, false).
+  /// Touching a land cell's boundary without entering its interior is clear. Sampling the
+  /// field along the segment (wfunc's RK4 stages) can miss a corner of land between samples;
+  /// this cannot. The default, for fields without land (the analytic ones), is always clear.
+  /// EdgeCostModel makes an edge infeasible in every profile whose field says it is not clear.
+  virtual bool segment_clear(const Vec2& a, const Vec2& b) const noexcept {
+    (void)a;
+    (void)b;
+    return true;
+  }
+
   /// Finite-difference step used by the default gradient (length units).
   virtual double gradient_step() const noexcept { return 1e-4; }
 

@@ -176,6 +176,9 @@ EdgeCost EdgeCostModel::robust_cost(const Vec2& a, const Vec2& b, const Interval
   ++counters.rcfc;
   EdgeCost best;
   for (int p = 0; p < profile_count(); ++p) {
+    // Exact clearance first: wfunc's samples can miss a corner of land between them, and a
+    // blocked profile costs no wfunc call at all. Fields without land answer true at once.
+    if (!profiles_[p]->segment_clear(a, b)) continue;
     // A later profile only matters if it beats the best worst case; ties keep the earlier one.
     const Interval r = profile_arrival(a, b, depart, model, counters, p, best.arrival.hi);
     if (!r.finite()) continue;

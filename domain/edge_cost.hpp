@@ -101,22 +101,27 @@ class EdgeCostModel {
   /// parameter set `q`, with the heading chosen at every instant so that the ground track stays
   /// on the edge: ground speed g = c.e + sqrt(V^2 - (c x e)^2). Returns +inf when the edge is
   /// infeasible anywhere (|c x e| >= V, g <= min_ground_speed, or a field status other than ok).
-  /// Adds 1 to cfc and the current-model evaluations to cmc.
+  /// Adds 1 to cfc and the current-model evaluations to cmc. Does not test clearance (the
+  /// field's samples only): robust_cost and robust_arrival do, once per edge and profile.
   double travel_time(const Vec2& a, const Vec2& b, double depart, const Perturbation& q,
                      CostCounters& counters, int profile = 0) const noexcept;
 
   /// ufunc: the interval of arrival times at b over every parameter set of `model` and every
   /// start time in {d-, interior start times, d+} of `depart`. An edge infeasible for any set or
   /// start time returns {+inf, +inf}: a robust route must be passable in every case.
-  /// When depart.lo == depart.hi a single start time is used. Adds 1 to rcfc.
+  /// When depart.lo == depart.hi a single start time is used. A segment that is not clear in
+  /// a profile is infeasible there (see robust_cost). Adds 1 to rcfc.
   Interval robust_arrival(const Vec2& a, const Vec2& b, const Interval& depart,
                           const UncertaintyModel& model, CostCounters& counters) const noexcept {
     return robust_cost(a, b, depart, model, counters).arrival;
   }
 
   /// ufunc over every dive profile: the profile with the earliest worst-case arrival (ties: the
-  /// earlier best case, then the lower index) and its interval. A profile is abandoned as soon
-  /// as one of its arrivals exceeds the best worst case found so far. Adds 1 to rcfc.
+  /// earlier best case, then the lower index) and its interval. A profile whose field says the
+  /// segment a -> b is not clear (CurrentField::segment_clear: it enters a land cell between
+  /// wfunc's samples) is infeasible, checked once per call and profile before any wfunc call.
+  /// A profile is abandoned as soon as one of its arrivals exceeds the best worst case found so
+  /// far. Adds 1 to rcfc.
   EdgeCost robust_cost(const Vec2& a, const Vec2& b, const Interval& depart,
                        const UncertaintyModel& model, CostCounters& counters) const noexcept;
 

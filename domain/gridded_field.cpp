@@ -292,6 +292,28 @@ GriddedField::GriddedField(const ForecastGrid& grid, DepthBand band, const GeoMa
   };
   band_average(grid.u_mps, grid.v_mps, false, uv_mps_);
   max_speed_ = max_norm(uv_mps_);
+  {
+    // Land cells for segment_clear: a corner NaN at any time makes the cell land at all times,
+    // a superset of what velocity() answers land at any one time.
+    lon_edges_deg_ = grid.lon_deg;
+    if (lon_.periodic) lon_edges_deg_.push_back(grid.lon_deg.front() + 360.0);
+    const std::size_t ncx = lon_edges_deg_.size() - 1;
+    std::vector<unsigned char> corner_land(plane, 0);
+    for (std::size_t t = 0; t < nt; ++t) {
+      const float* o = uv_mps_.data() + t * plane * 2;
+      for (std::size_t p = 0; p < plane; ++p)
+        if (std::isnan(o[2 * p])) corner_land[p] = 1;
+    }
+    land_cells_.assign(ncx * (ny - 1), 0);
+    for (std::size_t j = 0; j + 1 < ny; ++j)
+      for (std::size_t i = 0; i < ncx; ++i) {
+        const std::size_t i1 = (i + 1) % nx;
+        const bool land = corner_land[j * nx + i] || corner_land[j * nx + i1] ||
+                          corner_land[(j + 1) * nx + i] || corner_land[(j + 1) * nx + i1];
+        land_cells_[j * ncx + i] = land ? 1 : 0;
+        land_cell_count_ += land ? 1 : 0;
+      }
+  }
   double max_error_sample = 0.0;
   if (with_error) {
     band_average(grid.u_err_mps, grid.v_err_mps, true, err_mps_);
@@ -361,6 +383,7 @@ GriddedField::GriddedField(const ForecastGrid& grid, DepthBand band, const GeoMa
     }
   }
   max_error_speed_ = max_error_sample * rotation_gain;
+  clearance_piece_m_ = 0.5 * std::min(dx, dy);
 }
 
 bool GriddedField::table_lookup(double x, double y, double& lon_deg, double& lat_deg,
@@ -522,6 +545,153 @@ bool GriddedField::is_land(double x_m, double y_m) const noexcept {
   return true;
 }
 
+bool GriddedField::land_cell(std::size_t i, std::size_t j) const noexcept {
+  const std::size_t ncx = land_cells_lon();
+  if (i >= ncx || j + 1 >= lat_.values.size()) return false;
+  return land_cells_[j * ncx + i] != 0;
+}
+
+namespace {
+
+/// Whether the segment p + s (q - p), s in [0, 1], meets the open rectangle (x0, x1) x (y0, y1)
+/// shrunk by a relative margin on every side: exact clipping with open intervals.
+/// Relative to a cell's size: a touch of a cell within this is not an entry, and a piece within
+/// this of a cell edge runs along it (rounding of the lookup table).
+constexpr double kEdgeTouch = 1e-9;
+
+bool enters_open_cell(double px, double py, double qx, double qy, double x0, double x1, double y0,
+                      double y1) noexcept {
+  constexpr double kTouch = kEdgeTouch;
+  const double ex = kTouch * (x1 - x0);
+  const double ey = kTouch * (y1 - y0);
+  x0 += ex;
+  x1 -= ex;
+  y0 += ey;
+  y1 -= ey;
+  double lo = -kInf;
+  double hi = kInf;
+  auto clip = [&](double p, double d, double a, double b) {
+    if (d == 0.0) return p > a && p < b;
+    double t1 = (a - p) / d;
+    double t2 = (b - p) / d;
+    if (t1 > t2) std::swap(t1, t2);
+    lo = std::max(lo, t1);
+    hi = std::min(hi, t2);
+    return true;
+  };
+  if (!clip(px, qx - px, x0, x1) || !clip(py, qy - py, y0, y1)) return false;
+  // The open parameter interval (lo, hi) meets [0, 1].
+  return lo < hi && lo < 1.0 && hi > 0.0;
+}
+
+/// Cells [first, last] of the axis `edges` (cell k between edges[k] and edges[k + 1]) whose
+/// closed extent meets [lo, hi]; false when none does.
+bool cell_range(const std::vector<double>& edges, double lo, double hi, std::size_t& first,
+                std::size_t& last) noexcept {
+  const std::size_t cells = edges.size() - 1;
+  if (!(hi >= edges.front() && lo <= edges.back())) return false;
+  auto cell_of = [&](double q) {
+    const auto it = std::upper_bound(edges.begin(), edges.end(), q);
+    const std::size_t k = static_cast<std::size_t>(it - edges.begin());
+    return std::min(k == 0 ? 0 : k - 1, cells - 1);
+  };
+  first = cell_of(lo);
+  last = cell_of(hi);
+  return true;
+}
+
+}  // namespace
+
+bool GriddedField::lonlat_piece_clear(double p_lon, double p_lat, double q_lon,
+                                      double q_lat) const noexcept {
+  std::size_t j_first = 0, j_last = 0;
+  if (!cell_range(lat_.values, std::min(p_lat, q_lat), std::max(p_lat, q_lat), j_first, j_last)) {
+    return true;
+  }
+  const std::size_t ncx = land_cells_lon();
+  // The piece's longitudes are continuous; the grid's cells may be met at its own longitude or
+  // one turn of the globe away.
+  for (const double shift : {0.0, -360.0, 360.0}) {
+    const double a = p_lon + shift;
+    const double b = q_lon + shift;
+    std::size_t i_first = 0, i_last = 0;
+    if (!cell_range(lon_edges_deg_, std::min(a, b), std::max(a, b), i_first, i_last)) continue;
+    for (std::size_t j = j_first; j <= j_last; ++j)
+      for (std::size_t i = i_first; i <= i_last; ++i) {
+        if (land_cells_[j * ncx + i] == 0) continue;
+        if (enters_open_cell(a, p_lat, b, q_lat, lon_edges_deg_[i], lon_edges_deg_[i + 1],
+                             lat_.values[j], lat_.values[j + 1])) {
+          return false;
+        }
+      }
+    // A piece along a cell edge with land on both sides enters no interior but runs through
+    // land all the same (velocity() says land on it): not clear.
+    auto land_at = [&](std::size_t i, std::size_t j) { return land_cells_[j * ncx + i] != 0; };
+    for (std::size_t e = i_first; e <= i_last + 1; ++e) {  // meridian lon_edges_deg_[e]
+      const double tol = kEdgeTouch * (lon_edges_deg_[std::min(e + 1, ncx)] -
+                                       lon_edges_deg_[std::min(e + 1, ncx) - 1]);
+      if (!(std::abs(a - lon_edges_deg_[e]) <= tol && std::abs(b - lon_edges_deg_[e]) <= tol)) {
+        continue;
+      }
+      const bool wraps = lon_.periodic;
+      const bool has_w = e > 0 || wraps, has_e = e < ncx || wraps;
+      if (!(has_w && has_e)) continue;
+      const std::size_t west = e > 0 ? e - 1 : ncx - 1, east = e < ncx ? e : 0;
+      for (std::size_t j = j_first; j <= j_last; ++j) {
+        const double lo = std::max(std::min(p_lat, q_lat), lat_.values[j]);
+        const double hi = std::min(std::max(p_lat, q_lat), lat_.values[j + 1]);
+        if (hi - lo > kEdgeTouch * (lat_.values[j + 1] - lat_.values[j]) && land_at(west, j) &&
+            land_at(east, j)) {
+          return false;
+        }
+      }
+    }
+    for (std::size_t e = j_first; e <= j_last + 1 && e < lat_.values.size(); ++e) {  // parallel
+      const std::size_t ny_cells = lat_.values.size() - 1;
+      if (e == 0 || e >= ny_cells) continue;  // the grid's outer edge: one side is no cell
+      const double tol = kEdgeTouch * (lat_.values[e + 1] - lat_.values[e]);
+      if (!(std::abs(p_lat - lat_.values[e]) <= tol && std::abs(q_lat - lat_.values[e]) <= tol)) {
+        continue;
+      }
+      for (std::size_t i = i_first; i <= i_last; ++i) {
+        const double lo = std::max(std::min(a, b), lon_edges_deg_[i]);
+        const double hi = std::min(std::max(a, b), lon_edges_deg_[i + 1]);
+        if (hi - lo > kEdgeTouch * (lon_edges_deg_[i + 1] - lon_edges_deg_[i]) &&
+            land_at(i, e - 1) && land_at(i, e)) {
+          return false;
+        }
+      }
+    }
+  }
+  return true;
+}
+
+bool GriddedField::segment_clear(const Vec2& a_m, const Vec2& b_m) const noexcept {
+  if (!(bounds_.contains(a_m) && bounds_.contains(b_m))) return false;
+  if (land_cell_count_ == 0) return true;
+  double cos_a = 1.0, sin_a = 0.0;
+  double p_lon = 0.0, p_lat = 0.0;
+  if (!table_lookup(a_m.x(), a_m.y(), p_lon, p_lat, cos_a, sin_a)) return false;
+  // One shift for the whole segment: the table's longitudes are continuous, so the pieces stay
+  // continuous and the first point lands in [lon_0, lon_0 + 360).
+  const double lon0 = lon_.values.front();
+  const double shift = -360.0 * std::floor((p_lon - lon0) / 360.0);
+  p_lon += shift;
+  const double length_m = (b_m - a_m).norm();
+  const double pieces = std::min(std::ceil(length_m / clearance_piece_m_), 1e6);
+  const int n = std::max(1, static_cast<int>(pieces));
+  for (int k = 1; k <= n; ++k) {
+    const Vec2 q = k == n ? b_m : Vec2(a_m + (b_m - a_m) * (static_cast<double>(k) / n));
+    double q_lon = 0.0, q_lat = 0.0;
+    if (!table_lookup(q.x(), q.y(), q_lon, q_lat, cos_a, sin_a)) return false;
+    q_lon += shift;
+    if (!lonlat_piece_clear(p_lon, p_lat, q_lon, q_lat)) return false;
+    p_lon = q_lon;
+    p_lat = q_lat;
+  }
+  return true;
+}
+
 bool GriddedField::table_position(double x_m, double y_m, double& lon_deg, double& lat_deg,
                                   double& east_angle_rad) const noexcept {
   if (!(x_m >= bounds_.x_min && x_m <= bounds_.x_max && y_m >= bounds_.y_min &&
@@ -540,6 +710,7 @@ bool GriddedField::table_position(double x_m, double y_m, double& lon_deg, doubl
 
 std::size_t GriddedField::stored_bytes() const noexcept {
   return sizeof(*this) + (uv_mps_.capacity() + err_mps_.capacity()) * sizeof(float) +
+         land_cells_.capacity() + lon_edges_deg_.capacity() * sizeof(double) +
          table_.capacity() * sizeof(TableNode) +
          (lon_.values.capacity() + lat_.values.capacity() + time_.values.capacity()) *
              sizeof(double);

@@ -144,6 +144,54 @@ class GriddedField final : public CurrentField {
   /// band 0-100 m" (lon x lat points; "depth 20 m" for a single-depth band).
   std::string describe() const override;
 
+  /// Exact clearance of the planning-frame segment a_m -> b_m (metres) against the field's land
+  /// cells. A land cell is a lon/lat cell of the grid (between two adjacent longitudes, or
+  /// across the seam of a grid closing the globe, and two adjacent latitudes) with any of its 4
+  /// corners NaN at any forecast time: wherever velocity() could answer `land` for a point of
+  /// the cell at some time, the whole cell is land at every time (conservative; a point on a
+  /// land cell's boundary is also land for velocity(), but a segment that only touches it there
+  /// is clear). Errors are not consulted: a NaN error over a valid velocity (land for
+  /// velocity_and_error() only) does not make a land cell. Computed once at construction, one
+  /// byte per cell.
+  ///
+  /// The segment is clear when it does not enter the interior of any land cell: an exact
+  /// supercover test, each cell whose closed rectangle meets the segment's bounding box tested
+  /// with exact open-interval clipping, so a segment along a cell edge, through a corner, or
+  /// ending on an edge of a land cell is clear. A touch within 1e-9 of a cell's width counts as
+  /// touching, not entering (rounding of the lookup table).
+  ///
+  /// A piece of the segment along a cell edge shared by two land cells (land on both sides,
+  /// land for velocity() all along it) is not clear; along an edge with sea or the grid's
+  /// outside on one side it is.
+  ///
+  /// Lon/lat approximation: the path velocity() sees is the lookup table's image of the
+  /// straight planning segment, a slightly curved line in lon/lat (bilinear between table
+  /// nodes). It is tested as the polyline through the images of points at most half the table
+  /// spacing apart (250 m by default). The image departs from that polyline by at most about
+  /// the table's own interpolation error, h^2 tan(lat) / (8 R) for table spacing h (the
+  /// parallels' bow, see the table above): measured 4.1 mm at 40 N with the default 500 m table
+  /// (tests/clearance_tests.cpp), about 7 mm at 60 N; a linear mapping is reproduced to rounding.
+  /// The same bound holds against the mapping's true image of the segment (the legs are short:
+  /// a straight tangent-plane line bows from the lon/lat chord by L^2 tan(lat) / (8 R), 3.4 m
+  /// over L = 14 km, which is why the segment is subdivided rather than mapped end to end). A
+  /// cell entered by less than that may be missed: far below the forecast's resolution of the
+  /// coast (kilometres) and the glider's navigation error (tens of metres).
+  ///
+  /// False also when an end point is not finite or lies outside the planning bounds (the field
+  /// cannot vouch for the segment). Cells outside the grid are not land (velocity() says
+  /// outside_space there, and the edge fails on it). Cost: one table lookup per piece plus a
+  /// few cells per piece; no velocity evaluation.
+  bool segment_clear(const Vec2& a_m, const Vec2& b_m) const noexcept override;
+
+  /// Whether lon/lat cell (i, j) is a land cell in the sense of segment_clear: i in
+  /// [0, land_cells_lon()) (the last is the seam cell of a periodic grid), j in [0, ny - 1).
+  /// False outside those ranges.
+  bool land_cell(std::size_t i, std::size_t j) const noexcept;
+  /// Number of lon/lat cells along longitude: nx - 1, or nx for a grid closing the globe.
+  std::size_t land_cells_lon() const noexcept { return lon_edges_deg_.size() - 1; }
+  /// Number of land cells.
+  std::size_t land_cell_count() const noexcept { return land_cell_count_; }
+
   /// True when (x_m, y_m) lies in the planning bounds and the grid, and all four corners of its
   /// lon/lat cell are NaN at the first forecast time: for drawing land and masking graph cells.
   /// Outside the planning bounds or the grid it is false (velocity() says outside_space there).
@@ -193,6 +241,10 @@ class GriddedField final : public CurrentField {
                     std::size_t& j0, std::size_t& j1, double& wj, double& cos_a,
                     double& sin_a) const noexcept;
 
+  /// Whether the lon/lat segment p -> q (degrees, longitude in the grid's range or shifted by
+  /// a multiple of 360 as it comes) enters the interior of a land cell.
+  bool lonlat_piece_clear(double p_lon, double p_lat, double q_lon, double q_lat) const noexcept;
+
   /// The time slices bracketing field time t and the weight of k1; false when outside_time.
   bool locate_time(double t, std::size_t& k0, std::size_t& k1, double& wt) const noexcept;
 
@@ -207,6 +259,14 @@ class GriddedField final : public CurrentField {
   /// Band-averaged error standard deviations (err_e, err_n), m/s, laid out like uv_mps_; empty
   /// without error data. A separate array, so that velocity() reads no more memory than before.
   std::vector<float> err_mps_;
+  /// Cell edges along longitude: the grid's longitudes, plus lon_0 + 360 for a grid closing the
+  /// globe (the seam cell); cell i lies between lon_edges_deg_[i] and lon_edges_deg_[i + 1].
+  std::vector<double> lon_edges_deg_;
+  /// Land cells, row-major [j][i] over (ny - 1) x land_cells_lon(); 1 = land (segment_clear).
+  std::vector<unsigned char> land_cells_;
+  std::size_t land_cell_count_ = 0;
+  /// Longest piece segment_clear maps as a straight lon/lat line (metres): half the table spacing.
+  double clearance_piece_m_ = 0.0;
   /// Lookup table, row-major [j][i], node (i, j) at (x0 + i dx, y0 + j dy).
   std::vector<TableNode> table_;
   std::size_t table_nx_ = 0;

@@ -61,6 +61,36 @@ TEST_CASE("thinning keeps the ends and the corners of a route", "[operator]") {
   CHECK_THROWS_AS(thin_route(xy, 1), std::invalid_argument);
 }
 
+TEST_CASE("thinning with a clearance predicate keeps only clear shortcuts, or says it cannot",
+          "[operator][clearance]") {
+  // The L of above with "land" inside the corner: a shortcut is clear only when it stays on
+  // the two arms' side, i.e. when both ends are on the same arm (corner point 50 on both).
+  std::vector<Vec2> xy;
+  for (int i = 0; i <= 50; ++i) xy.push_back({double(i), 0.0});
+  for (int i = 1; i <= 50; ++i) xy.push_back({50.0, double(i)});
+  const std::size_t n = xy.size();
+  auto same_arm = [&](std::size_t i, std::size_t j) { return j <= 50 || i >= 50; };
+  // Without the predicate the cap of 2 cuts the corner; with it 2 points cannot be clear.
+  CHECK(thin_route(xy, 2).size() == 2);
+  CHECK_THROWS_AS(thin_route(xy, 2, 0.0, same_arm), std::runtime_error);
+  const auto three = thin_route(xy, 3, 0.0, same_arm);
+  CHECK(three == std::vector<std::size_t>{0, 50, n - 1});
+  // A predicate allowing no shortcut longer than 10 legs: every kept shortcut obeys it; when
+  // the greedy splits would exceed the cap, the fewest clear points are taken.
+  auto short_hops = [](std::size_t i, std::size_t j) { return j - i <= 10; };
+  for (std::size_t cap : {11u, 12u, 20u, 40u}) {
+    const auto keep = thin_route(xy, cap, 0.0, short_hops);
+    REQUIRE(keep.size() <= cap);
+    CHECK(keep.front() == 0);
+    CHECK(keep.back() == n - 1);
+    for (std::size_t k = 1; k < keep.size(); ++k) CHECK(keep[k] - keep[k - 1] <= 10);
+  }
+  CHECK_THROWS_AS(thin_route(xy, 10, 0.0, short_hops), std::runtime_error);  // needs 11
+  // An always-true predicate is the plain thinning.
+  auto any = [](std::size_t, std::size_t) { return true; };
+  for (std::size_t cap : {2u, 3u, 5u, 8u}) CHECK(thin_route(xy, cap, 0.0, any) == thin_route(xy, cap));
+}
+
 TEST_CASE("GeoJSON is a FeatureCollection of the route line and its waypoints", "[operator]") {
   const std::vector<GeoWaypoint> w = {{-74.25, 39.5, 1e9, 1e9, -1},
                                       {-74.0, 39.6, 1e9 + 3600, 1e9 + 4000, 3}};
