@@ -2,6 +2,7 @@
 // brute-force check that knows nothing of the traversal: (a) random segments on random coasts,
 // (b) every leg of every found route, (c) every thinned goto leg. Part of gridded_field_tests.
 #include "apps/operator_outputs.hpp"
+#include "apps/output_writer.hpp"
 #include "config/geodesy.hpp"
 #include "domain/edge_cost.hpp"
 #include "domain/grid_graph.hpp"
@@ -531,4 +532,54 @@ TEST_CASE("an edge that is not clear is infeasible before any wfunc call; analyt
   const EdgeCost ok = m.robust_cost(P(10.25, 40.05), P(10.25, 40.25), {0.0, 0.0}, UncertaintyModel(), c);
   CHECK(ok.arrival.finite());
   CHECK(c.cfc == 1);
+}
+
+TEST_CASE("a goto cap that cannot keep every leg clear of land is an error naming the key",
+          "[clearance][operator]") {
+  // Land block lon 10.1-10.3, lat 40.1-40.3 (NaN node at 10.2, 40.2); a U-shaped route round
+  // its east, north and west sides. Every shortcut of two or more legs crosses the block, so
+  // the goto list needs all 3 points after the start.
+  const ForecastGrid g = coast_grid(linspace(10.0, 10.5, 6), linspace(40.0, 40.5, 6),
+                                    [](std::size_t, std::size_t i, std::size_t j) { return i == 2 && j == 2; });
+  auto map = std::make_shared<const LinearMapping>(10.0, 40.0);
+  auto f = std::make_shared<const GriddedField>(
+      g, DepthBand{0.0, 0.0}, *map, Rect{-1.0, 0.5 * map->kx() + 1.0, -1.0, 0.5 * map->ky() + 1.0}, options());
+  auto P = [&](double lon, double lat) { return Vec2((lon - 10.0) * map->kx(), (lat - 40.0) * map->ky()); };
+  PlanningProblem problem;
+  problem.field = f;
+  problem.graph = std::make_shared<GridGraph>(f->planning_bounds(), 1000.0, 16);
+  problem.vehicle_speed = 0.5;
+  problem.goal = P(10.05, 40.15);
+  SearchResult r;
+  r.status = SearchStatus::found;
+  r.algorithm = Algorithm::astar_tve;
+  for (const Vec2& p : {P(10.35, 40.15), P(10.35, 40.35), P(10.05, 40.35), P(10.05, 40.15)}) {
+    Waypoint w;
+    w.position = p;
+    w.arrival = {0.0, 0.0};
+    w.profile = r.path.empty() ? -1 : 0;
+    r.path.push_back(w);
+  }
+  GeoFrame geo;
+  geo.mapping = map;
+  geo.epoch_unix_s = kEpoch;
+  PlanOutputContext ctx(problem, r);
+  ctx.geo = &geo;
+  const auto writer = make_slocum_goto_writer();
+  REQUIRE(writer->applies(ctx));
+  ctx.outputs.goto_options.max_waypoints = 3;
+  CHECK(writer->render(ctx).find("num_waypoints(nodim) 3") != std::string::npos);
+  // The plain thinning would cut the block with a cap of 2 waypoints (3 points).
+  std::vector<Vec2> xy;
+  for (const auto& w : r.path) xy.push_back(w.position);
+  CHECK(thin_route(xy, 3).size() == 3);
+  ctx.outputs.goto_options.max_waypoints = 2;
+  try {
+    (void)writer->render(ctx);
+    FAIL("expected an error");
+  } catch (const std::runtime_error& e) {
+    INFO(e.what());
+    CHECK(std::string(e.what()).find("outputs.goto_max_waypoints 2") == 0);
+    CHECK(std::string(e.what()).find("fewer than 4 points") != std::string::npos);
+  }
 }
