@@ -177,7 +177,9 @@ TelemetryInput::TelemetryInput(const TelemetryConfig& t) : config_(t) {
     close(fd_);
     throw std::runtime_error("telemetry socket: '" + t.bind_address + "' is not an IPv4 address");
   }
-  if (bind(fd_, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0 || listen(fd_, 8) != 0) {
+  // A deep accept queue: a burst of short clients waits in the kernel (as many as the system
+  // allows), rather than having its connections dropped and retried seconds later.
+  if (bind(fd_, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0 || listen(fd_, SOMAXCONN) != 0) {
     const std::string e = sys_error("cannot listen for telemetry on " + where);
     close(fd_);
     throw std::runtime_error(e);

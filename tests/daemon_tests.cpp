@@ -16,6 +16,7 @@
 #include <netinet/in.h>
 #include <poll.h>
 #include <sys/socket.h>
+#include <sys/time.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -680,9 +681,12 @@ TEST_CASE("socket telemetry loses no line from 1000 short clients one after anot
   REQUIRE(port > 0);
   constexpr int kClients = 1000;
   std::atomic<int> failed{0};
+  std::atomic<bool> give_up{false};
   std::thread clients([&] {
-    for (int i = 0; i < kClients; ++i) {
+    for (int i = 0; i < kClients && !give_up; ++i) {
       const int c = socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0);
+      timeval limit{5, 0};  // a failing run ends instead of hanging in connect()
+      if (c >= 0) setsockopt(c, SOL_SOCKET, SO_SNDTIMEO, &limit, sizeof limit);
       sockaddr_in a{};
       a.sin_family = AF_INET;
       a.sin_port = htons(static_cast<std::uint16_t>(port));
@@ -701,6 +705,7 @@ TEST_CASE("socket telemetry loses no line from 1000 short clients one after anot
     in.add_fds(fds);
     if (poll(fds.data(), fds.size(), 50) > 0) in.handle(fds, lines, notes);
   }
+  give_up = true;
   clients.join();
   CHECK(failed == 0);
   CHECK(lines.size() == static_cast<std::size_t>(kClients));  // every line, in any order
