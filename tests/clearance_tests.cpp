@@ -9,6 +9,8 @@
 #include "domain/gridded_field.hpp"
 #include "domain/search.hpp"
 
+#include "tests/test_mappings.hpp"
+
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -27,27 +29,7 @@ constexpr double kR = 6371000.0;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kEpoch = 1717200000.0;  // 2024-06-01T00:00:00Z
 
-/// Linear lon/lat <-> metres (the table reproduces it to rounding): a segment is a straight
-/// lon/lat line, so the brute force below is exact for it.
-class LinearMapping final : public GeoMapping {
- public:
-  LinearMapping(double lon0, double lat0)
-      : lon0_(lon0), lat0_(lat0), kx_(kR * std::cos(lat0 * kDeg) * kDeg), ky_(kR * kDeg) {}
-  void to_geographic(double x, double y, double& lon, double& lat) const override {
-    lon = lon0_ + x / kx_;
-    lat = lat0_ + y / ky_;
-  }
-  void to_planar(double lon, double lat, double& x, double& y) const override {
-    x = (lon - lon0_) * kx_;
-    y = (lat - lat0_) * ky_;
-  }
-  double east_to_x_angle_rad(double, double) const override { return 0.0; }
-  double kx() const { return kx_; }
-  double ky() const { return ky_; }
-
- private:
-  double lon0_, lat0_, kx_, ky_;
-};
+using LinearMapping = test::EquirectangularMapping;
 
 std::vector<double> linspace(double a, double b, std::size_t n) {
   std::vector<double> v(n);

@@ -1,6 +1,8 @@
 #include "config/geodesy.hpp"
 #include "domain/gridded_field.hpp"
 
+#include "tests/test_mappings.hpp"
+
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -21,27 +23,7 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kHour = 3600.0;
 constexpr double kEpoch = 1717200000.0;  // 2024-06-01T00:00:00Z
 
-/// x = R cos(lat0) (lon - lon0), y = R (lat - lat0) (radians), axes east and north: linear, so
-/// the lookup table reproduces it to rounding and lon/lat of every point are known exactly.
-class EquirectangularMapping final : public GeoMapping {
- public:
-  EquirectangularMapping(double lon0_deg, double lat0_deg)
-      : lon0_(lon0_deg), lat0_(lat0_deg), kx_(kR * std::cos(lat0_deg * kDeg) * kDeg), ky_(kR * kDeg) {}
-  void to_geographic(double x, double y, double& lon, double& lat) const override {
-    lon = lon0_ + x / kx_;
-    lat = lat0_ + y / ky_;
-  }
-  void to_planar(double lon, double lat, double& x, double& y) const override {
-    x = (lon - lon0_) * kx_;
-    y = (lat - lat0_) * ky_;
-  }
-  double east_to_x_angle_rad(double, double) const override { return 0.0; }
-  double kx() const { return kx_; }  ///< metres per degree of longitude
-  double ky() const { return ky_; }  ///< metres per degree of latitude
-
- private:
-  double lon0_, lat0_, kx_, ky_;
-};
+using test::EquirectangularMapping;
 
 /// Planning +x points south and +y east, so geographic east lies at +90 degrees from +x.
 class SouthEastMapping final : public GeoMapping {
