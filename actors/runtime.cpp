@@ -107,12 +107,11 @@ using relay_pointer = runtime_relay_actor::stateful_pointer<relay_state>;
 
 /// Whether plan `r` was made for the goal the runtime plans to now. The coordinator does not say
 /// which goal a plan was made for, and may publish one just before it takes a new goal (a
-/// fallback decision, an operator's goal); a found route ends at its goal's vertex, which the
-/// search takes as the grid vertex nearest the goal (Search's rule; every snapshot of a mission
-/// has the same grid). A plan that is not a route cannot tell, and counts as current.
+/// fallback decision, an operator's goal); a found route ends exactly at its goal (Search's
+/// rule). A plan that is not a route cannot tell, and counts as current.
 bool for_current_goal(const relay_state& st, const SearchResult& r) {
-  if (r.status != SearchStatus::found || r.path.empty() || !st.graph) return true;
-  return st.graph->nearest_vertex(st.goal) == std::optional<VertexId>(r.path.back().vertex);
+  if (r.status != SearchStatus::found || r.path.empty()) return true;
+  return r.path.back().position == st.goal;
 }
 
 void on_snapshot(relay_pointer self, const forecast_snapshot& s) {

@@ -147,6 +147,7 @@ std::string route_json(const PlanningProblem& problem, const SearchResult& resul
   j["travel_time"] =
       interval_json(result.arrival.lo - result.depart_time, result.arrival.hi - result.depart_time);
   if (!result.message.empty()) j["message"] = result.message;
+  if (!result.no_route_kind.empty()) j["no_route_reason"] = result.no_route_kind;
   Json waypoints = Json::array();
   for (const Waypoint& w : result.path) {
     Json wp;
@@ -165,6 +166,7 @@ std::string route_json(const PlanningProblem& problem, const SearchResult& resul
       wp["t_max_utc"] = utc_json(*geo, w.arrival.hi);
     }
     if (several_profiles && w.profile >= 0) wp["dive_profile"] = w.profile;
+    if (w.hold > 0.0) wp["hold_time"] = number(w.hold);  // held here before the next leg
     waypoints.push_back(std::move(wp));
   }
   j["waypoints"] = std::move(waypoints);

@@ -328,7 +328,8 @@ void read_search(const Reader& r, const YAML::Node& root, MissionConfig& m) {
 void read_cost(const Reader& r, const YAML::Node& root, MissionConfig& m) {
   const Section s =
       section(r, root, "cost",
-              {"max_substep_length", "min_substeps", "max_substep_time_fraction", "min_ground_speed"},
+              {"max_substep_length", "min_substeps", "max_substep_time_fraction", "min_ground_speed",
+               "max_hold", "hold_step"},
               false);
   m.cost = CostSettings{};
   m.cost.max_substep_length = s.number("max_substep_length", m.cost.max_substep_length);
@@ -342,6 +343,19 @@ void read_cost(const Reader& r, const YAML::Node& root, MissionConfig& m) {
   m.cost.min_ground_speed = s.number("min_ground_speed", m.cost.min_ground_speed);
   s.check(m.cost.min_ground_speed > 0.0, "min_ground_speed",
           "must be > 0" + got(m.cost.min_ground_speed));
+  m.cost.max_hold = s.number("max_hold", m.cost.max_hold);
+  s.check(m.cost.max_hold >= 0.0, "max_hold",
+          "must be >= 0 (time units; 0 never holds)" + got(m.cost.max_hold));
+  if (m.cost.max_hold > 0.0) {
+    s.check(s.has("hold_step"), "hold_step", "is required when max_hold > 0");
+    m.cost.hold_step = s.number("hold_step", 0.0);
+    s.check(m.cost.hold_step > 0.0, "hold_step", "must be > 0" + got(m.cost.hold_step));
+    s.check(m.cost.max_hold / m.cost.hold_step <= 64.0 + 1e-9, "hold_step",
+            "gives more than 64 holds up to max_hold; use a longer step" + got(m.cost.hold_step));
+  } else if (s.has("hold_step")) {
+    m.cost.hold_step = s.number("hold_step", 0.0);
+    s.check(m.cost.hold_step > 0.0, "hold_step", "must be > 0" + got(m.cost.hold_step));
+  }
 }
 
 void read_robust(const Reader& r, const YAML::Node& root, MissionConfig& m) {

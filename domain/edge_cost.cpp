@@ -43,6 +43,10 @@ void EdgeCostModel::init() {
     throw std::invalid_argument("edge cost: max_extra_start_times must be >= 0");
   if (!std::isfinite(cost_.max_substep_time_fraction))
     throw std::invalid_argument("edge cost: max_substep_time_fraction must be finite");
+  if (!(std::isfinite(cost_.max_hold) && cost_.max_hold >= 0.0))
+    throw std::invalid_argument("edge cost: max_hold must be finite and >= 0");
+  if (cost_.max_hold > 0.0 && !(std::isfinite(cost_.hold_step) && cost_.hold_step > 0.0))
+    throw std::invalid_argument("edge cost: hold_step must be finite and > 0 when max_hold > 0");
   double ts = kInfinity;
   for (const auto* f : profiles_) ts = std::min(ts, f->time_scale());
   max_step_time_ = (cost_.max_substep_time_fraction > 0.0 && std::isfinite(ts) && ts > 0.0)
@@ -83,7 +87,7 @@ double EdgeCostModel::travel_time(const Vec2& a, const Vec2& b, double depart,
   // dt/ds = 1 / g(s, t): slowness along the edge at arc length s and time t. False when the
   // vehicle cannot hold the track there.
   const bool with_error = q.uses_forecast_error();
-  bool past_time = false;
+  std::uint64_t CostCounters::*cause = nullptr;  // why the last sample failed
   auto slowness = [&](double s, double t, double& out) noexcept {
     ++cmc;
     Vec2 c;
@@ -97,11 +101,14 @@ double EdgeCostModel::travel_time(const Vec2& a, const Vec2& b, double depart,
       if (st == FieldStatus::ok) c = q.current(c);
     }
     if (st != FieldStatus::ok) {
-      past_time = st == FieldStatus::outside_time;
+      cause = st == FieldStatus::outside_time    ? &CostCounters::past_coverage
+              : st == FieldStatus::outside_space ? &CostCounters::outside_space
+                                                 : &CostCounters::land_sampled;
       return false;
     }
     const double cross_track = cross(e, c);
     const double disc = V2 - cross_track * cross_track;
+    cause = &CostCounters::cross_current;
     if (!(disc > 0.0)) return false;
     const double g = c.dot(e) + std::sqrt(disc);
     if (!(g > g_min)) return false;
@@ -140,7 +147,7 @@ double EdgeCostModel::travel_time(const Vec2& a, const Vec2& b, double depart,
   bool ok = true;
   for (int i = 0; i < n && ok; ++i) ok = advance(advance, i * h, h, t, 0);
   counters.cmc += cmc;
-  if (!ok && past_time) ++counters.past_coverage;
+  if (!ok && cause != nullptr) ++(counters.*cause);
   return ok ? t - depart : kInfinity;
 }
 
@@ -178,7 +185,10 @@ EdgeCost EdgeCostModel::robust_cost(const Vec2& a, const Vec2& b, const Interval
   for (int p = 0; p < profile_count(); ++p) {
     // Exact clearance first: wfunc's samples can miss a corner of land between them, and a
     // blocked profile costs no wfunc call at all. Fields without land answer true at once.
-    if (!profiles_[p]->segment_clear(a, b)) continue;
+    if (!profiles_[p]->segment_clear(a, b)) {
+      ++counters.land_blocked;
+      continue;
+    }
     // A later profile only matters if it beats the best worst case; ties keep the earlier one.
     const Interval r = profile_arrival(a, b, depart, model, counters, p, best.arrival.hi);
     if (!r.finite()) continue;

@@ -23,6 +23,13 @@ struct CostCounters {
   /// wfunc calls made infeasible by a time outside the field's coverage (the forecast ran out):
   /// the reason a search reports when a route would need a longer forecast.
   std::uint64_t past_coverage = 0;
+  // Why edges could not be flown, for the no-route reason (each counts one wfunc call or, for
+  // clearance, one profile of one ufunc call):
+  std::uint64_t cross_current = 0;   ///< wfunc: cross current >= speed, or no way made good
+  std::uint64_t outside_space = 0;   ///< wfunc: a sample outside the field's spatial coverage
+  std::uint64_t land_sampled = 0;    ///< wfunc: a sample on land or missing data
+  std::uint64_t land_blocked = 0;    ///< ufunc: a profile whose field says the segment is not clear
+  std::uint64_t holds = 0;           ///< edges flown only after a hold (CostSettings::max_hold)
 
   CostCounters& operator+=(const CostCounters& o) noexcept {
     rcfc += o.rcfc;
@@ -30,6 +37,11 @@ struct CostCounters {
     cmc += o.cmc;
     expanded += o.expanded;
     past_coverage += o.past_coverage;
+    cross_current += o.cross_current;
+    outside_space += o.outside_space;
+    land_sampled += o.land_sampled;
+    land_blocked += o.land_blocked;
+    holds += o.holds;
     return *this;
   }
 };
@@ -46,6 +58,9 @@ struct Interval {
 struct EdgeCost {
   Interval arrival;  ///< {+inf, +inf} when infeasible for every profile
   int profile = 0;   ///< index of the dive profile (depth band) flown along the edge
+  /// Time (time units) the vehicle holds at the edge's start before it leaves: 0 unless the
+  /// edge can only be flown after a hold (CostSettings::max_hold). `arrival` includes it.
+  double hold = 0.0;
 };
 
 /// How wfunc integrates an edge.
@@ -65,6 +80,18 @@ struct CostSettings {
   /// An along-track ground speed at or below this (velocity units, > 0) makes the edge
   /// infeasible: the vehicle could not make way along it.
   double min_ground_speed = 1e-9;
+  /// Holding (beyond the paper, off by default): when an edge cannot be flown at its departure
+  /// in any profile, the vehicle may hold at the edge's start and leave `hold_step`,
+  /// 2 `hold_step`, ... later, up to `max_hold` (time units; 0: never hold), taking the first
+  /// hold after which the edge can be flown. A hold is only possible while the vehicle can keep
+  /// station: the current at the start (every parameter set, the profile with the weakest
+  /// current) is weaker than its speed at every step of the hold. This is the remedy for
+  /// feasibility that changes in time (a cross current that blocks an edge for a while, a
+  /// keep-out zone that opens later): without it an earlier arrival at a vertex can lose a
+  /// route a later one would have had, because a vertex keeps only its earliest arrival.
+  double max_hold = 0.0;
+  /// Step of the holds tried (time units, > 0 when max_hold > 0); at most 64 steps are tried.
+  double hold_step = 0.0;
 };
 
 /// How ufunc adds start times inside a departure interval [d-, d+] (equation (5)).

@@ -134,4 +134,80 @@ VertexId GridGraph::neighbour(VertexId v, int k) const noexcept {
   return id(std::uint32_t(ni), std::uint32_t(nj));
 }
 
+bool GridGraph::segment_clear(const Vec2& a, const Vec2& b) const noexcept {
+  if (!a.allFinite() || !b.allFinite() || !domain_.contains(a) || !domain_.contains(b))
+    return false;
+  if (land_count_ == 0) return true;
+  // Grid coordinates: vertex (i, j) at (i, j); cell (ci, cj) is [ci, ci + 1] x [cj, cj + 1].
+  const double ax = (a.x() - domain_.x_min) / h_, ay = (a.y() - domain_.y_min) / h_;
+  const double bx = (b.x() - domain_.x_min) / h_, by = (b.y() - domain_.y_min) / h_;
+  const double dx = bx - ax, dy = by - ay;
+  // Parameters where the segment crosses a grid line; between two consecutive ones the open
+  // piece lies inside one cell, or on one grid line when the segment is axis-parallel there.
+  std::vector<double> ts{0.0, 1.0};
+  auto crossings = [&](double p0, double d) {
+    if (d == 0.0) return;
+    const double lo = std::min(p0, p0 + d), hi = std::max(p0, p0 + d);
+    for (double k = std::ceil(lo); k <= hi; k += 1.0) {
+      const double t = (k - p0) / d;
+      if (t > 0.0 && t < 1.0) ts.push_back(t);
+    }
+  };
+  crossings(ax, dx);
+  crossings(ay, dy);
+  std::sort(ts.begin(), ts.end());
+  constexpr double kOnLine = 1e-9;  // grid units: a coordinate this close to a line is on it
+  // Below or left of the grid is outside the domain (land, as for edges); the strip between the
+  // last vertex column (row) and the domain's edge has no cells of the grid and is water here
+  // (the field's own segment_clear vouches for it).
+  const bool strip_x = domain_.x_max > domain_.x_min + (nx_ - 1 + 1e-9) * h_;
+  const bool strip_y = domain_.y_max > domain_.y_min + (ny_ - 1 + 1e-9) * h_;
+  auto land_at = [&](std::int64_t ci, std::int64_t cj) {
+    if (ci < 0 || cj < 0) return true;
+    if (ci + 1 >= nx_ || cj + 1 >= ny_)
+      return !((ci + 1 < nx_ || strip_x) && (cj + 1 < ny_ || strip_y));
+    return land_cell(ci, cj);
+  };
+  for (std::size_t k = 0; k + 1 < ts.size(); ++k) {
+    if (ts[k + 1] - ts[k] <= 1e-12) continue;
+    const double tm = 0.5 * (ts[k] + ts[k + 1]);
+    const double mx = ax + tm * dx, my = ay + tm * dy;
+    const double rx = std::round(mx), ry = std::round(my);
+    const bool on_x = std::abs(dx) <= kOnLine && std::abs(mx - rx) <= kOnLine;  // on x = const
+    const bool on_y = std::abs(dy) <= kOnLine && std::abs(my - ry) <= kOnLine;  // on y = const
+    const auto ci = static_cast<std::int64_t>(std::floor(mx));
+    const auto cj = static_cast<std::int64_t>(std::floor(my));
+    if (on_x) {
+      const auto i = static_cast<std::int64_t>(rx);
+      if (land_at(i, cj) && land_at(i - 1, cj)) return false;
+    } else if (on_y) {
+      const auto j = static_cast<std::int64_t>(ry);
+      if (land_at(ci, j) && land_at(ci, j - 1)) return false;
+    } else if (land_at(ci, cj)) {
+      return false;
+    }
+  }
+  return true;
+}
+
+std::vector<VertexId> GridGraph::vertices_near(const Vec2& p, double radius) const {
+  std::vector<VertexId> out;
+  if (!p.allFinite() || !domain_.contains(p) || !(radius >= 0.0)) return out;
+  const double gx = (p.x() - domain_.x_min) / h_, gy = (p.y() - domain_.y_min) / h_;
+  const double r = radius / h_;
+  const auto i0 = static_cast<std::int64_t>(std::max(0.0, std::ceil(gx - r - 1e-12)));
+  const auto i1 = static_cast<std::int64_t>(std::min(double(nx_ - 1), std::floor(gx + r + 1e-12)));
+  const auto j0 = static_cast<std::int64_t>(std::max(0.0, std::ceil(gy - r - 1e-12)));
+  const auto j1 = static_cast<std::int64_t>(std::min(double(ny_ - 1), std::floor(gy + r + 1e-12)));
+  std::vector<std::pair<double, VertexId>> found;
+  for (std::int64_t j = j0; j <= j1; ++j)
+    for (std::int64_t i = i0; i <= i1; ++i) {
+      const double d = std::hypot(double(i) - gx, double(j) - gy);
+      if (d <= r * (1.0 + 1e-12)) found.push_back({d, id(std::uint32_t(i), std::uint32_t(j))});
+    }
+  std::sort(found.begin(), found.end());
+  for (const auto& f : found) out.push_back(f.second);
+  return out;
+}
+
 }  // namespace meander

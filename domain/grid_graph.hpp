@@ -75,6 +75,18 @@ class GridGraph {
   /// True when every cell around v is land: no edge can touch v.
   bool vertex_in_land(VertexId v) const noexcept;
 
+  /// Exact clearance of an arbitrary straight segment a -> b (planning frame) against the land
+  /// cells, by the rule the grid's own edges follow: false when the open segment enters the
+  /// interior of a land cell, or runs along a grid line with land (or the domain's outside) on
+  /// both sides; touching a land cell's corner or edge is clear. For a grid edge it answers
+  /// exactly what neighbour() does. False when a or b lies outside the domain or is not
+  /// finite. Used for the start and goal connectors, which are not grid edges.
+  bool segment_clear(const Vec2& a, const Vec2& b) const noexcept;
+
+  /// The grid vertices within `radius` (planning units, inclusive) of p, nearest first (ties:
+  /// lower id first); empty when p is outside the domain or not finite.
+  std::vector<VertexId> vertices_near(const Vec2& p, double radius) const;
+
  private:
   struct CellRef {
     int cx, cy;

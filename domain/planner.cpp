@@ -1,5 +1,7 @@
 #include "planner.hpp"
 
+#include <sstream>
+
 #include <cctype>
 #include <stdexcept>
 #include <string>
@@ -74,8 +76,33 @@ const PlannerInfo* find_planner(std::string_view text) noexcept {
   return nullptr;
 }
 
+void explain_no_route(const PlanningProblem& problem, SearchResult& result,
+                      const CancelChecker& cancel) {
+  if (result.status != SearchStatus::no_route || !traits(problem.search.algorithm).robust ||
+      problem.uncertainty.is_nominal())
+    return;
+  PlanningProblem nominal = problem;
+  // The enum lists the four nominal forms first, then their robust forms in the same order.
+  nominal.search.algorithm = static_cast<Algorithm>(static_cast<int>(problem.search.algorithm) - 4);
+  const SearchResult r = planner_info(nominal.search.algorithm).solve(nominal, cancel);
+  std::ostringstream o;
+  if (r.status == SearchStatus::found) {
+    o << "; a nominal route (" << name(nominal.search.algorithm)
+      << ", no uncertainty) exists, arriving at " << r.arrival.hi
+      << ": the uncertainty box is too wide for a route passable in every case";
+    result.no_route_kind = "uncertainty";
+  } else if (r.status == SearchStatus::no_route) {
+    o << "; there is no nominal route either";
+  } else {
+    return;
+  }
+  result.message += o.str();
+}
+
 SearchResult solve(const PlanningProblem& problem, const CancelChecker& cancel) {
-  return planner_info(problem.search.algorithm).solve(problem, cancel);
+  SearchResult r = planner_info(problem.search.algorithm).solve(problem, cancel);
+  explain_no_route(problem, r, cancel);
+  return r;
 }
 
 // The names search.hpp has always offered, read from the registry.

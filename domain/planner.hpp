@@ -48,7 +48,15 @@ const PlannerInfo& planner_info(Algorithm a);
 const PlannerInfo* find_planner(std::string_view text) noexcept;
 
 /// Runs the planner `problem.search.algorithm` names: `planner_info(...).solve(problem, cancel)`.
+/// A no_route of a robust algorithm is then explained by explain_no_route().
 SearchResult solve(const PlanningProblem& problem, const CancelChecker& cancel = {});
+
+/// For a robust search that found no route with a non-nominal uncertainty box: runs the nominal
+/// form of its algorithm (RZA*TVE -> ZA*TVE, ...) and appends to `result.message` whether a
+/// nominal route exists and its arrival (then `no_route_kind` = "uncertainty": the box is too
+/// wide). Anything else is left as it is.
+void explain_no_route(const PlanningProblem& problem, SearchResult& result,
+                      const CancelChecker& cancel = {});
 
 /// The solve function of every variant that `Search` implements: run_search in one slice.
 SearchResult solve_with_search(const PlanningProblem& problem, const CancelChecker& cancel);

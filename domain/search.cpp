@@ -16,6 +16,12 @@ std::string fmt_point(const Vec2& p) {
   return o.str();
 }
 
+std::string fmt_length(double d) {
+  std::ostringstream o;
+  o << d;
+  return o.str();
+}
+
 }  // namespace
 
 const char* to_string(SearchStatus s) noexcept {
@@ -46,10 +52,55 @@ std::optional<double> track_keeping_heading(const Vec2& e, const Vec2& c, double
   return std::atan2(h.y(), h.x());
 }
 
+namespace {
+
+/// Whether the vehicle can keep station at p at time t: in some profile the current there is
+/// known and weaker than the vehicle's speed for every parameter set.
+bool can_hold(const EdgeCostModel& model, const UncertaintyModel& uncertainty, const Vec2& p,
+              double t, CostCounters& counters) noexcept {
+  for (int k = 0; k < model.profile_count(); ++k) {
+    Vec2 c, err;
+    ++counters.cmc;
+    if (model.profile_field(k).velocity_and_error(p.x(), p.y(), t, c, err) != FieldStatus::ok)
+      continue;
+    bool all = true;
+    for (const auto& q : uncertainty.sets()) {
+      const Vec2 cq = q.uses_forecast_error() ? q.current(c, err) : q.current(c);
+      if (!(cq.norm() < q.speed(model.speed()))) {
+        all = false;
+        break;
+      }
+    }
+    if (all) return true;
+  }
+  return false;
+}
+
+}  // namespace
+
 EdgeCost cost_edge(const EdgeCostModel& model, const UncertaintyModel& uncertainty,
                    const Expansion& x, std::size_t i, CostCounters& counters) noexcept {
-  return model.robust_cost(x.from_position, x.edges[i].to_position, x.depart, uncertainty,
-                           counters);
+  const Vec2& a = x.from_position;
+  const Vec2& b = x.edges[i].to_position;
+  EdgeCost c = model.robust_cost(a, b, x.depart, uncertainty, counters);
+  const CostSettings& s = model.cost_settings();
+  if (c.arrival.finite() || !(s.max_hold > 0.0) || !x.depart.finite()) return c;
+  const int steps = static_cast<int>(std::min(64.0, std::floor(s.max_hold / s.hold_step + 1e-9)));
+  for (int k = 0; k <= steps; ++k) {
+    const double h = k * s.hold_step;
+    // Station kept at every step of the hold, at both ends of the departure interval.
+    if (!can_hold(model, uncertainty, a, x.depart.lo + h, counters)) break;
+    if (x.depart.hi != x.depart.lo && !can_hold(model, uncertainty, a, x.depart.hi + h, counters))
+      break;
+    if (k == 0) continue;
+    EdgeCost r = model.robust_cost(a, b, {x.depart.lo + h, x.depart.hi + h}, uncertainty, counters);
+    if (r.arrival.finite()) {
+      r.hold = h;
+      ++counters.holds;
+      return r;
+    }
+  }
+  return c;
 }
 
 void cost_expansion(const EdgeCostModel& model, const UncertaintyModel& uncertainty,
@@ -92,6 +143,27 @@ Search::Search(PlanningProblem problem)
     throw std::invalid_argument("search: departure time must be finite");
 
   const GridGraph& g = *problem_.graph;
+  const VertexId n = g.vertex_count();
+  const double tol = 1e-9 * g.spacing();
+  const double radius = connector_radius(g);
+  // A point in land (or missing data) in every dive profile at the departure time.
+  auto on_land = [&](const Vec2& p) {
+    for (int k = 0; k < cost_.profile_count(); ++k) {
+      Vec2 c;
+      if (cost_.profile_field(k).velocity(p.x(), p.y(), problem_.depart_time, c) !=
+          FieldStatus::land)
+        return false;
+    }
+    return true;
+  };
+  // A connector is kept when it is clear of the graph's land cells and of the land of at least
+  // one profile (costing then rejects it in the others).
+  auto link_clear = [&](const Vec2& a, const Vec2& b) {
+    if (!g.segment_clear(a, b)) return false;
+    for (int k = 0; k < cost_.profile_count(); ++k)
+      if (cost_.profile_field(k).segment_clear(a, b)) return true;
+    return false;
+  };
   const auto start = g.nearest_vertex(problem_.start);
   const auto goal = g.nearest_vertex(problem_.goal);
   if (!start) {
@@ -99,23 +171,59 @@ Search::Search(PlanningProblem problem)
     message_ = "start " + fmt_point(problem_.start) + " lies outside the planning domain";
     return;
   }
-  if (g.vertex_in_land(*start)) {
-    status_ = SearchStatus::invalid_start;
-    message_ = "start " + fmt_point(problem_.start) + " lies on land";
-    return;
-  }
   if (!goal) {
     status_ = SearchStatus::invalid_goal;
     message_ = "goal " + fmt_point(problem_.goal) + " lies outside the planning domain";
     return;
   }
-  if (g.vertex_in_land(*goal)) {
-    status_ = SearchStatus::invalid_goal;
-    message_ = "goal " + fmt_point(problem_.goal) + " lies on land";
-    return;
+  const bool start_is_vertex = (g.position(*start) - problem_.start).norm() <= tol;
+  const bool goal_is_vertex = (g.position(*goal) - problem_.goal).norm() <= tol;
+  goal_ = goal_is_vertex ? *goal : n;
+  start_ = start_is_vertex ? *start : n + 1;
+  if (!start_is_vertex && !goal_is_vertex &&
+      (problem_.start - problem_.goal).norm() <= radius &&
+      link_clear(problem_.start, problem_.goal))
+    start_goal_link_ = true;
+  auto walled = [&](const char* what, const Vec2& p, std::size_t tried) {
+    std::string m = std::string(what) + " " + fmt_point(p);
+    if (on_land(p)) return m + " lies on land (or missing data) in every dive profile";
+    return m + " is walled off: none of its " + std::to_string(tried) +
+           " connectors to the grid vertices within " + fmt_length(radius) +
+           " is clear of land or forbidden cells";
+  };
+  if (start_is_vertex) {
+    if (g.vertex_in_land(*start)) {
+      status_ = SearchStatus::invalid_start;
+      message_ = "start " + fmt_point(problem_.start) + " lies on land";
+      return;
+    }
+  } else {
+    const auto near = g.vertices_near(problem_.start, radius);
+    for (VertexId v : near)
+      if (link_clear(problem_.start, g.position(v))) start_links_.push_back(v);
+    if (start_links_.empty() && !start_goal_link_) {
+      status_ = SearchStatus::invalid_start;
+      message_ = walled("start", problem_.start, near.size());
+      return;
+    }
   }
-  start_ = *start;
-  goal_ = *goal;
+  if (goal_is_vertex) {
+    if (g.vertex_in_land(*goal)) {
+      status_ = SearchStatus::invalid_goal;
+      message_ = "goal " + fmt_point(problem_.goal) + " lies on land";
+      return;
+    }
+  } else {
+    const auto near = g.vertices_near(problem_.goal, radius);
+    for (VertexId v : near)
+      if (link_clear(g.position(v), problem_.goal)) goal_links_.push_back(v);
+    std::sort(goal_links_.begin(), goal_links_.end());
+    if (goal_links_.empty() && !start_goal_link_) {
+      status_ = SearchStatus::invalid_goal;
+      message_ = walled("goal", problem_.goal, near.size());
+      return;
+    }
+  }
   if (traits_.astar) {
     double c_max = 0.0, err_max = 0.0;
     for (int p = 0; p < cost_.profile_count(); ++p) {
@@ -126,22 +234,40 @@ Search::Search(PlanningProblem problem)
                       uncertainty_.max_current(c_max, err_max));
   }
 
-  const std::size_t n = g.vertex_count();
-  d_lo_.assign(n, kInfinity);
-  d_hi_.assign(n, kInfinity);
-  key_.assign(n, kInfinity);
-  parent_.assign(n, kNoVertex);
-  profile_.assign(n, 0);
+  const std::size_t labels = std::size_t(n) + 2;  // grid vertices, virtual goal, virtual start
+  d_lo_.assign(labels, kInfinity);
+  d_hi_.assign(labels, kInfinity);
+  key_.assign(labels, kInfinity);
+  parent_.assign(labels, kNoVertex);
+  profile_.assign(labels, 0);
+  fail_.assign(labels, 0);
+  if (problem_.cost.max_hold > 0.0) hold_.assign(labels, 0.0);
   d_lo_[start_] = d_hi_[start_] = problem_.depart_time;
   key_[start_] = problem_.depart_time + heuristic(start_);
   heap_.push_back({key_[start_], start_});
   std::push_heap(heap_.begin(), heap_.end(), std::greater<QueueEntry>());
 }
 
+double connector_radius(const GridGraph& g) noexcept {
+  double longest = 0.0;
+  for (const auto& o : g.offsets()) longest = std::max(longest, o.length);
+  return 2.0 * std::max(longest, std::sqrt(2.0)) * g.spacing();
+}
+
+Vec2 Search::pos(VertexId v) const noexcept {
+  const GridGraph& g = *problem_.graph;
+  const VertexId n = g.vertex_count();
+  if (v < n) return g.position(v);
+  return v == n ? problem_.goal : problem_.start;
+}
+
+bool Search::links_goal(VertexId v) const noexcept {
+  return std::binary_search(goal_links_.begin(), goal_links_.end(), v);
+}
+
 double Search::heuristic(VertexId v) const noexcept {
   if (h_scale_ == 0.0) return 0.0;
-  const GridGraph& g = *problem_.graph;
-  return (g.position(v) - g.position(goal_)).norm() * h_scale_;
+  return (pos(v) - pos(goal_)).norm() * h_scale_;
 }
 
 void Search::predicted_directions(VertexId u, std::vector<double>& dirs,
@@ -149,9 +275,8 @@ void Search::predicted_directions(VertexId u, std::vector<double>& dirs,
   dirs.clear();
   const VertexId p = parent_[u];
   if (p == kNoVertex) return;
-  const GridGraph& g = *problem_.graph;
   const CurrentField& field = cost_.profile_field(profile_[u]);  // the band flown into u
-  const Vec2 a = g.position(p), b = g.position(u);
+  const Vec2 a = pos(p), b = pos(u);
   const Vec2 e = (b - a).normalized();
   const int n = problem_.search.zermelo_steps;
   const auto& sets = uncertainty_.sets();
@@ -198,21 +323,33 @@ void Search::predicted_directions(VertexId u, std::vector<double>& dirs,
       dirs.push_back(std::atan2(ground.y(), ground.x()));
     }
   };
-  run_end(d_lo_[p], d_lo_[u]);
-  if (d_hi_[p] != d_lo_[p] || d_hi_[u] != d_lo_[u]) run_end(d_hi_[p], d_hi_[u]);
+  const double held = hold_.empty() ? 0.0 : hold_[u];  // the leg into u left p this late
+  run_end(d_lo_[p] + held, d_lo_[u]);
+  if (d_hi_[p] != d_lo_[p] || d_hi_[u] != d_lo_[u]) run_end(d_hi_[p] + held, d_hi_[u]);
   cmc += evals;
 }
 
 void Search::build_expansion(VertexId u, Expansion& out, std::vector<double>& dirs,
                              std::uint64_t& cmc) const {
   const GridGraph& g = *problem_.graph;
+  const VertexId n = g.vertex_count();
+  out.from = u;
+  out.from_position = pos(u);
+  out.depart = {d_lo_[u], d_hi_[u]};
+  out.edges.clear();
+  auto add = [&](VertexId v) {
+    if (d_hi_[u] < d_hi_[v]) out.edges.push_back({v, pos(v)});
+  };
+  if (u >= n) {  // the virtual start (the virtual goal has no successors)
+    if (u == n + 1) {
+      for (VertexId v : start_links_) add(v);
+      if (start_goal_link_) add(n);
+    }
+    return;
+  }
   // A cone of half-width 180 degrees keeps every edge.
   const bool prune = traits_.zermelo && u != start_ && problem_.search.dphi_max_rad < kPi;
   if (prune) predicted_directions(u, dirs, cmc);
-  out.from = u;
-  out.from_position = g.position(u);
-  out.depart = {d_lo_[u], d_hi_[u]};
-  out.edges.clear();
   const auto& offs = g.offsets();
   for (int k = 0; k < static_cast<int>(offs.size()); ++k) {
     const VertexId v = g.neighbour(u, k);
@@ -227,6 +364,8 @@ void Search::build_expansion(VertexId u, Expansion& out, std::vector<double>& di
     }
     out.edges.push_back({v, g.position(v)});
   }
+  // The goal connector is never pruned: the cone predicts the track, not where the goal is.
+  if (goal_ == n && links_goal(u)) add(n);
 }
 
 void Search::peek_expansions(std::size_t max_count, std::vector<Expansion>& out,
@@ -283,17 +422,70 @@ bool Search::next_expansion(Expansion& out) {
     finish(SearchStatus::found);
   } else {
     finish(SearchStatus::no_route);
-    message_ = "no route from " + fmt_point(problem_.start) + " to " + fmt_point(problem_.goal);
-    message_ += traits_.robust && !uncertainty_.is_nominal()
-                    ? " that is passable for every parameter set of the uncertainty box"
-                    : "";
-    if (traits_.zermelo) message_ += " within the Zermelo direction cone";
-    if (counters_.past_coverage > 0)
-      message_ += "; " + std::to_string(counters_.past_coverage) +
-                  " edge costings ran past the current field's time coverage (a longer forecast, "
-                  "or holding its last time, may give one)";
+    message_ = no_route_message();
   }
   return false;
+}
+
+std::string Search::no_route_message() const {
+  std::string m = "no route from " + fmt_point(problem_.start) + " to " + fmt_point(problem_.goal);
+  if (traits_.robust && !uncertainty_.is_nominal())
+    m += " that is passable for every parameter set of the uncertainty box";
+  if (traits_.zermelo) m += " within the Zermelo direction cone";
+  // The reached area: every vertex with an arrival. Its vertices nearest the goal are where
+  // the search got stuck; why their edges could not be flown is the reason.
+  const GridGraph& g = *problem_.graph;
+  std::vector<std::pair<double, VertexId>> reached;
+  for (VertexId v = 0; v < g.vertex_count(); ++v)
+    if (d_hi_[v] < kInfinity) reached.push_back({(g.position(v) - problem_.goal).norm(), v});
+  const std::size_t front = std::min<std::size_t>(reached.size(), 10);
+  std::partial_sort(reached.begin(), reached.begin() + front, reached.end());
+  unsigned char mask = 0;
+  for (std::size_t i = 0; i < front; ++i) mask |= fail_[reached[i].second];
+  const CostCounters& c = counters_;
+  const std::uint64_t land = c.land_blocked + c.land_sampled;
+  std::ostringstream o;
+  o << m << ": ";
+  if (reached.empty()) {
+    o << "no connector out of the start can be flown";
+    if (fail_[start_] & kFailCross) o << " (cross currents stronger than the vehicle)";
+    else if (fail_[start_] & kFailCoverage) o << " (the current field's time coverage has ended)";
+    else if (fail_[start_] & kFailLand) o << " (land)";
+    no_route_kind_ = "start_walled_in";
+    return o.str();
+  }
+  const VertexId nearest = reached.front().second;
+  const double nearest_d = reached.front().first;
+  if (mask & kFailCoverage) {
+    no_route_kind_ = "coverage_ended";
+    o << "the current field's time coverage ended before the route could be finished";
+  } else if (mask & kFailCross) {
+    no_route_kind_ = "cross_current";
+    o << "cross currents stronger than the vehicle (" << problem_.vehicle_speed
+      << ") block the ways on from the reached area";
+  } else if (mask & kFailLand) {
+    no_route_kind_ = "land";
+    o << "land (or missing data) walls in the reached area";
+  } else if (mask & kFailOutside) {
+    no_route_kind_ = "outside_field";
+    o << "the ways on from the reached area leave the current field's coverage";
+  } else {
+    no_route_kind_ = "unreachable";
+    o << "the reached area has no edge on toward the goal";
+  }
+  const Vec2 where = g.position(nearest);
+  o << " (" << reached.size() << " vertices reached; the nearest to the goal, " << fmt_point(where)
+    << ", is " << nearest_d << " from it, reached at " << d_hi_[nearest];
+  if (no_route_kind_ == "coverage_ended")
+    o << "; nominal arrival estimate " << d_hi_[nearest] + nearest_d / problem_.vehicle_speed
+      << " at the vehicle's speed through still water";
+  o << "). Edges not flown: " << c.cross_current << " cross current, " << c.past_coverage
+    << " past the field's time coverage, " << land << " land, " << c.outside_space
+    << " outside the field";
+  if (problem_.cost.max_hold <= 0.0 && (c.cross_current > 0 || c.past_coverage > 0))
+    o << ". Feasibility that changes in time can hide a route: holding at a vertex "
+         "(cost.max_hold) may give one";
+  return o.str();
 }
 
 void Search::complete_expansion(const Expansion& x, const EdgeCost* costs,
@@ -301,6 +493,11 @@ void Search::complete_expansion(const Expansion& x, const EdgeCost* costs,
   if (!expansion_open_) throw std::logic_error("search: complete_expansion without expansion");
   expansion_open_ = false;
   counters_ += work;
+  // Why edges out of x.from could not be flown, for the no-route reason.
+  fail_[x.from] |= static_cast<unsigned char>((work.cross_current > 0 ? kFailCross : 0) |
+                                              (work.past_coverage > 0 ? kFailCoverage : 0) |
+                                              (work.land_blocked + work.land_sampled > 0 ? kFailLand : 0) |
+                                              (work.outside_space > 0 ? kFailOutside : 0));
   for (std::size_t i = 0; i < x.edges.size(); ++i) {
     const VertexId v = x.edges[i].to;
     const Interval& a = costs[i].arrival;
@@ -309,6 +506,7 @@ void Search::complete_expansion(const Expansion& x, const EdgeCost* costs,
       d_hi_[v] = a.hi;
       parent_[v] = x.from;
       profile_[v] = static_cast<unsigned char>(costs[i].profile);
+      if (!hold_.empty()) hold_[v] = costs[i].hold;
       key_[v] = a.hi + heuristic(v);
       heap_.push_back({key_[v], v});  // GRAY: insert, or decrease-key by superseding
       std::push_heap(heap_.begin(), heap_.end(), std::greater<QueueEntry>());
@@ -354,15 +552,24 @@ SearchResult Search::result() const {
   r.depart_time = problem_.depart_time;
   r.counters = counters_;
   r.message = message_;
+  r.no_route_kind = no_route_kind_;
   if (status_ != SearchStatus::found) return r;
   const GridGraph& g = *problem_.graph;
   r.arrival = {d_lo_[goal_], d_hi_[goal_]};
   for (VertexId v = goal_; v != kNoVertex; v = parent_[v]) {
-    r.path.push_back({g.position(v), v, {d_lo_[v], d_hi_[v]},
+    r.path.push_back({pos(v), v < g.vertex_count() ? v : kNoVertex, {d_lo_[v], d_hi_[v]},
                       parent_[v] == kNoVertex ? -1 : static_cast<int>(profile_[v])});
-    if (r.path.size() > g.vertex_count()) throw std::logic_error("search: parent cycle");
+    if (r.path.size() > std::size_t(g.vertex_count()) + 2)
+      throw std::logic_error("search: parent cycle");
   }
   std::reverse(r.path.begin(), r.path.end());
+  if (!hold_.empty())
+    for (std::size_t i = 0; i + 1 < r.path.size(); ++i) {
+      const VertexId next = r.path[i + 1].vertex != kNoVertex ? r.path[i + 1].vertex : goal_;
+      r.path[i].hold = hold_[next];
+    }
+  r.path.front().position = problem_.start;  // exactly the mission's (a vertex is within 1e-9 h)
+  r.path.back().position = problem_.goal;
   return r;
 }
 

@@ -89,9 +89,14 @@ struct PlanningProblem {
 
 struct Waypoint {
   Vec2 position;
+  /// The grid vertex, or kNoVertex for the mission's own start and goal when they are not
+  /// vertices (see "Start and goal connectors" at Search).
   VertexId vertex = kNoVertex;
   Interval arrival;  ///< [t-, t+]; t- == t+ for nominal algorithms
   int profile = -1;  ///< dive profile flown on the leg into this waypoint; -1 at the start
+  /// Time (time units) the vehicle holds here before it leaves on the next leg (0 unless
+  /// CostSettings::max_hold allowed a hold); the next waypoint's arrival includes it.
+  double hold = 0.0;
 };
 
 struct SearchResult {
@@ -99,9 +104,14 @@ struct SearchResult {
   Algorithm algorithm = Algorithm::tve;
   double depart_time = 0.0;
   Interval arrival;              ///< at the goal; infinite unless found
-  std::vector<Waypoint> path;    ///< start vertex first, goal vertex last; empty unless found
+  /// The mission's start first and its goal last (exactly problem.start and problem.goal),
+  /// grid vertices between; empty unless found.
+  std::vector<Waypoint> path;
   CostCounters counters;
   std::string message;           ///< why, for invalid_start / invalid_goal / no_route
+  /// For no_route, the main reason: "cross_current", "coverage_ended", "land", "outside_field",
+  /// "start_walled_in", or (set by solve() after a nominal re-check) "uncertainty"; else empty.
+  std::string no_route_kind;
 };
 
 /// The fields a search over `p` costs edges in: its dive profiles when there are any, else
@@ -154,7 +164,24 @@ void cost_expansion(const EdgeCostModel& model, const UncertaintyModel& uncertai
                     const Expansion& x, std::size_t begin, std::size_t end, EdgeCost* costs,
                     CostCounters& counters) noexcept;
 
+/// The radius (planning units) within which the start and the goal are joined to grid
+/// vertices: twice the longest edge of the graph's connectivity (8: 2 sqrt 2, 16: 2 sqrt 5,
+/// 32: 2 sqrt 13 spacings; about 24, 60 and 160 vertices). A point inside any cell reaches its
+/// cell's four corners, and the connectors' directions are finer than the grid's own, so a
+/// slow vehicle in a strong current (which can only make good a narrow cone of tracks) still
+/// finds a connector it can fly.
+double connector_radius(const GridGraph& g) noexcept;
+
 /// One search over one problem, resumable in bounded slices.
+///
+/// Start and goal connectors: a start (goal) that is not a grid vertex (within 1e-9 spacings)
+/// is a vertex of its own, joined by straight connectors to every grid vertex within
+/// connector_radius() (and start to goal directly when they are that close). A connector is an
+/// edge like any other: costed robustly in every dive profile by the same EdgeCostModel
+/// (clearance included) and kept only when it is clear of the graph's land cells
+/// (GridGraph::segment_clear). So the route, its arrival interval and every output begin at the
+/// mission's start and end at its goal. A start or goal on a vertex is that vertex, as in the
+/// paper (the benchmark's counters are unchanged).
 ///
 /// Synchronous use: `step(n)` until the status is final, then `result()`. Parallel use (the
 /// actor runtime): `next_expansion()` hands out the edges of one expansion, the caller costs
@@ -229,6 +256,11 @@ class Search {
   void build_expansion(VertexId u, Expansion& out, std::vector<double>& dirs,
                        std::uint64_t& cmc) const;
   void finish(SearchStatus s) noexcept { status_ = s; }
+  /// Planning position of a grid vertex or of the virtual start/goal.
+  Vec2 pos(VertexId v) const noexcept;
+  bool links_goal(VertexId v) const noexcept;
+  /// The no-route message: the reached area, where it ends and why (sets no_route_kind_).
+  std::string no_route_message() const;
 
   PlanningProblem problem_;
   AlgorithmTraits traits_;
@@ -237,14 +269,21 @@ class Search {
   EdgeCostModel cost_;
   SearchStatus status_ = SearchStatus::running;
   std::string message_;
-  VertexId start_ = kNoVertex;
-  VertexId goal_ = kNoVertex;
+  mutable std::string no_route_kind_;
+  VertexId start_ = kNoVertex;  // a grid vertex, or virtual_start() = vertex_count() + 1
+  VertexId goal_ = kNoVertex;   // a grid vertex, or virtual_goal() = vertex_count()
+  std::vector<VertexId> start_links_;  // grid vertices the virtual start connects to
+  std::vector<VertexId> goal_links_;   // sorted: grid vertices connected to the virtual goal
+  bool start_goal_link_ = false;       // the virtual start connects straight to the goal
   double h_scale_ = 0.0;  // 1 / (max vehicle speed + max current), time per length
 
   std::vector<double> d_lo_, d_hi_;  // [d-, d+] per vertex
   std::vector<double> key_;          // current queue key per vertex (inf when not queued)
   std::vector<VertexId> parent_;
   std::vector<unsigned char> profile_;  // dive profile of the edge parent -> vertex
+  std::vector<unsigned char> fail_;  // why edges out of a vertex failed (kFail* bits)
+  static constexpr unsigned char kFailCross = 1, kFailCoverage = 2, kFailLand = 4, kFailOutside = 8;
+  std::vector<double> hold_;  // hold at the parent before the edge parent -> vertex (max_hold > 0)
   /// Binary min-heap on (key, v) kept with std::push_heap / std::pop_heap and
   /// std::greater, exactly as std::priority_queue would, but open to peek_expansions().
   std::vector<QueueEntry> heap_;

@@ -406,8 +406,12 @@ TEST_CASE("a route that outlasts the forecast says so", "[forecast-mission]") {
   y.replace(y.find("vehicle: { speed: 0.3 }"), 23, "vehicle: { speed: 0.02 }");
   const SearchResult r = run_search(make_problem(load_mission_config(s.write_mission(y).string())));
   CHECK(r.status == SearchStatus::no_route);
+  INFO(r.message);
   CHECK(r.counters.past_coverage > 0);
-  CHECK(r.message.find("ran past the current field's time coverage") != std::string::npos);
+  CHECK(r.no_route_kind == "coverage_ended");
+  CHECK(r.message.find("time coverage ended before the route could be finished") !=
+        std::string::npos);
+  CHECK(r.message.find("nominal arrival estimate") != std::string::npos);
 }
 
 TEST_CASE("longitudes may be written in either convention", "[forecast-mission]") {
