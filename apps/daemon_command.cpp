@@ -18,6 +18,7 @@
 #include <fcntl.h>
 #include <sys/file.h>
 #include <sys/signalfd.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -77,6 +78,82 @@ std::string read_file(const std::string& path) {
 /// Seconds the shutdown may take before the daemon gives up on a clean stop.
 constexpr int kStopWatchdogS = 5;
 
+const char* exit_meaning(int code) {
+  return code == kExitBadInput ? "bad configuration" : "an input or output cannot be used";
+}
+
+/// Tries to take the output folder's lock (`<dir>/.daemon.lock`, flock): the descriptor, or -1
+/// with the reason in `why` ("another meander daemon (pid N) is using this output folder", or
+/// the system error).
+int take_lock(const std::string& dir, std::string& why) {
+  const std::string lock_path = (fs::path(dir) / ".daemon.lock").string();
+  const int fd = open(lock_path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd < 0) {
+    why = lock_path + ": " + std::strerror(errno);
+    return -1;
+  }
+  if (flock(fd, LOCK_EX | LOCK_NB) != 0) {
+    const int err = errno;
+    std::string holder;
+    char buf[32] = {0};
+    if (pread(fd, buf, sizeof buf - 1, 0) > 0) holder = std::string(" (pid ") + std::strtok(buf, "\n") + ")";
+    close(fd);
+    why = dir + ": another meander daemon" + holder + " is using this output folder" +
+          (err == EWOULDBLOCK ? std::string() : std::string(": ") + std::strerror(err));
+    return -1;
+  }
+  return fd;
+}
+
+/// Reports a fatal error and returns `code`: one line on stderr and the same line in the log
+/// (`log` when open, else the file `log_path` when one is configured and can be opened), and
+/// status.json in `output_dir` rewritten with `state` (final_status_json: what a restart
+/// resumes from is kept) -- only when this process holds the folder's lock (`lock_fd`) or can
+/// take it now, so another running daemon's status.json is never touched. `output_dir` ""
+/// leaves status.json alone. Called from the main thread, and from the stop watchdog (lines
+/// without a rate-limit key only, see daemon::Log).
+int report_fatal(Log* log, const std::string& log_path, const std::string& output_dir, int lock_fd,
+                 const char* event, const std::string& message, int code, const char* state = "failed") {
+  const std::string line =
+      message + "; exiting with " + std::to_string(code) + " (" + exit_meaning(code) + ")";
+  Log own;
+  if (log == nullptr && !log_path.empty()) {
+    try {
+      own.open(log_path);
+      log = &own;
+    } catch (const std::exception&) {
+      // a log that cannot be opened: stderr only
+    }
+  }
+  // A log on stderr carries the line itself; a log file gets it besides stderr.
+  if (log == nullptr || log->to_file()) std::fprintf(stderr, "meander daemon: %s: %s\n", event, line.c_str());
+  if (log != nullptr) log->error(event, line);
+  auto note = [&](const std::string& text) {
+    if (log != nullptr) log->warn("status_not_written", text);
+    if (log == nullptr || log->to_file()) std::fprintf(stderr, "meander daemon: status_not_written: %s\n", text.c_str());
+  };
+  struct stat st {};
+  if (output_dir.empty() || stat(output_dir.c_str(), &st) != 0 || !S_ISDIR(st.st_mode)) return code;
+  int fd = lock_fd;
+  if (fd < 0) {
+    std::string why;
+    fd = take_lock(output_dir, why);
+    if (fd < 0) {
+      note((fs::path(output_dir) / "status.json").string() + " left as it is: " + why);
+      return code;
+    }
+  }
+  const std::string path = (fs::path(output_dir) / "status.json").string();
+  try {
+    write_file_atomic(path, daemon::final_status_json(read_file(path), static_cast<long>(getpid()), state,
+                                                      code, message, now_unix_s()));
+  } catch (const std::exception& e) {
+    note(e.what());
+  }
+  if (fd != lock_fd) close(fd);
+  return code;
+}
+
 class Daemon : private SessionListener {
  public:
   Daemon(std::string config_path, Loaded loaded, int signal_fd)
@@ -87,6 +164,11 @@ class Daemon : private SessionListener {
 
   /// Runs until SIGTERM/SIGINT. Returns the exit code.
   int run();
+  /// report_fatal with what this daemon knows (its log, output folder, lock).
+  int fatal(int code, const std::string& message, bool log_open = true, bool touch_status = true) {
+    return report_fatal(log_open ? &log_ : nullptr, "", touch_status ? config_.output_dir : std::string(),
+                        lock_fd_, "start_failed", message, code);
+  }
 
  private:
   // set-up
@@ -95,7 +177,20 @@ class Daemon : private SessionListener {
   /// Opens the log, takes the output folder's lock, opens the inputs, spawns the runtime and
   /// resumes; the exit code when it cannot.
   std::optional<int> start();
-  bool lock_output_dir();
+  std::optional<int> start_locked();
+  /// Takes the lock; the reason when another daemon holds it (or it cannot be opened).
+  std::optional<std::string> lock_output_dir();
+  /// The output folder is a folder: recreated (and locked again) when it vanished; false, with
+  /// one log line when the problem starts and one when it ends, when something else is there.
+  bool ensure_output_dir();
+  /// A write into the output folder failed: logged (rate-limited) and counted in status.json.
+  void output_failed(const char* event, const std::string& what);
+  /// Seconds between retries of a failed status.json or plan write.
+  double retry_s() const { return std::min(config_.heartbeat_s, 1.0); }
+  /// Writes the last found plan again when it is not on disk (its write failed, or the folder
+  /// was lost), at most every retry_s().
+  void retry_plan();
+  DaemonStatus::Plan plan_status(const PublishedPlan& pp) const;
   /// Removes `<file>.tmp.<pid>` files an interrupted atomic write (kill -9, power loss) left in
   /// the output folder. Only this daemon writes there (it holds the lock), so any is stale.
   void remove_stale_temporaries();
@@ -145,7 +240,20 @@ class Daemon : private SessionListener {
   std::map<std::string, daemon::FileStamp> submitted_stamps_;
   std::string last_good_path_;  ///< the file of the last forecast loaded
   bool stop_requested_ = false;
+  std::string stop_reason_;
   int lock_fd_ = -1;  ///< output_dir/.daemon.lock, flock'ed while running
+
+  // Output trouble (a full disk, a read-only or vanished folder): retried, never fatal.
+  double status_retry_at_ = 0.0;        ///< no status.json attempt before this (after a failure)
+  std::uint64_t status_failures_ = 0;   ///< failed status.json writes since the last good one
+  bool plan_pending_ = false;           ///< the last found plan is not on disk
+  double plan_retry_at_ = 0.0;
+  std::uint64_t plan_failures_ = 0;     ///< failed writes of the pending plan
+  std::uint64_t last_written_number_ = 0;  ///< plan_number of the last plan on disk
+  std::uint64_t republish_number_ = 0;  ///< the number a rewrite keeps (0: a plan never written)
+  bool rewriting_ = false;              ///< stamp() is numbering a rewrite
+  std::string output_dir_problem_;      ///< what is wrong with the folder, "" when nothing
+  std::uint64_t log_failures_seen_ = 0;
 };
 
 // ---------------------------------------------------------------------------------------------
@@ -303,14 +411,13 @@ void Daemon::fallback_triggered(const RuntimeEvent& e) {
 
 void Daemon::stamp(const PublishedPlan&, PublicationStamp& s) {
   // Numbered across the daemon's whole life (reloads rebuild the session).
-  s.plan_number = status_.daemon_counters["plans_written"] + 1;
+  s.plan_number = rewriting_ && republish_number_ > 0 ? republish_number_
+                                                     : status_.daemon_counters["plans_written"] + 1;
   s.published_unix_s = now_unix_s();
   s.pid = static_cast<long>(getpid());
 }
 
-void Daemon::plan(const PublishedPlan& pp) {
-  dirty_ = true;
-  sync_energy();
+DaemonStatus::Plan Daemon::plan_status(const PublishedPlan& pp) const {
   const RuntimeEvent& e = pp.event;
   DaemonStatus::Plan p;
   p.published_unix_s = now_unix_s();
@@ -325,11 +432,28 @@ void Daemon::plan(const PublishedPlan& pp) {
   p.to_fallback = e.to_fallback;
   p.goal = e.goal;
   p.written = pp.written;
+  return p;
+}
+
+void Daemon::plan(const PublishedPlan& pp) {
+  dirty_ = true;
+  sync_energy();
+  const RuntimeEvent& e = pp.event;
+  const DaemonStatus::Plan p = plan_status(pp);
   if (pp.written) {
     count("plans_written");
     status_.last_good_plan = p;
+    last_written_number_ = status_.daemon_counters["plans_written"];
+    plan_pending_ = false;
+    plan_failures_ = 0;
   } else if (!pp.write_error.empty()) {
-    note_error("plan_not_written", pp.write_error);
+    // The previous plan's files stay whole (write_plan_outputs is all or nothing); this one
+    // is written by retry_plan once the folder takes it, unless a newer plan comes first.
+    output_failed("plan_not_written", pp.write_error + "; the previous plan's files stay in place, retrying");
+    plan_pending_ = true;
+    republish_number_ = 0;
+    plan_retry_at_ = now_unix_s() + retry_s();
+    ++plan_failures_;
   }
   status_.last_plan = p;
   char buf[240];
@@ -344,6 +468,13 @@ void Daemon::plan(const PublishedPlan& pp) {
 }
 
 void Daemon::refresh_counters() {
+  if (log_.write_failures() != log_failures_seen_) {
+    log_failures_seen_ = log_.write_failures();
+    status_.daemon_counters["log_write_failures"] = log_failures_seen_;
+    status_.last_output_error = "log: " + log_.last_failure();
+    status_.last_output_error_unix_s = now_unix_s();
+    dirty_ = true;
+  }
   const RuntimeCounters c = runtime().counters();
   auto& m = status_.runtime_counters;
   const std::map<std::string, std::uint64_t> now{
@@ -365,21 +496,113 @@ void Daemon::refresh_counters() {
   status_.state = state;
 }
 
+void Daemon::output_failed(const char* event, const std::string& what) {
+  count("output_write_failures");
+  const double now = now_unix_s();
+  status_.last_output_error = what;
+  status_.last_output_error_unix_s = now;
+  status_.last_error = std::string(event) + ": " + what;
+  status_.last_error_unix_s = now;
+  log_.error(event, what, "output_write");
+}
+
 void Daemon::write_status(bool force) {
   const double now = now_unix_s();
-  if (!force && !dirty_ && now - last_status_write_ < config_.heartbeat_s) return;
+  if (!force && (now < status_retry_at_ || (!dirty_ && now - last_status_write_ < config_.heartbeat_s))) return;
   try {
     write_file_atomic((fs::path(config_.output_dir) / "status.json").string(),
                       daemon::status_json(status_, now, frame_));
     last_status_write_ = now;
     dirty_ = false;
+    status_retry_at_ = 0.0;
+    if (status_failures_ > 0)
+      log_.info("output_recovered", (fs::path(config_.output_dir) / "status.json").string() + ": written again after " +
+                                        std::to_string(status_failures_) + " failed attempt(s)");
+    status_failures_ = 0;
   } catch (const std::exception& e) {
-    // Not note_error: that would mark the status dirty and retry at once, every tick.
-    log_.error("status_not_written", e.what(), "status_not_written");
-    status_.last_error = std::string("status_not_written: ") + e.what();
-    status_.last_error_unix_s = now;
-    last_status_write_ = now;
+    // Retried after retry_s(), not every tick; dirty_ stays set so the retry happens.
+    output_failed("status_not_written", e.what());
+    ++status_failures_;
+    status_retry_at_ = now + retry_s();
   }
+}
+
+void Daemon::retry_plan() {
+  const double now = now_unix_s();
+  if (!plan_pending_ || now < plan_retry_at_) return;
+  rewriting_ = true;
+  const auto p = session_->rewrite_last_good();
+  rewriting_ = false;
+  if (!p) {  // no found plan in this session (a reload rebuilt it): nothing to restore
+    plan_pending_ = false;
+    return;
+  }
+  dirty_ = true;
+  if (!p->written) {
+    output_failed("plan_not_written", p->write_error + "; retrying");
+    ++plan_failures_;
+    plan_retry_at_ = now + retry_s();
+    return;
+  }
+  const bool first_write = republish_number_ == 0;
+  count(first_write ? "plans_written" : "plans_rewritten");
+  if (first_write) last_written_number_ = status_.daemon_counters["plans_written"];
+  DaemonStatus::Plan ps = plan_status(*p);
+  ps.published_unix_s = now;
+  status_.last_good_plan = ps;
+  if (status_.last_plan && status_.last_plan->published_unix_s <= ps.published_unix_s &&
+      status_.last_plan->forecast_version == ps.forecast_version && status_.last_plan->depart_time == ps.depart_time)
+    status_.last_plan = ps;
+  log_.info("output_recovered", "plan " + std::to_string(last_written_number_) + " written to " + config_.output_dir +
+                                    (first_write ? "" : " again (the folder had lost it)") + " after " +
+                                    std::to_string(plan_failures_) + " failed attempt(s)");
+  plan_pending_ = false;
+  plan_failures_ = 0;
+  republish_number_ = 0;
+}
+
+bool Daemon::ensure_output_dir() {
+  const std::string& dir = config_.output_dir;
+  std::string problem;
+  struct stat st {};
+  if (stat(dir.c_str(), &st) == 0) {
+    if (!S_ISDIR(st.st_mode))
+      problem = dir + ": is not a folder any more (something replaced the output folder); plans and status.json wait until it is one again";
+  } else if (errno != ENOENT) {
+    problem = dir + ": " + std::strerror(errno);
+  } else {
+    std::error_code ec;
+    fs::create_directories(dir, ec);
+    if (ec) {
+      problem = dir + ": the output folder is gone and cannot be created again: " + ec.message();
+    } else {
+      std::string why;
+      const int fd = take_lock(dir, why);
+      if (fd >= 0) {
+        const std::string pid_text = std::to_string(getpid()) + "\n";
+        if (pwrite(fd, pid_text.data(), pid_text.size(), 0) < 0) { /* the pid is a courtesy */ }
+        if (lock_fd_ >= 0) close(lock_fd_);
+        lock_fd_ = fd;
+        log_.warn("output_dir", dir + ": the output folder was gone; created it again");
+      } else {
+        log_.error("output_dir", dir + ": the output folder was gone; created it again, but " + why);
+      }
+      dirty_ = true;  // status.json at once
+      if (!plan_pending_ && last_written_number_ > 0) {  // and the plan it held
+        plan_pending_ = true;
+        republish_number_ = last_written_number_;
+        plan_retry_at_ = 0.0;
+      }
+    }
+  }
+  if (problem != output_dir_problem_) {
+    if (!problem.empty())
+      log_.error("output_dir", problem);
+    else if (!output_dir_problem_.empty())
+      log_.info("output_dir", dir + ": a folder again");
+    output_dir_problem_ = problem;
+  }
+  return problem.empty();
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -507,33 +730,30 @@ void Daemon::reload() {
 
 int Daemon::run() {
   if (const auto rc = start()) return *rc;
-  while (!stop_requested_) poll_once();
+  while (!stop_requested_) {
+    try {
+      poll_once();
+    } catch (const std::exception& e) {
+      // Nothing the loop does should throw; should something, the daemon carries on.
+      note_error("internal_error", e.what(), "internal_error");
+      std::this_thread::sleep_for(std::chrono::milliseconds(config_.poll_ms));
+    }
+  }
   shutdown();
   return kExitOk;
 }
 
-bool Daemon::lock_output_dir() {
+std::optional<std::string> Daemon::lock_output_dir() {
   // One daemon per output folder: a second one would interleave plans and status files.
   const std::string lock_path = (fs::path(config_.output_dir) / ".daemon.lock").string();
-  const int lock_fd = open(lock_path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-  if (lock_fd < 0 || flock(lock_fd, LOCK_EX | LOCK_NB) != 0) {
-    const int err = errno;
-    std::string holder;
-    if (lock_fd >= 0) {
-      char buf[32] = {0};
-      if (pread(lock_fd, buf, sizeof buf - 1, 0) > 0) holder = std::string(" (pid ") + std::strtok(buf, "\n") + ")";
-      close(lock_fd);
-    }
-    log_.error("start_failed", config_.output_dir + ": another meander daemon" + holder +
-                                   " is using this output folder" +
-                                   (err == EWOULDBLOCK ? std::string() : std::string(": ") + std::strerror(err)));
-    return false;
-  }
+  std::string why;
+  const int lock_fd = take_lock(config_.output_dir, why);
+  if (lock_fd < 0) return why;
   const std::string pid_text = std::to_string(getpid()) + "\n";
   if (ftruncate(lock_fd, 0) != 0 || pwrite(lock_fd, pid_text.data(), pid_text.size(), 0) < 0)
     log_.warn("start", lock_path + ": cannot record the pid: " + std::strerror(errno));
   lock_fd_ = lock_fd;  // held until the process exits
-  return true;
+  return std::nullopt;
 }
 
 void Daemon::remove_stale_temporaries() {
@@ -553,11 +773,21 @@ std::optional<int> Daemon::start() {
   try {
     log_.open(config_.log_path);
   } catch (const std::exception& e) {
-    std::cerr << "meander: " << config_path_ << ": daemon.log: " << e.what() << "\n";
-    return kExitIo;
+    return fatal(kExitIo, config_path_ + ": daemon.log: " + e.what(), false);
   }
-  if (!lock_output_dir()) return kExitIo;
+  // Another daemon's status.json is never touched.
+  if (const auto why = lock_output_dir()) return fatal(kExitIo, *why, true, false);
+  try {
+    return start_locked();
+  } catch (const std::exception& e) {
+    return fatal(kExitIo, std::string("start: ") + e.what());
+  }
+}
+
+std::optional<int> Daemon::start_locked() {
   remove_stale_temporaries();
+  status_.daemon_counters["output_write_failures"] = 0;
+  status_.daemon_counters["log_write_failures"] = 0;
   status_.pid = static_cast<long>(getpid());
   std::error_code ec;
   const fs::path abs = fs::absolute(config_path_, ec);
@@ -568,14 +798,12 @@ std::optional<int> Daemon::start() {
     telemetry_ = std::make_unique<daemon::TelemetryInput>(config_.telemetry);
     watcher_ = std::make_unique<daemon::ForecastWatcher>(config_);
   } catch (const std::exception& e) {
-    log_.error("start_failed", e.what());
-    return kExitIo;
+    return fatal(kExitIo, e.what());
   }
   try {
     start_runtime();
   } catch (const std::invalid_argument& e) {
-    log_.error("start_failed", config_path_ + ": " + e.what());
-    return kExitBadInput;
+    return fatal(kExitBadInput, config_path_ + ": " + e.what());
   }
   status_.telemetry = telemetry_->describe();
   log_.info("start", "pid " + std::to_string(status_.pid) + ", config " + config_path_ + ", forecasts from " +
@@ -586,13 +814,18 @@ std::optional<int> Daemon::start() {
 }
 
 void Daemon::poll_once() {
+  const bool output_ok = ensure_output_dir();
+  log_.check();
   std::vector<pollfd> fds;
   fds.push_back(pollfd{signal_fd_, POLLIN, 0});
   if (watcher_->fd() >= 0) fds.push_back(pollfd{watcher_->fd(), POLLIN, 0});
   const std::size_t telemetry_from = fds.size();
   telemetry_->add_fds(fds);
   refresh_counters();
-  write_status(false);
+  if (output_ok) {
+    write_status(false);
+    retry_plan();
+  }
   const int rc = poll(fds.data(), fds.size(), config_.poll_ms);
   if (rc < 0 && errno != EINTR) {
     note_error("poll", std::string("poll failed: ") + std::strerror(errno), "poll");
@@ -604,6 +837,7 @@ void Daemon::poll_once() {
       if (si.ssi_signo == SIGHUP) {
         reload();
       } else {
+        stop_reason_ = si.ssi_signo == SIGINT ? "SIGINT" : "SIGTERM";
         log_.info("stop", std::string("signal ") + strsignal(static_cast<int>(si.ssi_signo)) +
                               ": stopping (" + (runtime().counters().busy ? "a search or load is running" : "idle") + ")");
         stop_requested_ = true;
@@ -644,7 +878,11 @@ void Daemon::shutdown() {
   std::thread watchdog([&] {
     std::unique_lock<std::mutex> lock(m);
     if (!cv.wait_for(lock, std::chrono::seconds(kStopWatchdogS), [&] { return done; })) {
-      std::fprintf(stderr, "meander daemon: the runtime did not stop within %d s; exiting\n", kStopWatchdogS);
+      // The main thread is stuck in the runtime's stop, writing no status.json meanwhile.
+      report_fatal(&log_, "", config_.output_dir, lock_fd_, "stop_failed",
+                   "the runtime did not stop within " + std::to_string(kStopWatchdogS) + " s after " +
+                       (stop_reason_.empty() ? std::string("the stop request") : stop_reason_),
+                   kExitIo);
       std::_Exit(kExitIo);
     }
   });
@@ -658,6 +896,8 @@ void Daemon::shutdown() {
   watchdog.join();
   refresh_counters();
   status_.state = "stopped";
+  status_.exit = DaemonStatus::Exit{kExitOk, stop_reason_.empty() ? std::string("stopped") : stop_reason_ + ": clean stop",
+                                    now_unix_s()};
   write_status(true);
   char buf[96];
   std::snprintf(buf, sizeof buf, "runtime stopped in %.3f s; exiting",
@@ -684,8 +924,21 @@ int run_daemon(const DaemonOptions& o) {
 
   Loaded loaded;
   if (const auto err = load_all(o.config_path, !o.check_config, loaded)) {
-    std::cerr << "meander: " << *err << "\n";
-    return kExitBadInput;
+    if (o.check_config) {
+      std::cerr << "meander: " << *err << "\n";
+      return kExitBadInput;
+    }
+    // The log and status.json say why, when the daemon section itself can be read (the error
+    // may be in the mission, or in a folder the section names).
+    std::string log_path, output_dir;
+    try {
+      const DaemonConfig d = load_daemon_config(o.config_path);
+      log_path = d.log_path;
+      output_dir = d.output_dir;
+    } catch (const std::exception&) {
+      // the daemon section is what is wrong: stderr only
+    }
+    return report_fatal(nullptr, log_path, output_dir, -1, "start_failed", *err, kExitBadInput);
   }
   if (o.check_config) {
     const DaemonConfig& d = loaded.daemon;
@@ -702,10 +955,9 @@ int run_daemon(const DaemonOptions& o) {
     return kExitOk;
   }
   const int sfd = signalfd(-1, &set, SFD_NONBLOCK | SFD_CLOEXEC);
-  if (sfd < 0) {
-    std::cerr << "meander daemon: signalfd: " << std::strerror(errno) << "\n";
-    return kExitIo;
-  }
+  if (sfd < 0)
+    return report_fatal(nullptr, loaded.daemon.log_path, loaded.daemon.output_dir, -1, "start_failed",
+                        std::string("signalfd: ") + std::strerror(errno), kExitIo);
   Daemon d(o.config_path, std::move(loaded), sfd);
   const int rc = d.run();
   close(sfd);

@@ -5,6 +5,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -303,6 +305,52 @@ std::string status_json(const DaemonStatus& s, double now, const GeoFrame& f) {
   } else {
     j["last_error"] = nullptr;
   }
+  if (s.last_output_error) {
+    Json e;
+    e["message"] = *s.last_output_error;
+    e["at_utc"] = iso8601_utc(s.last_output_error_unix_s);
+    j["last_output_error"] = e;
+  } else {
+    j["last_output_error"] = nullptr;
+  }
+  if (s.exit) {
+    Json e;
+    e["code"] = s.exit->code;
+    e["reason"] = s.exit->reason;
+    e["at_utc"] = iso8601_utc(s.exit->at_unix_s);
+    j["exit"] = e;
+  } else {
+    j["exit"] = nullptr;
+  }
+  return j.dump(2, ' ', false, Json::error_handler_t::replace) + "\n";
+}
+
+std::string final_status_json(const std::string& previous, long pid, const std::string& state,
+                              int exit_code, const std::string& reason, double now) {
+  Json j;
+  try {
+    j = Json::parse(previous);
+  } catch (const std::exception&) {
+    j = nullptr;
+  }
+  if (!j.is_object()) j = Json::object();
+  j["pid"] = pid;
+  j["state"] = state;
+  j["updated_utc"] = iso8601_utc(now);
+  j["updated_unix_s"] = now;
+  // A stopped daemon searches nothing: readers waiting for "busy": false are not kept waiting.
+  if (const auto c = j.find("counters"); c != j.end() && c->is_object()) (*c)["busy"] = false;
+  Json e;
+  e["code"] = exit_code;
+  e["reason"] = reason;
+  e["at_utc"] = iso8601_utc(now);
+  j["exit"] = e;
+  if (state == "failed") {
+    Json le;
+    le["message"] = reason;
+    le["at_utc"] = iso8601_utc(now);
+    j["last_error"] = le;
+  }
   return j.dump(2, ' ', false, Json::error_handler_t::replace) + "\n";
 }
 
@@ -410,28 +458,57 @@ double now_unix_s() {
 }
 
 Log::~Log() {
-  if (file_ != nullptr && file_ != stderr) std::fclose(file_);
+  if (to_file()) ::close(fd_);
 }
 
 void Log::open(const std::string& path) {
-  std::FILE* f = stderr;
+  int fd = 2;
   if (!path.empty()) {
-    f = std::fopen(path.c_str(), "a");
-    if (f == nullptr)
-      throw std::runtime_error(path + ": cannot open the log file: " + std::strerror(errno));
+    fd = ::open(path.c_str(), O_WRONLY | O_APPEND | O_CREAT | O_CLOEXEC, 0644);
+    if (fd < 0) throw std::runtime_error(path + ": cannot open the log file: " + std::strerror(errno));
   }
-  if (file_ != nullptr && file_ != stderr) std::fclose(file_);
-  file_ = f;
+  if (to_file()) ::close(fd_);
+  fd_ = fd;
   path_ = path;
+}
+
+void Log::check() {
+  if (!to_file()) return;
+  struct stat st {};
+  if (::fstat(fd_, &st) != 0 || st.st_nlink > 0) return;
+  const int fd = ::open(path_.c_str(), O_WRONLY | O_APPEND | O_CREAT | O_CLOEXEC, 0644);
+  if (fd < 0) return;  // the folder is gone too: the writes go on to the old file, tried again
+  ::close(fd_);
+  fd_ = fd;
 }
 
 void Log::info(const std::string& e, const std::string& t, const std::string& k) { write("INFO", e, t, k); }
 void Log::warn(const std::string& e, const std::string& t, const std::string& k) { write("WARN", e, t, k); }
 void Log::error(const std::string& e, const std::string& t, const std::string& k) { write("ERROR", e, t, k); }
 
+namespace {
+
+/// Writes all of `line` to `fd`; the errno of the failure, 0 on success.
+int write_all(int fd, const std::string& line) {
+  const char* p = line.data();
+  std::size_t left = line.size();
+  while (left > 0) {
+    const ssize_t n = ::write(fd, p, left);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      return errno;
+    }
+    if (n == 0) return EIO;
+    p += n;
+    left -= static_cast<std::size_t>(n);
+  }
+  return 0;
+}
+
+}  // namespace
+
 void Log::write(const char* level, const std::string& event, const std::string& text,
                 const std::string& rate_key) {
-  std::FILE* f = file_ != nullptr ? file_ : stderr;
   const double now = now_unix_s();
   std::string suffix;
   if (!rate_key.empty()) {
@@ -446,9 +523,20 @@ void Log::write(const char* level, const std::string& event, const std::string& 
     }
     ++w.count;
   }
-  std::fprintf(f, "%s meander-daemon[%ld] %s %s: %s%s\n", iso8601_utc(now).c_str(),
-               static_cast<long>(getpid()), level, event.c_str(), text.c_str(), suffix.c_str());
-  std::fflush(f);
+  const std::string line = iso8601_utc(now) + " meander-daemon[" + std::to_string(static_cast<long>(getpid())) +
+                           "] " + level + " " + event + ": " + text + suffix + "\n";
+  const int fd = fd_ >= 0 ? fd_ : 2;
+  const int err = write_all(fd, line);
+  if (err == 0) return;
+  ++failures_;
+  last_failure_ = (fd == 2 ? std::string("stderr") : path_) + ": " + std::strerror(err);
+  if (fd != 2 && now - last_stderr_note_s_ >= 60.0) {
+    // The operator still hears of it, and of this line, on stderr.
+    last_stderr_note_s_ = now;
+    write_all(2, iso8601_utc(now) + " meander-daemon[" + std::to_string(static_cast<long>(getpid())) +
+                     "] ERROR log_not_written: " + last_failure_ + " (" + std::to_string(failures_) +
+                     " line(s) lost so far; this one follows)\n" + line);
+  }
 }
 
 }  // namespace meander::daemon

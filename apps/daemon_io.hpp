@@ -69,7 +69,7 @@ class LineBuffer {
 /// `*_time` (planning time units).
 struct DaemonStatus {
   long pid = 0;
-  std::string state;              ///< waiting_for_forecast, planning, idle, stopping, stopped
+  std::string state;              ///< starting, waiting_for_forecast, ..., stopping, stopped (failed: final_status_json)
   std::string config_path;
   double started_unix_s = 0.0;
   std::string telemetry;          ///< "fifo /path" or "tcp 127.0.0.1:PORT"
@@ -135,6 +135,20 @@ struct DaemonStatus {
 
   std::optional<std::string> last_error;
   double last_error_unix_s = 0.0;
+  /// The last output (a plan file, status.json, the log) that could not be written:
+  /// "<path>: <errno text>" and when. Counted in daemon_counters output_write_failures and
+  /// log_write_failures.
+  std::optional<std::string> last_output_error;
+  double last_output_error_unix_s = 0.0;
+
+  /// Why the daemon is not running (state stopped or failed): the exit code it left with and
+  /// the reason; unset while it runs.
+  struct Exit {
+    int code = 0;
+    std::string reason;
+    double at_unix_s = 0.0;
+  };
+  std::optional<Exit> exit;
 };
 
 /// The status.json text (one JSON object; docs/daemon.md lists the keys). `now_unix_s` dates
@@ -142,6 +156,15 @@ struct DaemonStatus {
 /// For geographic missions planning times are also written as UTC (`*_utc`) and positions as
 /// lon/lat.
 std::string status_json(const DaemonStatus& s, double now_unix_s, const GeoFrame& frame);
+
+/// status.json for a daemon that is not running, written over the previous file's text
+/// `previous` without losing what a restart resumes from: when `previous` is a JSON object its
+/// keys are kept and `pid`, `state`, `updated_utc`, `updated_unix_s`, `exit` ({code, reason,
+/// at_utc}) and, when `state` is "failed", `last_error` (message: the reason) are replaced; otherwise (no file, a
+/// damaged one) a document with just those keys. For a fatal error at start (state "failed")
+/// and the stop watchdog. Total: never throws for any `previous`.
+std::string final_status_json(const std::string& previous, long pid, const std::string& state,
+                              int exit_code, const std::string& reason, double now_unix_s);
 
 /// What a restart carries on from: the previous status.json, read back.
 struct ResumeState {
@@ -165,7 +188,11 @@ std::optional<std::string> parse_resume_state(const std::string& json_text, cons
 /// Timestamped log lines "2024-06-01T12:00:00Z meander-daemon[pid] LEVEL event: text" to a
 /// file (appended; reopen() after rotation) or stderr. Messages with a rate-limit key are
 /// limited to `burst` per minute per key; the number suppressed is reported with the next one
-/// let through. Not thread-safe: the daemon logs from its main loop only.
+/// let through. Each line is one write(2) on an O_APPEND descriptor, unbuffered: a line that
+/// cannot be written (a full disk, EIO) is counted, never kept to come out later, and never
+/// throws; while the log file fails, a note goes to stderr (at most one a minute). Not
+/// thread-safe, except that lines without a rate-limit key may be written from another thread
+/// (the stop watchdog) while the main thread logs.
 class Log {
  public:
   Log() = default;
@@ -175,16 +202,27 @@ class Log {
   /// Opens `path` for appending ("" : stderr). Throws std::runtime_error naming the file.
   void open(const std::string& path);
   void reopen() { open(path_); }
+  /// Reopens the file when it was deleted under the daemon (its folder removed, say): lines
+  /// written to an unlinked file reach nobody. Quiet when the reopen fails (tried again on the
+  /// next call). Cheap (one fstat); call it every heartbeat.
+  void check();
   void info(const std::string& event, const std::string& text, const std::string& rate_key = "");
   void warn(const std::string& event, const std::string& text, const std::string& rate_key = "");
   void error(const std::string& event, const std::string& text, const std::string& rate_key = "");
   void set_burst(int per_minute) { burst_ = per_minute; }
+  const std::string& path() const noexcept { return path_; }
+  /// Whether lines go to a file rather than stderr.
+  bool to_file() const noexcept { return fd_ >= 0 && fd_ != 2; }
+  /// Lines that could not be written since open() was first called, and the last reason
+  /// ("<path>: <errno text>"; "" before a failure).
+  std::uint64_t write_failures() const noexcept { return failures_; }
+  const std::string& last_failure() const noexcept { return last_failure_; }
 
  private:
   void write(const char* level, const std::string& event, const std::string& text,
              const std::string& rate_key);
   std::string path_;
-  std::FILE* file_ = nullptr;
+  int fd_ = -1;  ///< the file, 2 for stderr, -1 before open (stderr)
   int burst_ = 10;
   struct Window {
     double start_s = 0.0;
@@ -192,6 +230,9 @@ class Log {
     int suppressed = 0;
   };
   std::map<std::string, Window> windows_;
+  std::uint64_t failures_ = 0;
+  std::string last_failure_;
+  double last_stderr_note_s_ = -1e300;
 };
 
 /// Wall-clock now, seconds since 1970-01-01T00:00:00Z.

@@ -83,11 +83,13 @@ struct WrittenOutputs {
   std::vector<std::string> removed;  ///< files of writers that did not apply that existed and were removed
 };
 
-/// Writes every applicable output of the plan into `dir` (which must exist), each atomically
-/// (write_file_atomic), and removes the files of the writers that do not apply (an older plan's
-/// goto list is one upload away from the glider). Removals come first, then the writes in
-/// reverse list order, so route.json, which readers poll, lands last and finds its companions
-/// in place. Throws std::runtime_error naming the path when a file cannot be written.
+/// Writes every applicable output of the plan into `dir` (which must exist), all or nothing:
+/// each file is written to `<file>.tmp.<pid>` and fsynced, and only when every one is on disk
+/// are the files of the writers that do not apply removed (an older plan's goto list is one
+/// upload away from the glider) and the temporaries renamed over the old files, in reverse
+/// list order, so route.json, which readers poll, lands last and finds its companions in
+/// place. Throws std::runtime_error naming the path and the system error when a file cannot be
+/// written; then no temporary is left and the previous plan's files are untouched.
 WrittenOutputs write_plan_outputs(const std::filesystem::path& dir, const PlanOutputContext& ctx);
 
 // The writers, one factory per format (listed in output_writers()).

@@ -41,6 +41,21 @@ void PlanSession::stop(SessionListener& listener) {
   drain(listener);
 }
 
+std::optional<PublishedPlan> PlanSession::rewrite_last_good() {
+  if (!state_.last_good_plan || outputs_.dir.empty()) return std::nullopt;
+  PublishedPlan p = *state_.last_good_plan;
+  p.written = false;
+  p.written_number = 0;
+  p.files.clear();
+  p.write_error.clear();
+  publish(p);
+  if (p.written) {
+    if (state_.last_plan && state_.last_plan->number == p.number) state_.last_plan = p;
+    state_.last_good_plan = p;
+  }
+  return p;
+}
+
 void PlanSession::handle(const RuntimeEvent& e, SessionListener& listener) {
   if (e.has_energy) {
     state_.has_energy = true;

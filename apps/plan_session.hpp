@@ -90,6 +90,12 @@ class PlanSession {
   std::size_t drain(SessionListener& listener,
                     std::chrono::milliseconds wait = std::chrono::milliseconds(0));
 
+  /// Writes the last found plan again, as it was published (its snapshot, goal and stamp):
+  /// for a daemon whose write of it failed (a full disk) or whose output folder was lost.
+  /// The listener is not told; the returned plan says how it went (`written`, `files`,
+  /// `write_error`). Nothing when there is no found plan or no output folder.
+  std::optional<PublishedPlan> rewrite_last_good();
+
   /// PlannerRuntime::wait_idle, then drain(). Returns whether the runtime became idle.
   bool wait_idle_and_drain(SessionListener& listener, std::chrono::milliseconds timeout);
 
