@@ -10,7 +10,7 @@ if(TARGET meander)
   find_program(MEANDER_BASH bash)
   if(MEANDER_BASH)
     # Each script: <name>.sh <meander binary> <work folder> <source tree>; exit 0 = pass.
-    foreach(script planar geographic check_config)
+    foreach(script planar geographic check_config fatal disk)
       add_test(NAME daemon_${script}
                COMMAND ${MEANDER_BASH} ${CMAKE_CURRENT_LIST_DIR}/daemon/${script}.sh
                        $<TARGET_FILE:meander> ${CMAKE_CURRENT_BINARY_DIR}/daemon_${script}

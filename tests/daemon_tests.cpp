@@ -27,6 +27,7 @@
 #include <random>
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <thread>
@@ -561,6 +562,68 @@ TEST_CASE("no status.json makes the restart reader throw: 5000 random damaged fi
     if (why) ++refused;
   }
   CHECK(refused > 0);
+}
+
+TEST_CASE("a final status.json keeps what a restart resumes from and says why the daemon is not running", "[daemon][status]") {
+  const GeoFrame geo = geographic_frame();
+  DaemonStatus s = sample_status();
+  s.state = "idle";
+  s.busy = true;
+  const std::string previous = status_json(s, 1717221830.0, geo);
+  const std::string text = final_status_json(previous, 4243, "failed", 2, "m.yaml: vehicle.sped: unknown key", 1717222000.0);
+  const auto j = nlohmann::json::parse(text);
+  CHECK(j["pid"] == 4243);
+  CHECK(j["state"] == "failed");
+  CHECK(j["updated_unix_s"] == 1717222000.0);
+  CHECK(j["exit"]["code"] == 2);
+  CHECK(j["exit"]["reason"] == "m.yaml: vehicle.sped: unknown key");
+  CHECK(j["last_error"]["message"] == "m.yaml: vehicle.sped: unknown key");
+  CHECK(j["counters"]["busy"] == false);
+  // What a restart reads back is untouched.
+  ResumeState before, after;
+  REQUIRE_FALSE(parse_resume_state(previous, geo, before));
+  REQUIRE_FALSE(parse_resume_state(text, geo, after));
+  CHECK(after.forecast_files == before.forecast_files);
+  REQUIRE(after.position);
+  CHECK(after.position->position.x() == Approx(before.position->position.x()));
+  CHECK(j["last_forecast"] == nlohmann::json::parse(previous)["last_forecast"]);
+
+  // A stop keeps last_error; no file or a damaged one gives the short document.
+  const auto stopped = nlohmann::json::parse(final_status_json(previous, 1, "stopped", 0, "SIGTERM", 1.0));
+  CHECK(stopped["last_error"] == nlohmann::json::parse(previous)["last_error"]);
+  for (const std::string& damaged : {std::string(), std::string("{\"pid\": 1e999"), std::string("[1, 2]"),
+                                    previous.substr(0, previous.size() / 2), std::string("\xff\xfe{")}) {
+    std::string t;
+    REQUIRE_NOTHROW(t = final_status_json(damaged, 7, "failed", 1, "reason \xff", 2.0));
+    const auto d = nlohmann::json::parse(t);
+    CHECK(d["state"] == "failed");
+    CHECK(d["exit"]["code"] == 1);
+  }
+}
+
+TEST_CASE("the log counts lines it cannot write and never throws", "[daemon][log]") {
+  Log log;
+  log.open("/dev/full");  // every write: ENOSPC
+  CHECK(log.to_file());
+  CHECK(log.write_failures() == 0);
+  for (int i = 0; i < 3; ++i) REQUIRE_NOTHROW(log.info("plan", "one line"));
+  CHECK(log.write_failures() == 3);
+  CHECK_THAT(log.last_failure(), Contains("/dev/full") && Contains(std::strerror(ENOSPC)));
+
+  // A log file deleted under the daemon is opened again by check().
+  const fs::path dir = temp_dir("log_check");
+  const fs::path path = dir / "daemon.log";
+  Log file_log;
+  file_log.open(path.string());
+  file_log.info("start", "first");
+  fs::remove(path);
+  file_log.check();
+  file_log.info("start", "second");
+  const std::string text = read_text(path);
+  CHECK_THAT(text, Contains("INFO start: second"));
+  CHECK(text.find("first") == std::string::npos);
+  CHECK(file_log.write_failures() == 0);
+  fs::remove_all(dir);
 }
 
 // ---------------------------------------------------------------------------------------------
