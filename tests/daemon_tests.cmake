@@ -17,6 +17,16 @@ if(TARGET meander)
                        ${PROJECT_SOURCE_DIR})
       set_tests_properties(daemon_${script} PROPERTIES TIMEOUT 60 LABELS daemon)
     endforeach()
+    # A compressed soak (scripts/soak.sh): 12 mission hours of hourly forecasts, fixes every 5
+    # mission-minutes, corrupt files, SIGHUPs and a kill -9 restart, with RSS, descriptors and
+    # status.json checked. The week (--hours 168) is run by hand; figures in docs/daemon.md.
+    find_program(MEANDER_PYTHON3 python3)
+    if(MEANDER_PYTHON3)
+      add_test(NAME daemon_soak_short
+               COMMAND ${MEANDER_BASH} ${PROJECT_SOURCE_DIR}/scripts/soak.sh --hours 12
+                       --bin $<TARGET_FILE:meander> --work ${CMAKE_CURRENT_BINARY_DIR}/daemon_soak_short)
+      set_tests_properties(daemon_soak_short PROPERTIES TIMEOUT 300 LABELS "daemon;soak")
+    endif()
     # The geographic test plans through the example forecast the build writes.
     set_tests_properties(daemon_geographic PROPERTIES REQUIRED_FILES
                          ${PROJECT_SOURCE_DIR}/config/examples/forecasts/nj_shelf_hycom.nc)
