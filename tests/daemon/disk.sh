@@ -161,6 +161,33 @@ if [ "$(id -u)" -eq 0 ] && mkdir -p "$WORK/probe" && mount -t tmpfs -o size=64k 
   [ "$(counter output_write_failures)" -gt "$failures" ] || fail "the full-disk failures are not counted"
   grep -A1 '"last_output_error"' "$STATUS" | grep -q 'No space left on device' || fail "last_output_error does not say ENOSPC"
   pass "full disk (tmpfs 2 MiB): ENOSPC logged with the path, route.json whole and kept, no temporary, recovered"
+
+  # A disk that fills half-way through a plan: room for plot.svg's temporary (written first)
+  # and one page more, so a later file of the same plan fails and the temporaries already
+  # written must go too, the old plot.svg staying beside the old route.json.
+  settled || fail "not idle"
+  cp "$ROUTE" "$WORK/route.before"
+  cp "$WORK/out/plot.svg" "$WORK/plot.before"
+  plot_pages=$(( ($(stat -c %s "$WORK/out/plot.svg") + 4095) / 4096 ))
+  avail=$(df --output=avail -B4096 "$WORK/out" | tail -n1 | tr -d ' ')
+  dd if=/dev/zero of="$WORK/out/filler" bs=4096 count=$(( avail - plot_pages - 1 )) 2>/dev/null
+  broken "disk full half-way through a plan"
+  last=$(grep 'plan_not_written: ' "$WORK/daemon.log" | tail -n1)
+  case $last in
+    *"/out/route.csv: No space"* | *"/out/route.json: No space"*) midway=1 ;;
+    *"/out/plot.svg: No space"*) midway= ;;
+    *) fail "unexpected failure: $last" ;;
+  esac
+  wait_until 5 no_temp_files || fail "a plan that failed half-way left its temporaries"
+  cmp -s "$ROUTE" "$WORK/route.before" && cmp -s "$WORK/out/plot.svg" "$WORK/plot.before" ||
+    fail "a plan that failed half-way replaced some of the previous plan's files"
+  rm "$WORK/out/filler"
+  recovered "space again after a half-way failure"
+  if [ -n "$midway" ]; then
+    pass "disk full half-way through a plan (${last##*cannot write }): its written temporaries removed, the previous plan's files all kept, recovered"
+  else
+    pass "disk full half-way: the new plot.svg did not fit (it grew a page), so this ran as a plain full disk; files kept, recovered"
+  fi
   stop_daemon TERM
   umount "$WORK/out" && MOUNTED=
   rm -rf "$WORK/out"
