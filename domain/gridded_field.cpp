@@ -51,27 +51,37 @@ double min_interval(const std::vector<double>& v) {
   return d;
 }
 
-/// Weight of every depth level in the band average: mean = sum_k w[k] * f[k] for the
-/// piecewise-linear profile f. Levels with weight 0 are not needed.
-std::vector<double> band_weights(const std::vector<double>& d, DepthBand band,
-                                 double surface_layer_m) {
-  const std::size_t nz = d.size();
-  std::vector<double> w(nz, 0.0);
-  if (nz == 1) {
-    w[0] = 1.0;  // a single level is the current at every depth (surface-only data)
-    return w;
-  }
+/// Throws unless `band` can be flown on levels `d`: its top must lie within the grid's depths
+/// (from the surface when the shallowest level is within surface_layer_m of it, down to the
+/// deepest level). Its bottom may lie below the deepest level: a glider dives to the floor or to
+/// its bottom, and the average covers what the grid holds (see the header).
+void check_band_depths(const std::vector<double>& d, DepthBand band, double surface_layer_m) {
+  if (d.size() == 1) return;  // a single level is the current at every depth
   const double range_top = d.front() <= surface_layer_m ? std::min(0.0, d.front()) : d.front();
   const double range_bottom = d.back();
-  if (band.top_m < range_top || band.bottom_m > range_bottom) {
+  if (band.top_m < range_top || band.top_m > range_bottom) {
     std::ostringstream msg;
     msg << "depth band " << band.top_m << "-" << band.bottom_m
         << " m lies outside the grid's depth range " << range_top << "-" << range_bottom << " m";
     if (d.front() > surface_layer_m && band.top_m < d.front()) {
       msg << " (the shallowest level, " << d.front() << " m, is deeper than surface_layer_m "
           << surface_layer_m << " m)";
+    } else if (band.top_m > range_bottom) {
+      msg << " (its top lies below the deepest level)";
     }
     fail(msg.str());
+  }
+}
+
+/// Weight of every depth level in the band average: mean = sum_k w[k] * f[k] for the
+/// piecewise-linear profile f, for a band with d.front() or the surface <= top_m <= bottom_m <=
+/// d.back() (check_band_depths and the callers clamp). Levels with weight 0 are not needed.
+std::vector<double> band_weights(const std::vector<double>& d, DepthBand band) {
+  const std::size_t nz = d.size();
+  std::vector<double> w(nz, 0.0);
+  if (nz == 1) {
+    w[0] = 1.0;  // a single level is the current at every depth (surface-only data)
+    return w;
   }
   // Position of depth z inside segment k: f(z) = (1 - s) f[k] + s f[k + 1].
   auto segment_of = [&](double z) {
@@ -110,6 +120,61 @@ std::vector<double> band_weights(const std::vector<double>& d, DepthBand band,
   }
   for (double& x : w) x /= width;
   return w;
+}
+
+/// The band's level weights for every kind of column, by the column's first missing level m
+/// (0..nz; nz: none missing): row m of `rows` (nz weights each) is what a column with its first
+/// missing level at m averages with. Columns differ only by m, so this table (nz + 1 rows, built
+/// once) replaces weights per column.
+/// - m = nz, or a floor deep enough (d[m - 1] - altimeter_margin_m >= bottom_m): the band
+///   itself, bottom clamped to the deepest level (`deep`, the same doubles for all such rows);
+/// - otherwise the band flown to the floor: [top_m, d[m - 1] - altimeter_margin_m], unless that
+///   leaves less than min_water_m below top_m (or m = 0: no water at all), when the row is land:
+///   a NaN weight at level 0, so the average is NaN whatever the data.
+/// `scan_levels` is how many levels from the top decide a column's row: a column valid on all
+/// of them is deep, whatever lies below.
+struct ColumnWeights {
+  std::size_t nz = 0;
+  std::vector<double> rows;           // (nz + 1) x nz
+  std::vector<unsigned char> needed;  // per level: some row weighs it (or tests it: NaN)
+  std::size_t scan_levels = 0;
+};
+
+ColumnWeights column_weights(const std::vector<double>& d, DepthBand band,
+                             const GriddedFieldOptions& opt) {
+  ColumnWeights c;
+  const std::size_t nz = d.size();
+  c.nz = nz;
+  const double bottom = std::min(band.bottom_m, d.back());
+  const std::vector<double> deep = band_weights(d, {band.top_m, bottom});
+  std::vector<double> land(nz, 0.0);
+  land[0] = kNaN;
+  c.rows.reserve((nz + 1) * nz);
+  c.scan_levels = nz;
+  for (std::size_t m = 0; m <= nz; ++m) {
+    const std::vector<double>* row = &deep;
+    std::vector<double> flown;
+    if (m == 0) {
+      row = &land;
+    } else if (m < nz) {
+      const double floor_m = d[m - 1];  // conservative: the true floor lies in (d[m-1], d[m])
+      const double reach_m = floor_m - opt.altimeter_margin_m;
+      if (reach_m >= band.bottom_m) {
+        c.scan_levels = std::min(c.scan_levels, m);  // levels 0..m-1 valid: deep
+      } else if (reach_m - band.top_m < opt.min_water_m) {  // also a top below reach_m
+        row = &land;
+      } else {
+        flown = band_weights(d, {band.top_m, reach_m});
+        row = &flown;
+      }
+    }
+    c.rows.insert(c.rows.end(), row->begin(), row->end());
+  }
+  c.needed.assign(nz, 0);
+  for (std::size_t m = 0; m <= nz; ++m)
+    for (std::size_t z = 0; z < nz; ++z)
+      if (c.rows[m * nz + z] != 0.0) c.needed[z] = 1;  // NaN != 0: the land marker counts
+  return c;
 }
 
 /// "YYYY-MM-DDTHH:MMZ" for seconds since the Unix epoch, truncated to the minute.
@@ -211,6 +276,12 @@ GriddedField::GriddedField(const ForecastGrid& grid, DepthBand band, const GeoMa
   if (!(std::isfinite(opt.surface_layer_m) && opt.surface_layer_m >= 0.0)) {
     fail("surface_layer_m must be finite and non-negative");
   }
+  if (!(std::isfinite(opt.altimeter_margin_m) && opt.altimeter_margin_m >= 0.0)) {
+    fail("altimeter_margin_m must be finite and non-negative");
+  }
+  if (!(std::isfinite(opt.min_water_m) && opt.min_water_m >= 0.0)) {
+    fail("min_water_m must be finite and non-negative");
+  }
 
   // Axes.
   auto make_axis = [](const std::vector<double>& v) {
@@ -241,31 +312,50 @@ GriddedField::GriddedField(const ForecastGrid& grid, DepthBand band, const GeoMa
     lon_.period = 360.0;
   }
 
-  // Depth-band average, one time slice at a time, accumulating level planes in double.
-  const std::vector<double> w = band_weights(grid.depth_m, band, opt.surface_layer_m);
+  // Depth-band average, one time slice at a time, accumulating level planes in double, with
+  // each column's weights picked by its floor (column_weights).
+  check_band_depths(grid.depth_m, band, opt.surface_layer_m);
+  const ColumnWeights cw = column_weights(grid.depth_m, band, opt);
   const std::size_t plane = ny * nx;
   std::vector<double> acc_u(plane);
   std::vector<double> acc_v(plane);
+  // Row offset into cw.rows of each column at the current time: from the velocity's first
+  // missing level among the cw.scan_levels that decide it (the floor may change with time, so
+  // per slice).
+  std::vector<std::size_t> row_of(plane);
+  auto find_rows = [&](std::size_t t) {
+    std::fill(row_of.begin(), row_of.end(), nz * nz);  // none missing: deep
+    for (std::size_t z = cw.scan_levels; z-- > 0;) {  // bottom up: the shallowest NaN wins
+      const float* u = grid.u_mps.data() + grid.index(t, z, 0, 0);
+      const float* v = grid.v_mps.data() + grid.index(t, z, 0, 0);
+      for (std::size_t p = 0; p < plane; ++p)
+        if (std::isnan(u[p]) || std::isnan(v[p])) row_of[p] = z * nz;
+    }
+  };
   // Band-averages the pair (a, b) into `out` as float pairs; a sample is NaN, both components
-  // together (one test per corner at evaluation), where a level the band needs is NaN (or, with
-  // `negative_is_missing`, negative) or the average is not finite as a float.
+  // together (one test per corner at evaluation), where a level its column's weights need is
+  // NaN (or, with `negative_is_missing`, negative), where the column is land for the band, or
+  // where the average is not finite as a float. A column deep enough for the band is summed with
+  // the same weights, in the same order, as without floors.
   auto band_average = [&](const std::vector<float>& a, const std::vector<float>& b,
                           bool negative_is_missing, std::vector<float>& out) {
     out.assign(nt * plane * 2, 0.0f);
     for (std::size_t t = 0; t < nt; ++t) {
+      find_rows(t);
       std::fill(acc_u.begin(), acc_u.end(), 0.0);
       std::fill(acc_v.begin(), acc_v.end(), 0.0);
       for (std::size_t z = 0; z < nz; ++z) {
-        if (w[z] == 0.0) continue;  // a level the band does not need may be NaN freely
+        if (!cw.needed[z]) continue;  // a level no column needs may be NaN freely
         const float* u = a.data() + grid.index(t, z, 0, 0);
         const float* v = b.data() + grid.index(t, z, 0, 0);
+        const double* wz = cw.rows.data() + z;
         for (std::size_t p = 0; p < plane; ++p) {
-          acc_u[p] += w[z] * static_cast<double>(u[p]);  // NaN propagates: the band needs it
-          acc_v[p] += w[z] * static_cast<double>(v[p]);
-        }
-        if (negative_is_missing) {
-          for (std::size_t p = 0; p < plane; ++p) {
-            if (u[p] < 0.0f || v[p] < 0.0f) acc_u[p] = kNaN;  // not a standard deviation
+          const double w = wz[row_of[p]];
+          if (w == 0.0) continue;  // a level this column does not need
+          acc_u[p] += w * static_cast<double>(u[p]);  // NaN propagates: the band needs it
+          acc_v[p] += w * static_cast<double>(v[p]);
+          if (negative_is_missing && (u[p] < 0.0f || v[p] < 0.0f)) {
+            acc_u[p] = kNaN;  // not a standard deviation
           }
         }
       }

@@ -35,24 +35,53 @@ struct GriddedFieldOptions {
   /// it, so a band may start at the surface; otherwise a band above the shallowest level is
   /// outside the grid's depth range.
   double surface_layer_m = 1.0;
+  /// How far above the sea floor (metres, >= 0) a glider turns when its dive profile reaches
+  /// deeper than the water: its altimeter triggers the inflection this high off the bottom.
+  /// Slocum gliders are typically set to 5-20 m; 10 m is the middle of that range, and a
+  /// larger value only makes the planner more conservative near the floor.
+  double altimeter_margin_m = 10.0;
+  /// Least thickness (metres, >= 0) of water a profile cut by the floor must still leave to fly:
+  /// a column where floor - altimeter_margin_m - top_m < min_water_m is land for that profile.
+  /// 5 m: a dive needs a few metres to pitch over and build speed before the next inflection,
+  /// so with the default margin a profile from the surface needs a column at least 15 m deep
+  /// (coastal gliders rarely fly shallower).
+  double min_water_m = 5.0;
 };
 
 /// A ForecastGrid as a time-varying 2-D current field in the planning frame (metres, seconds,
 /// m/s), over a rectangle of the planning frame and a depth band.
 ///
 /// Construction (all the work; the grid and the mapping are not referenced afterwards):
-/// - Depth: for every (time, lat, lon) the velocity is averaged over [top_m, bottom_m] of the
-///   piecewise-linear profile between depth levels (trapezoids / (bottom_m - top_m)); a band
-///   inside one level interval interpolates; top_m == bottom_m interpolates linearly at that
-///   depth. Where any level the band needs (the levels inside it and the two bracketing its
-///   ends) is NaN — the seafloor lies above the band's bottom, or data are missing — the
-///   sample is NaN: the glider cannot fly that band there. Only the band averages are kept,
-///   as float (u, v) pairs: nt * ny * nx * 8 bytes, whatever nz is.
+/// - Depth: for every (time, lat, lon) the velocity is averaged over the band the glider flies
+///   there, of the piecewise-linear profile between depth levels (trapezoids / the flown
+///   thickness); a band inside one level interval interpolates; a single depth interpolates
+///   linearly at that depth.
+/// - The sea floor, to the floor: forecast files mark levels below the sea floor as missing. A
+///   column's floor (per time sample) is the deepest valid level above its first NaN level;
+///   the true floor lies between that level and the NaN one, and the shallower end is taken
+///   (conservative). A glider told to dive deeper than the water turns altimeter_margin_m above
+///   the floor, so in a column with floor f the band flown is
+///   [top_m, min(bottom_m, f - altimeter_margin_m)], averaged with that band's trapezoid weights:
+///   * f - altimeter_margin_m >= bottom_m (the band lies inside the water column), or no level
+///     of the column is NaN: the band itself, with the same weights and arithmetic as the
+///     whole grid (bit-identical to a field without floors);
+///   * otherwise, when f - altimeter_margin_m - top_m < min_water_m (too little water, or
+///     the top below the floor or within the margin of it), or the shallowest level is NaN:
+///     land for this band (NaN sample), for velocity(), is_land() and the land cells alike;
+///   * otherwise the band flown to the floor, [top_m, f - altimeter_margin_m].
+///   A NaN level above the floor (missing data) counts as the floor: a column is never
+///   averaged across a gap. A bottom_m below the grid's deepest level is accepted: a column
+///   with data at every level is averaged over [top_m, deepest level] — the glider flies
+///   deeper, where the grid says nothing, and a file cut short of the dive misrepresents it —
+///   and a column with a floor as above. Weights are held per floor level (nz + 1 rows of nz,
+///   built once), not per column; only the band averages are kept, as float (u, v) pairs:
+///   nt * ny * nx * 8 bytes, whatever nz is.
 /// - Forecast error (optional): when the grid has u_err_mps and v_err_mps (error standard
 ///   deviations of the east and north components), they are band-averaged with the same weights
 ///   and kept as a second array of float (err_e, err_n) pairs, another nt * ny * nx * 8 bytes;
-///   without them nothing is stored. An error sample is NaN where any level the band needs has
-///   a NaN or negative error, or where the velocity sample is NaN. A NaN error only affects
+///   without them nothing is stored. The weights are the velocity's, per column: the floor is
+///   the velocity's. An error sample is NaN where any level its column's weights need has a NaN
+///   or negative error, or where the velocity sample is NaN. A NaN error only affects
 ///   velocity_and_error(), which then says land; velocity() never reads the errors.
 ///   The weighted mean of the levels' standard deviations is the band mean's standard
 ///   deviation when the levels' errors are fully correlated and an upper bound of it otherwise
@@ -107,7 +136,9 @@ class GriddedField final : public CurrentField {
   /// Throws std::invalid_argument, naming the offending item, when: an axis is empty, not
   /// finite or not strictly ascending (lon and lat need >= 2 points, lon spans < 360 degrees,
   /// lat within [-90, 90]); u_mps/v_mps do not have nt * nz * ny * nx values; the band is not
-  /// finite, has top_m < 0 or top_m > bottom_m, or lies outside the grid's depth range;
+  /// finite, has top_m < 0 or top_m > bottom_m, or its top lies outside the grid's depth range
+  /// (above the shallowest level, unless that is a surface layer, or below the deepest; the
+  /// bottom may lie below the deepest level: see Depth above);
   /// only one of u_err_mps/v_err_mps is non-empty, or they are non-empty without nt * nz * ny * nx
   /// values each;
   /// planning_bounds_m is not valid(); an option is out of range; the lookup table would exceed

@@ -413,26 +413,46 @@ TEST_CASE("the depth-band average is the trapezoid integral of the profile over 
   CHECK(band_velocity(g, {0.0, 100.0}).x() == Approx(1.7));
 }
 
-TEST_CASE("a band below the seafloor is land and a band above it is not", "[gridded][depth]") {
-  const ForecastGrid g = profile_grid(true);  // the 100 m level is NaN: seafloor between 60 and 100 m
+TEST_CASE("a band below the seafloor is flown to the floor less the margin", "[gridded][depth][floor]") {
+  const ForecastGrid g = profile_grid(true);  // the 100 m level is NaN: the floor is taken at 60 m
   const EquirectangularMapping map(11.0, 40.75);
-  const GriddedField deep(g, {0.0, 80.0}, map, square(40000.0), options());
-  const GriddedField shallow(g, {0.0, 60.0}, map, square(40000.0), options());
+  auto at = [&](DepthBand band, GriddedFieldOptions o) {
+    const GriddedField f(g, band, map, square(40000.0), o);
+    Vec2 c(kNaN, kNaN);
+    return std::make_pair(f.velocity(1000.0, 2000.0, 0.0, c), c);
+  };
+  // Default margin 10 m: 0-80 and 0-60 are both flown 0-50. f(50) = 2:
+  // 15 + 60 + (4 + 2) / 2 * 20 = 135, / 50.
+  for (const DepthBand b : {DepthBand{0.0, 80.0}, DepthBand{0.0, 60.0}, DepthBand{0.0, 1000.0}}) {
+    const auto [status, c] = at(b, options());
+    REQUIRE(status == FieldStatus::ok);
+    CHECK(c.x() == Approx(2.7));
+    CHECK(c.y() == Approx(-5.4));
+  }
+  // Without a margin the band reaches the floor: 0-60 is inside the water column, 0-80 is cut
+  // there. 15 + 60 + 75 = 150, / 60.
+  GriddedFieldOptions no_margin = options();
+  no_margin.altimeter_margin_m = 0.0;
+  CHECK(at({0.0, 60.0}, no_margin).second.x() == Approx(2.5));
+  CHECK(at({0.0, 80.0}, no_margin).second.x() == Approx(2.5));
+  // 50-80 leaves no water between its top and floor - margin: land.
+  const GriddedField deep(g, {50.0, 80.0}, map, square(40000.0), options());
   Vec2 c;
   CHECK(deep.velocity(1000.0, 2000.0, 0.0, c) == FieldStatus::land);
   CHECK(deep.is_land(1000.0, 2000.0));
-  REQUIRE(shallow.velocity(1000.0, 2000.0, 0.0, c) == FieldStatus::ok);
-  // 0-60: 15 + 60 + 75 = 150, / 60.
-  CHECK(c.x() == Approx(2.5));
 }
 
 TEST_CASE("a band outside the grid's depth range or malformed is rejected", "[gridded][depth]") {
   const ForecastGrid g = profile_grid();
   const EquirectangularMapping map(11.0, 40.75);
   auto build = [&](DepthBand b) { return GriddedField(g, b, map, square(40000.0), options()); };
-  REQUIRE_THROWS_WITH(build({0.0, 150.0}),
-                      Catch::Contains("depth band 0-150 m") && Catch::Contains("depth range 0-100 m"));
-  REQUIRE_THROWS_AS(build({120.0, 130.0}), std::invalid_argument);
+  // A bottom below the deepest level is flown to the deepest level with data (the whole column:
+  // 1.7); a top below it is outside the grid.
+  CHECK(band_velocity(g, {0.0, 150.0}).x() == Approx(1.7));
+  REQUIRE_THROWS_WITH(build({120.0, 130.0}),
+                      Catch::Contains("depth band 120-130 m") && Catch::Contains("depth range 0-100 m") &&
+                          Catch::Contains("its top lies below the deepest level"));
+  REQUIRE_NOTHROW(build({100.0, 130.0}));
   REQUIRE_THROWS_AS(build({50.0, 40.0}), std::invalid_argument);
   REQUIRE_THROWS_AS(build({-5.0, 40.0}), std::invalid_argument);
   REQUIRE_THROWS_AS(build({kNaN, 40.0}), std::invalid_argument);
@@ -970,6 +990,246 @@ TEST_CASE("error data add one more float pair per band-averaged sample and nothi
   const GriddedField with_error(g, {0.0, 100.0}, map, square(50000.0), options());
   CHECK(with_error.has_error());
   CHECK(with_error.stored_bytes() - plain.stored_bytes() == 12u * 100u * 100u * 2u * sizeof(float));
+}
+
+// ---------------------------------------------------------------------------------------------
+// Dive profiles to the floor, against an analytic column
+
+namespace {
+
+/// Levels 0, 10, 20, 30, 50, 75, 100 m. u(z) = 0.5 - 0.004 z is linear, so its trapezoid mean
+/// over any band is u at the band's middle; v(z) = z^2 / 1e4 is quadratic, so its mean is the
+/// trapezoid integral of the interpolated profile, worked by hand below.
+const std::vector<double> kFloorLevels = {0.0, 10.0, 20.0, 30.0, 50.0, 75.0, 100.0};
+double lin_u(double z) { return 0.5 - 0.004 * z; }
+double quad_v(double z) { return z * z / 1e4; }
+
+/// Every column holds the analytic profile down to level first_nan - 1 and NaN from level
+/// first_nan down (kFloorLevels.size(): no NaN), at time 0; at time 1 from level first_nan_t1.
+ForecastGrid floor_grid(std::size_t first_nan, std::size_t first_nan_t1) {
+  return make_grid(linspace(10.0, 12.0, 5), linspace(40.0, 41.5, 4), kFloorLevels, hours(2),
+                   [=](double t, double z, double, double) {
+                     const std::size_t k = static_cast<std::size_t>(
+                         std::find(kFloorLevels.begin(), kFloorLevels.end(), z) - kFloorLevels.begin());
+                     if (k >= (t == kEpoch ? first_nan : first_nan_t1)) return std::make_pair(kNaN, kNaN);
+                     return std::make_pair(lin_u(z), quad_v(z));
+                   });
+}
+ForecastGrid floor_grid(std::size_t first_nan) { return floor_grid(first_nan, first_nan); }
+constexpr std::size_t kNoFloor = 7;
+
+GriddedFieldOptions floor_options(double margin_m = 10.0, double min_water_m = 5.0) {
+  GriddedFieldOptions o = options();
+  o.altimeter_margin_m = margin_m;
+  o.min_water_m = min_water_m;
+  return o;
+}
+
+/// The field's status and velocity at one interior point and time.
+std::pair<FieldStatus, Vec2> floor_sample(const ForecastGrid& g, DepthBand band, GriddedFieldOptions o,
+                                          double t = 0.0) {
+  const EquirectangularMapping map(11.0, 40.75);
+  const GriddedField f(g, band, map, square(40000.0), o);
+  Vec2 c(kNaN, kNaN);
+  const FieldStatus s = f.velocity(1000.0, 2000.0, t, c);
+  return {s, c};
+}
+
+}  // namespace
+
+TEST_CASE("a column deep enough for the band averages exactly as without a floor",
+          "[gridded][depth][floor]") {
+  // The 100 m level is NaN: floor 75 m, so any band down to 75 - 10 = 65 m lies in the water.
+  const ForecastGrid floored = floor_grid(6);
+  const ForecastGrid full = floor_grid(kNoFloor);
+  const auto [status, c] = floor_sample(floored, {0.0, 60.0}, floor_options());
+  REQUIRE(status == FieldStatus::ok);
+  CHECK(c.x() == Approx(lin_u(30.0)));
+  // 0-60 of z^2 (1e-4 units) on 0, 10, 20, 30, 50, 75: 500 + 2500 + 6500 + (900 + 2500) / 2 * 20
+  // + (2500 + 3750) / 2 * 10 = 74750 (3750 = z^2 interpolated at 60), / 60.
+  CHECK(c.y() == Approx(74750.0 / 60.0 / 1e4));
+  // Bit-identical to the same band on a column without any NaN, for every band inside 0-65 m.
+  for (double top : {0.0, 3.0, 10.0, 22.5, 40.0})
+    for (double bottom : {top, top + 0.5, 30.0, 49.0, 50.0, 65.0}) {
+      if (bottom < top) continue;
+      const auto a = floor_sample(floored, {top, bottom}, floor_options());
+      const auto b = floor_sample(full, {top, bottom}, floor_options());
+      INFO("band " << top << "-" << bottom);
+      REQUIRE(a.first == FieldStatus::ok);
+      REQUIRE(b.first == FieldStatus::ok);
+      CHECK(a.second.x() == b.second.x());
+      CHECK(a.second.y() == b.second.y());
+    }
+}
+
+TEST_CASE("a band deeper than the water is flown to the floor less the altimeter margin",
+          "[gridded][depth][floor]") {
+  // The 75 m level is NaN: the true floor lies between 50 and 75 m; it is taken at 50 m.
+  const ForecastGrid g = floor_grid(5);
+  // 0-60 and 0-1000 are flown 0-40. z^2 over 0-40: 500 + 2500 + 6500 + (900 + 1700) / 2 * 10 =
+  // 22500 (1700 = z^2 interpolated at 40 between 30 and 50), / 40.
+  for (const DepthBand b : {DepthBand{0.0, 60.0}, DepthBand{0.0, 1000.0}, DepthBand{0.0, 41.0}}) {
+    const auto [status, c] = floor_sample(g, b, floor_options());
+    INFO("band " << b.top_m << "-" << b.bottom_m);
+    REQUIRE(status == FieldStatus::ok);
+    CHECK(c.x() == Approx(lin_u(20.0)));
+    CHECK(c.y() == Approx(22500.0 / 40.0 / 1e4));
+  }
+  // 10-60 is flown 10-40: 2500 + 6500 + 13000 = 22000, / 30.
+  auto c = floor_sample(g, {10.0, 60.0}, floor_options()).second;
+  CHECK(c.x() == Approx(lin_u(25.0)));
+  CHECK(c.y() == Approx(22000.0 / 30.0 / 1e4));
+  // A 20 m margin flies 0-30: 500 + 2500 + 6500 = 9500, / 30.
+  c = floor_sample(g, {0.0, 60.0}, floor_options(20.0)).second;
+  CHECK(c.x() == Approx(lin_u(15.0)));
+  CHECK(c.y() == Approx(9500.0 / 30.0 / 1e4));
+  // No margin: to the floor, 0-50: 9500 + (900 + 2500) / 2 * 20 = 43500, / 50.
+  c = floor_sample(g, {0.0, 60.0}, floor_options(0.0)).second;
+  CHECK(c.x() == Approx(lin_u(25.0)));
+  CHECK(c.y() == Approx(43500.0 / 50.0 / 1e4));
+  // A band that ends within the water is untouched: 0-40 is 0-40.
+  CHECK(floor_sample(g, {0.0, 40.0}, floor_options()).second.x() == Approx(lin_u(20.0)));
+}
+
+TEST_CASE("a column with too little water for the band, or its top below the floor, is land",
+          "[gridded][depth][floor]") {
+  const ForecastGrid g = floor_grid(3);  // 30 m is NaN: floor 20 m, flown at most to 10 m
+  // 0-60: 10 m of water left >= 5: flown 0-10, z^2 mean (0 + 100) / 2.
+  auto s = floor_sample(g, {0.0, 60.0}, floor_options());
+  REQUIRE(s.first == FieldStatus::ok);
+  CHECK(s.second.x() == Approx(lin_u(5.0)));
+  CHECK(s.second.y() == Approx(50.0 / 1e4));
+  // 6-60: 4 m of water left < 5: land; with min_water_m 4 it is flown 6-10 (z^2 interpolated
+  // linearly between 0 and 100 on 0-10: 60 and 100, mean 80).
+  CHECK(floor_sample(g, {6.0, 60.0}, floor_options()).first == FieldStatus::land);
+  s = floor_sample(g, {6.0, 60.0}, floor_options(10.0, 4.0));
+  REQUIRE(s.first == FieldStatus::ok);
+  CHECK(s.second.x() == Approx(lin_u(8.0)));
+  CHECK(s.second.y() == Approx(80.0 / 1e4));
+  // A top within the margin of the floor, or below the floor, is land even with no minimum.
+  CHECK(floor_sample(g, {15.0, 60.0}, floor_options(10.0, 0.0)).first == FieldStatus::land);
+  CHECK(floor_sample(g, {25.0, 60.0}, floor_options(0.0, 0.0)).first == FieldStatus::land);
+  CHECK(floor_sample(g, {25.0, 25.0}, floor_options(0.0, 0.0)).first == FieldStatus::land);
+  // ... and at the floor itself with neither margin nor minimum it is the floor's level.
+  s = floor_sample(g, {20.0, 60.0}, floor_options(0.0, 0.0));
+  REQUIRE(s.first == FieldStatus::ok);
+  CHECK(s.second.x() == Approx(lin_u(20.0)));
+  // The surface inside the water column (20 - 10 >= 0) is the surface; in a column whose floor
+  // is its shallowest level, or with no valid level at all, it is land.
+  s = floor_sample(g, {0.0, 0.0}, floor_options());
+  REQUIRE(s.first == FieldStatus::ok);
+  CHECK(s.second.x() == Approx(lin_u(0.0)));
+  CHECK(floor_sample(floor_grid(1), {0.0, 0.0}, floor_options()).first == FieldStatus::land);
+  CHECK(floor_sample(floor_grid(0), {0.0, 0.0}, floor_options()).first == FieldStatus::land);
+  // The land is land for is_land and the clearance cells too.
+  const EquirectangularMapping map(11.0, 40.75);
+  const GriddedField f(g, {6.0, 60.0}, map, square(40000.0), floor_options());
+  CHECK(f.is_land(1000.0, 2000.0));
+  CHECK(f.land_cell_count() == 4u * 3u);
+  CHECK_FALSE(f.segment_clear({-1000.0, 0.0}, {1000.0, 0.0}));
+}
+
+TEST_CASE("the forecast error is averaged with the velocity's per-column weights",
+          "[gridded][depth][floor][error]") {
+  ForecastGrid g = floor_grid(5);  // floor 50 m: 0-60 is flown 0-40
+  // Error east 0.02 + 0.001 z (linear), north z^2 / 1e5; NaN where the velocity is (the file's
+  // fill), so only the velocity's floor decides.
+  add_errors(g, [](double, double z, double, double) {
+    if (z >= 75.0) return std::make_pair(kNaN, kNaN);
+    return std::make_pair(0.02 + 0.001 * z, z * z / 1e5);
+  });
+  const EquirectangularMapping map(11.0, 40.75);
+  const GriddedField f(g, {0.0, 60.0}, map, square(40000.0), floor_options());
+  Vec2 c, err;
+  REQUIRE(f.velocity_and_error(1000.0, 2000.0, 0.0, c, err) == FieldStatus::ok);
+  CHECK(err.x() == Approx(0.02 + 0.001 * 20.0).epsilon(1e-6));
+  CHECK(err.y() == Approx(22500.0 / 40.0 / 1e5).epsilon(1e-6));
+  CHECK(c.x() == Approx(lin_u(20.0)));
+  // An error missing at 50 m, which the flown 0-40 m needs (40 lies between 30 and 50), is land
+  // for velocity_and_error only; one missing at 75 m (below the flown band) is not.
+  ForecastGrid gap = floor_grid(kNoFloor);
+  add_errors(gap, [](double, double z, double, double) {
+    return z == 50.0 ? std::make_pair(kNaN, kNaN) : std::make_pair(0.1, 0.1);
+  });
+  for (std::size_t k = 0; k < gap.u_mps.size(); ++k)  // velocity floor 50 m: 75, 100 m missing
+    if (k / (gap.ny() * gap.nx()) % gap.nz() >= 5) gap.u_mps[k] = gap.v_mps[k] = std::nanf("");
+  const GriddedField fg(gap, {0.0, 60.0}, map, square(40000.0), floor_options());
+  CHECK(fg.velocity_and_error(1000.0, 2000.0, 0.0, c, err) == FieldStatus::land);
+  CHECK(fg.velocity(1000.0, 2000.0, 0.0, c) == FieldStatus::ok);
+  const GriddedField fg_shallow(gap, {0.0, 25.0}, map, square(40000.0), floor_options());
+  REQUIRE(fg_shallow.velocity_and_error(1000.0, 2000.0, 0.0, c, err) == FieldStatus::ok);
+  CHECK(err.x() == Approx(0.1).epsilon(1e-6));
+}
+
+TEST_CASE("a floor that changes with time is taken per time sample", "[gridded][depth][floor]") {
+  // No floor at time 0 (0-60 is 0-60); at time 1 h 30 m is NaN (floor 20: flown 0-10).
+  const ForecastGrid g = floor_grid(kNoFloor, 3);
+  CHECK(floor_sample(g, {0.0, 60.0}, floor_options(), 0.0).second.x() == Approx(lin_u(30.0)));
+  CHECK(floor_sample(g, {0.0, 60.0}, floor_options(), kHour).second.x() == Approx(lin_u(5.0)));
+  CHECK(floor_sample(g, {0.0, 60.0}, floor_options(), 0.5 * kHour).second.x() ==
+        Approx(0.5 * (lin_u(30.0) + lin_u(5.0))));
+  // Land at one time (floor 0 at time 1) is land in the clearance cells at every time.
+  const EquirectangularMapping map(11.0, 40.75);
+  const GriddedField f(floor_grid(kNoFloor, 1), {0.0, 60.0}, map, square(40000.0), floor_options());
+  Vec2 c;
+  CHECK(f.velocity(1000.0, 2000.0, 0.0, c) == FieldStatus::land);  // the later corner is land
+  CHECK(f.land_cell_count() == 4u * 3u);
+}
+
+TEST_CASE("a 0-1000 m profile on a shelf is water where the column leaves enough of it",
+          "[gridded][depth][floor]") {
+  // HYCOM's levels to 1000 m; the floor deepens eastwards from 5 m (lon 10) to 200 m (lon 12);
+  // every level below it is NaN, as in a file. No column has data at 1000 m, so a band that
+  // needed every level down to its bottom would be land everywhere.
+  const std::vector<double> levels = {0, 2, 4, 6, 8, 10, 12, 15, 20, 25, 30, 35, 40, 45, 50, 60,
+                                      70, 80, 90, 100, 125, 150, 200, 250, 300, 400, 500, 600,
+                                      700, 800, 900, 1000};
+  auto floor_at = [](double lon) { return 5.0 + 195.0 * (lon - 10.0) / 2.0; };
+  const ForecastGrid g = make_grid(linspace(10.0, 12.0, 41), linspace(40.0, 41.5, 7), levels, hours(2),
+                                   [&](double, double z, double, double lon) {
+                                     if (z > floor_at(lon)) return std::make_pair(kNaN, kNaN);
+                                     return std::make_pair(lin_u(z), 0.05);
+                                   });
+  for (std::size_t i = 0; i < g.nx(); ++i) REQUIRE(std::isnan(g.u_mps[g.index(0, levels.size() - 1, 0, i)]));
+  const EquirectangularMapping map(11.0, 40.75);
+  const GriddedField f(g, {0.0, 1000.0}, map, square(80000.0), floor_options());
+  // Columns whose last level above the floor is shallower than 10 + 5 m are land (h < 15 m:
+  // lon 10 .. 10.1, 3 columns), and so are the cells they touch; every other column is water.
+  std::size_t land_columns = 0;
+  for (std::size_t i = 0; i < g.nx(); ++i) {
+    const double lon = g.lon_deg[i];
+    const double floor_m = *std::prev(std::upper_bound(levels.begin(), levels.end(), floor_at(lon)));
+    if (floor_m - 10.0 < 5.0) {
+      ++land_columns;
+      continue;
+    }
+    double x = 0.0, y = 0.0;
+    map.to_planar(lon, 40.75, x, y);
+    if (!f.planning_bounds().contains(Vec2(x, y))) continue;
+    Vec2 c;
+    INFO("lon " << lon << ", floor " << floor_m);
+    REQUIRE(f.velocity(x, y, 0.0, c) == FieldStatus::ok);
+    CHECK(c.x() == Approx(lin_u(0.5 * (floor_m - 10.0))).margin(1e-6));  // flown 0 to floor - 10
+  }
+  CHECK(land_columns == 3u);
+  CHECK(f.land_cell_count() == land_columns * (g.ny() - 1));
+  // The floors cost no memory: the same bytes as a field on a grid without any NaN.
+  const ForecastGrid full = make_grid(g.lon_deg, g.lat_deg, levels, hours(2), constant(0.1, 0.0));
+  CHECK(f.stored_bytes() == GriddedField(full, {0.0, 1000.0}, map, square(80000.0), floor_options()).stored_bytes());
+}
+
+TEST_CASE("the altimeter margin and the minimum water are checked", "[gridded][depth][floor]") {
+  const ForecastGrid g = floor_grid(kNoFloor);
+  const EquirectangularMapping map(11.0, 40.75);
+  auto build = [&](GriddedFieldOptions o) { return GriddedField(g, {0.0, 60.0}, map, square(40000.0), o); };
+  REQUIRE_THROWS_WITH(build(floor_options(-1.0)), Catch::Contains("altimeter_margin_m"));
+  REQUIRE_THROWS_WITH(build(floor_options(kNaN)), Catch::Contains("altimeter_margin_m"));
+  REQUIRE_THROWS_WITH(build(floor_options(10.0, -0.5)), Catch::Contains("min_water_m"));
+  REQUIRE_THROWS_WITH(build(floor_options(10.0, std::numeric_limits<double>::infinity())),
+                      Catch::Contains("min_water_m"));
+  REQUIRE_NOTHROW(build(floor_options(0.0, 0.0)));
+  CHECK(GriddedFieldOptions{}.altimeter_margin_m == 10.0);
+  CHECK(GriddedFieldOptions{}.min_water_m == 5.0);
 }
 
 // ---------------------------------------------------------------------------------------------
