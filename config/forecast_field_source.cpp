@@ -33,6 +33,10 @@ void read_forecast_field(const yaml::Reader& r, const yaml::Section& in, FieldCo
     fc.hold_last_slice = r.boolean(in.find("hold_last_slice"), in.key("hold_last_slice"));
   fc.table_spacing_m = in.number("table_spacing_m", fc.table_spacing_m);
   in.check(fc.table_spacing_m > 0.0, "table_spacing_m", "must be > 0" + got(fc.table_spacing_m));
+  fc.altimeter_margin_m = in.number("altimeter_margin_m", fc.altimeter_margin_m);
+  in.check(fc.altimeter_margin_m >= 0.0, "altimeter_margin_m", "must be >= 0" + got(fc.altimeter_margin_m));
+  fc.min_water_m = in.number("min_water_m", fc.min_water_m);
+  in.check(fc.min_water_m >= 0.0, "min_water_m", "must be >= 0" + got(fc.min_water_m));
   if (in.has("dive_profiles")) {
     const YAML::Node list = in.find("dive_profiles");
     const std::string key = in.key("dive_profiles");
@@ -60,7 +64,7 @@ void read_forecast_field(const yaml::Reader& r, const yaml::Section& in, FieldCo
 FieldSource forecast_field_source() {
   FieldSource s{FieldConfig::Kind::forecast, "forecast",
                 {"kind", "files", "u_var", "v_var", "u_err_var", "v_err_var", "hold_last_slice",
-                 "dive_profiles", "table_spacing_m"}};
+                 "dive_profiles", "table_spacing_m", "altimeter_margin_m", "min_water_m"}};
   s.geographic = true;
   s.read = read_forecast_field;
   s.file_snapshot = read_forecast_snapshot;

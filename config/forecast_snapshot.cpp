@@ -58,7 +58,10 @@ ForecastSnapshot read_forecast_snapshot(const MissionConfig& m, const std::vecto
   o.lat_max_deg = lat_hi;
   double depth_max = 0.0;
   for (const auto& b : fc.dive_profiles) depth_max = std::max(depth_max, b.bottom_m);
-  o.depth_max_m = depth_max;
+  // Down to the deepest bottom plus the altimeter margin (and the reader's one level below): a
+  // column valid that deep is deep enough for every profile, whatever lies below; a shallower
+  // read could not tell a floor within the margin of a bottom from deep water.
+  o.depth_max_m = depth_max + fc.altimeter_margin_m;
   // The mission's own plan: from the earliest departure a scan may ask for (scan.window is
   // relative to the departure). A snapshot: from the vehicle's latest time on.
   const double from_unix_s = use.snapshot ? g.depart_unix_s + use.coverage_time_s
@@ -92,6 +95,8 @@ ForecastSnapshot read_forecast_snapshot(const MissionConfig& m, const std::vecto
   go.epoch_unix_s = g.depart_unix_s;
   go.hold_last_slice = fc.hold_last_slice;
   go.table_spacing_m = fc.table_spacing_m;
+  go.altimeter_margin_m = fc.altimeter_margin_m;
+  go.min_water_m = fc.min_water_m;
   std::vector<std::shared_ptr<const CurrentField>> profiles;
   std::shared_ptr<const GriddedField> first;
   for (std::size_t i = 0; i < fc.dive_profiles.size(); ++i) {

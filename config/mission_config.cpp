@@ -703,6 +703,8 @@ runtime:                  # optional: the actor runtime (meander scenario, meand
 #   hold_last_slice: false                 # outside the forecast's times: refuse (default)
 #   dive_profiles: [[0, 50], [0, 100]]     # depth bands (m); each leg flies the fastest
 #   table_spacing_m: 500
+#   altimeter_margin_m: 10                 # a band deeper than the water turns this far off the floor
+#   min_water_m: 5                         # ... and needs this much water below its top, else land
 # vehicle:  { speed: 0.3 }                 # m/s
 # domain:   { lon: [-74.5, -72.9], lat: [38.8, 39.8] }   # or { x: [..], y: [..], origin: [lon, lat] } in m
 # graph:    { spacing: 2000, connectivity: 16 }          # metres

@@ -48,6 +48,12 @@ struct ForecastFieldConfig {
   /// Depth bands a glider may fly (metres, positive down); each edge takes the fastest.
   std::vector<DepthBand> dive_profiles{DepthBand{0.0, 0.0}};
   double table_spacing_m = 500.0;  ///< planar -> geographic lookup table spacing
+  /// A profile deeper than the water is flown to the floor less this (metres, >= 0); see
+  /// GriddedFieldOptions::altimeter_margin_m.
+  double altimeter_margin_m = GriddedFieldOptions{}.altimeter_margin_m;
+  /// Least water (metres, >= 0) a profile cut by the floor must leave below its top, else the
+  /// column is land for it; see GriddedFieldOptions::min_water_m.
+  double min_water_m = GriddedFieldOptions{}.min_water_m;
 };
 
 /// Which current field to plan in, and its parameters.

@@ -187,9 +187,12 @@ TEST_CASE("mission-level bad input names the key and the forecast", "[forecast-m
   // A time that is not ISO 8601.
   e = fails(mission("", "{ lon: -73.6, lat: 39.5 }", "{ lon: -73.3, lat: 39.5 }", "\"tomorrow\""));
   CHECK(e.find("mission.departure_time: must be a UTC time in ISO 8601") != std::string::npos);
-  // A dive profile below every depth of the file.
-  e = fails(mission(", dive_profiles: [[0, 10], [0, 500]]"));
+  // A dive profile whose top lies below every depth of the file (a bottom there is flown to
+  // the floor or the deepest level with data).
+  e = fails(mission(", dive_profiles: [[0, 10], [100, 500]]"));
   CHECK(e.find("field.dive_profiles[1]") != std::string::npos);
+  CHECK(e.find("its top lies below the deepest level") != std::string::npos);
+  CHECK(fails(mission(", dive_profiles: [[0, 10], [0, 500]]")) == "");
   // A missing forecast file.
   e = fails("field: { kind: forecast, files: [nowhere.nc] }\n" + mission().substr(mission().find('\n') + 1));
   CHECK(e.find("nowhere.nc") != std::string::npos);
@@ -428,8 +431,10 @@ TEST_CASE("longitudes may be written in either convention", "[forecast-mission]"
 }
 
 TEST_CASE("water in any dive profile is water, whatever the profiles' order", "[forecast-mission]") {
-  const Scratch s;  // the sea floor lies at 30 m east of -73.2: the 0-50 m band is missing there
-  const std::string y = mission(", dive_profiles: [[0, 50], [0, 10]]", "{ lon: -73.15, lat: 39.5 }",
+  // East of -73.2 the 50 m level is missing: the floor is taken at 10 m, so the 20-50 m band
+  // (its top below the floor) is land there and only the surface band flies.
+  const Scratch s;
+  const std::string y = mission(", dive_profiles: [[20, 50], [0, 0]]", "{ lon: -73.15, lat: 39.5 }",
                                 "{ lon: -73.4, lat: 39.5 }");
   const PlanningProblem p = make_problem(load_mission_config(s.write_mission(y).string()));
   const SearchResult r = run_search(p);
@@ -444,4 +449,84 @@ TEST_CASE("a departure at the forecast's last time is refused", "[forecast-missi
   const std::string e = error_of([&] { make_problem(load_mission_config(s.write_mission(y).string())); });
   CHECK(e.find("mission.departure_time: 2024-06-03T00:00:00Z is outside the forecast's times") !=
         std::string::npos);
+}
+
+TEST_CASE("the altimeter margin and minimum water are read, checked and reach the fields",
+          "[forecast-mission][floor]") {
+  const Scratch s;
+  MissionConfig m = load_mission_config(s.write_mission(mission()).string());
+  CHECK(m.field.forecast.altimeter_margin_m == 10.0);
+  CHECK(m.field.forecast.min_water_m == 5.0);
+  m = load_mission_config(
+      s.write_mission(mission(", altimeter_margin_m: 2.5, min_water_m: 0")).string());
+  CHECK(m.field.forecast.altimeter_margin_m == 2.5);
+  CHECK(m.field.forecast.min_water_m == 0.0);
+  auto parse_error = [&](const std::string& extra) {
+    return error_of([&] { load_mission_config(s.write_mission(mission(extra)).string()); });
+  };
+  CHECK(parse_error(", altimeter_margin_m: -1").find("field.altimeter_margin_m: must be >= 0 (got -1)") !=
+        std::string::npos);
+  CHECK(parse_error(", altimeter_margin_m: ten").find("field.altimeter_margin_m: must be a number") !=
+        std::string::npos);
+  CHECK(parse_error(", altimeter_margin_m: [1]").find("field.altimeter_margin_m") != std::string::npos);
+  CHECK(parse_error(", min_water_m: -0.5").find("field.min_water_m: must be >= 0 (got -0.5)") !=
+        std::string::npos);
+  CHECK(parse_error(", min_water_m: \"5\"").find("field.min_water_m: must be a number") != std::string::npos);
+  CHECK(parse_error(", min_water_m: .nan").find("field.min_water_m") != std::string::npos);
+  // East of -73.2 the floor is taken at 10 m (the 50 m level is missing). A 0-50 m band leaves
+  // 10 - 10 = 0 m there: land by default, water without a margin or a minimum.
+  const std::string east = mission(", dive_profiles: [[0, 50]]", "{ lon: -73.15, lat: 39.5 }",
+                                   "{ lon: -73.4, lat: 39.5 }");
+  const std::string e = error_of([&] { make_problem(load_mission_config(s.write_mission(east).string())); });
+  CHECK(e.find("mission.start: lies on land") != std::string::npos);
+  const std::string no_margin = mission(", dive_profiles: [[0, 50]], altimeter_margin_m: 0",
+                                        "{ lon: -73.15, lat: 39.5 }", "{ lon: -73.4, lat: 39.5 }");
+  CHECK(run_search(make_problem(load_mission_config(s.write_mission(no_margin).string()))).status ==
+        SearchStatus::found);
+  const std::string no_minimum = mission(", dive_profiles: [[0, 50]], min_water_m: 0",
+                                         "{ lon: -73.15, lat: 39.5 }", "{ lon: -73.4, lat: 39.5 }");
+  CHECK(run_search(make_problem(load_mission_config(s.write_mission(no_minimum).string()))).status ==
+        SearchStatus::found);
+}
+
+TEST_CASE("a 0-1000 m dive profile plans on a shelf forecast (issue 9, case 4)", "[forecast-mission][floor]") {
+  // HYCOM's levels to 1000 m over a shelf whose floor deepens from 20 m (-74) to 200 m (-73);
+  // every level below the floor is fill. No column has water at 1000 m.
+  const fs::path dir = fs::temp_directory_path() / ("meander_floor_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  SyntheticForecastSpec spec;
+  spec.layout = SyntheticForecastSpec::Layout::hycom;
+  spec.lon0_deg = -74.0;
+  spec.lon1_deg = -73.0;
+  spec.lat0_deg = 39.0;
+  spec.lat1_deg = 40.0;
+  spec.nlon = 21;
+  spec.nlat = 21;
+  spec.depths_m = {0, 2, 4, 6, 8, 10, 12, 15, 20, 25, 30, 35, 40, 45, 50, 60,
+                   70, 80, 90, 100, 125, 150, 200, 250, 300, 400, 500, 600, 700, 800, 900, 1000};
+  spec.ntimes = 49;
+  spec.time_units = "hours since 2000-01-01 00:00:00";
+  spec.start_hours = (kJune1 - 946684800.0) / 3600.0;
+  spec.velocity_mps = [](double lon, double, double depth, double) {
+    if (depth > 20.0 + 180.0 * (lon + 74.0)) return std::pair<double, double>{std::nan(""), std::nan("")};
+    return std::pair<double, double>{0.2 - 0.0005 * depth, 0.05};
+  };
+  spec.is_land = [](double, double) { return false; };
+  write_synthetic_forecast((dir / "forecast.nc").string(), spec);
+  const fs::path yaml = dir / "mission.yaml";
+  std::ofstream(yaml) << mission(", dive_profiles: [[0, 1000]]", "{ lon: -73.8, lat: 39.5 }",
+                                 "{ lon: -73.2, lat: 39.5 }", "\"2024-06-01T02:00:00Z\"",
+                                 "{ lon: [-73.9, -73.1], lat: [39.2, 39.8] }");
+  const PlanningProblem p = make_problem(load_mission_config(yaml.string()));
+  CHECK_FALSE(p.graph->has_land());
+  const SearchResult r = run_search(p);
+  CHECK(r.status == SearchStatus::found);
+  // A profile the water is too shallow for everywhere is still refused at the start.
+  std::ofstream(yaml) << mission(", dive_profiles: [[0, 1000]], min_water_m: 500", "{ lon: -73.8, lat: 39.5 }",
+                                 "{ lon: -73.2, lat: 39.5 }", "\"2024-06-01T02:00:00Z\"",
+                                 "{ lon: [-73.9, -73.1], lat: [39.2, 39.8] }");
+  const std::string e = error_of([&] { make_problem(load_mission_config(yaml.string())); });
+  CHECK(e.find("mission.start: lies on land") != std::string::npos);
+  std::error_code ec;
+  fs::remove_all(dir, ec);
 }
