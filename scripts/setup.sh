@@ -13,6 +13,7 @@ packages=(
   libcaf-dev           # CAF 0.17.6: actor runtime
   libnetcdf-dev netcdf-bin  # netCDF-C 4.9: forecast files
   libgeographiclib-dev # geodesy for real missions
+  python3-netcdf4      # tests: an independent writer of forecast files (tests/data/)
 )
 
 missing=()
