@@ -4,6 +4,7 @@ add_library(meander_domain STATIC
   current_field.cpp
   uncertainty.cpp
   edge_cost.cpp
+  keep_out.cpp
   grid_graph.cpp
   search.cpp
   planner.cpp
