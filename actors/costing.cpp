@@ -19,7 +19,8 @@ namespace meander::actors {
 CostContext::CostContext(PlanningProblem p)
     : problem(std::move(p)),
       uncertainty(search_uncertainty(problem)),
-      model(profile_fields(problem), problem.vehicle_speed, problem.cost, problem.robust) {}
+      model(profile_fields(problem), problem.vehicle_speed, problem.cost, problem.robust,
+            problem.keep_out) {}
 
 std::shared_ptr<const CostContext> make_cost_context(const PlanningProblem& p) {
   return std::make_shared<const CostContext>(p);

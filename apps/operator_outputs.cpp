@@ -181,7 +181,7 @@ std::vector<std::size_t> thin_route(const std::vector<Vec2>& xy, std::size_t max
   std::reverse(fewest.begin(), fewest.end());
   if (fewest.size() > max_points) {
     throw std::runtime_error("thinning to " + std::to_string(max_points) +
-                             " points: no shortcut set that keeps clear of land has fewer than " +
+                             " points: no shortcut set that keeps clear of land and keep-out zones has fewer than " +
                              std::to_string(fewest.size()) + " points");
   }
   return fewest;
@@ -189,10 +189,14 @@ std::vector<std::size_t> thin_route(const std::vector<Vec2>& xy, std::size_t max
 
 std::vector<std::size_t> thin_route_clear_of_land(const std::vector<Waypoint>& path,
                                                   const std::vector<const CurrentField*>& fields,
-                                                  std::size_t max_points) {
+                                                  std::size_t max_points,
+                                                  const KeepOutSet* keep_out) {
   std::vector<Vec2> xy;
   for (const auto& w : path) xy.push_back(w.position);
   auto clear = [&](std::size_t i, std::size_t j) {
+    if (keep_out != nullptr &&
+        !keep_out->segment_open(xy[i], xy[j], path[i].arrival.lo, path[j].arrival.hi))
+      return false;
     for (std::size_t k = i + 1; k <= j; ++k) {
       const int p = path[k].profile;
       if (p >= 0 && static_cast<std::size_t>(p) < fields.size()) {

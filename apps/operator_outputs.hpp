@@ -5,6 +5,7 @@
 
 #include "domain/current_field.hpp"
 #include "domain/geometry.hpp"
+#include "domain/keep_out.hpp"
 #include "domain/search.hpp"
 #include "domain/utc_time.hpp"
 
@@ -79,11 +80,15 @@ std::vector<std::size_t> thin_route(const std::vector<Vec2>& xy_m, std::size_t m
 /// route's `path` to at most `max_points`, a shortcut i -> j allowed only when it is clear
 /// (CurrentField::segment_clear) in the field of every dive profile flown on the legs it
 /// replaces (path[i + 1 .. j].profile; a profile index `fields` does not have: every field).
-/// Whichever of those profiles the glider flies on the shortcut, it keeps off land. `fields`:
-/// the plan's profile fields (profile_fields(problem)). Throws as thin_route.
+/// Whichever of those profiles the glider flies on the shortcut, it keeps off land. With
+/// `keep_out` (null: none) a shortcut is also refused when a keep-out zone closed at some time
+/// of its span [path[i].arrival.lo, path[j].arrival.hi] blocks it (KeepOutSet's exact
+/// predicate). `fields`: the plan's profile fields (profile_fields(problem)); `keep_out`: the
+/// plan's zones (problem.keep_out). Throws as thin_route.
 std::vector<std::size_t> thin_route_clear_of_land(const std::vector<Waypoint>& path,
                                                   const std::vector<const CurrentField*>& fields,
-                                                  std::size_t max_points);
+                                                  std::size_t max_points,
+                                                  const KeepOutSet* keep_out);
 
 /// The MOOS-IvP waypoint update "points=x1,y1:x2,y2:..." in local metres (one decimal).
 std::string moos_points(const std::vector<Vec2>& xy_m);

@@ -27,7 +27,8 @@ std::vector<GeoWaypoint> geo_route(const SearchResult& r, const GeoFrame& geo) {
 /// The waypoints sent to the glider: the route thinned to the goto cap, the start dropped, the
 /// last replaced by the goal itself (the route ends at the grid vertex nearest the goal, within
 /// spacing / sqrt 2). Every thinned leg keeps clear of land (GriddedField::segment_clear) in
-/// every dive profile flown on the route legs it replaces; when the cap cannot be met so, the
+/// every dive profile flown on the route legs it replaces, and out of every keep-out zone
+/// closed during the leg's span (problem.keep_out); when the cap cannot be met so, the
 /// writer throws naming outputs.goto_max_waypoints (the cap is a firmware limit, never
 /// exceeded). The final hop from the goal vertex to the goal itself is not checked (the goal
 /// connector, issue 9).
@@ -47,11 +48,12 @@ SentRoute sent_route(const PlanOutputContext& ctx) {
   std::vector<std::size_t> keep;
   try {
     keep = thin_route_clear_of_land(r.path, profile_fields(ctx.problem),
-                                    ctx.outputs.goto_options.max_waypoints + 1);
+                                    ctx.outputs.goto_options.max_waypoints + 1,
+                                    ctx.problem.keep_out.get());
   } catch (const std::runtime_error& e) {
     throw std::runtime_error(
         "outputs.goto_max_waypoints " + std::to_string(ctx.outputs.goto_options.max_waypoints) +
-        ": the goto list cannot keep every leg clear of land (" + e.what() +
+        ": the goto list cannot keep every leg clear of land and keep-out zones (" + e.what() +
         ", the start included); raise the cap (the firmware's limit allowing) or plan a simpler route");
   }
   for (std::size_t k = 1; k < keep.size(); ++k) {

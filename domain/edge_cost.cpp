@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <utility>
 
 namespace meander {
 
@@ -14,14 +15,19 @@ constexpr int kMaxSplitDepth = 8;
 }  // namespace
 
 EdgeCostModel::EdgeCostModel(const CurrentField& field, double speed, CostSettings cost,
-                             RobustSettings robust)
-    : profiles_{&field}, speed_(speed), cost_(cost), robust_(robust) {
+                             RobustSettings robust, std::shared_ptr<const KeepOutSet> keep_out)
+    : profiles_{&field}, speed_(speed), cost_(cost), robust_(robust), keep_out_(std::move(keep_out)) {
   init();
 }
 
 EdgeCostModel::EdgeCostModel(std::vector<const CurrentField*> profiles, double speed,
-                             CostSettings cost, RobustSettings robust)
-    : profiles_(std::move(profiles)), speed_(speed), cost_(cost), robust_(robust) {
+                             CostSettings cost, RobustSettings robust,
+                             std::shared_ptr<const KeepOutSet> keep_out)
+    : profiles_(std::move(profiles)),
+      speed_(speed),
+      cost_(cost),
+      robust_(robust),
+      keep_out_(std::move(keep_out)) {
   if (profiles_.empty()) throw std::invalid_argument("edge cost: no dive profile");
   for (const auto* f : profiles_)
     if (f == nullptr) throw std::invalid_argument("edge cost: null dive profile field");
@@ -29,6 +35,7 @@ EdgeCostModel::EdgeCostModel(std::vector<const CurrentField*> profiles, double s
 }
 
 void EdgeCostModel::init() {
+  if (keep_out_ && keep_out_->empty()) keep_out_.reset();  // no zones: the plain model
   const double speed = speed_;
   if (!(std::isfinite(speed) && speed > 0.0))
     throw std::invalid_argument("edge cost: vehicle speed must be finite and > 0");
@@ -175,6 +182,10 @@ EdgeCost EdgeCostModel::robust_cost(const Vec2& a, const Vec2& b, const Interval
                                     CostCounters& counters) const noexcept {
   ++counters.rcfc;
   EdgeCost best;
+  // Keep-out zones closed at every time block the segment in every profile: no wfunc call.
+  const KeepOutSet* zones = keep_out_.get();
+  if (zones != nullptr && !zones->open_of_permanent_zones(a, b)) return best;
+  const bool timed = zones != nullptr && zones->has_timed_zones();
   for (int p = 0; p < profile_count(); ++p) {
     // Exact clearance first: wfunc's samples can miss a corner of land between them, and a
     // blocked profile costs no wfunc call at all. Fields without land answer true at once.
@@ -182,6 +193,9 @@ EdgeCost EdgeCostModel::robust_cost(const Vec2& a, const Vec2& b, const Interval
     // A later profile only matters if it beats the best worst case; ties keep the earlier one.
     const Interval r = profile_arrival(a, b, depart, model, counters, p, best.arrival.hi);
     if (!r.finite()) continue;
+    // A zone with time windows blocks the profile when closed at some time of its traversal,
+    // from the earliest departure to its latest arrival.
+    if (timed && !zones->open_of_timed_zones(a, b, depart.lo, r.hi)) continue;
     if (r.hi < best.arrival.hi || (r.hi == best.arrival.hi && r.lo < best.arrival.lo)) {
       best.arrival = r;
       best.profile = p;

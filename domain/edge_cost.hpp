@@ -4,10 +4,12 @@
 /// equations (4) and (5)).
 
 #include "current_field.hpp"
+#include "keep_out.hpp"
 #include "uncertainty.hpp"
 
 #include <cstdint>
 #include <limits>
+#include <memory>
 #include <vector>
 
 namespace meander {
@@ -87,15 +89,16 @@ struct RobustSettings {
 class EdgeCostModel {
  public:
   /// `field` must outlive the model. Throws std::invalid_argument for a non-positive or
-  /// non-finite speed or invalid settings.
+  /// non-finite speed or invalid settings. `keep_out` (null or empty: none) is shared.
   EdgeCostModel(const CurrentField& field, double speed, CostSettings cost = {},
-                RobustSettings robust = {});
+                RobustSettings robust = {}, std::shared_ptr<const KeepOutSet> keep_out = nullptr);
   /// A temporary field would dangle.
   EdgeCostModel(const CurrentField&& field, double speed, CostSettings cost = {},
-                RobustSettings robust = {}) = delete;
+                RobustSettings robust = {},
+                std::shared_ptr<const KeepOutSet> keep_out = nullptr) = delete;
   /// One field per dive profile (at least one, none null); they must outlive the model.
   EdgeCostModel(std::vector<const CurrentField*> profiles, double speed, CostSettings cost = {},
-                RobustSettings robust = {});
+                RobustSettings robust = {}, std::shared_ptr<const KeepOutSet> keep_out = nullptr);
 
   /// wfunc: travel time (time units) along the straight edge a -> b leaving a at `depart`, for
   /// parameter set `q`, with the heading chosen at every instant so that the ground track stays
@@ -121,7 +124,10 @@ class EdgeCostModel {
   /// segment a -> b is not clear (CurrentField::segment_clear: it enters a land cell between
   /// wfunc's samples) is infeasible, checked once per call and profile before any wfunc call.
   /// A profile is abandoned as soon as one of its arrivals exceeds the best worst case found so
-  /// far. Adds 1 to rcfc.
+  /// far. With keep-out zones (KeepOutSet: the exact segment predicate), a segment that a zone
+  /// closed at every time blocks is infeasible in every profile, checked before any wfunc
+  /// call; one that a zone with time windows blocks over [depart.lo, the profile's arrival.hi]
+  /// is infeasible in that profile, checked after costing it. Adds 1 to rcfc.
   EdgeCost robust_cost(const Vec2& a, const Vec2& b, const Interval& depart,
                        const UncertaintyModel& model, CostCounters& counters) const noexcept;
 
@@ -138,6 +144,8 @@ class EdgeCostModel {
   double speed() const noexcept { return speed_; }
   const CostSettings& cost_settings() const noexcept { return cost_; }
   const RobustSettings& robust_settings() const noexcept { return robust_; }
+  /// The keep-out zones the model respects; null when none.
+  const KeepOutSet* keep_out() const noexcept { return keep_out_.get(); }
 
  private:
   void init();
@@ -148,6 +156,7 @@ class EdgeCostModel {
   double speed_;
   CostSettings cost_;
   RobustSettings robust_;
+  std::shared_ptr<const KeepOutSet> keep_out_;  // null when there are no zones
   double start_spacing_;  // absolute spacing of extra start times (time units), +inf if none
   double max_step_time_;  // absolute sub-step time limit (time units), +inf if none
 };

@@ -82,7 +82,8 @@ Search::Search(PlanningProblem problem)
       traits_(traits(problem_.search.algorithm)),
       stop_at_goal_(problem_.search.stop_at_goal.value_or(traits_.stop_at_goal)),
       uncertainty_(search_uncertainty(problem_)),
-      cost_(profile_fields(problem_), problem_.vehicle_speed, problem_.cost, problem_.robust) {
+      cost_(profile_fields(problem_), problem_.vehicle_speed, problem_.cost, problem_.robust,
+            problem_.keep_out) {
   const auto& s = problem_.search;
   if (!(std::isfinite(s.dphi_max_rad) && s.dphi_max_rad > 0.0 && s.dphi_max_rad <= kPi))
     throw std::invalid_argument("search: dphi_max must lie in (0, 180] degrees");

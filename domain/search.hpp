@@ -7,6 +7,7 @@
 #include "edge_cost.hpp"
 #include "enum_names.hpp"
 #include "grid_graph.hpp"
+#include "keep_out.hpp"
 #include "uncertainty.hpp"
 
 #include <array>
@@ -77,6 +78,9 @@ struct PlanningProblem {
   /// each and flown with the fastest; `field` is then ignored by the search.
   std::vector<std::shared_ptr<const CurrentField>> dive_profiles;
   std::shared_ptr<const GridGraph> graph;
+  /// Keep-out zones (planning frame, field time); null: none. Every edge is tested exactly
+  /// against them (EdgeCostModel::robust_cost), as are the operator files' thinned legs.
+  std::shared_ptr<const KeepOutSet> keep_out;
   double vehicle_speed = 0.0;       ///< nominal speed through water (velocity units, > 0)
   UncertaintyModel uncertainty;     ///< used by robust algorithms; nominal ones ignore it
   CostSettings cost;

@@ -21,6 +21,12 @@ add_executable(report_tests report_tests.cpp operator_outputs_tests.cpp plot_lay
 target_link_libraries(report_tests PRIVATE meander_report Catch2::Catch2WithMain nlohmann_json::nlohmann_json meander_options)
 add_test(NAME report_tests COMMAND report_tests)
 
+# Keep-out zones: the exact predicate, and random missions whose routes and thinned legs keep
+# out of them (the thinning lives in meander_report).
+add_executable(keep_out_tests keep_out_tests.cpp keep_out_mission_tests.cpp)
+target_link_libraries(keep_out_tests PRIVATE meander_report Catch2::Catch2WithMain meander_options)
+add_test(NAME keep_out_tests COMMAND keep_out_tests)
+
 include(${CMAKE_CURRENT_SOURCE_DIR}/forecast_tests.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/gridded_field_tests.cmake)
 

@@ -471,7 +471,7 @@ TEST_CASE("every leg of every found route and every thinned goto leg keeps clear
             for (const std::size_t cap : {3u, 5u, 9u}) {
               std::vector<std::size_t> keep;
               try {
-                keep = thin_route_clear_of_land(r.path, pf, cap);
+                keep = thin_route_clear_of_land(r.path, pf, cap, nullptr);
               } catch (const std::runtime_error&) {
                 continue;  // the cap cannot be met clear of land: said, never violated
               }
