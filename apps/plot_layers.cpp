@@ -395,6 +395,67 @@ void draw_geo_land(Canvas& svg, const MapPanel& map, const FieldSamples& f, cons
   o << "</g>\n";
 }
 
+void draw_keep_out(Canvas& svg, const MapPanel& map, const KeepOutSet& zones, const GeoFrame* geo) {
+  if (zones.empty()) return;
+  auto& o = svg.out();
+  const Axis ax = map.ax(), ay = map.ay();
+  o << "<g id=\"keep-out\" clip-path=\"url(#map-clip)\">\n";
+  o << "<defs><pattern id=\"keep-out-hatch\" patternUnits=\"userSpaceOnUse\" width=\"7\" "
+       "height=\"7\" patternTransform=\"rotate(45)\"><rect width=\"7\" height=\"7\" "
+       "fill=\"#ffffff\" fill-opacity=\"0.25\"/><line x1=\"0\" y1=\"0\" x2=\"0\" y2=\"7\" "
+       "stroke=\"#b0006a\" stroke-width=\"2\"/></pattern></defs>\n";
+  auto when = [geo](double t) {
+    if (!std::isfinite(t)) return std::string(t < 0 ? "always" : "ever");
+    if (geo == nullptr) return human(t);
+    std::string s = utc_text(*geo, t);
+    if (s.size() > 4 && s.compare(s.size() - 4, 4, ":00Z") == 0) s.replace(s.size() - 4, 4, "Z");
+    return s.empty() ? human(t) + " s" : s;
+  };
+  for (const KeepOutZone& z : zones.zones()) {
+    double u_min = kInfinity, u_max = -kInfinity, v_min = kInfinity, v_max = -kInfinity;
+    for (const KeepOutPolygon& poly : z.polygons) {
+      std::string d;
+      auto ring = [&](const std::vector<Vec2>& r) {
+        bool first = true;
+        for (const Vec2& p : r) {
+          double u = 0.0, v = 0.0;
+          if (!map.view.to_map(p, u, v)) continue;
+          d += (first ? "M" : "L") + px(ax(u)) + "," + px(ay(v));
+          first = false;
+          u_min = std::min(u_min, u);
+          u_max = std::max(u_max, u);
+          v_min = std::min(v_min, v);
+          v_max = std::max(v_max, v);
+        }
+        if (!first) d += "Z";
+      };
+      ring(poly.outer);
+      for (const auto& h : poly.holes) ring(h);
+      if (d.empty()) continue;
+      o << "<path d=\"" << d << "\" fill=\"url(#keep-out-hatch)\" fill-rule=\"evenodd\" "
+        << "stroke=\"#b0006a\" stroke-width=\"1.6\" stroke-linejoin=\"round\"/>\n";
+    }
+    if (!(u_min <= u_max)) continue;
+    // Below the zone, so the label never hides what it names: the name (and buffer), then the
+    // first closed window.
+    std::vector<std::string> lines{z.name};
+    if (z.buffer > 0.0) lines.front() += " (+" + human(z.buffer) + (geo ? " m" : "") + " buffer)";
+    if (!z.closed.empty()) {
+      lines.push_back("closed " + when(z.closed.front().from) + " to " + when(z.closed.front().to));
+      if (z.closed.size() > 1) lines.back() += " +" + std::to_string(z.closed.size() - 1) + " more";
+    }
+    const double cx = ax(0.5 * (u_min + u_max));
+    double cy = ay(v_min) + 13.0;
+    for (const std::string& line : lines) {
+      svg.text(cx, cy, line, "middle", 10.0,
+               " font-weight=\"bold\" fill=\"#5c0037\" stroke=\"#ffffff\" stroke-width=\"3\" "
+               "paint-order=\"stroke\"");
+      cy += 12.0;
+    }
+  }
+  o << "</g>\n";
+}
+
 void draw_grid_boundary(Canvas& svg, const MapPanel& map, const GridGraph& g) {
   const Axis ax = map.ax(), ay = map.ay();
   const Rect& gd = g.domain();
@@ -516,7 +577,7 @@ double draw_colour_bar(Canvas& svg, const MapPanel& map, double cmax, const std:
   return by0 + bh;
 }
 
-void draw_legend(Canvas& svg, double bx, double y, bool geo, bool planning_grid) {
+void draw_legend(Canvas& svg, double bx, double y, bool geo, bool planning_grid, bool keep_out) {
   auto& o = svg.out();
   double ly = y;
   auto legend_text = [&](const std::string& s) { svg.text(bx + 26, ly + 4, s, "start", 11.0); };
@@ -554,6 +615,12 @@ void draw_legend(Canvas& svg, double bx, double y, bool geo, bool planning_grid)
       << "\" y2=\"" << px(ly) << "\" stroke=\"#555555\" stroke-width=\"1.4\" "
       << "stroke-dasharray=\"6 4\"/>\n";
     legend_text("planning grid");
+  }
+  if (keep_out) {
+    ly += 20;
+    svg.rect(bx + 2, ly - 6, 14, 12, "url(#keep-out-hatch)",
+             " stroke=\"#b0006a\" stroke-width=\"1.4\"");
+    legend_text("keep-out zone");
   }
 }
 

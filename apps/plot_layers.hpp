@@ -7,6 +7,7 @@
 
 #include "apps/svg_canvas.hpp"
 #include "domain/geo_mapping.hpp"
+#include "domain/keep_out.hpp"
 #include "domain/search.hpp"
 
 #include <string>
@@ -104,6 +105,13 @@ void draw_grid_land(svg::Canvas& svg, const MapPanel& map, const GridGraph& g);
 /// null), each run of cells along a grid row mapped corner by corner. Nothing without land.
 void draw_geo_land(svg::Canvas& svg, const MapPanel& map, const FieldSamples& f, const GridGraph* g);
 
+/// Layer: keep-out zones, each polygon (holes open) hatched in magenta with a solid outline and
+/// labelled at its box's centre with the zone's name, its buffer ("+500 m buffer", metres when
+/// `geo`, else length units) and its first closed window (UTC with `geo`, else field time; "+N
+/// more" when it has several). The buffer itself is noted, not drawn. Nothing for an empty set.
+void draw_keep_out(svg::Canvas& svg, const MapPanel& map, const KeepOutSet& zones,
+                   const GeoFrame* geo);
+
 /// Layer (geographic maps): the planning grid's outline, dashed white.
 void draw_grid_boundary(svg::Canvas& svg, const MapPanel& map, const GridGraph& g);
 
@@ -125,8 +133,10 @@ double draw_colour_bar(svg::Canvas& svg, const MapPanel& map, double cmax, const
                        double label_dx);
 
 /// Layer: the legend below the colour bar (x: the bar's left edge, y: below the bar): route,
-/// start, goal, land, no current data, current, and with `planning_grid` the grid's outline.
-void draw_legend(svg::Canvas& svg, double x, double y, bool geographic, bool planning_grid);
+/// start, goal, land, no current data, current, with `planning_grid` the grid's outline and
+/// with `keep_out` the keep-out hatch.
+void draw_legend(svg::Canvas& svg, double x, double y, bool geographic, bool planning_grid,
+                 bool keep_out = false);
 
 // ---------------------------------------------------------------------------------------------
 // Title and interval panel

@@ -314,13 +314,16 @@ std::string plot_svg(const PlanningProblem& problem, const SearchResult& result,
     if (problem.graph) plot::draw_grid_boundary(svg, map, *problem.graph);
   }
   plot::draw_arrows(svg, map, field);
+  const bool keep_out = problem.keep_out && !problem.keep_out->empty();
+  if (keep_out) plot::draw_keep_out(svg, map, *problem.keep_out, geo);
   if (has_route) plot::draw_route(svg, map, result.path);
   plot::draw_start_goal(svg, map, problem.start, problem.goal);
   plot::draw_map_axes(svg, map);
   const double bar_bottom =
       geo ? plot::draw_colour_bar(svg, map, field.cmax, "|c| (m/s) at departure", -12)
           : plot::draw_colour_bar(svg, map, field.cmax, "|c| at t = " + human(t), -2);
-  plot::draw_legend(svg, map.x1() + 22, bar_bottom + 30, geo != nullptr, geo && problem.graph);
+  plot::draw_legend(svg, map.x1() + 22, bar_bottom + 30, geo != nullptr, geo && problem.graph,
+                    keep_out);
 
   // Arrival intervals along the route (Figure 9)
   plot::draw_interval_panel(svg, kMarginLeft, width - 90.0, panel_top, panel_h, result.path,

@@ -2,6 +2,7 @@
 # meander_forecast (forecast.cmake): netCDF reading and forecast snapshots, no YAML.
 add_library(meander_config STATIC
   mission_config.cpp
+  keep_out_config.cpp
   problem_builder.cpp
   field_sources.cpp
   analytic_field_sources.cpp
@@ -12,7 +13,7 @@ add_library(meander_config STATIC
 )
 target_include_directories(meander_config PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(meander_config PUBLIC meander_domain meander_geodesy meander_forecast
-                      PRIVATE yaml-cpp meander_options)
+                      PRIVATE yaml-cpp nlohmann_json::nlohmann_json meander_options)
 
 include(${CMAKE_CURRENT_SOURCE_DIR}/forecast.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/geodesy.cmake)

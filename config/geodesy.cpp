@@ -2,8 +2,10 @@
 
 #include <GeographicLib/Geocentric.hpp>
 #include <GeographicLib/Geodesic.hpp>
+#include <GeographicLib/GeodesicLine.hpp>
 #include <GeographicLib/LocalCartesian.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -116,6 +118,26 @@ double geodesic_distance_m(double lon1_deg, double lat1_deg, double lon2_deg, do
   double s12 = 0.0;
   GeographicLib::Geodesic::WGS84().Inverse(lat1_deg, lon1_deg, lat2_deg, lon2_deg, s12);
   return s12;
+}
+
+std::vector<std::pair<double, double>> geodesic_points(double lon1_deg, double lat1_deg,
+                                                       double lon2_deg, double lat2_deg,
+                                                       double max_step_m) {
+  if (!(std::isfinite(lon1_deg) && std::isfinite(lat1_deg) && std::isfinite(lon2_deg) &&
+        std::isfinite(lat2_deg) && std::isfinite(max_step_m) && max_step_m > 0.0))
+    throw std::invalid_argument("geodesic_points: needs finite points and a step > 0");
+  const GeographicLib::Geodesic& g = GeographicLib::Geodesic::WGS84();
+  const GeographicLib::GeodesicLine line = g.InverseLine(lat1_deg, lon1_deg, lat2_deg, lon2_deg);
+  const double length = line.Distance();
+  const int n = std::max(1, static_cast<int>(std::ceil(length / max_step_m - 1e-12)));
+  std::vector<std::pair<double, double>> out;
+  out.emplace_back(lon1_deg, lat1_deg);
+  for (int k = 1; k < n; ++k) {
+    double lat = 0.0, lon = 0.0;
+    line.Position(length * k / n, lat, lon);
+    out.emplace_back(lon, lat);
+  }
+  return out;
 }
 
 }  // namespace meander

@@ -6,6 +6,8 @@
 #include "domain/geo_mapping.hpp"
 
 #include <memory>
+#include <utility>
+#include <vector>
 
 namespace meander {
 
@@ -59,5 +61,15 @@ class LocalCartesianMapping final : public GeoMapping {
 /// WGS84 geodesic (shortest-path) distance in metres between two points given in degrees
 /// (GeographicLib::Geodesic, accurate to nanometres). Thread-safe.
 double geodesic_distance_m(double lon1_deg, double lat1_deg, double lon2_deg, double lat2_deg);
+
+/// The WGS84 geodesic from (lon1, lat1) to (lon2, lat2), degrees, cut into n = ceil(length /
+/// max_step_m) equal pieces (at least 1): the n points from the first up to but excluding the
+/// last, as (lon, lat) degrees. Densifying a ring edge with it and joining the points with
+/// straight planning-frame segments follows the geodesic within a fraction of a millimetre for
+/// max_step_m = 500 within 150 km of the origin (tests/keep_out_config_tests.cpp). Thread-safe.
+/// Throws std::invalid_argument for max_step_m <= 0 or non-finite input.
+std::vector<std::pair<double, double>> geodesic_points(double lon1_deg, double lat1_deg,
+                                                       double lon2_deg, double lat2_deg,
+                                                       double max_step_m);
 
 }  // namespace meander

@@ -3,6 +3,7 @@
 #include "config/number_text.hpp"
 #include "config/field_sources.hpp"
 #include "config/geodesy.hpp"
+#include "config/keep_out_yaml.hpp"
 #include "config/mission_yaml.hpp"
 #include "config/netcdf_forecast.hpp"
 #include "config/yaml_reader.hpp"
@@ -252,7 +253,7 @@ void read_domain(const Reader& r, const YAML::Node& root, MissionConfig& m) {
 double grid_count(double extent, double spacing) { return std::floor(extent / spacing + 1e-9) + 1.0; }
 
 void read_graph(const Reader& r, const YAML::Node& root, MissionConfig& m) {
-  const Section s = section(r, root, "graph", {"spacing", "connectivity", "forbidden"}, true);
+  const Section s = section(r, root, "graph", {"spacing", "connectivity", "forbidden", "keep_out"}, true);
   m.spacing = s.required_number(
       "spacing", m.geo.enabled ? "distance between grid vertices, metres, > 0"
                                : "distance between grid vertices, length units, > 0");
@@ -300,6 +301,8 @@ void read_graph(const Reader& r, const YAML::Node& root, MissionConfig& m) {
       }
     }
   }
+  // Keep-out zones (config/keep_out_config.cpp); windows are shifted once the departure is read.
+  read_keep_out(r, s.find("keep_out"), s.key("keep_out"), m);
 }
 
 void read_search(const Reader& r, const YAML::Node& root, MissionConfig& m) {
@@ -573,6 +576,7 @@ MissionConfig parse_mission_node(const YAML::Node& root, const std::string& sour
   read_cost(r, root, m);
   read_robust(r, root, m);
   read_mission(r, root, m);
+  finish_keep_out(r, root, m);
   read_scan(r, root, m);
   read_outputs(r, root, m);
   read_runtime(r, root, m);

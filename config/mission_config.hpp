@@ -10,6 +10,7 @@
 #include "domain/forecast_id.hpp"
 #include "domain/geo_mapping.hpp"
 #include "domain/gridded_field.hpp"
+#include "domain/keep_out.hpp"
 #include "domain/search.hpp"
 
 #include <memory>
@@ -84,6 +85,17 @@ struct GeoMissionConfig {
   std::vector<Rect> forbidden_lonlat;
 };
 
+/// One keep-out zone of `graph.keep_out` as built from the config: planning frame, field time.
+struct KeepOutConfig {
+  /// Polygons in the planning frame (lon/lat rings densified along the geodesic to <= 500 m
+  /// per edge and mapped through the mission's GeoMapping), buffer in length units (metres in
+  /// a geographic mission), closed windows in field time (seconds after the departure in a
+  /// geographic mission).
+  KeepOutZone zone;
+  std::string key;   ///< where it was given: "graph.keep_out[1]"
+  std::string file;  ///< the GeoJSON file it was read from (resolved path); empty: inline
+};
+
 /// Operator outputs of geographic missions (section `outputs`).
 struct OutputConfig {
   int goto_max_waypoints = 8;         ///< cap on the goto file's num_waypoints (>= 2)
@@ -134,6 +146,9 @@ struct MissionConfig {
   double spacing = 0.1;              ///< graph.spacing
   int connectivity = 16;             ///< graph.connectivity
   std::vector<Rect> forbidden;       ///< graph.forbidden: land rectangles
+  std::vector<KeepOutConfig> keep_out;  ///< graph.keep_out: one entry per zone
+  /// The same zones validated and indexed for the searches (null when there are none).
+  std::shared_ptr<const KeepOutSet> keep_out_set;
   SearchSettings search;             ///< search.*
   CostSettings cost;                 ///< cost.*
   RobustSettings robust;             ///< robust.*

@@ -77,6 +77,7 @@ PlanningProblem mission_settings(const MissionConfig& m) {
   p.start = m.start;
   p.goal = m.goal;
   p.depart_time = m.departure_time;
+  p.keep_out = m.keep_out_set;
   return p;
 }
 

@@ -30,7 +30,8 @@ std::shared_ptr<const CurrentField> make_field(const FieldConfig& f);
 PlanningProblem make_problem(const MissionConfig& m);
 
 /// Everything of make_problem but the field, the dive profiles and the graph (all null): the
-/// mission's uncertainty, speed, settings, start, goal and departure. Reads no file.
+/// mission's uncertainty, speed, settings, start, goal, departure and keep-out zones. Reads no
+/// file.
 PlanningProblem mission_settings(const MissionConfig& m);
 
 /// Builds a snapshot for the existing mission `m` (a forecast mission) from the netCDF `files`,

@@ -56,6 +56,8 @@ set(meander_cli_bad_fixtures
   "syntax_error" "YAML syntax error at line [0-9]+"
   "wrong_field_kind_key" "field\\.B0: not a key of field kind uniform"
   "start_on_land" "mission\\.start: .*land"
+  "start_in_keep_out" "mission\\.start: \\[1, -3\\] lies in the keep-out zone 'range' \\(graph\\.keep_out\\[0\\]\\), closed at the departure"
+  "keep_out_lengths" "graph\\.keep_out\\[0\\]\\.y: must have as many points as x \\(4, got 3\\)"
 )
 list(LENGTH meander_cli_bad_fixtures n)
 math(EXPR last "${n} - 1")
@@ -168,6 +170,24 @@ foreach(layout hycom copernicus)
   set_tests_properties(cli_plan_nj_shelf_${layout}_writes_the_operator_outputs
                        PROPERTIES FIXTURES_SETUP nj_shelf_${layout})
 endforeach()
+
+# Keep-out zones: a GeoJSON wind lease with a buffer and a timed exercise area; the plot draws
+# both, named.
+set(out ${MEANDER_CLI_BINARY_DIR}/out_nj_shelf_keep_out)
+meander_cli_expect(NAME cli_plan_nj_shelf_keep_out_routes_around_the_zones
+                   ARGS plan --config ${PROJECT_SOURCE_DIR}/config/examples/nj_shelf_keep_out.yaml
+                        --out ${out}
+                   EXIT 0
+                   STDOUT "status +found.*arrival UTC +2024-06-0"
+                   CLEAN_DIR ${out}
+                   FILES ${out}/route.json ${out}/plot.svg ${out}/route.geojson ${out}/goto_l10.ma
+                         ${out}/moos_points.txt)
+set_tests_properties(cli_plan_nj_shelf_keep_out_routes_around_the_zones
+                     PROPERTIES FIXTURES_SETUP nj_shelf_keep_out)
+add_test(NAME cli_plan_nj_shelf_keep_out_plot_draws_the_zones
+         COMMAND sh -c "grep -q 'id=\"keep-out\"' \"$1\" && grep -q 'Wind lease (illustrative) (+1000 m buffer)' \"$1\" && grep -q 'Exercise area' \"$1\" && grep -q 'keep-out zone' \"$1\"" sh ${out}/plot.svg)
+set_tests_properties(cli_plan_nj_shelf_keep_out_plot_draws_the_zones PROPERTIES
+                     FIXTURES_REQUIRED nj_shelf_keep_out LABELS cli)
 
 # A GeoJSON reader opens the route (GDAL's ogrinfo, when installed).
 find_program(MEANDER_OGRINFO ogrinfo)
