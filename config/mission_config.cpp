@@ -654,6 +654,9 @@ graph:                    # required: the search grid
   connectivity: 16        # neighbours per vertex: 8 | 16 | 32
   forbidden: []           # land rectangles, e.g. [{x: [4, 5], y: [-1, 1]}]; grid cells whose
                           # centre lies inside one are never crossed
+  keep_out: []            # keep-out zones, e.g. [{name: farm, x: [4, 5, 5, 4], y: [-1, -1, 1, 1],
+                          # buffer_m: 0.1, closed: [{from: 0, to: 5}]}]; geographic missions:
+                          # {file: zones.geojson} or {name, lon: [..], lat: [..]} (docs/config.md)
 
 search:                   # optional
   algorithm: RZA*TVE      # TVE A*TVE ZTVE ZA*TVE RTVE RA*TVE RZTVE RZA*TVE (any case)

@@ -13,7 +13,7 @@ add_executable(domain_tests
 target_link_libraries(domain_tests PRIVATE meander_domain Catch2::Catch2WithMain meander_options)
 add_test(NAME domain_tests COMMAND domain_tests)
 
-add_executable(config_tests config_tests.cpp forecast_mission_tests.cpp)
+add_executable(config_tests config_tests.cpp forecast_mission_tests.cpp keep_out_config_tests.cpp)
 target_link_libraries(config_tests PRIVATE meander_config meander_netcdf_c Catch2::Catch2WithMain meander_options)
 add_test(NAME config_tests COMMAND config_tests)
 

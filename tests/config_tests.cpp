@@ -126,7 +126,7 @@ const std::vector<std::string> kAllKeys{
     "field.dv_dy", "field.origin", "vehicle.speed", "uncertainty.current", "uncertainty.current_u",
     "uncertainty.current_v", "uncertainty.speed", "uncertainty.current_mode",
     "uncertainty.speed_mode", "uncertainty.interior_points", "domain.x", "domain.y",
-    "graph.spacing", "graph.connectivity", "graph.forbidden", "search.algorithm",
+    "graph.spacing", "graph.connectivity", "graph.forbidden", "graph.keep_out", "search.algorithm",
     "search.dphi_max_deg", "search.zermelo_steps", "search.stop_at_goal",
     "cost.max_substep_length", "cost.min_substeps", "cost.max_substep_time_fraction",
     "cost.min_ground_speed",
