@@ -2,10 +2,12 @@
 // planar missions whose every route leg and thinned leg is checked against every zone with an
 // independent exact test (convex clipping and segment distances written here).
 #include "apps/operator_outputs.hpp"
+#include "apps/output_writer.hpp"
 #include "domain/edge_cost.hpp"
 #include "domain/fields.hpp"
 #include "domain/keep_out.hpp"
 #include "domain/search.hpp"
+#include "test_mappings.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -297,4 +299,58 @@ TEST_CASE("problems without keep-out zones cost exactly as before", "[keep_out][
   CHECK(a.counters.cfc == b.counters.cfc);
   CHECK(a.counters.cmc == b.counters.cmc);
   CHECK(a.counters.expanded == b.counters.expanded);
+}
+
+TEST_CASE("the goto list never shortcuts through a closed keep-out zone", "[keep_out][operator]") {
+  // A U-shaped route round the east, north and west sides of a square zone: every shortcut of
+  // two or more legs crosses it, so the goto list needs all 3 points after the start while the
+  // zone is closed, and 2 do when it is open.
+  auto map = std::make_shared<const meander::test::EquirectangularMapping>(10.0, 40.0);
+  const std::vector<Vec2> zone_ring{{500, 500}, {1500, 500}, {1500, 1500}, {500, 1500}};
+  PlanningProblem problem;
+  problem.field = std::make_shared<const UniformField>(Vec2(0, 0));
+  problem.graph = std::make_shared<const GridGraph>(Rect{-1000, 3000, -1000, 3000}, 500.0, 16);
+  problem.vehicle_speed = 0.5;
+  problem.goal = {0, 1000};
+  SearchResult r;
+  r.status = SearchStatus::found;
+  r.algorithm = Algorithm::astar_tve;
+  double t = 0.0;
+  for (const Vec2& p : {Vec2(2000, 1000), Vec2(2000, 2000), Vec2(0, 2000), Vec2(0, 1000)}) {
+    Waypoint w;
+    w.position = p;
+    w.arrival = {t, t + 5};
+    w.profile = r.path.empty() ? -1 : 0;
+    r.path.push_back(w);
+    t += 10.0;
+  }
+  GeoFrame geo;
+  geo.mapping = map;
+  geo.epoch_unix_s = 1717200000.0;
+  const auto writer = make_slocum_goto_writer();
+  auto render = [&](std::vector<ClosedWindow> closed, std::size_t cap) {
+    problem.keep_out = std::make_shared<const KeepOutSet>(
+        std::vector<KeepOutZone>{convex_zone("range", zone_ring, 0.0, std::move(closed))});
+    PlanOutputContext ctx(problem, r);
+    ctx.geo = &geo;
+    ctx.outputs.goto_options.max_waypoints = cap;
+    REQUIRE(writer->applies(ctx));
+    return writer->render(ctx);
+  };
+  CHECK(render({}, 3).find("num_waypoints(nodim) 3") != std::string::npos);
+  try {
+    (void)render({}, 2);
+    FAIL("expected an error");
+  } catch (const std::runtime_error& e) {
+    INFO(e.what());
+    CHECK(std::string(e.what()).find("outputs.goto_max_waypoints 2") == 0);
+    CHECK(std::string(e.what()).find("keep-out zones") != std::string::npos);
+  }
+  // Closed only after the route's span [0, 35]: open, the shortcut is taken.
+  CHECK(render({{100, 200}}, 2).find("num_waypoints(nodim) 2") != std::string::npos);
+  // Closing at 34, while the glider is on the last leg [t-(2), t+(3)] = [20, 35]: the start ->
+  // north-west corner shortcut (over [0, 25]) is open, the two to the goal are not.
+  CHECK(render({{34, 200}}, 2).find("num_waypoints(nodim) 2") != std::string::npos);
+  // Closing at 20: every shortcut meets it.
+  CHECK_THROWS_AS(render({{20, 200}}, 2), std::runtime_error);
 }
