@@ -3,6 +3,7 @@
 // independent exact test (convex clipping and segment distances written here).
 #include "apps/operator_outputs.hpp"
 #include "apps/output_writer.hpp"
+#include "apps/report.hpp"
 #include "domain/edge_cost.hpp"
 #include "domain/fields.hpp"
 #include "domain/keep_out.hpp"
@@ -353,4 +354,30 @@ TEST_CASE("the goto list never shortcuts through a closed keep-out zone", "[keep
   CHECK(render({{34, 200}}, 2).find("num_waypoints(nodim) 2") != std::string::npos);
   // Closing at 20: every shortcut meets it.
   CHECK_THROWS_AS(render({{20, 200}}, 2), std::runtime_error);
+}
+
+TEST_CASE("plot.svg draws keep-out zones with their names, buffers and windows", "[keep_out][plot]") {
+  PlanningProblem p;
+  p.field = std::make_shared<const UniformField>(Vec2(0.1, 0));
+  p.graph = std::make_shared<const GridGraph>(Rect{0, 10, 0, 10}, 0.5, 16);
+  p.vehicle_speed = 1.0;
+  p.start = {1, 1};
+  p.goal = {9, 9};
+  const SearchResult none = run_search(p);
+  const std::string plain = plot_svg(p, none, nullptr);
+  CHECK(plain.find("id=\"keep-out\"") == std::string::npos);
+  CHECK(plain.find("keep-out zone") == std::string::npos);
+  p.keep_out = std::make_shared<const KeepOutSet>(std::vector<KeepOutZone>{
+      convex_zone("Wind farm", {{4, 4}, {6, 4}, {6, 6}, {4, 6}}, 0.3),
+      convex_zone("Range & co", {{7, 1}, {8, 1}, {8, 2}}, 0.0, {{0, 30}, {40, 50}})});
+  const SearchResult r = run_search(p);
+  REQUIRE(r.status == SearchStatus::found);
+  const std::string svg = plot_svg(p, r, nullptr);
+  CHECK(svg.find("<g id=\"keep-out\"") != std::string::npos);
+  CHECK(svg.find("Wind farm (+0.3 buffer)") != std::string::npos);
+  CHECK(svg.find("Range &amp; co") != std::string::npos);
+  CHECK(svg.find("closed 0 to 30 +1 more") != std::string::npos);
+  CHECK(svg.find(">keep-out zone<") != std::string::npos);  // the legend
+  // Drawn before the route, so the route stays on top.
+  CHECK(svg.find("<g id=\"keep-out\"") < svg.find("<g id=\"route\""));
 }
