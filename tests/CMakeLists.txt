@@ -13,13 +13,19 @@ add_executable(domain_tests
 target_link_libraries(domain_tests PRIVATE meander_domain Catch2::Catch2WithMain meander_options)
 add_test(NAME domain_tests COMMAND domain_tests)
 
-add_executable(config_tests config_tests.cpp forecast_mission_tests.cpp)
+add_executable(config_tests config_tests.cpp forecast_mission_tests.cpp keep_out_config_tests.cpp)
 target_link_libraries(config_tests PRIVATE meander_config meander_netcdf_c Catch2::Catch2WithMain meander_options)
 add_test(NAME config_tests COMMAND config_tests)
 
 add_executable(report_tests report_tests.cpp operator_outputs_tests.cpp plot_layers_tests.cpp)
 target_link_libraries(report_tests PRIVATE meander_report Catch2::Catch2WithMain nlohmann_json::nlohmann_json meander_options)
 add_test(NAME report_tests COMMAND report_tests)
+
+# Keep-out zones: the exact predicate, and random missions whose routes and thinned legs keep
+# out of them (the thinning lives in meander_report).
+add_executable(keep_out_tests keep_out_tests.cpp keep_out_mission_tests.cpp)
+target_link_libraries(keep_out_tests PRIVATE meander_report Catch2::Catch2WithMain meander_options)
+add_test(NAME keep_out_tests COMMAND keep_out_tests)
 
 include(${CMAKE_CURRENT_SOURCE_DIR}/forecast_tests.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/gridded_field_tests.cmake)
