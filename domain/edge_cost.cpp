@@ -191,7 +191,10 @@ EdgeCost EdgeCostModel::robust_cost(const Vec2& a, const Vec2& b, const Interval
   EdgeCost best;
   // Keep-out zones closed at every time block the segment in every profile: no wfunc call.
   const KeepOutSet* zones = keep_out_.get();
-  if (zones != nullptr && !zones->open_of_permanent_zones(a, b)) return best;
+  if (zones != nullptr && !zones->open_of_permanent_zones(a, b)) {
+    ++counters.keep_out_blocked;
+    return best;
+  }
   const bool timed = zones != nullptr && zones->has_timed_zones();
   for (int p = 0; p < profile_count(); ++p) {
     // Exact clearance first: wfunc's samples can miss a corner of land between them, and a
@@ -205,7 +208,10 @@ EdgeCost EdgeCostModel::robust_cost(const Vec2& a, const Vec2& b, const Interval
     if (!r.finite()) continue;
     // A zone with time windows blocks the profile when closed at some time of its traversal,
     // from the earliest departure to its latest arrival.
-    if (timed && !zones->open_of_timed_zones(a, b, depart.lo, r.hi)) continue;
+    if (timed && !zones->open_of_timed_zones(a, b, depart.lo, r.hi)) {
+      ++counters.keep_out_blocked;
+      continue;
+    }
     if (r.hi < best.arrival.hi || (r.hi == best.arrival.hi && r.lo < best.arrival.lo)) {
       best.arrival = r;
       best.profile = p;

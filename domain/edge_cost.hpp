@@ -31,6 +31,7 @@ struct CostCounters {
   std::uint64_t outside_space = 0;   ///< wfunc: a sample outside the field's spatial coverage
   std::uint64_t land_sampled = 0;    ///< wfunc: a sample on land or missing data
   std::uint64_t land_blocked = 0;    ///< ufunc: a profile whose field says the segment is not clear
+  std::uint64_t keep_out_blocked = 0;  ///< ufunc: a keep-out zone blocks the segment (a profile)
   std::uint64_t holds = 0;           ///< edges flown only after a hold (CostSettings::max_hold)
 
   CostCounters& operator+=(const CostCounters& o) noexcept {
@@ -43,6 +44,7 @@ struct CostCounters {
     outside_space += o.outside_space;
     land_sampled += o.land_sampled;
     land_blocked += o.land_blocked;
+    keep_out_blocked += o.keep_out_blocked;
     holds += o.holds;
     return *this;
   }

@@ -159,8 +159,10 @@ Search::Search(PlanningProblem problem)
   };
   // A connector is kept when it is clear of the graph's land cells and of the land of at least
   // one profile (costing then rejects it in the others).
+  const KeepOutSet* zones = cost_.keep_out();
   auto link_clear = [&](const Vec2& a, const Vec2& b) {
     if (!g.segment_clear(a, b)) return false;
+    if (zones != nullptr && !zones->open_of_permanent_zones(a, b)) return false;
     for (int k = 0; k < cost_.profile_count(); ++k)
       if (cost_.profile_field(k).segment_clear(a, b)) return true;
     return false;
@@ -185,12 +187,28 @@ Search::Search(PlanningProblem problem)
       (problem_.start - problem_.goal).norm() <= radius &&
       link_clear(problem_.start, problem_.goal))
     start_goal_link_ = true;
-  auto walled = [&](const char* what, const Vec2& p, std::size_t tried) {
+  auto walled = [&](const char* what, const Vec2& p, const std::vector<VertexId>& tried) {
     std::string m = std::string(what) + " " + fmt_point(p);
     if (on_land(p)) return m + " lies on land (or missing data) in every dive profile";
-    return m + " is walled off: none of its " + std::to_string(tried) +
-           " connectors to the grid vertices within " + fmt_length(radius) +
-           " is clear of land or forbidden cells";
+    // Name the keep-out zones that block connectors otherwise clear of land.
+    std::vector<int> blocking;
+    if (zones != nullptr)
+      for (VertexId v : tried) {
+        const Vec2 a = what[0] == 's' ? p : g.position(v), b = what[0] == 's' ? g.position(v) : p;
+        if (!g.segment_clear(a, b)) continue;
+        for (std::size_t z = 0; z < zones->zones().size(); ++z)
+          if (zones->zones()[z].always_closed() && zones->zone_blocks(z, a, b) &&
+              std::find(blocking.begin(), blocking.end(), int(z)) == blocking.end())
+            blocking.push_back(int(z));
+      }
+    m += " is walled off: none of its " + std::to_string(tried.size()) +
+         " connectors to the grid vertices within " + fmt_length(radius) + " is clear of ";
+    if (blocking.empty()) return m + "land or forbidden cells";
+    m += "land, forbidden cells and the keep-out zone";
+    m += blocking.size() > 1 ? "s" : "";
+    for (std::size_t i = 0; i < blocking.size(); ++i)
+      m += (i ? ", '" : " '") + zones->zones()[std::size_t(blocking[i])].name + "'";
+    return m;
   };
   if (start_is_vertex) {
     if (g.vertex_in_land(*start)) {
@@ -204,7 +222,7 @@ Search::Search(PlanningProblem problem)
       if (link_clear(problem_.start, g.position(v))) start_links_.push_back(v);
     if (start_links_.empty() && !start_goal_link_) {
       status_ = SearchStatus::invalid_start;
-      message_ = walled("start", problem_.start, near.size());
+      message_ = walled("start", problem_.start, near);
       return;
     }
   }
@@ -221,7 +239,7 @@ Search::Search(PlanningProblem problem)
     std::sort(goal_links_.begin(), goal_links_.end());
     if (goal_links_.empty() && !start_goal_link_) {
       status_ = SearchStatus::invalid_goal;
-      message_ = walled("goal", problem_.goal, near.size());
+      message_ = walled("goal", problem_.goal, near);
       return;
     }
   }
@@ -452,6 +470,7 @@ std::string Search::no_route_message() const {
     if (fail_[start_] & kFailCross) o << " (cross currents stronger than the vehicle)";
     else if (fail_[start_] & kFailCoverage) o << " (the current field's time coverage has ended)";
     else if (fail_[start_] & kFailLand) o << " (land)";
+    else if (fail_[start_] & kFailKeepOut) o << " (keep-out zones)";
     no_route_kind_ = "start_walled_in";
     return o.str();
   }
@@ -467,6 +486,9 @@ std::string Search::no_route_message() const {
   } else if (mask & kFailLand) {
     no_route_kind_ = "land";
     o << "land (or missing data) walls in the reached area";
+  } else if (mask & kFailKeepOut) {
+    no_route_kind_ = "keep_out";
+    o << "keep-out zones wall in the reached area";
   } else if (mask & kFailOutside) {
     no_route_kind_ = "outside_field";
     o << "the ways on from the reached area leave the current field's coverage";
@@ -482,7 +504,7 @@ std::string Search::no_route_message() const {
       << " at the vehicle's speed through still water";
   o << "). Edges not flown: " << c.cross_current << " cross current, " << c.past_coverage
     << " past the field's time coverage, " << land << " land, " << c.outside_space
-    << " outside the field";
+    << " outside the field, " << c.keep_out_blocked << " keep-out";
   if (problem_.cost.max_hold <= 0.0 && (c.cross_current > 0 || c.past_coverage > 0))
     o << ". Feasibility that changes in time can hide a route: holding at a vertex "
          "(cost.max_hold) may give one";
@@ -498,7 +520,8 @@ void Search::complete_expansion(const Expansion& x, const EdgeCost* costs,
   fail_[x.from] |= static_cast<unsigned char>((work.cross_current > 0 ? kFailCross : 0) |
                                               (work.past_coverage > 0 ? kFailCoverage : 0) |
                                               (work.land_blocked + work.land_sampled > 0 ? kFailLand : 0) |
-                                              (work.outside_space > 0 ? kFailOutside : 0));
+                                              (work.outside_space > 0 ? kFailOutside : 0) |
+                                              (work.keep_out_blocked > 0 ? kFailKeepOut : 0));
   for (std::size_t i = 0; i < x.edges.size(); ++i) {
     const VertexId v = x.edges[i].to;
     const Interval& a = costs[i].arrival;

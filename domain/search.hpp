@@ -113,8 +113,8 @@ struct SearchResult {
   std::vector<Waypoint> path;
   CostCounters counters;
   std::string message;           ///< why, for invalid_start / invalid_goal / no_route
-  /// For no_route, the main reason: "cross_current", "coverage_ended", "land", "outside_field",
-  /// "start_walled_in", or (set by solve() after a nominal re-check) "uncertainty"; else empty.
+  /// For no_route, the main reason: "coverage_ended", "cross_current", "land", "keep_out",
+  /// "outside_field", "unreachable", "start_walled_in", or (set by solve() after a nominal re-check) "uncertainty"; else empty.
   std::string no_route_kind;
 };
 
@@ -286,7 +286,8 @@ class Search {
   std::vector<VertexId> parent_;
   std::vector<unsigned char> profile_;  // dive profile of the edge parent -> vertex
   std::vector<unsigned char> fail_;  // why edges out of a vertex failed (kFail* bits)
-  static constexpr unsigned char kFailCross = 1, kFailCoverage = 2, kFailLand = 4, kFailOutside = 8;
+  static constexpr unsigned char kFailCross = 1, kFailCoverage = 2, kFailLand = 4, kFailOutside = 8,
+                                 kFailKeepOut = 16;
   std::vector<double> hold_;  // hold at the parent before the edge parent -> vertex (max_hold > 0)
   /// Binary min-heap on (key, v) kept with std::push_heap / std::pop_heap and
   /// std::greater, exactly as std::priority_queue would, but open to peek_expansions().
