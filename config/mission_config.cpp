@@ -683,6 +683,9 @@ cost:                     # optional: how each edge's travel time is integrated
   min_substeps: 1         # fewest RK4 sub-steps per edge, >= 1
   max_substep_time_fraction: 0.4  # a sub-step longer than this x field time scale is halved; 0: off
   min_ground_speed: 1e-9  # ground speeds at or below this (velocity units, > 0) block an edge
+  max_hold: 0             # time units; > 0: an edge blocked now may be flown after holding at
+                          # its start (while station can be kept), tried every hold_step
+  # hold_step: 0.25       # time units, required when max_hold > 0
 
 robust:                   # optional: extra start times inside a departure interval (eq. (5))
   start_time_spacing_fraction: 0.25  # spacing as a fraction of the field's time scale, >= 0; 0: none

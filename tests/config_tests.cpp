@@ -129,7 +129,7 @@ const std::vector<std::string> kAllKeys{
     "graph.spacing", "graph.connectivity", "graph.forbidden", "graph.keep_out", "search.algorithm",
     "search.dphi_max_deg", "search.zermelo_steps", "search.stop_at_goal",
     "cost.max_substep_length", "cost.min_substeps", "cost.max_substep_time_fraction",
-    "cost.min_ground_speed",
+    "cost.min_ground_speed", "cost.max_hold", "cost.hold_step",
     "robust.start_time_spacing_fraction", "robust.max_extra_start_times", "mission.start",
     "mission.goal", "mission.departure_time", "scan.window", "scan.steps", "scan.refine_levels",
     "scan.refine_steps"};
@@ -1309,4 +1309,19 @@ TEST_CASE("a scenario's mission override is merged as YAML nodes and read as wri
   const std::string bad = dir.write("bad.yaml", "mission: { file: m.yaml, override: { vehicle: { speed: \"0.25\" } } }\n" + tail);
   CHECK_THROWS_WITH(meander::load_scenario_config(bad),
                     bad + ": mission.override.vehicle.speed: must be a number, not the quoted text '0.25' (line 1)");
+}
+
+TEST_CASE("cost.max_hold and cost.hold_step are read and checked") {
+  const MissionConfig m = parse(mission_yaml({{"cost", "{ max_hold: 3600, hold_step: 600 }"}}));
+  CHECK(m.cost.max_hold == 3600.0);
+  CHECK(m.cost.hold_step == 600.0);
+  CHECK(parse(mission_yaml({})).cost.max_hold == 0.0);
+  require_error(mission_yaml({{"cost", "{ max_hold: 3600 }"}}), "cost.hold_step",
+                "is required when max_hold > 0");
+  require_error(mission_yaml({{"cost", "{ max_hold: -1 }"}}), "cost.max_hold", "must be >= 0");
+  require_error(mission_yaml({{"cost", "{ max_hold: 3600, hold_step: 0 }"}}), "cost.hold_step",
+                "must be > 0");
+  require_error(mission_yaml({{"cost", "{ max_hold: 3600, hold_step: 10 }"}}), "cost.hold_step",
+                "more than 64 holds");
+  require_error(mission_yaml({{"cost", "{ max_hold: soon, hold_step: 10 }"}}), "cost.max_hold", "");
 }

@@ -335,6 +335,7 @@ TEST_CASE("more dive profiles lose a gated route without holding and keep it wit
   one.start = Vec2(0.0, 1.0);
   one.goal = Vec2(8.0, 1.0);
   one.dive_profiles = {slow};
+  one.cost.max_substep_length = 0.02;  // wfunc samples the gate finely (see the brute force)
   PlanningProblem two = one;
   two.dive_profiles = {slow, fast};
 
