@@ -1,5 +1,8 @@
 #include "planner.hpp"
 
+#include <algorithm>
+#include <cmath>
+#include <optional>
 #include <sstream>
 
 #include <cctype>
@@ -99,8 +102,44 @@ void explain_no_route(const PlanningProblem& problem, SearchResult& result,
   result.message += o.str();
 }
 
+std::optional<CostSettings> automatic_holds(const PlanningProblem& problem) {
+  if (problem.cost.max_hold > 0.0) return std::nullopt;
+  double ts = kInfinity;
+  for (const CurrentField* f : profile_fields(problem)) ts = std::min(ts, f->time_scale());
+  const bool timed_zones = problem.keep_out && problem.keep_out->has_timed_zones();
+  if (!(std::isfinite(ts) && ts > 0.0)) {
+    if (!timed_zones) return std::nullopt;  // nothing changes in time: holding cannot help
+    ts = 3600.0 * 4;  // steady field, zones with windows: 1 h steps (seconds) over 64 h
+  }
+  CostSettings c = problem.cost;
+  c.hold_step = ts / 4.0;
+  c.max_hold = 64.0 * c.hold_step;
+  return c;
+}
+
 SearchResult solve(const PlanningProblem& problem, const CancelChecker& cancel) {
   SearchResult r = planner_info(problem.search.algorithm).solve(problem, cancel);
+  if (r.status == SearchStatus::no_route &&
+      (r.no_route_kind == "cross_current" || r.no_route_kind == "keep_out" ||
+       r.no_route_kind == "start_walled_in")) {
+    if (const auto holds = automatic_holds(problem)) {
+      PlanningProblem held = problem;
+      held.cost = *holds;
+      SearchResult h = planner_info(held.search.algorithm).solve(held, cancel);
+      if (h.status == SearchStatus::found) {
+        std::size_t n = 0;
+        for (const auto& w : h.path) n += w.hold > 0.0 ? 1 : 0;
+        std::ostringstream o;
+        o << "found only by holding at " << n << (n == 1 ? " waypoint" : " waypoints")
+          << " (hold_time in route.json): without holding there is no route (" << r.message
+          << "); holds of up to " << holds->max_hold << " in steps of " << holds->hold_step
+          << " were tried because cost.max_hold is 0";
+        h.message = o.str();
+        h.counters += r.counters;
+        return h;
+      }
+    }
+  }
   explain_no_route(problem, r, cancel);
   return r;
 }

@@ -48,8 +48,18 @@ const PlannerInfo& planner_info(Algorithm a);
 const PlannerInfo* find_planner(std::string_view text) noexcept;
 
 /// Runs the planner `problem.search.algorithm` names: `planner_info(...).solve(problem, cancel)`.
-/// A no_route of a robust algorithm is then explained by explain_no_route().
+/// When it finds no route because edges could not be flown at the times tried (cross currents,
+/// keep-out zones, a start walled in) and the problem does not hold (cost.max_hold == 0) in a
+/// field that changes in time, it searches again with automatic_holds() and, if that finds a
+/// route, returns it with a message saying it was found only by holding (and where). A
+/// remaining no_route of a robust algorithm is then explained by explain_no_route().
 SearchResult solve(const PlanningProblem& problem, const CancelChecker& cancel = {});
+
+/// The holds solve() tries when a problem without holding finds no route: steps of a quarter of
+/// the fields' time scale (the shortest), 64 of them; for steady fields with keep-out zones that
+/// have time windows, 1 h steps (in time units: seconds) over 64 h. nullopt when the problem
+/// already holds or nothing in it changes in time.
+std::optional<CostSettings> automatic_holds(const PlanningProblem& problem);
 
 /// For a robust search that found no route with a non-nominal uncertainty box: runs the nominal
 /// form of its algorithm (RZA*TVE -> ZA*TVE, ...) and appends to `result.message` whether a

@@ -8,6 +8,7 @@
 //   arrivals lose routes (the mechanism of "more options, fewer routes").
 #include "domain/fields.hpp"
 #include "domain/grid_graph.hpp"
+#include "domain/planner.hpp"
 #include "domain/search.hpp"
 
 #include <catch2/catch.hpp>
@@ -347,6 +348,20 @@ TEST_CASE("more dive profiles lose a gated route without holding and keep it wit
   CHECK(r2.status == SearchStatus::no_route);
   CHECK(r2.no_route_kind == "cross_current");
   CHECK(r2.message.find("cost.max_hold") != std::string::npos);
+
+  // solve() (meander plan) tries holding by itself when a no_route came from edges that could
+  // not be flown at the times tried, and says so.
+  const SearchResult auto_held = solve(two);
+  INFO(auto_held.message);
+  REQUIRE(auto_held.status == SearchStatus::found);
+  CHECK(auto_held.message.find("found only by holding") != std::string::npos);
+  CHECK(auto_held.arrival.hi <= r1.arrival.hi);
+  // A steady field: nothing changes in time, no holds are tried.
+  PlanningProblem steady = one;
+  steady.field = steady.dive_profiles[0] = std::make_shared<UniformField>(Vec2(0.0, 0.0));
+  CHECK_FALSE(automatic_holds(steady).has_value());
+  REQUIRE(automatic_holds(two).has_value());
+  CHECK(automatic_holds(two)->hold_step == Approx(0.25));
 
   two.cost.max_hold = 2.0;
   two.cost.hold_step = 0.25;
