@@ -7,6 +7,7 @@
 #include "config/problem_builder.hpp"
 #include "config/netcdf_forecast.hpp"
 #include "domain/departure_scan.hpp"
+#include "domain/planner.hpp"
 
 #include <chrono>
 #include <cmath>
@@ -95,7 +96,7 @@ int run_plan(const PlanOptions& o) {
   if (!build_problem(m, problem)) return kExitBadInput;
 
   const auto t0 = std::chrono::steady_clock::now();
-  const SearchResult r = run_search(problem);
+  const SearchResult r = solve(problem);
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   if (r.status == SearchStatus::invalid_start || r.status == SearchStatus::invalid_goal) {
@@ -140,6 +141,9 @@ int run_plan(const PlanOptions& o) {
   }
   std::printf("  status       %s%s%s\n", to_string(r.status), r.message.empty() ? "" : ": ",
               r.message.c_str());
+  if (r.status == SearchStatus::no_route)  // the reason, in one line, where errors go
+    std::cerr << "meander: " << m.source << ": no route (" << r.no_route_kind << "): " << r.message
+              << "\n";
   if (r.status == SearchStatus::found) {
     const Interval travel{r.arrival.lo - r.depart_time, r.arrival.hi - r.depart_time};
     std::printf("  arrival      %s (travel time %s) over %zu waypoints\n",

@@ -78,6 +78,7 @@ PlanningProblem mission_settings(const MissionConfig& m) {
   p.goal = m.goal;
   p.depart_time = m.departure_time;
   p.keep_out = m.keep_out_set;
+  p.geo = geo_frame(m);
   return p;
 }
 

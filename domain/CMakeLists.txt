@@ -12,6 +12,7 @@ add_library(meander_domain STATIC
   departure_scan.cpp
   gridded_field.cpp
   utc_time.cpp
+  message_format.cpp
   energy_model.cpp
   glider_sim.cpp
 )

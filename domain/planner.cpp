@@ -91,7 +91,7 @@ void explain_no_route(const PlanningProblem& problem, SearchResult& result,
   std::ostringstream o;
   if (r.status == SearchStatus::found) {
     o << "; a nominal route (" << name(nominal.search.algorithm)
-      << ", no uncertainty) exists, arriving at " << r.arrival.hi
+      << ", no uncertainty) exists, arriving at " << MessageFormat{&problem.geo}.time(r.arrival.hi)
       << ": the uncertainty box is too wide for a route passable in every case";
     result.no_route_kind = "uncertainty";
   } else if (r.status == SearchStatus::no_route) {
@@ -118,28 +118,66 @@ std::optional<CostSettings> automatic_holds(const PlanningProblem& problem) {
 }
 
 SearchResult solve(const PlanningProblem& problem, const CancelChecker& cancel) {
-  SearchResult r = planner_info(problem.search.algorithm).solve(problem, cancel);
-  if (r.status == SearchStatus::no_route &&
-      (r.no_route_kind == "cross_current" || r.no_route_kind == "keep_out" ||
-       r.no_route_kind == "start_walled_in")) {
-    if (const auto holds = automatic_holds(problem)) {
-      PlanningProblem held = problem;
+  const MessageFormat f{&problem.geo};
+  auto run = [&](const PlanningProblem& p) {
+    return planner_info(p.search.algorithm).solve(p, cancel);
+  };
+  SearchResult r = run(problem);
+  if (r.status != SearchStatus::no_route) return r;
+  PlanningProblem p = problem;
+  std::string note;  // what the fallbacks found out
+  // 1. The Zermelo cone is a heuristic: it may prune the only way (round a cape, say).
+  if (traits(problem.search.algorithm).zermelo && problem.search.dphi_max_rad < kPi) {
+    PlanningProblem wide = p;
+    wide.search.dphi_max_rad = kPi;  // keeps every edge
+    SearchResult w = run(wide);
+    if (w.status == SearchStatus::found) {
+      std::ostringstream o;
+      o << "found only without the Zermelo cone (search.dphi_max_deg "
+        << problem.search.dphi_max_rad * 180.0 / kPi
+        << " pruned every way; every edge kept instead): " << r.message;
+      w.message = o.str();
+      w.counters += r.counters;
+      return w;
+    }
+    if (w.status == SearchStatus::no_route) {
+      note += "; without the Zermelo cone there is no route either";
+      p = wide;
+      r.counters += w.counters;
+    }
+  }
+  // 2. Feasibility that changes in time: hold.
+  const std::string hint = std::string(". ") + kHoldHint;
+  const auto at = r.message.find(hint);
+  if (r.no_route_kind == "cross_current" || r.no_route_kind == "keep_out" ||
+      r.no_route_kind == "start_walled_in") {
+    if (const auto holds = automatic_holds(p)) {
+      PlanningProblem held = p;
       held.cost = *holds;
-      SearchResult h = planner_info(held.search.algorithm).solve(held, cancel);
+      SearchResult h = run(held);
       if (h.status == SearchStatus::found) {
         std::size_t n = 0;
         for (const auto& w : h.path) n += w.hold > 0.0 ? 1 : 0;
         std::ostringstream o;
         o << "found only by holding at " << n << (n == 1 ? " waypoint" : " waypoints")
-          << " (hold_time in route.json): without holding there is no route (" << r.message
-          << "); holds of up to " << holds->max_hold << " in steps of " << holds->hold_step
-          << " were tried because cost.max_hold is 0";
+          << " (hold_time in route.json; the goto list cannot express a hold): without holding "
+             "there is no route ("
+          << (at == std::string::npos ? r.message : r.message.substr(0, at))
+          << "); holds of up to " << f.duration(holds->max_hold) << " in steps of "
+          << f.duration(holds->hold_step) << " were tried because cost.max_hold is 0";
         h.message = o.str();
         h.counters += r.counters;
         return h;
       }
+      std::ostringstream o;
+      o << "; holding up to " << f.duration(holds->max_hold) << " in steps of "
+        << f.duration(holds->hold_step) << " does not give one either";
+      note += o.str();
+      if (at != std::string::npos) r.message.erase(at);
+      r.counters += h.counters;
     }
   }
+  r.message += note;
   explain_no_route(problem, r, cancel);
   return r;
 }

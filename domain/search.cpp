@@ -10,19 +10,13 @@ namespace meander {
 
 namespace {
 
-std::string fmt_point(const Vec2& p) {
-  std::ostringstream o;
-  o << "(" << p.x() << ", " << p.y() << ")";
-  return o.str();
-}
 
-std::string fmt_length(double d) {
-  std::ostringstream o;
-  o << d;
-  return o.str();
-}
 
 }  // namespace
+
+const char* const kHoldHint =
+    "Feasibility that changes in time can hide a route: holding at a vertex (cost.max_hold) "
+    "may give one";
 
 const char* to_string(SearchStatus s) noexcept {
   switch (s) {
@@ -171,12 +165,12 @@ Search::Search(PlanningProblem problem)
   const auto goal = g.nearest_vertex(problem_.goal);
   if (!start) {
     status_ = SearchStatus::invalid_start;
-    message_ = "start " + fmt_point(problem_.start) + " lies outside the planning domain";
+    message_ = "start " + format().point(problem_.start) + " lies outside the planning domain";
     return;
   }
   if (!goal) {
     status_ = SearchStatus::invalid_goal;
-    message_ = "goal " + fmt_point(problem_.goal) + " lies outside the planning domain";
+    message_ = "goal " + format().point(problem_.goal) + " lies outside the planning domain";
     return;
   }
   const bool start_is_vertex = (g.position(*start) - problem_.start).norm() <= tol;
@@ -188,7 +182,7 @@ Search::Search(PlanningProblem problem)
       link_clear(problem_.start, problem_.goal))
     start_goal_link_ = true;
   auto walled = [&](const char* what, const Vec2& p, const std::vector<VertexId>& tried) {
-    std::string m = std::string(what) + " " + fmt_point(p);
+    std::string m = std::string(what) + " " + format().point(p);
     if (on_land(p)) return m + " lies on land (or missing data) in every dive profile";
     // Name the keep-out zones that block connectors otherwise clear of land.
     std::vector<int> blocking;
@@ -202,7 +196,7 @@ Search::Search(PlanningProblem problem)
             blocking.push_back(int(z));
       }
     m += " is walled off: none of its " + std::to_string(tried.size()) +
-         " connectors to the grid vertices within " + fmt_length(radius) + " is clear of ";
+         " connectors to the grid vertices within " + format().length(radius) + " is clear of ";
     if (blocking.empty()) return m + "land or forbidden cells";
     m += "land, forbidden cells and the keep-out zone";
     m += blocking.size() > 1 ? "s" : "";
@@ -213,7 +207,7 @@ Search::Search(PlanningProblem problem)
   if (start_is_vertex) {
     if (g.vertex_in_land(*start)) {
       status_ = SearchStatus::invalid_start;
-      message_ = "start " + fmt_point(problem_.start) + " lies on land";
+      message_ = "start " + format().point(problem_.start) + " lies on land";
       return;
     }
   } else {
@@ -229,7 +223,7 @@ Search::Search(PlanningProblem problem)
   if (goal_is_vertex) {
     if (g.vertex_in_land(*goal)) {
       status_ = SearchStatus::invalid_goal;
-      message_ = "goal " + fmt_point(problem_.goal) + " lies on land";
+      message_ = "goal " + format().point(problem_.goal) + " lies on land";
       return;
     }
   } else {
@@ -447,7 +441,8 @@ bool Search::next_expansion(Expansion& out) {
 }
 
 std::string Search::no_route_message() const {
-  std::string m = "no route from " + fmt_point(problem_.start) + " to " + fmt_point(problem_.goal);
+  const MessageFormat f = format();
+  std::string m = "no route from " + f.point(problem_.start) + " to " + f.point(problem_.goal);
   if (traits_.robust && !uncertainty_.is_nominal())
     m += " that is passable for every parameter set of the uncertainty box";
   if (traits_.zermelo) m += " within the Zermelo direction cone";
@@ -465,6 +460,48 @@ std::string Search::no_route_message() const {
   const std::uint64_t land = c.land_blocked + c.land_sampled;
   std::ostringstream o;
   o << m << ": ";
+  // Land first: are start and goal in one water body of the grid at all (its edges, whatever
+  // the times, plus the connectors)?
+  {
+    const VertexId n = g.vertex_count();
+    auto water_body = [&](VertexId from, std::vector<unsigned char>& seen) {
+      std::size_t count = 0;
+      std::vector<VertexId> stack;
+      auto visit = [&](VertexId v) {
+        if (!seen[v]) {
+          seen[v] = 1;
+          stack.push_back(v);
+        }
+      };
+      if (from < n) visit(from);
+      for (VertexId v : from == n + 1 ? start_links_ : from == n ? goal_links_ : std::vector<VertexId>{})
+        visit(v);
+      while (!stack.empty()) {
+        const VertexId u = stack.back();
+        stack.pop_back();
+        ++count;
+        for (int k = 0; k < g.connectivity(); ++k) {
+          const VertexId v = g.neighbour(u, k);
+          if (v != kNoVertex) visit(v);
+        }
+      }
+      return count;
+    };
+    std::vector<unsigned char> from_start(n, 0), from_goal(n, 0);
+    const std::size_t start_side = water_body(start_, from_start);
+    bool joined = start_goal_link_ || (goal_ < n && from_start[goal_]);
+    if (!joined && goal_ == n)
+      joined = std::any_of(goal_links_.begin(), goal_links_.end(),
+                           [&](VertexId v) { return from_start[v] != 0; });
+    if (!joined) {
+      const std::size_t goal_side = water_body(goal_, from_goal);
+      no_route_kind_ = "separated_by_land";
+      o << "land (or forbidden cells) separates the start from the goal: no way through the "
+           "grid's water joins them (the start's water holds "
+        << start_side << " vertices, the goal's " << goal_side << ")";
+      return o.str();
+    }
+  }
   if (reached.empty()) {
     o << "no connector out of the start can be flown";
     if (fail_[start_] & kFailCross) o << " (cross currents stronger than the vehicle)";
@@ -481,8 +518,11 @@ std::string Search::no_route_message() const {
     o << "the current field's time coverage ended before the route could be finished";
   } else if (mask & kFailCross) {
     no_route_kind_ = "cross_current";
-    o << "cross currents stronger than the vehicle (" << problem_.vehicle_speed
-      << ") block the ways on from the reached area";
+    o << "cross currents stronger than the vehicle (" << f.speed(problem_.vehicle_speed);
+    if (traits_.robust && !uncertainty_.is_nominal())
+      o << " nominal, " << f.speed(uncertainty_.min_speed(problem_.vehicle_speed))
+        << " at the uncertainty box's slowest, against its strongest currents";
+    o << ") block the ways on from the reached area";
   } else if (mask & kFailLand) {
     no_route_kind_ = "land";
     o << "land (or missing data) walls in the reached area";
@@ -497,17 +537,17 @@ std::string Search::no_route_message() const {
     o << "the reached area has no edge on toward the goal";
   }
   const Vec2 where = g.position(nearest);
-  o << " (" << reached.size() << " vertices reached; the nearest to the goal, " << fmt_point(where)
-    << ", is " << nearest_d << " from it, reached at " << d_hi_[nearest];
+  o << " (" << reached.size() << " vertices reached; the nearest to the goal, " << f.point(where)
+    << ", is " << f.length(nearest_d) << " from it, reached at " << f.time(d_hi_[nearest]);
   if (no_route_kind_ == "coverage_ended")
-    o << "; nominal arrival estimate " << d_hi_[nearest] + nearest_d / problem_.vehicle_speed
+    o << "; nominal arrival estimate " << f.time(d_hi_[nearest] + nearest_d / problem_.vehicle_speed)
       << " at the vehicle's speed through still water";
   o << "). Edges not flown: " << c.cross_current << " cross current, " << c.past_coverage
     << " past the field's time coverage, " << land << " land, " << c.outside_space
     << " outside the field, " << c.keep_out_blocked << " keep-out";
-  if (problem_.cost.max_hold <= 0.0 && (c.cross_current > 0 || c.past_coverage > 0))
-    o << ". Feasibility that changes in time can hide a route: holding at a vertex "
-         "(cost.max_hold) may give one";
+  if (problem_.cost.max_hold <= 0.0 &&
+      (no_route_kind_ == "cross_current" || no_route_kind_ == "keep_out"))
+    o << ". " << kHoldHint;
   return o.str();
 }
 

@@ -7,6 +7,8 @@
 #include "edge_cost.hpp"
 #include "enum_names.hpp"
 #include "grid_graph.hpp"
+#include "geo_mapping.hpp"
+#include "message_format.hpp"
 #include "keep_out.hpp"
 #include "uncertainty.hpp"
 
@@ -89,6 +91,9 @@ struct PlanningProblem {
   Vec2 start{0.0, 0.0};
   Vec2 goal{0.0, 0.0};
   double depart_time = 0.0;
+  /// A geographic mission's frame (mapping null: planar). Only for messages: the search's
+  /// statuses and messages name points in lon/lat and times in UTC with it.
+  GeoFrame geo;
 };
 
 struct Waypoint {
@@ -113,8 +118,10 @@ struct SearchResult {
   std::vector<Waypoint> path;
   CostCounters counters;
   std::string message;           ///< why, for invalid_start / invalid_goal / no_route
-  /// For no_route, the main reason: "coverage_ended", "cross_current", "land", "keep_out",
-  /// "outside_field", "unreachable", "start_walled_in", or (set by solve() after a nominal re-check) "uncertainty"; else empty.
+  /// For no_route, the main reason: "separated_by_land" (start and goal in different water
+  /// bodies of the grid), "coverage_ended", "cross_current", "land", "keep_out",
+  /// "outside_field", "unreachable", "start_walled_in", "zermelo_cone" (set by solve(): the
+  /// cone pruned the way), or (set by solve() after a nominal re-check) "uncertainty"; else empty.
   std::string no_route_kind;
 };
 
@@ -127,6 +134,9 @@ std::vector<const CurrentField*> profile_fields(const PlanningProblem& p);
 /// The uncertainty model a search over `p` costs with: `p.uncertainty` for the robust
 /// algorithms, the nominal model otherwise.
 UncertaintyModel search_uncertainty(const PlanningProblem& p);
+
+/// The sentence a no_route message ends with when holding might help (solve() replaces it).
+extern const char* const kHoldHint;
 
 /// Polled between expansions; returning true cancels the search (status `cancelled`).
 using CancelChecker = std::function<bool()>;
@@ -263,6 +273,7 @@ class Search {
   /// Planning position of a grid vertex or of the virtual start/goal.
   Vec2 pos(VertexId v) const noexcept;
   bool links_goal(VertexId v) const noexcept;
+  MessageFormat format() const noexcept { return MessageFormat{&problem_.geo}; }
   /// The no-route message: the reached area, where it ends and why (sets no_route_kind_).
   std::string no_route_message() const;
 
