@@ -5,6 +5,7 @@ add_library(meander_report STATIC
   svg_canvas.cpp
   plot_layers.cpp
   operator_outputs.cpp
+  gis_outputs.cpp
   output_writer.cpp
   report_writers.cpp
   operator_writers.cpp

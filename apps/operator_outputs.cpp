@@ -1,7 +1,5 @@
 #include "apps/operator_outputs.hpp"
 
-#include <nlohmann/json.hpp>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -10,45 +8,6 @@
 #include <stdexcept>
 
 namespace meander {
-
-namespace {
-double round7(double v) { return std::round(v * 1e7) / 1e7; }
-}  // namespace
-
-std::string geojson_route(const std::vector<GeoWaypoint>& route, const RouteMeta& meta) {
-  using nlohmann::ordered_json;
-  ordered_json line_coords = ordered_json::array();
-  for (const auto& w : route) line_coords.push_back({round7(w.lon_deg), round7(w.lat_deg)});
-  ordered_json features = ordered_json::array();
-  ordered_json line;
-  line["type"] = "Feature";
-  line["geometry"] = {{"type", "LineString"}, {"coordinates", line_coords}};
-  line["properties"] = {{"kind", "route"},
-                        {"algorithm", meta.algorithm},
-                        {"status", meta.status},
-                        {"departure", iso8601_utc(meta.depart_unix_s)}};
-  if (!route.empty()) {
-    line["properties"]["arrival_min"] = iso8601_utc(route.back().t_min_unix_s);
-    line["properties"]["arrival_max"] = iso8601_utc(route.back().t_max_unix_s);
-  }
-  if (route.size() >= 2) features.push_back(line);
-  for (std::size_t i = 0; i < route.size(); ++i) {
-    const auto& w = route[i];
-    ordered_json p;
-    p["type"] = "Feature";
-    p["geometry"] = {{"type", "Point"}, {"coordinates", {round7(w.lon_deg), round7(w.lat_deg)}}};
-    p["properties"] = {{"kind", "waypoint"},
-                       {"index", i},
-                       {"t_min", iso8601_utc(w.t_min_unix_s)},
-                       {"t_max", iso8601_utc(w.t_max_unix_s)}};
-    if (w.dive_profile >= 0) p["properties"]["dive_profile"] = w.dive_profile;
-    features.push_back(p);
-  }
-  ordered_json fc;
-  fc["type"] = "FeatureCollection";
-  fc["features"] = features;
-  return fc.dump(1) + "\n";
-}
 
 std::string slocum_coordinate(double deg) {
   if (!std::isfinite(deg)) throw std::invalid_argument("slocum coordinate: not finite");

@@ -1,7 +1,8 @@
 #pragma once
-/// Operator formats for real missions: GeoJSON (RFC 7946), the Slocum `goto_lNN.ma` waypoint
-/// file, and the MOOS-IvP `points=` string. Pure text formatting: coordinates come in already
-/// converted (longitude/latitude in WGS84 degrees, planar metres about the mission origin).
+/// Operator formats for real missions: GeoJSON (RFC 7946), GPX 1.1 and KML 2.2 (gis_outputs.cpp), the
+/// Slocum `goto_lNN.ma` waypoint file, and the MOOS-IvP `points=` string. Pure text formatting:
+/// coordinates come in already converted (longitude/latitude in WGS84 degrees, planar metres
+/// about the mission origin).
 
 #include "domain/current_field.hpp"
 #include "domain/geometry.hpp"
@@ -11,6 +12,7 @@
 
 #include <cstddef>
 #include <functional>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -23,20 +25,74 @@ struct GeoWaypoint {
   double t_min_unix_s = 0.0;   ///< earliest arrival, seconds since 1970-01-01T00:00:00Z
   double t_max_unix_s = 0.0;   ///< latest arrival
   int dive_profile = -1;       ///< index of the depth band flown on the leg into it, -1: none
+  double hold_s = 0.0;         ///< seconds held here before the next leg (0: none)
 };
 
-
-/// Route metadata written into GeoJSON properties.
+/// What the GIS files (GeoJSON, GPX, KML) say about the plan besides its points.
 struct RouteMeta {
-  std::string algorithm;
-  std::string status;
-  double depart_unix_s = 0.0;
+  std::string algorithm;       ///< "RZA*TVE"
+  std::string status;          ///< "found"
+  double depart_unix_s = 0.0;  ///< the departure, seconds since 1970-01-01T00:00:00Z
+  /// The forecast the plan was made on (the daemon's label, else the field's description);
+  /// empty: not written.
+  std::string forecast;
+  /// The depth band of each dive profile ("0-30 m"), by index; a profile without one is
+  /// written by its index only.
+  std::vector<std::string> dive_bands;
+  /// When the plan was made (GPX metadata time), seconds since 1970-01-01T00:00:00Z; NaN: the
+  /// departure (writers are pure: no clock).
+  double plan_unix_s = std::numeric_limits<double>::quiet_NaN();
 };
 
-/// A FeatureCollection: the route as one LineString (properties: algorithm, status, departure,
-/// arrival interval) followed by one Point per waypoint (properties: index, t_min, t_max in
-/// ISO 8601 UTC, and the dive profile when set). Coordinates are [lon, lat], 7 decimals (~1 cm).
+/// One point of the goto list as the GIS files show it, in upload order: the start (where the
+/// glider is; not in the goto file) first, then the goto file's waypoints, the goal last.
+struct GotoPoint {
+  enum class Role { start, waypoint, goal };
+  GeoWaypoint at;               ///< where (the goal's own position for the last) and the arrival
+                                ///< interval of the route vertex it stands for
+  std::size_t route_index = 0;  ///< that vertex's index in the route
+  Role role = Role::waypoint;
+};
+/// "start", "waypoint", "goal".
+const char* to_string(GotoPoint::Role role) noexcept;
+
+// The GIS files. GDAL reads one GeoJSON file as one layer of one geometry type, so the route,
+// its waypoints and the goto list are three files (docs/gis.md): each converts with ogr2ogr to
+// GPX, Shapefile (property names fit its 10 characters) and KML. RFC 7946: [lon, lat] in WGS84,
+// 7 decimals (~1 cm), no crs member; properties flat (strings, numbers, null); times ISO 8601
+// UTC. Every function throws std::invalid_argument, saying which point and why, for fewer than
+// two route points (one for the goto list), a coordinate that is not finite or out of range, or a
+// time that is not finite or an interval with t_min > t_max.
+
+/// route.geojson: a FeatureCollection of one LineString Feature through every route waypoint,
+/// properties name, status, algorithm, depart_utc, t_min_utc and t_max_utc (the arrival
+/// interval at the goal), waypoints (the count), forecast.
 std::string geojson_route(const std::vector<GeoWaypoint>& route, const RouteMeta& meta);
+
+/// route_waypoints.geojson: one Point Feature per route waypoint, properties index, name
+/// ("WP0", ...), t_min_utc, t_max_utc, dive_prof (index of the profile flown on the leg into it,
+/// null at the start), dive_band ("0-30 m", null when unknown), hold_s.
+std::string geojson_route_waypoints(const std::vector<GeoWaypoint>& route, const RouteMeta& meta);
+
+/// goto_waypoints.geojson: one Point Feature per goto point in upload order, properties index
+/// (0: the start), name ("start", "G0", "G1", ...), role, goto_wpt (the Slocum list index, as
+/// initial_wpt counts, null for the start), route_idx, t_min_utc, t_max_utc, slocum_lon and
+/// slocum_lat (the goto file's [-]DDDMM.MMMM text, null for the start).
+std::string geojson_goto_waypoints(const std::vector<GotoPoint>& points, const RouteMeta& meta);
+
+/// route.gpx (GPX 1.1): <metadata> (name, desc, time: meta.plan_unix_s else the departure,
+/// bounds), one <wpt> per goto point (time t_max, name, desc, type = role), and one <rte> whose
+/// <rtept>s are the route waypoints. GPX has one time per point: <time> is the latest arrival
+/// t_max (the worst case), <desc> holds the whole interval, the dive band and the hold. A
+/// longitude of 180 is written -180 (GPX's range is [-180, 180)).
+std::string gpx_route(const std::vector<GeoWaypoint>& route, const std::vector<GotoPoint>& points,
+                      const RouteMeta& meta);
+
+/// route.kml (KML 2.2): a Document holding a LineString Placemark for the route (TimeSpan
+/// departure .. t_max at the goal) and a Folder "goto waypoints" of Point Placemarks in upload
+/// order (TimeSpan t_min .. t_max); descriptions hold the UTC times.
+std::string kml_route(const std::vector<GeoWaypoint>& route, const std::vector<GotoPoint>& points,
+                      const RouteMeta& meta);
 
 /// A coordinate in the Slocum format [-]DDDMM.MMMM: degrees x 100 plus decimal minutes, the sign
 /// on the whole number (-74.25 -> "-7415.0000"). Minutes are rounded to 1e-4 with carry.

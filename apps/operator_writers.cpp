@@ -1,7 +1,9 @@
-// The operator files of a geographic plan as OutputWriters: GeoJSON, the Slocum goto list (thinned
-// to the cap, the start dropped: the glider is there) and the MOOS-IvP points string (moved here
-// from plan_outputs.cpp unchanged).
+// The operator files of a geographic plan as OutputWriters: the GIS files (three GeoJSON layers,
+// GPX, KML), the Slocum goto list (thinned to the cap, the start dropped: the glider is there)
+// and the MOOS-IvP points string.
 #include "apps/output_writer.hpp"
+
+#include "domain/gridded_field.hpp"
 
 #include <cstdio>
 #include <stdexcept>
@@ -19,6 +21,7 @@ std::vector<GeoWaypoint> geo_route(const SearchResult& r, const GeoFrame& geo) {
     g.t_min_unix_s = geo.epoch_unix_s + w.arrival.lo;
     g.t_max_unix_s = geo.epoch_unix_s + w.arrival.hi;
     g.dive_profile = w.profile;
+    g.hold_s = w.hold;  // geographic missions plan in seconds
     out.push_back(g);
   }
   return out;
@@ -35,6 +38,7 @@ std::vector<GeoWaypoint> geo_route(const SearchResult& r, const GeoFrame& geo) {
 struct SentRoute {
   std::vector<GeoWaypoint> route;        ///< the whole route, WGS84
   std::vector<GeoWaypoint> goto_points;  ///< for the goto list
+  std::vector<std::size_t> goto_route_index;  ///< the route vertex each goto point stands for
   std::vector<Vec2> moos_m;              ///< the same points in planning metres
 };
 
@@ -58,6 +62,7 @@ SentRoute sent_route(const PlanOutputContext& ctx) {
   }
   for (std::size_t k = 1; k < keep.size(); ++k) {
     s.goto_points.push_back(s.route[keep[k]]);
+    s.goto_route_index.push_back(keep[k]);
     s.moos_m.push_back(xy[keep[k]]);
   }
   Vec2 goal_lonlat{0.0, 0.0};
@@ -71,6 +76,54 @@ SentRoute sent_route(const PlanOutputContext& ctx) {
   s.goto_points.back().lat_deg = goal_lonlat.y();
   s.moos_m.back() = ctx.goal_m ? *ctx.goal_m : ctx.problem.goal;
   return s;
+}
+
+/// The goto list as the GIS files show it: the start, then the goto file's points.
+std::vector<GotoPoint> goto_points(const SentRoute& s) {
+  std::vector<GotoPoint> out;
+  out.push_back({s.route.front(), 0, GotoPoint::Role::start});
+  for (std::size_t k = 0; k < s.goto_points.size(); ++k) {
+    const bool last = k + 1 == s.goto_points.size();
+    out.push_back({s.goto_points[k], s.goto_route_index[k],
+                   last ? GotoPoint::Role::goal : GotoPoint::Role::waypoint});
+  }
+  return out;
+}
+
+/// "0-30 m", "15 m".
+std::string band_text(const DepthBand& b) {
+  char buf[64];
+  if (b.top_m == b.bottom_m) {
+    std::snprintf(buf, sizeof buf, "%g m", b.top_m);
+  } else {
+    std::snprintf(buf, sizeof buf, "%g-%g m", b.top_m, b.bottom_m);
+  }
+  return buf;
+}
+
+/// The GIS files' description of the plan.
+RouteMeta route_meta(const PlanOutputContext& ctx) {
+  const GeoFrame& geo = *ctx.geographic();
+  RouteMeta m;
+  m.algorithm = name(ctx.result.algorithm);
+  m.status = to_string(ctx.result.status);
+  m.depart_unix_s = geo.epoch_unix_s + ctx.result.depart_time;
+  if (ctx.publication) {
+    m.forecast = ctx.publication->forecast.label;
+    m.plan_unix_s = ctx.publication->published_unix_s;
+  } else if (ctx.problem.field) {
+    // The first profile's description; its depth band is that profile's, not the plan's.
+    m.forecast = ctx.problem.field->describe();
+    for (const char* cut : {", band ", ", depth "}) {
+      const auto at = m.forecast.find(cut);
+      if (at != std::string::npos) m.forecast.erase(at);
+    }
+  }
+  for (const auto& f : ctx.problem.dive_profiles) {
+    const auto* g = dynamic_cast<const GriddedField*>(f.get());
+    m.dive_bands.push_back(g ? band_text(g->band()) : std::string());
+  }
+  return m;
 }
 
 /// Operator files exist for geographic missions with a found route of at least two waypoints
@@ -88,9 +141,41 @@ class GeojsonWriter final : public OperatorWriter {
  public:
   std::string file_name(const PlanOutputContext&) const override { return "route.geojson"; }
   std::string render(const PlanOutputContext& ctx) const override {
-    const GeoFrame& geo = *ctx.geographic();
-    const RouteMeta meta{name(ctx.result.algorithm), to_string(ctx.result.status), geo.epoch_unix_s};
-    return geojson_route(geo_route(ctx.result, geo), meta);
+    return geojson_route(geo_route(ctx.result, *ctx.geographic()), route_meta(ctx));
+  }
+};
+
+class RouteWaypointsGeojsonWriter final : public OperatorWriter {
+ public:
+  std::string file_name(const PlanOutputContext&) const override { return "route_waypoints.geojson"; }
+  std::string render(const PlanOutputContext& ctx) const override {
+    return geojson_route_waypoints(geo_route(ctx.result, *ctx.geographic()), route_meta(ctx));
+  }
+};
+
+class GotoGeojsonWriter final : public OperatorWriter {
+ public:
+  std::string file_name(const PlanOutputContext&) const override { return "goto_waypoints.geojson"; }
+  std::string render(const PlanOutputContext& ctx) const override {
+    return geojson_goto_waypoints(goto_points(sent_route(ctx)), route_meta(ctx));
+  }
+};
+
+class GpxWriter final : public OperatorWriter {
+ public:
+  std::string file_name(const PlanOutputContext&) const override { return "route.gpx"; }
+  std::string render(const PlanOutputContext& ctx) const override {
+    const SentRoute s = sent_route(ctx);
+    return gpx_route(s.route, goto_points(s), route_meta(ctx));
+  }
+};
+
+class KmlWriter final : public OperatorWriter {
+ public:
+  std::string file_name(const PlanOutputContext&) const override { return "route.kml"; }
+  std::string render(const PlanOutputContext& ctx) const override {
+    const SentRoute s = sent_route(ctx);
+    return kml_route(s.route, goto_points(s), route_meta(ctx));
   }
 };
 
@@ -124,6 +209,12 @@ class MoosPointsWriter final : public OperatorWriter {
 }  // namespace
 
 std::unique_ptr<const OutputWriter> make_geojson_writer() { return std::make_unique<GeojsonWriter>(); }
+std::unique_ptr<const OutputWriter> make_route_waypoints_geojson_writer() {
+  return std::make_unique<RouteWaypointsGeojsonWriter>();
+}
+std::unique_ptr<const OutputWriter> make_goto_geojson_writer() { return std::make_unique<GotoGeojsonWriter>(); }
+std::unique_ptr<const OutputWriter> make_gpx_writer() { return std::make_unique<GpxWriter>(); }
+std::unique_ptr<const OutputWriter> make_kml_writer() { return std::make_unique<KmlWriter>(); }
 std::unique_ptr<const OutputWriter> make_slocum_goto_writer() { return std::make_unique<SlocumGotoWriter>(); }
 std::unique_ptr<const OutputWriter> make_moos_points_writer() { return std::make_unique<MoosPointsWriter>(); }
 

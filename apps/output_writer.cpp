@@ -18,6 +18,10 @@ const std::vector<std::unique_ptr<const OutputWriter>>& output_writers() {
     w.push_back(make_route_csv_writer());
     w.push_back(make_plot_svg_writer());
     w.push_back(make_geojson_writer());
+    w.push_back(make_route_waypoints_geojson_writer());
+    w.push_back(make_goto_geojson_writer());
+    w.push_back(make_gpx_writer());
+    w.push_back(make_kml_writer());
     w.push_back(make_slocum_goto_writer());
     w.push_back(make_moos_points_writer());
     return w;

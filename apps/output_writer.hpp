@@ -1,7 +1,8 @@
 #pragma once
 /// A plan's output files behind one interface and one list: route.json, route.csv, plot.svg and
-/// the operator files of a geographic mission (route.geojson, the Slocum goto list, the MOOS-IvP
-/// points). Writers are pure (context in, text out); write_plan_outputs is the one function
+/// the operator files of a geographic mission (the GIS files route.geojson,
+/// route_waypoints.geojson, goto_waypoints.geojson, route.gpx and route.kml, the Slocum goto
+/// list, the MOOS-IvP points). Writers are pure (context in, text out); write_plan_outputs is the one function
 /// that touches the filesystem. Used by `meander plan`; meant for the daemon and the scenarios.
 ///
 /// Adding a format: a writer file with a factory `make_..._writer()` declared below, and one
@@ -69,12 +70,13 @@ class OutputWriter {
   virtual bool applies(const PlanOutputContext& ctx) const = 0;
   /// The file's content; called only when applies(ctx). Pure: no filesystem, no clock.
   virtual std::string render(const PlanOutputContext& ctx) const = 0;
-  /// A file a pilot uploads to the vehicle (route.geojson, goto list, MOOS points).
+  /// A file of a geographic plan for the pilot (the GIS files, goto list, MOOS points).
   virtual bool operator_file() const noexcept { return false; }
 };
 
 /// Every output of a plan, in the order they are listed to the user: route.json, route.csv,
-/// plot.svg, route.geojson, the goto list, moos_points.txt.
+/// plot.svg, route.geojson, route_waypoints.geojson, goto_waypoints.geojson, route.gpx,
+/// route.kml, the goto list, moos_points.txt.
 const std::vector<std::unique_ptr<const OutputWriter>>& output_writers();
 
 /// What write_plan_outputs did: full paths, in output_writers() order.
@@ -97,6 +99,10 @@ std::unique_ptr<const OutputWriter> make_route_json_writer();  ///< route.json (
 std::unique_ptr<const OutputWriter> make_route_csv_writer();   ///< route.csv
 std::unique_ptr<const OutputWriter> make_plot_svg_writer();    ///< plot.svg
 std::unique_ptr<const OutputWriter> make_geojson_writer();     ///< route.geojson (operator_writers.cpp)
+std::unique_ptr<const OutputWriter> make_route_waypoints_geojson_writer();  ///< route_waypoints.geojson
+std::unique_ptr<const OutputWriter> make_goto_geojson_writer(); ///< goto_waypoints.geojson
+std::unique_ptr<const OutputWriter> make_gpx_writer();         ///< route.gpx
+std::unique_ptr<const OutputWriter> make_kml_writer();         ///< route.kml
 std::unique_ptr<const OutputWriter> make_slocum_goto_writer(); ///< goto_lNN.ma
 std::unique_ptr<const OutputWriter> make_moos_points_writer(); ///< moos_points.txt
 

@@ -3,7 +3,17 @@
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 
+#include <cctype>
 #include <cmath>
+#include <iterator>
+#include <limits>
+#include <map>
+#include <regex>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
 
 using namespace meander;
 
@@ -91,23 +101,406 @@ TEST_CASE("thinning with a clearance predicate keeps only clear shortcuts, or sa
   for (std::size_t cap : {2u, 3u, 5u, 8u}) CHECK(thin_route(xy, cap, 0.0, any) == thin_route(xy, cap));
 }
 
-TEST_CASE("GeoJSON is a FeatureCollection of the route line and its waypoints", "[operator]") {
-  const std::vector<GeoWaypoint> w = {{-74.25, 39.5, 1e9, 1e9, -1},
-                                      {-74.0, 39.6, 1e9 + 3600, 1e9 + 4000, 3}};
-  const auto j = nlohmann::json::parse(geojson_route(w, {"RZA*TVE", "found", 1e9}));
+// ---------------------------------------------------------------------------------------------
+// GIS files: GeoJSON layers, GPX 1.1, KML 2.2
+
+namespace {
+
+/// A minimal XML reader for the GPX and KML checks: elements, attributes, text and the five
+/// predefined entities; a prolog is skipped. Throws std::runtime_error on anything it does not
+/// read (mismatched tags, unquoted attributes, text after the root), so a malformed file fails.
+struct XmlNode {
+  std::string name;
+  std::map<std::string, std::string> attrs;
+  std::vector<XmlNode> children;
+  std::string text;
+
+  std::vector<const XmlNode*> all(const std::string& n) const {
+    std::vector<const XmlNode*> out;
+    for (const auto& c : children)
+      if (c.name == n) out.push_back(&c);
+    return out;
+  }
+  const XmlNode& one(const std::string& n) const {
+    const auto v = all(n);
+    if (v.size() != 1) throw std::runtime_error(name + ": " + std::to_string(v.size()) + " <" + n + ">");
+    return *v.front();
+  }
+  std::vector<std::string> child_names() const {
+    std::vector<std::string> out;
+    for (const auto& c : children) out.push_back(c.name);
+    return out;
+  }
+};
+
+class XmlReader {
+ public:
+  explicit XmlReader(const std::string& text) : s_(text) {}
+  XmlNode document() {
+    skip_space();
+    if (s_.compare(i_, 5, "<?xml") == 0) {
+      i_ = s_.find("?>", i_);
+      if (i_ == std::string::npos) fail("unterminated prolog");
+      i_ += 2;
+    }
+    skip_space();
+    XmlNode root = element();
+    skip_space();
+    if (i_ != s_.size()) fail("text after the root element");
+    return root;
+  }
+
+ private:
+  [[noreturn]] void fail(const std::string& why) const {
+    throw std::runtime_error("XML at " + std::to_string(i_) + ": " + why);
+  }
+  void skip_space() {
+    while (i_ < s_.size() && std::isspace(static_cast<unsigned char>(s_[i_]))) ++i_;
+  }
+  std::string name() {
+    const std::size_t b = i_;
+    while (i_ < s_.size() && (std::isalnum(static_cast<unsigned char>(s_[i_])) || s_[i_] == ':' ||
+                              s_[i_] == '_' || s_[i_] == '-' || s_[i_] == '.'))
+      ++i_;
+    if (i_ == b) fail("a name expected");
+    return s_.substr(b, i_ - b);
+  }
+  std::string unescape(const std::string& t) const {
+    std::string out;
+    for (std::size_t k = 0; k < t.size(); ++k) {
+      if (t[k] != '&') {
+        out += t[k];
+        continue;
+      }
+      const std::size_t e = t.find(';', k);
+      if (e == std::string::npos) fail("unterminated entity");
+      const std::string ent = t.substr(k + 1, e - k - 1);
+      static const std::map<std::string, char> known = {
+          {"amp", '&'}, {"lt", '<'}, {"gt", '>'}, {"quot", '"'}, {"apos", '\''}};
+      const auto it = known.find(ent);
+      if (it == known.end()) fail("unknown entity &" + ent + ";");
+      out += it->second;
+      k = e;
+    }
+    return out;
+  }
+  XmlNode element() {
+    if (i_ >= s_.size() || s_[i_] != '<') fail("'<' expected");
+    ++i_;
+    XmlNode n;
+    n.name = name();
+    for (;;) {
+      skip_space();
+      if (s_.compare(i_, 2, "/>") == 0) {
+        i_ += 2;
+        return n;
+      }
+      if (i_ < s_.size() && s_[i_] == '>') {
+        ++i_;
+        break;
+      }
+      const std::string a = name();
+      if (s_.compare(i_, 2, "=\"") != 0) fail("attribute " + a + " is not =\"...\"");
+      i_ += 2;
+      const std::size_t e = s_.find('"', i_);
+      if (e == std::string::npos) fail("unterminated attribute");
+      if (!n.attrs.emplace(a, unescape(s_.substr(i_, e - i_))).second) fail("attribute " + a + " twice");
+      i_ = e + 1;
+    }
+    for (;;) {
+      const std::size_t lt = s_.find('<', i_);
+      if (lt == std::string::npos) fail("</" + n.name + "> missing");
+      n.text += unescape(s_.substr(i_, lt - i_));
+      i_ = lt;
+      if (s_.compare(i_, 2, "</") == 0) {
+        i_ += 2;
+        if (name() != n.name) fail("</" + n.name + "> expected");
+        if (i_ >= s_.size() || s_[i_] != '>') fail("'>' expected");
+        ++i_;
+        return n;
+      }
+      n.children.push_back(element());
+    }
+  }
+  const std::string& s_;
+  std::size_t i_ = 0;
+};
+
+XmlNode parse_xml(const std::string& text) { return XmlReader(text).document(); }
+
+bool iso8601_utc_text(const std::string& t) {
+  static const std::regex re(R"(\d{4}-\d{2}-\d{2}T\d{2}:\d{2}:\d{2}Z)");
+  return std::regex_match(t, re);
+}
+
+constexpr double kT0 = 1717221600.0;  // 2024-06-01T06:00:00Z
+
+/// A route of four waypoints with awkward coordinates (7 significant decimals, a negative
+/// zero-ish longitude is avoided), dive profiles and a hold, and its goto list (start, one
+/// waypoint, the goal itself a little off the last vertex).
+std::vector<GeoWaypoint> gis_route() {
+  return {{-74.1500000, 39.4500000, kT0, kT0, -1, 0.0},
+          {-74.0890114, 39.4298880, kT0 + 25296, kT0 + 29302, 1, 600.0},
+          {-73.8100932, 39.3223985, kT0 + 115800, kT0 + 131733, 2, 0.0},
+          {-73.3512345, 39.3012345, kT0 + 236723, kT0 + 271621, 0, 0.0}};
+}
+
+std::vector<GotoPoint> gis_goto(const std::vector<GeoWaypoint>& r) {
+  GeoWaypoint goal = r[3];
+  goal.lon_deg = -73.35;
+  goal.lat_deg = 39.3;
+  return {{r[0], 0, GotoPoint::Role::start},
+          {r[2], 2, GotoPoint::Role::waypoint},
+          {goal, 3, GotoPoint::Role::goal}};
+}
+
+RouteMeta gis_meta() {
+  RouteMeta m;
+  m.algorithm = "RZA*TVE";
+  m.status = "found";
+  m.depart_unix_s = kT0;
+  m.forecast = "hycom <run 06Z> & more";  // escaped in XML, plain in JSON
+  m.dive_bands = {"0-15 m", "0-30 m", "0-60 m"};
+  return m;
+}
+
+/// "lon,lat" -> (lon, lat).
+std::pair<double, double> kml_pair(const std::string& t) {
+  const auto comma = t.find(',');
+  REQUIRE(comma != std::string::npos);
+  return {std::stod(t.substr(0, comma)), std::stod(t.substr(comma + 1))};
+}
+
+}  // namespace
+
+TEST_CASE("route.geojson is one LineString feature with flat properties", "[operator][gis]") {
+  const auto route = gis_route();
+  const auto j = nlohmann::json::parse(geojson_route(route, gis_meta()));
   CHECK(j["type"] == "FeatureCollection");
-  REQUIRE(j["features"].size() == 3);
+  CHECK_FALSE(j.contains("crs"));  // RFC 7946: WGS84 only, no crs member
+  REQUIRE(j["features"].size() == 1);
   const auto& line = j["features"][0];
   CHECK(line["geometry"]["type"] == "LineString");
-  CHECK(line["geometry"]["coordinates"][0][0] == -74.25);  // longitude first (RFC 7946)
-  CHECK(line["geometry"]["coordinates"][0][1] == 39.5);
-  CHECK(line["properties"]["algorithm"] == "RZA*TVE");
-  CHECK(line["properties"]["arrival_max"] == iso8601_utc(1e9 + 4000));
-  const auto& p = j["features"][2];
-  CHECK(p["geometry"]["type"] == "Point");
-  CHECK(p["properties"]["t_min"] == iso8601_utc(1e9 + 3600));
-  CHECK(p["properties"]["dive_profile"] == 3);
-  CHECK_FALSE(j["features"][1]["properties"].contains("dive_profile"));
+  REQUIRE(line["geometry"]["coordinates"].size() == route.size());
+  for (std::size_t i = 0; i < route.size(); ++i) {
+    const auto& c = line["geometry"]["coordinates"][i];
+    REQUIRE(c.size() == 2);  // [lon, lat], longitude first
+    CHECK(std::abs(c[0].get<double>() - route[i].lon_deg) <= 1e-7);
+    CHECK(std::abs(c[1].get<double>() - route[i].lat_deg) <= 1e-7);
+  }
+  const auto& p = line["properties"];
+  CHECK(p["status"] == "found");
+  CHECK(p["algorithm"] == "RZA*TVE");
+  CHECK(p["depart_utc"] == "2024-06-01T06:00:00Z");
+  CHECK(p["t_min_utc"] == iso8601_utc(route.back().t_min_unix_s));
+  CHECK(p["t_max_utc"] == iso8601_utc(route.back().t_max_unix_s));
+  CHECK(p["waypoints"] == 4);
+  CHECK(p["forecast"] == "hycom <run 06Z> & more");
+  for (const auto& [key, value] : p.items()) {
+    CHECK(key.size() <= 10);  // a Shapefile keeps the name as it is
+    CHECK_FALSE(value.is_structured());
+  }
+}
+
+TEST_CASE("route_waypoints.geojson has a Point per route waypoint with its interval, band and hold",
+          "[operator][gis]") {
+  const auto route = gis_route();
+  const auto j = nlohmann::json::parse(geojson_route_waypoints(route, gis_meta()));
+  REQUIRE(j["features"].size() == route.size());
+  for (std::size_t i = 0; i < route.size(); ++i) {
+    const auto& f = j["features"][i];
+    CHECK(f["geometry"]["type"] == "Point");
+    CHECK(std::abs(f["geometry"]["coordinates"][0].get<double>() - route[i].lon_deg) <= 1e-7);
+    CHECK(std::abs(f["geometry"]["coordinates"][1].get<double>() - route[i].lat_deg) <= 1e-7);
+    const auto& p = f["properties"];
+    CHECK(p["index"] == i);
+    CHECK(p["name"] == "WP" + std::to_string(i));
+    CHECK(iso8601_utc_text(p["t_min_utc"]));
+    CHECK(p["t_max_utc"] == iso8601_utc(route[i].t_max_unix_s));
+    for (const auto& [key, value] : p.items()) {
+      CHECK(key.size() <= 10);
+      CHECK_FALSE(value.is_structured());
+    }
+  }
+  CHECK(j["features"][0]["properties"]["dive_prof"].is_null());  // no leg into the start
+  CHECK(j["features"][0]["properties"]["dive_band"].is_null());
+  CHECK(j["features"][1]["properties"]["dive_prof"] == 1);
+  CHECK(j["features"][1]["properties"]["dive_band"] == "0-30 m");
+  CHECK(j["features"][1]["properties"]["hold_s"] == 600.0);
+  CHECK(j["features"][2]["properties"]["hold_s"] == 0.0);
+}
+
+TEST_CASE("goto_waypoints.geojson lists the goto points in upload order, the start first",
+          "[operator][gis]") {
+  const auto route = gis_route();
+  const auto points = gis_goto(route);
+  const auto j = nlohmann::json::parse(geojson_goto_waypoints(points, gis_meta()));
+  REQUIRE(j["features"].size() == 3);
+  const auto& start = j["features"][0]["properties"];
+  CHECK(start["index"] == 0);
+  CHECK(start["role"] == "start");
+  CHECK(start["name"] == "start");
+  CHECK(start["goto_wpt"].is_null());  // not in the goto file
+  CHECK(start["slocum_lon"].is_null());
+  const auto& mid = j["features"][1]["properties"];
+  CHECK(mid["role"] == "waypoint");
+  CHECK(mid["name"] == "G0");
+  CHECK(mid["goto_wpt"] == 0);  // as initial_wpt counts
+  CHECK(mid["route_idx"] == 2);
+  CHECK(mid["slocum_lon"] == slocum_coordinate(route[2].lon_deg));
+  CHECK(mid["slocum_lat"] == slocum_coordinate(route[2].lat_deg));
+  CHECK(mid["t_max_utc"] == iso8601_utc(route[2].t_max_unix_s));
+  const auto& goal = j["features"][2];
+  CHECK(goal["properties"]["role"] == "goal");
+  CHECK(goal["properties"]["goto_wpt"] == 1);
+  CHECK(goal["geometry"]["coordinates"][0] == -73.35);  // the goal's own position
+  CHECK(goal["geometry"]["coordinates"][1] == 39.3);
+  for (const auto& f : j["features"])
+    for (const auto& [key, value] : f["properties"].items()) CHECK(key.size() <= 10);
+}
+
+TEST_CASE("route.gpx is GPX 1.1: goto waypoints, the route with t_max times, in schema order",
+          "[operator][gis]") {
+  const auto route = gis_route();
+  const auto points = gis_goto(route);
+  RouteMeta meta = gis_meta();
+  const XmlNode gpx = parse_xml(gpx_route(route, points, meta));
+  CHECK(gpx.name == "gpx");
+  CHECK(gpx.attrs.at("version") == "1.1");
+  CHECK(gpx.attrs.at("creator") == "meander");
+  CHECK(gpx.attrs.at("xmlns") == "http://www.topografix.com/GPX/1/1");
+  // gpxType's sequence: metadata, wpt*, rte*
+  std::vector<std::string> order = {"metadata"};
+  for (std::size_t k = 0; k < points.size(); ++k) order.push_back("wpt");
+  order.push_back("rte");
+  CHECK(gpx.child_names() == order);
+  const XmlNode& md = gpx.one("metadata");
+  CHECK(md.child_names() == std::vector<std::string>{"name", "desc", "time", "bounds"});
+  CHECK(md.one("name").text == "meander RZA*TVE route");
+  CHECK(md.one("desc").text.find("forecast hycom <run 06Z> & more") != std::string::npos);
+  CHECK(md.one("time").text == "2024-06-01T06:00:00Z");  // no plan time: the departure
+  CHECK(std::stod(md.one("bounds").attrs.at("minlon")) == Approx(-74.15).margin(1e-9));
+  CHECK(std::stod(md.one("bounds").attrs.at("maxlat")) == Approx(39.45).margin(1e-9));
+
+  const auto wpts = gpx.all("wpt");
+  REQUIRE(wpts.size() == points.size());
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    const XmlNode& w = *wpts[k];
+    CHECK(w.child_names() == std::vector<std::string>{"time", "name", "desc", "type"});
+    CHECK(std::abs(std::stod(w.attrs.at("lat")) - points[k].at.lat_deg) <= 1e-7);
+    CHECK(std::abs(std::stod(w.attrs.at("lon")) - points[k].at.lon_deg) <= 1e-7);
+    CHECK(w.one("time").text == iso8601_utc(points[k].at.t_max_unix_s));
+    CHECK(w.one("type").text == to_string(points[k].role));
+  }
+  CHECK(wpts[0]->one("name").text == "start");
+  CHECK(wpts[1]->one("name").text == "G0");
+
+  const XmlNode& rte = gpx.one("rte");
+  const auto rtepts = rte.all("rtept");
+  REQUIRE(rtepts.size() == route.size());
+  CHECK(rte.child_names().front() == "name");
+  for (std::size_t i = 0; i < route.size(); ++i) {
+    const XmlNode& w = *rtepts[i];
+    CHECK(w.child_names() == std::vector<std::string>{"time", "name", "desc"});
+    CHECK(std::abs(std::stod(w.attrs.at("lat")) - route[i].lat_deg) <= 1e-7);
+    CHECK(std::abs(std::stod(w.attrs.at("lon")) - route[i].lon_deg) <= 1e-7);
+    // One time per GPX point: the latest arrival; the interval is in the description.
+    CHECK(iso8601_utc_text(w.one("time").text));
+    CHECK(w.one("time").text == iso8601_utc(route[i].t_max_unix_s));
+    CHECK(w.one("desc").text.find(iso8601_utc(route[i].t_min_unix_s) + " .. " +
+                                  iso8601_utc(route[i].t_max_unix_s)) != std::string::npos);
+  }
+  CHECK(rtepts[1]->one("desc").text.find("dive profile 1 (0-30 m); hold 600 s") != std::string::npos);
+
+  // The daemon's publication time is the file's time; longitude 180 is GPX's -180.
+  meta.plan_unix_s = kT0 + 60.0;
+  auto east = route;
+  east[3].lon_deg = 180.0;
+  const XmlNode g2 = parse_xml(gpx_route(east, points, meta));
+  CHECK(g2.one("metadata").one("time").text == "2024-06-01T06:01:00Z");
+  CHECK(g2.one("rte").all("rtept")[3]->attrs.at("lon") == "-180.0000000");
+}
+
+TEST_CASE("route.kml is KML 2.2: the route line and a folder of goto placemarks with UTC times",
+          "[operator][gis]") {
+  const auto route = gis_route();
+  const auto points = gis_goto(route);
+  const XmlNode kml = parse_xml(kml_route(route, points, gis_meta()));
+  CHECK(kml.name == "kml");
+  CHECK(kml.attrs.at("xmlns") == "http://www.opengis.net/kml/2.2");
+  const XmlNode& doc = kml.one("Document");
+  CHECK(doc.child_names() == std::vector<std::string>{"name", "description", "Style", "Placemark", "Folder"});
+  const XmlNode& line = doc.one("Placemark");
+  CHECK(line.child_names() ==
+        std::vector<std::string>{"name", "description", "TimeSpan", "styleUrl", "LineString"});
+  CHECK(line.one("TimeSpan").one("begin").text == "2024-06-01T06:00:00Z");
+  CHECK(line.one("TimeSpan").one("end").text == iso8601_utc(route.back().t_max_unix_s));
+  std::istringstream coords(line.one("LineString").one("coordinates").text);
+  std::vector<std::string> tuples{std::istream_iterator<std::string>(coords), {}};
+  REQUIRE(tuples.size() == route.size());
+  for (std::size_t i = 0; i < route.size(); ++i) {
+    const auto [lon, lat] = kml_pair(tuples[i]);
+    CHECK(std::abs(lon - route[i].lon_deg) <= 1e-7);
+    CHECK(std::abs(lat - route[i].lat_deg) <= 1e-7);
+  }
+  const XmlNode& folder = doc.one("Folder");
+  CHECK(folder.one("name").text == "goto waypoints");
+  const auto marks = folder.all("Placemark");
+  REQUIRE(marks.size() == points.size());
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    const XmlNode& m = *marks[k];
+    const auto [lon, lat] = kml_pair(m.one("Point").one("coordinates").text);
+    CHECK(std::abs(lon - points[k].at.lon_deg) <= 1e-7);
+    CHECK(std::abs(lat - points[k].at.lat_deg) <= 1e-7);
+    CHECK(iso8601_utc_text(m.one("TimeSpan").one("begin").text));
+    CHECK(m.one("TimeSpan").one("end").text == iso8601_utc(points[k].at.t_max_unix_s));
+    CHECK(m.one("description").text.find(iso8601_utc(points[k].at.t_max_unix_s) + " UTC") !=
+          std::string::npos);
+  }
+  CHECK(marks[2]->one("name").text == "G1");
+  CHECK(doc.one("description").text.find("hycom <run 06Z> & more") != std::string::npos);
+}
+
+TEST_CASE("the GIS writers refuse a route they cannot place, naming the point", "[operator][gis]") {
+  const auto route = gis_route();
+  const auto points = gis_goto(route);
+  const RouteMeta meta = gis_meta();
+  auto message = [](auto&& f) {
+    try {
+      f();
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  CHECK(message([&] { geojson_route({route[0]}, meta); }) ==
+        "GIS output: a route needs at least 2 waypoints (got 1)");
+  auto bad = route;
+  bad[2].lat_deg = 91.0;
+  CHECK(message([&] { gpx_route(bad, points, meta); }).find("route waypoint 2: latitude 91") !=
+        std::string::npos);
+  bad = route;
+  bad[1].lon_deg = std::nan("");
+  CHECK(message([&] { kml_route(bad, points, meta); }).find("route waypoint 1: longitude") !=
+        std::string::npos);
+  bad = route;
+  bad[3].t_min_unix_s = bad[3].t_max_unix_s + 1.0;
+  CHECK(message([&] { geojson_route_waypoints(bad, meta); }) ==
+        "GIS output: route waypoint 3: the arrival interval has t_min > t_max");
+  auto bad_goto = points;
+  bad_goto[1].at.t_max_unix_s = std::numeric_limits<double>::infinity();
+  CHECK(message([&] { geojson_goto_waypoints(bad_goto, meta); }) ==
+        "GIS output: goto point 1: the arrival time is not finite");
+  CHECK(message([&] { kml_route(route, {}, meta); }) == "GIS output: the goto list is empty");
+}
+
+TEST_CASE("the test XML reader rejects malformed XML", "[operator][gis]") {
+  CHECK_NOTHROW(parse_xml("<?xml version=\"1.0\"?>\n<a x=\"1\"><b>t &amp; u</b><c/></a>\n"));
+  CHECK(parse_xml("<a><b>t &amp; u</b></a>").one("b").text == "t & u");
+  CHECK_THROWS(parse_xml("<a><b></a></b>"));
+  CHECK_THROWS(parse_xml("<a x=1></a>"));
+  CHECK_THROWS(parse_xml("<a>&nbsp;</a>"));
+  CHECK_THROWS(parse_xml("<a></a><b></b>"));
 }
 
 TEST_CASE("the MOOS points string joins local metres", "[operator]") {

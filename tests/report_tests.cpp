@@ -749,12 +749,16 @@ TEST_CASE("output_writers lists every plan output once, route.json first", "[rep
   meander::PlanOutputContext ctx(problem, result);
   ctx.outputs.goto_file = "goto_l42.ma";
   CHECK(file_names(ctx) == std::vector<std::string>{"route.json", "route.csv", "plot.svg",
-                                                    "route.geojson", "goto_l42.ma",
+                                                    "route.geojson", "route_waypoints.geojson",
+                                                    "goto_waypoints.geojson", "route.gpx",
+                                                    "route.kml", "goto_l42.ma",
                                                     "moos_points.txt"});
   std::vector<std::string> operator_files;
   for (const auto& w : meander::output_writers())
     if (w->operator_file()) operator_files.push_back(w->file_name(ctx));
-  CHECK(operator_files == std::vector<std::string>{"route.geojson", "goto_l42.ma", "moos_points.txt"});
+  CHECK(operator_files == std::vector<std::string>{"route.geojson", "route_waypoints.geojson",
+                                                   "goto_waypoints.geojson", "route.gpx",
+                                                   "route.kml", "goto_l42.ma", "moos_points.txt"});
 }
 
 TEST_CASE("a planar plan has route.json, route.csv and plot.svg only", "[report][writers]") {
@@ -778,7 +782,7 @@ TEST_CASE("a geographic plan has the operator files only when a route was found"
   const auto found = geo_result();
   meander::PlanOutputContext ctx(problem, found);
   ctx.geo = &frame;
-  CHECK(applying(ctx).size() == 6);
+  CHECK(applying(ctx).size() == 10);
   CHECK(writer(ctx, "route.json").render(ctx) ==
         meander::route_json(problem, found, ctx.wall_time_s, &frame));
   const std::string moos = writer(ctx, "moos_points.txt").render(ctx);
@@ -787,7 +791,28 @@ TEST_CASE("a geographic plan has the operator files only when a route was found"
   const std::string goto_list = writer(ctx, "goto_l10.ma").render(ctx);
   CHECK(goto_list.rfind("behavior_name=goto_list\n", 0) == 0);
   CHECK(goto_list.find("num_waypoints(nodim) 2\n") != std::string::npos);  // the start dropped
-  CHECK(nlohmann::json::parse(writer(ctx, "route.geojson").render(ctx))["type"] == "FeatureCollection");
+  // The GIS files: one geometry type per GeoJSON file, the route's waypoints, the goto list
+  // with the start (2 goto points + the start), and GPX/KML with the same counts.
+  const auto line = nlohmann::json::parse(writer(ctx, "route.geojson").render(ctx));
+  REQUIRE(line["features"].size() == 1);
+  CHECK(line["features"][0]["geometry"]["type"] == "LineString");
+  CHECK(line["features"][0]["geometry"]["coordinates"].size() == found.path.size());
+  CHECK(line["features"][0]["properties"]["t_max_utc"] == "2024-06-01T14:13:20Z");
+  const auto points = nlohmann::json::parse(writer(ctx, "route_waypoints.geojson").render(ctx));
+  CHECK(points["features"].size() == found.path.size());
+  const auto gotos = nlohmann::json::parse(writer(ctx, "goto_waypoints.geojson").render(ctx));
+  REQUIRE(gotos["features"].size() == 3);
+  CHECK(gotos["features"][0]["properties"]["role"] == "start");
+  CHECK(gotos["features"][2]["properties"]["role"] == "goal");
+  auto count = [](const std::string& text, const std::string& what) {
+    std::size_t n = 0;
+    for (auto at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+    return n;
+  };
+  const std::string gpx = writer(ctx, "route.gpx").render(ctx);
+  CHECK(count(gpx, "<rtept ") == found.path.size());
+  CHECK(count(gpx, "<wpt ") == 3);
+  CHECK(count(writer(ctx, "route.kml").render(ctx), "<Point>") == 3);
 
   const auto none = no_route_result();
   meander::PlanOutputContext no_route(problem, none);
@@ -854,7 +879,7 @@ TEST_CASE("write_plan_outputs writes what applies and removes what does not", "[
   meander::PlanOutputContext ctx(problem, found);
   ctx.geo = &frame;
   const auto first = meander::write_plan_outputs(dir, ctx);
-  REQUIRE(first.written.size() == 6);
+  REQUIRE(first.written.size() == 10);
   CHECK(first.written.front() == (dir / "route.json").string());
   CHECK(first.removed.empty());
   for (const auto& w : meander::output_writers())
@@ -869,9 +894,14 @@ TEST_CASE("write_plan_outputs writes what applies and removes what does not", "[
                                                    (dir / "route.csv").string(),
                                                    (dir / "plot.svg").string()});
   CHECK(second.removed == std::vector<std::string>{(dir / "route.geojson").string(),
+                                                   (dir / "route_waypoints.geojson").string(),
+                                                   (dir / "goto_waypoints.geojson").string(),
+                                                   (dir / "route.gpx").string(),
+                                                   (dir / "route.kml").string(),
                                                    (dir / "goto_l10.ma").string(),
                                                    (dir / "moos_points.txt").string()});
   CHECK_FALSE(std::filesystem::exists(dir / "goto_l10.ma"));
+  CHECK_FALSE(std::filesystem::exists(dir / "route.gpx"));
 
   // A plot of another field must not pass for this plan's.
   no_route.field_is_plans = false;
