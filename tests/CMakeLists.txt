@@ -34,6 +34,7 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/gridded_field_tests.cmake)
 # Command-line behaviour of build/bin/meander (expected output, WILL_FAIL for bad input).
 include(${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_tests.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/cli/floor_cli_tests.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/cli/gis_cli_tests.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/actor_tests.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/actor_scan_tests.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/battery_tests.cmake)
