@@ -31,9 +31,11 @@ pass "listening for telemetry on 127.0.0.1:$port"
 
 drop "$NC" hycom_2024060100.nc
 wait_until 20 value_at_least plans_written 1 "$STATUS" || fail "no plan after the forecast"
-for f in route.json route.csv plot.svg route.geojson goto_l10.ma moos_points.txt; do
+for f in route.json route.csv plot.svg route.geojson route_waypoints.geojson goto_waypoints.geojson \
+         route.gpx route.kml goto_l10.ma moos_points.txt; do
   [ -s "$WORK/out/$f" ] || fail "$f missing after a geographic plan"
 done
+grep -q 'forecast hycom_2024060100.nc' "$WORK/out/route.gpx" || fail "route.gpx does not name its forecast"
 grep -q '"departure_utc": "2024-06-01T06:00:00Z"' "$STATUS" || fail "status.json last_plan departure_utc is not the mission's"
 grep -A3 '"arrival"' "$STATUS" | grep -q '"min_utc": "2024-06-0' || fail "status.json has no UTC arrival"
 grep -q 'behavior_name=goto_list' "$WORK/out/goto_l10.ma" || fail "goto_l10.ma is not a goto list"
