@@ -813,6 +813,19 @@ TEST_CASE("a geographic plan has the operator files only when a route was found"
   CHECK(count(gpx, "<rtept ") == found.path.size());
   CHECK(count(gpx, "<wpt ") == 3);
   CHECK(count(writer(ctx, "route.kml").render(ctx), "<Point>") == 3);
+  CHECK(gpx.find("<metadata><name>meander RZA*TVE route</name>") != std::string::npos);
+  CHECK(gpx.find("<time>2024-06-01T12:00:00Z</time><bounds") != std::string::npos);  // the departure
+  // The daemon's plans: the GPX time is the publication, the forecast its label.
+  meander::PublicationStamp stamp;
+  stamp.published_unix_s = kEpoch_unix_s + 90.0;
+  stamp.forecast.label = "hycom_2024060100.nc";
+  ctx.publication = stamp;
+  const std::string published = writer(ctx, "route.gpx").render(ctx);
+  CHECK(published.find("<time>2024-06-01T12:01:30Z</time><bounds") != std::string::npos);
+  CHECK(published.find("; forecast hycom_2024060100.nc") != std::string::npos);
+  CHECK(nlohmann::json::parse(writer(ctx, "route.geojson").render(ctx))["features"][0]["properties"]["forecast"] ==
+        "hycom_2024060100.nc");
+  ctx.publication.reset();
 
   const auto none = no_route_result();
   meander::PlanOutputContext no_route(problem, none);
