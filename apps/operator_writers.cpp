@@ -184,12 +184,26 @@ class SlocumGotoWriter final : public OperatorWriter {
   std::string file_name(const PlanOutputContext& ctx) const override { return ctx.outputs.goto_file; }
   std::string render(const PlanOutputContext& ctx) const override {
     const SentRoute s = sent_route(ctx);
-    const std::string comment =
+    std::string comment =
         std::string("meander ") + name(ctx.result.algorithm) + " route, departing " +
         iso8601_utc(ctx.geographic()->epoch_unix_s) + ", arrival " +
         iso8601_utc(s.route.back().t_min_unix_s) + " .. " + iso8601_utc(s.route.back().t_max_unix_s) +
         "\n" + std::to_string(s.goto_points.size()) + " of " + std::to_string(s.route.size() - 1) +
         " route waypoints (shape-preserving thinning); the last is the mission goal";
+    // A goto list cannot hold: a plan that needs holds says so where the pilot looks.
+    const GeoFrame& geo = *ctx.geographic();
+    for (std::size_t k = 0; k < ctx.result.path.size(); ++k) {
+      const Waypoint& w = ctx.result.path[k];
+      if (!(w.hold > 0.0)) continue;
+      double lon = 0.0, lat = 0.0;
+      geo.mapping->to_geographic(w.position.x(), w.position.y(), lon, lat);
+      char line[200];
+      std::snprintf(line, sizeof line,
+                    "\nWARNING: this plan HOLDS %.2f h at route waypoint %zu (lon %.5f, lat %.5f) "
+                    "from %s; the goto list does not: hold (loiter) there by hand",
+                    w.hold / 3600.0, k, lon, lat, iso8601_utc(geo.epoch_unix_s + w.arrival.hi).c_str());
+      comment += line;
+    }
     return slocum_goto(s.goto_points, ctx.outputs.goto_options, comment);
   }
 };

@@ -118,7 +118,18 @@ int run_plan(const PlanOptions& o) {
   const GeoFrame* geo_ptr = geo.mapping ? &geo : nullptr;
   PlanOutputContext outputs = plan_output_context(m, problem, r, geo_ptr);
   outputs.wall_time_s = wall_s;
-  const WrittenOutputs files = write_plan_outputs(dir, outputs);
+  WrittenOutputs files;
+  try {
+    files = write_plan_outputs(dir, outputs);
+  } catch (const std::runtime_error& e) {
+    // A goto cap that cannot keep every leg clear is the configuration's (exit 2, naming the
+    // key); anything else is the disk's (exit 1). Either way no file of this plan is written.
+    const std::string what = e.what();
+    const bool cap = what.rfind("outputs.goto_max_waypoints", 0) == 0;
+    std::cerr << "meander: " << (cap ? m.source + ": " : std::string()) << what
+              << " (no output written; the route was " << to_string(r.status) << ")\n";
+    return cap ? kExitBadInput : kExitIo;
+  }
 
   const GridGraph& g = *problem.graph;
   std::printf("meander plan: %s\n", m.source.c_str());

@@ -430,3 +430,68 @@ TEST_CASE("with holding, a route is found whenever a brute force over the time-e
   CHECK(brute_found >= 30);
   CHECK(lost_without > 0);
 }
+
+TEST_CASE("no route says why: a goal in an enclosed pond, a Zermelo cone that prunes every way",
+          "[search][no-route]") {
+  const Rect box{0.0, 10.0, 0.0, 10.0};
+  auto graph = std::make_shared<GridGraph>(box, 0.5, 16);
+  // A ring of land cells around (7.5, 7.5): the pond inside is water the start cannot reach.
+  graph->mark_land([](const Vec2& c) {
+    const double r = (c - Vec2(7.5, 7.5)).norm();
+    return r > 1.2 && r < 2.2;
+  });
+  auto still = std::make_shared<UniformField>(Vec2(0.0, 0.0));
+  PlanningProblem p = base_problem(still, graph, 1.0, Algorithm::astar_tve);
+  p.start = Vec2(1.1, 1.3);
+  p.goal = Vec2(7.6, 7.4);
+  const SearchResult r = solve(p);
+  INFO(r.message);
+  REQUIRE(r.status == SearchStatus::no_route);
+  CHECK(r.no_route_kind == "separated_by_land");
+  CHECK(r.message.find("separates the start from the goal") != std::string::npos);
+  // Outside the pond the same mission plans.
+  p.goal = Vec2(9.6, 2.4);
+  CHECK(solve(p).status == SearchStatus::found);
+
+  // A cone of 1 degree keeps almost no edge: ZA*TVE alone finds no route, solve() finds one
+  // without the cone and says so.
+  PlanningProblem z = base_problem(still, std::make_shared<GridGraph>(box, 0.5, 16), 1.0,
+                                   Algorithm::zastar_tve);
+  z.start = Vec2(1.0, 1.0);
+  z.goal = Vec2(9.0, 4.0);
+  z.search.dphi_max_rad = 1.0 * kPi / 180.0;
+  const SearchResult pruned = run_search(z);
+  REQUIRE(pruned.status == SearchStatus::no_route);
+  const SearchResult widened = solve(z);
+  INFO(widened.message);
+  REQUIRE(widened.status == SearchStatus::found);
+  CHECK(widened.message.find("found only without the Zermelo cone") != std::string::npos);
+}
+
+TEST_CASE("messages name points in lon/lat and times in UTC in a geographic mission",
+          "[search][no-route]") {
+  struct Shift final : GeoMapping {  // 1 m = 1e-5 degrees about (-74, 39): enough for a message
+    void to_geographic(double x, double y, double& lon, double& lat) const override {
+      lon = -74.0 + 1e-5 * x;
+      lat = 39.0 + 1e-5 * y;
+    }
+    void to_planar(double lon, double lat, double& x, double& y) const override {
+      x = (lon + 74.0) / 1e-5;
+      y = (lat - 39.0) / 1e-5;
+    }
+    double east_to_x_angle_rad(double, double) const override { return 0.0; }
+  };
+  auto graph = std::make_shared<GridGraph>(Rect{0.0, 10000.0, 0.0, 10000.0}, 1000.0, 8);
+  auto cross = std::make_shared<UniformField>(Vec2(0.0, 1.0));  // 1 m/s north, vehicle 0.3
+  PlanningProblem p = base_problem(cross, graph, 0.3, Algorithm::astar_tve);
+  p.start = Vec2(500.0, 5000.0);
+  p.goal = Vec2(9500.0, 5000.0);
+  p.geo.mapping = std::make_shared<Shift>();
+  p.geo.epoch_unix_s = 1717221600.0;  // 2024-06-01T06:00:00Z
+  const SearchResult r = run_search(p);
+  INFO(r.message);
+  REQUIRE(r.status == SearchStatus::no_route);
+  CHECK(r.message.find("(lon -73.99500, lat 39.05000)") != std::string::npos);
+  CHECK(r.message.find("0.30 m/s") != std::string::npos);
+  CHECK(r.message.find("2024-06-01T") != std::string::npos);
+}

@@ -846,6 +846,23 @@ TEST_CASE("the goto list and MOOS points send the glider to the context's goal",
         std::string::npos);
 }
 
+TEST_CASE("a goto list of a plan that holds warns that the glider must hold by hand",
+          "[report][writers]") {
+  const auto problem = geo_problem();
+  const auto frame = test_frame();
+  auto held = geo_result();
+  meander::PlanOutputContext plain(problem, held);
+  plain.geo = &frame;
+  CHECK(writer(plain, "goto_l10.ma").render(plain).find("WARNING") == std::string::npos);
+  held.path[1].hold = 5400.0;
+  meander::PlanOutputContext ctx(problem, held);
+  ctx.geo = &frame;
+  const std::string text = writer(ctx, "goto_l10.ma").render(ctx);
+  INFO(text);
+  CHECK(text.find("# WARNING: this plan HOLDS 1.50 h at route waypoint 1 (lon ") != std::string::npos);
+  CHECK(text.find("hold (loiter) there by hand") != std::string::npos);
+}
+
 TEST_CASE("route.json with a publication stamp ends with the daemon's block", "[report][writers]") {
   const auto problem = geo_problem();
   const auto frame = test_frame();

@@ -189,6 +189,15 @@ add_test(NAME cli_plan_nj_shelf_keep_out_plot_draws_the_zones
 set_tests_properties(cli_plan_nj_shelf_keep_out_plot_draws_the_zones PROPERTIES
                      FIXTURES_REQUIRED nj_shelf_keep_out LABELS cli)
 
+# A goto cap that cannot keep every leg clear of the zones is the configuration's fault: exit 2,
+# naming the file and outputs.goto_max_waypoints.
+meander_cli_expect(NAME cli_plan_goto_cap_too_small_exits_2_naming_the_key
+                   ARGS plan --config ${MEANDER_CLI_SOURCE_DIR}/goto_cap_too_small.yaml
+                        --out ${MEANDER_CLI_BINARY_DIR}/out_goto_cap
+                   EXIT 2
+                   STDERR "goto_cap_too_small\\.yaml: outputs\\.goto_max_waypoints 2: the goto list cannot keep every leg clear"
+                   CLEAN_DIR ${MEANDER_CLI_BINARY_DIR}/out_goto_cap)
+
 # A GeoJSON reader opens the route (GDAL's ogrinfo, when installed).
 find_program(MEANDER_OGRINFO ogrinfo)
 if(MEANDER_OGRINFO)
