@@ -464,6 +464,15 @@ std::string Search::no_route_message() const {
   // the times, plus the connectors)?
   {
     const VertexId n = g.vertex_count();
+    // An edge is open to the flood fill when some profile's land and every zone closed at all
+    // times leave it clear (the graph's own land is in neighbour()).
+    const KeepOutSet* zones = cost_.keep_out();
+    auto static_clear = [&](const Vec2& a, const Vec2& b) {
+      if (zones != nullptr && !zones->open_of_permanent_zones(a, b)) return false;
+      for (int k = 0; k < cost_.profile_count(); ++k)
+        if (cost_.profile_field(k).segment_clear(a, b)) return true;
+      return false;
+    };
     auto water_body = [&](VertexId from, std::vector<unsigned char>& seen) {
       std::size_t count = 0;
       std::vector<VertexId> stack;
@@ -482,7 +491,7 @@ std::string Search::no_route_message() const {
         ++count;
         for (int k = 0; k < g.connectivity(); ++k) {
           const VertexId v = g.neighbour(u, k);
-          if (v != kNoVertex) visit(v);
+          if (v != kNoVertex && !seen[v] && static_clear(g.position(u), g.position(v))) visit(v);
         }
       }
       return count;
@@ -496,8 +505,9 @@ std::string Search::no_route_message() const {
     if (!joined) {
       const std::size_t goal_side = water_body(goal_, from_goal);
       no_route_kind_ = "separated_by_land";
-      o << "land (or forbidden cells) separates the start from the goal: no way through the "
-           "grid's water joins them (the start's water holds "
+      o << "land (or forbidden cells, or keep-out zones closed at all times) separates the "
+           "start from the goal: no way through the grid's water joins them (the start's water "
+           "holds "
         << start_side << " vertices, the goal's " << goal_side << ")";
       return o.str();
     }
