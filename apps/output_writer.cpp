@@ -34,35 +34,6 @@ namespace {
 /// The text of errno `err`, for messages.
 std::string error_text(int err) { return std::strerror(err); }
 
-/// Writes `content` to `tmp` and fsyncs it; on failure removes whatever it created and throws
-/// std::runtime_error naming `path` (the file it stands for) and the system error.
-void write_temporary(const std::string& tmp, const std::string& path, const std::string& content) {
-  auto fail = [&](int err, bool created) {
-    if (created) ::unlink(tmp.c_str());
-    throw std::runtime_error("cannot write " + path + ": " + error_text(err));
-  };
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) fail(errno, false);
-  const char* p = content.data();
-  std::size_t left = content.size();
-  while (left > 0) {
-    const ssize_t n = ::write(fd, p, left);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) {
-      const int err = n < 0 ? errno : EIO;
-      ::close(fd);
-      fail(err, true);
-    }
-    p += n;
-    left -= static_cast<std::size_t>(n);
-  }
-  if (::fsync(fd) != 0) {
-    const int err = errno;
-    ::close(fd);
-    fail(err, true);
-  }
-  if (::close(fd) != 0) fail(errno, true);
-}
 
 }  // namespace
 
@@ -87,7 +58,7 @@ WrittenOutputs write_plan_outputs(const std::filesystem::path& dir, const PlanOu
     if (!applies[k]) continue;
     try {
       const std::string content = writers[k]->render(ctx);
-      write_temporary(written[k] + suffix, written[k], content);
+      write_temporary_file(written[k] + suffix, written[k], content);
     } catch (...) {
       discard();
       throw;

@@ -334,10 +334,10 @@ std::string plot_svg(const PlanningProblem& problem, const SearchResult& result,
   return svg.str();
 }
 
-void write_file_atomic(const std::string& path, const std::string& content) {
-  const std::string tmp = path + ".tmp." + std::to_string(static_cast<long>(::getpid()));
-  auto fail = [&](int err, bool remove_tmp) {
-    if (remove_tmp) ::unlink(tmp.c_str());
+void write_temporary_file(const std::string& tmp, const std::string& path,
+                          const std::string& content) {
+  auto fail = [&](int err, bool created) {
+    if (created) ::unlink(tmp.c_str());
     throw std::runtime_error("cannot write " + path + ": " + std::strerror(err));
   };
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
@@ -346,9 +346,9 @@ void write_file_atomic(const std::string& path, const std::string& content) {
   std::size_t left = content.size();
   while (left > 0) {
     const ssize_t n = ::write(fd, p, left);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      const int err = errno;
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {  // 0 would loop for ever: report it as an I/O error
+      const int err = n < 0 ? errno : EIO;
       ::close(fd);
       fail(err, true);
     }
@@ -361,7 +361,16 @@ void write_file_atomic(const std::string& path, const std::string& content) {
     fail(err, true);
   }
   if (::close(fd) != 0) fail(errno, true);
-  if (::rename(tmp.c_str(), path.c_str()) != 0) fail(errno, true);
+}
+
+void write_file_atomic(const std::string& path, const std::string& content) {
+  const std::string tmp = path + ".tmp." + std::to_string(static_cast<long>(::getpid()));
+  write_temporary_file(tmp, path, content);
+  if (::rename(tmp.c_str(), path.c_str()) != 0) {
+    const int err = errno;
+    ::unlink(tmp.c_str());
+    throw std::runtime_error("cannot write " + path + ": " + std::strerror(err));
+  }
   // Make the rename itself durable; a failure here leaves a complete file, so it is not an error.
   const std::size_t slash = path.find_last_of('/');
   const std::string dir = slash == std::string::npos ? "." : (slash == 0 ? "/" : path.substr(0, slash));

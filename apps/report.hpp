@@ -55,4 +55,10 @@ std::string plot_svg(const PlanningProblem& problem, const SearchResult& result,
 /// Throws std::runtime_error naming the path and the system error.
 void write_file_atomic(const std::string& path, const std::string& content);
 
+/// The first half of write_file_atomic: writes `content` to `tmp` and fsyncs it; on failure
+/// removes whatever it created and throws std::runtime_error naming `path` (the file it stands
+/// for) and the system error. The caller renames `tmp` over `path`.
+void write_temporary_file(const std::string& tmp, const std::string& path,
+                          const std::string& content);
+
 }  // namespace meander
