@@ -204,39 +204,31 @@ Search::Search(PlanningProblem problem)
       m += (i ? ", '" : " '") + zones->zones()[std::size_t(blocking[i])].name + "'";
     return m;
   };
-  if (start_is_vertex) {
-    if (g.vertex_in_land(*start)) {
-      status_ = SearchStatus::invalid_start;
-      message_ = "start " + format().point(problem_.start) + " lies on land";
-      return;
+  // Joins the start (or goal) p to the graph; false, with the status and message set, when it
+  // cannot be joined.
+  auto join = [&](bool is_start, bool is_vertex, VertexId nearest, const Vec2& p,
+                  std::vector<VertexId>& links) {
+    const char* what = is_start ? "start" : "goal";
+    const SearchStatus invalid = is_start ? SearchStatus::invalid_start : SearchStatus::invalid_goal;
+    if (is_vertex) {
+      if (!g.vertex_in_land(nearest)) return true;
+      status_ = invalid;
+      message_ = std::string(what) + " " + format().point(p) + " lies on land";
+      return false;
     }
-  } else {
-    const auto near = g.vertices_near(problem_.start, radius);
+    const auto near = g.vertices_near(p, radius);
     for (VertexId v : near)
-      if (link_clear(problem_.start, g.position(v))) start_links_.push_back(v);
-    if (start_links_.empty() && !start_goal_link_) {
-      status_ = SearchStatus::invalid_start;
-      message_ = walled("start", problem_.start, near);
-      return;
-    }
-  }
-  if (goal_is_vertex) {
-    if (g.vertex_in_land(*goal)) {
-      status_ = SearchStatus::invalid_goal;
-      message_ = "goal " + format().point(problem_.goal) + " lies on land";
-      return;
-    }
-  } else {
-    const auto near = g.vertices_near(problem_.goal, radius);
-    for (VertexId v : near)
-      if (link_clear(g.position(v), problem_.goal)) goal_links_.push_back(v);
-    std::sort(goal_links_.begin(), goal_links_.end());
-    if (goal_links_.empty() && !start_goal_link_) {
-      status_ = SearchStatus::invalid_goal;
-      message_ = walled("goal", problem_.goal, near);
-      return;
-    }
-  }
+      if (is_start ? link_clear(p, g.position(v)) : link_clear(g.position(v), p))
+        links.push_back(v);
+    std::sort(links.begin(), links.end());
+    if (!links.empty() || start_goal_link_) return true;
+    status_ = invalid;
+    message_ = walled(what, p, near);
+    return false;
+  };
+  if (!join(true, start_is_vertex, *start, problem_.start, start_links_) ||
+      !join(false, goal_is_vertex, *goal, problem_.goal, goal_links_))
+    return;
   if (traits_.astar) {
     double c_max = 0.0, err_max = 0.0;
     for (int p = 0; p < cost_.profile_count(); ++p) {
