@@ -8,6 +8,10 @@ endif()
 add_library(meander_caf INTERFACE IMPORTED GLOBAL)
 target_include_directories(meander_caf SYSTEM INTERFACE ${MEANDER_CAF_INCLUDE_DIR})
 target_link_libraries(meander_caf INTERFACE ${MEANDER_CAF_CORE_LIBRARY} Threads::Threads)
+if(MEANDER_UBSAN_IGNORELIST_MD5)
+  # UBSan's CAF exclusion changed (top CMakeLists.txt): recompile everything that includes CAF.
+  target_compile_definitions(meander_caf INTERFACE MEANDER_UBSAN_IGNORELIST_MD5=${MEANDER_UBSAN_IGNORELIST_MD5})
+endif()
 
 # Only these translation units include CAF headers (they compile slowly).
 add_library(meander_actors STATIC

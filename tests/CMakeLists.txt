@@ -33,3 +33,18 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/scenario_tests.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/runtime_tests.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/daemon_tests.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/session_tests.cmake)
+
+# MEANDER_SANITIZE with UBSan (clang): the canary that proves CAF's exclusion hides nothing of
+# ours (tests/sanitizers/ubsan_canary.cpp): CAF alone runs clean, our null and vptr faults report.
+if(MEANDER_SANITIZE MATCHES "undefined" AND CMAKE_CXX_COMPILER_ID MATCHES "Clang" AND NOT MEANDER_FUZZ)
+  add_executable(ubsan_canary ${CMAKE_CURRENT_SOURCE_DIR}/sanitizers/ubsan_canary.cpp)
+  target_link_libraries(ubsan_canary PRIVATE meander_caf meander_options)
+  add_test(NAME ubsan_canary_caf_clean COMMAND ubsan_canary)
+  add_test(NAME ubsan_canary_null COMMAND ubsan_canary null)
+  add_test(NAME ubsan_canary_vptr COMMAND ubsan_canary vptr)
+  # Passes when UBSan names the canary's own line (the exit code is then not looked at).
+  set_tests_properties(ubsan_canary_null PROPERTIES PASS_REGULAR_EXPRESSION
+                       "ubsan_canary.cpp:[0-9]+:[0-9]+: runtime error: reference binding to null pointer")
+  set_tests_properties(ubsan_canary_vptr PROPERTIES PASS_REGULAR_EXPRESSION
+                       "ubsan_canary.cpp:[0-9]+:[0-9]+: runtime error: downcast of address")
+endif()
