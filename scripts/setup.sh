@@ -14,6 +14,14 @@ packages=(
   libnetcdf-dev netcdf-bin  # netCDF-C 4.9: forecast files
   libgeographiclib-dev # geodesy for real missions
 )
+# `setup.sh --hardening` (make sanitize, tsan, fuzz): clang and its sanitizer and libFuzzer
+# runtimes, in place of the list above (which `make` checks first anyway).
+if [ "${1:-}" = --hardening ]; then
+  packages=(
+    clang                # clang++ 14: -fsanitize-ignorelist, libFuzzer
+    libclang-rt-14-dev   # ASan, UBSan, TSan and libFuzzer runtimes for clang 14
+  )
+fi
 
 missing=()
 for p in "${packages[@]}"; do
