@@ -34,6 +34,11 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/runtime_tests.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/daemon_tests.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/session_tests.cmake)
 
+# libFuzzer harnesses (MEANDER_FUZZ=ON, clang): tests/fuzz/, docs/hardening.md.
+if(MEANDER_FUZZ)
+  add_subdirectory(fuzz)
+endif()
+
 # MEANDER_SANITIZE with UBSan (clang): the canary that proves CAF's exclusion hides nothing of
 # ours (tests/sanitizers/ubsan_canary.cpp): CAF alone runs clean, our null and vptr faults report.
 if(MEANDER_SANITIZE MATCHES "undefined" AND CMAKE_CXX_COMPILER_ID MATCHES "Clang" AND NOT MEANDER_FUZZ)
