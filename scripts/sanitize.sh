@@ -54,7 +54,7 @@ done
 
 # Every report fails its test: UBSan does not recover (-fno-sanitize-recover=all), ASan and TSan
 # halt on the first error, LeakSanitizer runs at exit.
-export ASAN_OPTIONS=halt_on_error=1:abort_on_error=1:detect_leaks=1:detect_stack_use_after_return=1:strict_string_checks=1
+export ASAN_OPTIONS=halt_on_error=1:detect_leaks=1:detect_stack_use_after_return=1:strict_string_checks=1
 export UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
 export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:suppressions=$SRC/tests/sanitizers/tsan_suppressions.txt"
 
