@@ -2,8 +2,12 @@
 
 #include "config/yaml_reader.hpp"
 
+#include <yaml-cpp/eventhandler.h>
+#include <yaml-cpp/parser.h>
+
 #include <algorithm>
 #include <cctype>
+#include <sstream>
 
 namespace meander::yaml {
 
@@ -65,11 +69,51 @@ std::string child_key(const std::string& prefix, const std::string& key) {
   return prefix.empty() ? key : prefix + "." + key;
 }
 
+namespace {
+
+/// Where each document starts, and nothing else of the events.
+class DocumentStarts : public YAML::EventHandler {
+ public:
+  YAML::Mark start;
+  void OnDocumentStart(const YAML::Mark& mark) override { start = mark; }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t, const std::string&) override {}
+  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
+  void OnMapEnd() override {}
+};
+
+/// The number of documents in `text`. yaml-cpp 0.7's YAML::LoadAll loops for ever (an empty
+/// document after another, memory growing) on a ',' it cannot place, as in ",", "[1]," or
+/// "{a: 1},": the parser reports a new document without consuming the token. Here a document
+/// that starts where the previous one did is that case, and a syntax error.
+std::size_t count_documents(const std::string& text) {
+  std::istringstream in(text);
+  YAML::Parser parser(in);
+  DocumentStarts starts;
+  std::size_t n = 0;
+  int previous = -1;
+  while (parser.HandleNextDocument(starts)) {
+    if (starts.start.pos == previous)
+      throw YAML::ParserException(starts.start, "cannot be read from here on (a ',' outside a [...] or {...} list?)");
+    previous = starts.start.pos;
+    ++n;
+  }
+  return n;
+}
+
+}  // namespace
+
 YAML::Node load_document(const std::string& text, const std::string& source,
                          const std::string& what, const std::string& empty_hint) {
   std::vector<YAML::Node> documents;
   try {
-    documents = YAML::LoadAll(text);
+    const std::size_t n = count_documents(text);  // never YAML::LoadAll: see count_documents
+    if (n == 1) documents.push_back(YAML::Load(text));
+    else documents.resize(n);
   } catch (const YAML::Exception& e) {
     std::string where;
     if (!e.mark.is_null() && e.mark.line >= 0)

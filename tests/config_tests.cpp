@@ -11,8 +11,11 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <future>
+#include <thread>
 #include <fstream>
 #include <optional>
 #include <sstream>
@@ -680,6 +683,34 @@ TEST_CASE("YAML syntax errors are reported with their line number") {
 
   const ConfigError tab = config_error("vehicle:\n\tspeed: 0.5\n");
   CHECK(std::string(tab.what()).find("at line 2") != std::string::npos);
+}
+
+TEST_CASE("a ',' that yaml-cpp cannot place is a syntax error, not a parser that never returns") {
+  // Fuzzing finding (docs/hardening.md): yaml-cpp 0.7's LoadAll loops for ever on these, so
+  // `meander plan`, --check-config, a SIGHUP reload or an analytic forecast file would hang.
+  // Each parse runs on its own thread so that, were it to hang again, the test fails in 10 s
+  // instead of waiting for CTest's time-out (the stuck thread is left behind).
+  for (const std::string text : {",\n", "[1],\n", "{a: 1},\n", ",\x01\x00on:\n  forecast_dir: fc\n",
+                                 mission_yaml() + "---\n,\n"}) {
+    INFO(text);
+    std::packaged_task<std::string()> task([text] {
+      try {
+        parse(text);
+      } catch (const ConfigError& e) {
+        return std::string(e.what());
+      }
+      return std::string("no error");
+    });
+    std::future<std::string> result = task.get_future();
+    std::thread(std::move(task)).detach();
+    REQUIRE(result.wait_for(std::chrono::seconds(10)) == std::future_status::ready);
+    const std::string what = result.get();
+    CHECK(what.rfind("test.yaml: YAML syntax error at line ", 0) == 0);
+    CHECK(what.find("','") != std::string::npos);
+  }
+  const meander::DaemonConfig d = meander::parse_daemon_config(
+      "daemon: {forecast_dir: fc, output_dir: out, telemetry: {fifo: t.fifo}}\n", "d.yaml", "/tmp");
+  CHECK(d.poll_ms == 100);  // a one-document file still reads
 }
 
 TEST_CASE("an empty document is rejected") {

@@ -1,0 +1,1 @@
+vehicle: {speed: 0.5},
