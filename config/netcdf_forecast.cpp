@@ -309,6 +309,95 @@ void quiet_hdf5_diagnostics_on_this_thread() {
   set_auto(0 /* H5E_DEFAULT */, nullptr, nullptr);
 }
 
+/// What in a classic-format (CDF-1, CDF-2, CDF-5) header would crash or exhaust netCDF-C 4.9's
+/// nc_open rather than fail it, found by fuzzing (docs/hardening.md): a variable or attribute
+/// type the format does not have (NC_STRING, 12, has size 0 and nc_open divides by it:
+/// SIGFPE, which would kill the daemon), and a count or name length larger than the file
+/// (nc_open allocates what it says before reading). Checked before nc_open; nullopt when the
+/// header has neither, or is not a classic header, or ends early (left to netCDF-C).
+std::optional<std::string> classic_header_defect(const std::string& path) {
+  std::error_code ec;
+  const std::uint64_t file_size = std::filesystem::file_size(path, ec);
+  std::ifstream in(path, std::ios::binary);
+  if (ec || !in) return std::nullopt;
+  bool ok = true;
+  std::uint64_t at = 0;
+  auto read = [&](int bytes) -> std::uint64_t {
+    unsigned char b[8] = {};
+    if (!ok || !in.read(reinterpret_cast<char*>(b), bytes)) {
+      ok = false;
+      return 0;
+    }
+    at += static_cast<std::uint64_t>(bytes);
+    std::uint64_t v = 0;
+    for (int i = 0; i < bytes; ++i) v = (v << 8) | b[i];  // big-endian
+    return v;
+  };
+  auto skip = [&](std::uint64_t n) {
+    if (!ok) return;
+    if (n > file_size - std::min(at, file_size) || !in.seekg(static_cast<std::streamoff>(n), std::ios::cur)) ok = false;
+    at += n;
+  };
+  if (read(1) != 'C' || read(1) != 'D' || read(1) != 'F') return std::nullopt;
+  const std::uint64_t version = read(1);
+  if (version != 1 && version != 2 && version != 5) return std::nullopt;
+  const int count_bytes = version == 5 ? 8 : 4;
+  const int offset_bytes = version == 1 ? 4 : 8;
+  const std::uint64_t max_type = version == 5 ? 11 : 6;  // NC_UINT64 / NC_DOUBLE
+  std::optional<std::string> defect;
+  // A count of items of at least `item_bytes` each that the rest of the file cannot hold.
+  auto count = [&](const char* what, std::uint64_t item_bytes) -> std::uint64_t {
+    const std::uint64_t n = read(count_bytes);
+    if (ok && !defect && n > (file_size - std::min(at, file_size)) / item_bytes) {
+      defect = std::string(what) + " count " + std::to_string(n) + " does not fit in the file's " +
+               std::to_string(file_size) + " bytes";
+      ok = false;
+    }
+    return n;
+  };
+  auto type = [&](const char* what) -> std::uint64_t {
+    const std::uint64_t t = read(4);
+    if (ok && !defect && (t < 1 || t > max_type)) {
+      defect = std::string(what) + " type " + std::to_string(t) + " does not exist in the CDF-" +
+               std::to_string(version) + " format";
+      ok = false;
+    }
+    return t;
+  };
+  auto pad4 = [](std::uint64_t n) { return (n + 3) / 4 * 4; };
+  auto name = [&]() { skip(pad4(count("name length", 1))); };
+  auto attributes = [&]() {
+    read(4);  // tag (0x0C, or 0 when absent)
+    const std::uint64_t n = count("attribute", 12);
+    for (std::uint64_t a = 0; ok && a < n; ++a) {
+      name();
+      const std::uint64_t t = type("attribute");
+      const std::uint64_t width = t == 1 || t == 2 || t == 7 ? 1 : t == 3 || t == 8 ? 2 : t == 6 || t >= 10 ? 8 : 4;
+      skip(pad4(width * count("attribute value", width)));
+    }
+  };
+  read(count_bytes);  // numrecs
+  read(4);            // dimensions: tag
+  const std::uint64_t ndims = count("dimension", 8);
+  for (std::uint64_t d = 0; ok && d < ndims; ++d) {
+    name();
+    read(count_bytes);  // length
+  }
+  attributes();
+  read(4);  // variables: tag
+  const std::uint64_t nvars = count("variable", 16);
+  for (std::uint64_t k = 0; ok && k < nvars; ++k) {
+    name();
+    const std::uint64_t nd = count("variable dimension", static_cast<std::uint64_t>(count_bytes));
+    skip(nd * static_cast<std::uint64_t>(count_bytes));
+    attributes();
+    type("variable");
+    read(count_bytes);   // vsize
+    read(offset_bytes);  // begin
+  }
+  return defect;
+}
+
 /// The smallest size a classic-format (CDF-1, CDF-2, CDF-5) file must have, from its header:
 /// netCDF-C reads a truncated classic file without complaint and returns zeros past the end.
 /// nullopt when the header cannot be parsed here (netCDF-C opened it, so it is not checked).
@@ -441,6 +530,8 @@ class NcFile {
  public:
   explicit NcFile(std::string path) : path_(std::move(path)) {
     quiet_hdf5_diagnostics_on_this_thread();
+    if (const auto defect = classic_header_defect(path_))
+      throw ForecastError(path_, "", "not a valid netCDF file (corrupt or truncated): its header's " + *defect);
     const int status = nc_open(path_.c_str(), NC_NOWRITE, &id_);
     if (status != NC_NOERR) {
       id_ = -1;

@@ -936,6 +936,48 @@ TEST_CASE("The classic size check accepts intact files and catches a missing las
   }
 }
 
+/// A CDF-1 file by hand: dimension x (2), variable u(x) of type `u_type` (6 is NC_DOUBLE) with
+/// `natts` attributes declared and none written (0: well formed), then u's 16 bytes.
+std::string classic_bytes(std::uint32_t u_type, std::uint32_t natts = 0) {
+  std::string b;
+  auto u32 = [&](std::uint32_t v) {
+    for (int shift = 24; shift >= 0; shift -= 8) b.push_back(static_cast<char>((v >> shift) & 0xFF));
+  };
+  b += "CDF";
+  b.push_back('\x01');
+  u32(0);                                   // numrecs
+  u32(0x0A); u32(1); u32(1); b.append("x\0\0\0", 4); u32(2);  // dimensions: x = 2
+  u32(0); u32(0);                           // no global attributes
+  u32(0x0B); u32(1); u32(1); b.append("u\0\0\0", 4);       // variables: u
+  u32(1); u32(0);                           // u(x)
+  u32(natts == 0 ? 0 : 0x0C); u32(natts);   // u's attributes
+  u32(u_type); u32(16);                     // type, vsize
+  u32(static_cast<std::uint32_t>(b.size() + 4));  // begin: right after the header
+  b.append(16, '\0');
+  return b;
+}
+
+TEST_CASE("A classic header netCDF-C would crash or choke on is a ForecastError, not a crash", "[bad]") {
+  // Fuzzing findings (docs/hardening.md): netCDF-C 4.9.0's nc_open divides by the size of a
+  // variable's type, 0 for NC_STRING (12) in a classic file: SIGFPE, which killed the daemon
+  // on one corrupt forecast file (ncdump crashes the same way). And it allocates whatever
+  // count a header gives before reading what it counts.
+  TempDir dir;
+  const std::string path = dir.file("corrupt_header.nc");
+  std::ofstream(path, std::ios::binary) << classic_bytes(6);
+  CHECK_THAT(error_of([&] { read_forecast(path); }), !Contains("not a valid netCDF file"));  // well formed
+  for (std::uint32_t type : {12u, 0u, 7u, 1000u}) {
+    INFO("type " << type);
+    std::ofstream(path, std::ios::binary | std::ios::trunc) << classic_bytes(type);
+    CHECK_THAT(error_of([&] { read_forecast(path); }),
+               Contains(path) && Contains("not a valid netCDF file") &&
+                   Contains("variable type " + std::to_string(type) + " does not exist in the CDF-1 format"));
+  }
+  std::ofstream(path, std::ios::binary | std::ios::trunc) << classic_bytes(6, 0x40000000u);
+  CHECK_THAT(error_of([&] { read_forecast(path); }),
+             Contains("attribute count 1073741824 does not fit in the file's"));
+}
+
 TEST_CASE("A file that is not netCDF is reported", "[bad]") {
   TempDir dir;
   const std::string path = dir.file("notes.nc");
