@@ -690,8 +690,9 @@ TEST_CASE("a ',' that yaml-cpp cannot place is a syntax error, not a parser that
   // `meander plan`, --check-config, a SIGHUP reload or an analytic forecast file would hang.
   // Each parse runs on its own thread so that, were it to hang again, the test fails in 10 s
   // instead of waiting for CTest's time-out (the stuck thread is left behind).
-  for (const std::string text : {",\n", "[1],\n", "{a: 1},\n", ",\x01\x00on:\n  forecast_dir: fc\n",
-                                 mission_yaml() + "---\n,\n"}) {
+  const std::vector<std::string> texts = {",\n", "[1],\n", "{a: 1},\n", std::string(",\x01\0on:\n  forecast_dir: fc\n", 21),
+                                         mission_yaml() + "---\n,\n"};
+  for (const std::string& text : texts) {
     INFO(text);
     std::packaged_task<std::string()> task([text] {
       try {
