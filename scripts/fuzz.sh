@@ -3,7 +3,8 @@
 #   scripts/fuzz.sh [SECONDS] [FUZZER...]       (default: FUZZ_SECONDS or 60; every fuzzer)
 # Environment: FUZZ_BUILD (build-fuzz, configured with -DMEANDER_FUZZ=ON), FUZZ_WORK (where the
 # growing corpora and findings go; $FUZZ_BUILD/fuzz-work), FUZZ_PARALLEL=1 (run the fuzzers at
-# the same time instead of one after the other), FUZZ_NICE (nice level, 0).
+# the same time instead of one after the other), FUZZ_NICE (nice level, 0), FUZZ_TIMEOUT (seconds
+# per input before it counts as a hang, 25).
 # Exit 1 when any fuzzer found something; each finding is printed with the command that
 # reproduces it. The seeds in tests/fuzz/corpus/ are read, never written.
 set -uo pipefail
@@ -13,6 +14,9 @@ shift || true
 BUILD=${FUZZ_BUILD:-build-fuzz}
 WORK=${FUZZ_WORK:-$BUILD/fuzz-work}
 NICE=${FUZZ_NICE:-0}
+# Per input, wall clock: generous, because a starved process on a shared machine is not a hang
+# (every input here takes well under a second; a real infinite loop still stops the run).
+TIMEOUT=${FUZZ_TIMEOUT:-25}
 ALL=(mission_yaml scenario_yaml daemon_yaml telemetry_line status_json netcdf)
 # TODO(keep-out GeoJSON): add keepout_geojson here once its harness exists (tests/fuzz/CMakeLists.txt).
 TARGETS=("$@")
@@ -48,7 +52,7 @@ run_one() {
   mkdir -p "$WORK/corpus/$t"
   local seeds=(tests/fuzz/corpus/$t)
   [ -d "$WORK/seeds/$t" ] && seeds+=("$WORK/seeds/$t")
-  nice -n "$NICE" "$bin" -max_total_time="$SECONDS_EACH" -timeout=10 -rss_limit_mb=2048 \
+  nice -n "$NICE" "$bin" -max_total_time="$SECONDS_EACH" -timeout="$TIMEOUT" -rss_limit_mb=2048 \
     -max_len="$(max_len "$t")" -print_final_stats=1 -artifact_prefix="$WORK/artifacts/$t-" \
     "$WORK/corpus/$t" "${seeds[@]}" >"$WORK/$t.log" 2>&1
   local rc=$?

@@ -9,7 +9,8 @@
 //   fuzzed type and value, or renames a variable or dimension. This reaches the attribute
 //   logic far faster than byte flips.
 // HDF5-based files (netCDF-4, "\x89HDF") are not fed to the reader: their parsing is HDF5's
-// own, uninstrumented code, not Meander's. ForecastError is the reader's documented failure;
+// own, uninstrumented code, not Meander's. Classic headers that crash netCDF-C's nc_open are
+// the reader's to refuse (classic_header_defect in config/netcdf_forecast.cpp, two findings). ForecastError is the reader's documented failure;
 // anything else escaping is a finding.
 #include "config/netcdf_forecast.hpp"
 #include "tests/fuzz/fuzz_support.hpp"
@@ -171,66 +172,11 @@ void write_edited(FuzzedDataProvider& in) {
   nc_close(nc);
 }
 
-/// Whether a classic (CDF-1 or CDF-2) header's counts all fit in the file: every list length
-/// and name length is at most the bytes left. netCDF-C 4.9.0 allocates what a count says before
-/// it checks the count against the file (a 1 KB file can ask for gigabytes; ASan reports that
-/// as out-of-memory inside nc_open), so such inputs would stop every run on netCDF-C's
-/// behaviour, not Meander's. A header this walk cannot finish is left to netCDF-C.
-bool counts_fit(const std::uint8_t* p, std::size_t n) {
-  if (n < 8 || (p[3] != 1 && p[3] != 2)) return p[3] != 5;  // CDF-5: 64-bit counts, skipped
-  const bool cdf2 = p[3] == 2;
-  std::size_t at = 8;
-  auto u32 = [&](std::uint32_t& v) {
-    if (at + 4 > n) return false;
-    v = (std::uint32_t(p[at]) << 24) | (std::uint32_t(p[at + 1]) << 16) | (std::uint32_t(p[at + 2]) << 8) | p[at + 3];
-    at += 4;
-    return true;
-  };
-  auto count = [&](std::uint32_t& v) { return u32(v) && v <= n - at; };
-  auto name = [&] {
-    std::uint32_t len = 0;
-    if (!count(len)) return false;
-    at += (len + 3u) & ~3u;
-    return at <= n;
-  };
-  auto attributes = [&] {
-    std::uint32_t tag = 0, k = 0;
-    if (!u32(tag) || !count(k)) return false;
-    for (std::uint32_t i = 0; i < k; ++i) {
-      std::uint32_t type = 0, values = 0;
-      if (!name() || !u32(type) || !count(values)) return false;
-      const std::size_t width = type == 2 || type == 1 ? 1 : type == 3 ? 2 : type == 6 ? 8 : 4;
-      if (values > (n - at) / width) return false;
-      at += (values * width + 3u) & ~std::size_t(3);
-      if (at > n) return false;
-    }
-    return true;
-  };
-  std::uint32_t tag = 0, k = 0;
-  if (!u32(tag) || !count(k)) return false;  // dimensions
-  for (std::uint32_t i = 0; i < k; ++i) {
-    std::uint32_t len = 0;
-    if (!name() || !u32(len)) return false;
-  }
-  if (!attributes()) return false;  // global attributes
-  if (!u32(tag) || !count(k)) return false;  // variables
-  for (std::uint32_t i = 0; i < k; ++i) {
-    std::uint32_t dims = 0, type = 0, vsize = 0;
-    if (!name() || !count(dims) || dims > (n - at) / 4) return false;
-    at += 4 * std::size_t(dims);
-    if (!attributes() || !u32(type) || !u32(vsize)) return false;
-    at += cdf2 ? 8 : 4;
-    if (at > n) return false;
-  }
-  return true;
-}
-
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   if (size >= 4 && std::memcmp(data, "\x89HDF", 4) == 0) return 0;  // HDF5's parser, not ours
   if (size >= 3 && std::memcmp(data, "CDF", 3) == 0) {
-    if (!counts_fit(data, size)) return 0;  // netCDF-C's own allocation, see counts_fit
     write_bytes(data, size);
   } else {
     FuzzedDataProvider in(data, size);
