@@ -280,8 +280,9 @@ class GateField final : public CurrentField {
   std::string describe() const override { return "gate"; }
 
  private:
-  double a_, b_, open_, blocked_;
+  double a_, b_, open_;
   Vec2 base_;
+  double blocked_;
 };
 
 /// Brute force over the time-expanded graph: states (vertex, time bin of width dt); from each
