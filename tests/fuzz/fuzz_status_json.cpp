@@ -1,28 +1,14 @@
 // libFuzzer harness: status.json read back on restart (parse_resume_state), for a planar and for
 // a geographic mission. The reader is documented total: nothing may escape it at all.
 #include "apps/daemon_io.hpp"
-#include "config/geodesy.hpp"
 #include "tests/fuzz/fuzz_support.hpp"
 
 #include <cmath>
 #include <memory>
 
-namespace {
-
-meander::GeoFrame geographic_frame() {
-  meander::GeoFrame f;
-  f.mapping = std::make_shared<meander::LocalCartesianMapping>(-73.7, 39.3);
-  f.epoch_unix_s = 1717221600.0;  // 2024-06-01T06:00:00Z
-  f.origin_lon_deg = -73.7;
-  f.origin_lat_deg = 39.3;
-  return f;
-}
-
-}  // namespace
-
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   static const meander::GeoFrame planar;
-  static const meander::GeoFrame geo = geographic_frame();
+  static const meander::GeoFrame geo = meander::fuzz::geographic_frame();
   try {
     const std::string text = meander::fuzz::text_of(data, size);
     for (const meander::GeoFrame* f : {&planar, &geo}) {

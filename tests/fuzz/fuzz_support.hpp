@@ -4,10 +4,14 @@
 /// else escaping (or a sanitizer report, a crash, a time-out) is a finding: report() prints it
 /// and aborts, so libFuzzer saves the input as crash-<sha1>.
 
+#include "config/geodesy.hpp"
+#include "domain/geo_mapping.hpp"
+
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
+#include <memory>
 #include <string>
 #include <typeinfo>
 
@@ -26,6 +30,17 @@ inline std::string text_of(const std::uint8_t* data, std::size_t size) {
 [[noreturn]] inline void report_unknown(const char* harness) {
   std::fprintf(stderr, "%s: a non-std::exception escaped\n", harness);
   std::abort();
+}
+
+/// The geographic frame the daemon harnesses parse against: a tangent plane on the NJ shelf,
+/// departing 2024-06-01T06:00:00Z.
+inline meander::GeoFrame geographic_frame() {
+  meander::GeoFrame f;
+  f.mapping = std::make_shared<meander::LocalCartesianMapping>(-73.7, 39.3);
+  f.epoch_unix_s = 1717221600.0;  // 2024-06-01T06:00:00Z
+  f.origin_lon_deg = -73.7;
+  f.origin_lat_deg = 39.3;
+  return f;
 }
 
 }  // namespace meander::fuzz

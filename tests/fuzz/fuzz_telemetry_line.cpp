@@ -2,7 +2,6 @@
 // geographic mission, after the daemon's line framing (LineBuffer). The parser is documented
 // total: nothing may escape it at all.
 #include "apps/daemon_io.hpp"
-#include "config/geodesy.hpp"
 #include "tests/fuzz/fuzz_support.hpp"
 
 #include <cmath>
@@ -10,14 +9,6 @@
 
 namespace {
 
-meander::GeoFrame geographic_frame() {
-  meander::GeoFrame f;
-  f.mapping = std::make_shared<meander::LocalCartesianMapping>(-73.7, 39.3);
-  f.epoch_unix_s = 1717221600.0;  // 2024-06-01T06:00:00Z
-  f.origin_lon_deg = -73.7;
-  f.origin_lat_deg = 39.3;
-  return f;
-}
 
 void check(const meander::daemon::TelemetryRecord& r) {
   // Accepted records are usable: finite time, finite position, battery >= 0.
@@ -30,7 +21,7 @@ void check(const meander::daemon::TelemetryRecord& r) {
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   static const meander::GeoFrame planar;
-  static const meander::GeoFrame geo = geographic_frame();
+  static const meander::GeoFrame geo = meander::fuzz::geographic_frame();
   try {
     const std::string line = meander::fuzz::text_of(data, size);
     for (const meander::GeoFrame* f : {&planar, &geo}) {
