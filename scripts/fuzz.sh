@@ -17,8 +17,7 @@ NICE=${FUZZ_NICE:-0}
 # Per input, wall clock: generous, because a starved process on a shared machine is not a hang
 # (every input here takes well under a second; a real infinite loop still stops the run).
 TIMEOUT=${FUZZ_TIMEOUT:-25}
-ALL=(mission_yaml scenario_yaml daemon_yaml telemetry_line status_json netcdf)
-# TODO(keep-out GeoJSON): add keepout_geojson here once its harness exists (tests/fuzz/CMakeLists.txt).
+ALL=(mission_yaml scenario_yaml daemon_yaml telemetry_line status_json netcdf keepout_geojson)
 TARGETS=("$@")
 [ ${#TARGETS[@]} -gt 0 ] || TARGETS=("${ALL[@]}")
 
@@ -52,14 +51,20 @@ run_one() {
   mkdir -p "$WORK/corpus/$t"
   local seeds=(tests/fuzz/corpus/$t)
   [ -d "$WORK/seeds/$t" ] && seeds+=("$WORK/seeds/$t")
-  nice -n "$NICE" "$bin" -max_total_time="$SECONDS_EACH" -timeout="$TIMEOUT" -rss_limit_mb=2048 \
+  # CPU seconds next to wall seconds when /usr/bin/time is there: a niced or crowded run gets
+  # less than its wall time, and the figure says how much.
+  local timer=()
+  [ -x /usr/bin/time ] && timer=(/usr/bin/time -f '%U %S' -o "$WORK/$t.cpu")
+  "${timer[@]}" nice -n "$NICE" "$bin" -max_total_time="$SECONDS_EACH" -timeout="$TIMEOUT" -rss_limit_mb=2048 \
     -max_len="$(max_len "$t")" -print_final_stats=1 -artifact_prefix="$WORK/artifacts/$t-" \
     "$WORK/corpus/$t" "${seeds[@]}" >"$WORK/$t.log" 2>&1
   local rc=$?
   local execs
   execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$WORK/$t.log" | tail -n1)
   if [ $rc -eq 0 ]; then
-    echo "fuzz: $t clean: ${execs:-?} inputs in ${SECONDS_EACH} s, corpus $(ls "$WORK/corpus/$t" | wc -l) files"
+    local cpu=""
+    [ -s "$WORK/$t.cpu" ] && cpu=$(awk '{printf " (%.0f s CPU)", $1 + $2}' "$WORK/$t.cpu")
+    echo "fuzz: $t clean: ${execs:-?} inputs in ${SECONDS_EACH} s${cpu}, corpus $(ls "$WORK/corpus/$t" | wc -l) files"
   else
     echo "fuzz: $t FOUND SOMETHING (exit $rc) after ${execs:-?} inputs; log $WORK/$t.log:"
     grep -E 'ERROR|runtime error|undocumented|SUMMARY|Test unit written' "$WORK/$t.log" | head -n 12

@@ -17,8 +17,6 @@ meander_fuzzer(fuzz_daemon_yaml meander_config)
 meander_fuzzer(fuzz_telemetry_line meander_daemon meander_geodesy)
 meander_fuzzer(fuzz_status_json meander_daemon meander_geodesy)
 meander_fuzzer(fuzz_netcdf meander_forecast meander_netcdf_c)
-# TODO(keep-out GeoJSON): a fuzz_keepout_geojson harness over the keep-out GeoJSON parser once
-# that parser lands (it is being written on another branch); add it here, a corpus in
-# tests/fuzz/corpus/keepout_geojson/ and its name to scripts/fuzz.sh.
+meander_fuzzer(fuzz_keepout_geojson meander_config)
 
 add_custom_target(fuzzers DEPENDS ${MEANDER_FUZZERS})
