@@ -201,7 +201,11 @@ class Daemon : private SessionListener {
   /// plans that finished before it are written.
   void shutdown();
   // inputs
-  void submit_forecast(const std::string& path, const char* why);
+  /// Hands a forecast file to the runtime (or rejects it here: an analytic file that does not
+  /// parse, netCDF on a planar mission). True when the runtime got it.
+  bool submit_forecast(const std::string& path, const char* why);
+  /// At start: the next of start_candidates_ (newest first), until the runtime has one.
+  void submit_next_start_candidate();
   void handle_line(const std::string& line);
   void send_position(double time, const Vec2& p);
   void send_battery(double time, double wh);
@@ -239,6 +243,13 @@ class Daemon : private SessionListener {
   std::map<std::string, std::string> submitted_;  ///< label -> file
   std::map<std::string, daemon::FileStamp> submitted_stamps_;
   std::string last_good_path_;  ///< the file of the last forecast loaded
+  /// At start, the forecast files newer than the resumed one (all of them on a first start),
+  /// newest first and not yet tried: while the one being tried (start_trying_, a label) is
+  /// rejected, the next is, so a corrupt file that arrived while the daemon was down does not
+  /// hide the good one before it. Cleared when one loads, a new file arrives or on SIGHUP.
+  std::vector<std::string> start_candidates_;
+  std::string start_trying_;
+  bool tried_any_start_candidate_ = false;
   bool stop_requested_ = false;
   std::string stop_reason_;
   int lock_fd_ = -1;  ///< output_dir/.daemon.lock, flock'ed while running
@@ -268,14 +279,14 @@ void Daemon::start_runtime() {
   status_.epoch_unix_s = frame_.epoch_unix_s;
 }
 
-void Daemon::submit_forecast(const std::string& path, const char* why) {
+bool Daemon::submit_forecast(const std::string& path, const char* why) {
   const auto stamp = daemon::stamp_of(path);
   if (!stamp) {
     log_.warn("forecast_skipped", path + ": gone or not a regular file by the time it was read");
-    return;
+    return false;
   }
   const auto prev = submitted_stamps_.find(path);
-  if (prev != submitted_stamps_.end() && prev->second == *stamp) return;  // a second close, same file
+  if (prev != submitted_stamps_.end() && prev->second == *stamp) return false;  // a second close, same file
   submitted_stamps_[path] = *stamp;
   count("forecast_files");
   const std::string name = fs::path(path).filename().string();
@@ -288,7 +299,7 @@ void Daemon::submit_forecast(const std::string& path, const char* why) {
       status_.last_rejected = DaemonStatus::Rejected{name, e.what(), now_unix_s()};
       count("forecasts_rejected_by_daemon");
       note_error("forecast_rejected", std::string(e.what()) + "; the last good plan stays in place");
-      return;
+      return false;
     }
   } else if (!frame_.mapping) {
     const std::string reason = path + ": a netCDF forecast needs a geographic mission (field kind forecast); " +
@@ -296,7 +307,7 @@ void Daemon::submit_forecast(const std::string& path, const char* why) {
     status_.last_rejected = DaemonStatus::Rejected{name, reason, now_unix_s()};
     count("forecasts_rejected_by_daemon");
     note_error("forecast_rejected", reason + "; the last good plan stays in place");
-    return;
+    return false;
   } else {
     source.files = {path};
   }
@@ -304,6 +315,22 @@ void Daemon::submit_forecast(const std::string& path, const char* why) {
   submitted_[name] = path;
   runtime().load_forecast(std::move(source));
   dirty_ = true;
+  return true;
+}
+
+void Daemon::submit_next_start_candidate() {
+  start_trying_.clear();
+  while (!start_candidates_.empty()) {
+    const std::string path = start_candidates_.front();
+    start_candidates_.erase(start_candidates_.begin());
+    if (submit_forecast(path, tried_any_start_candidate_ ? "the next newest at start: the newer one was rejected"
+                                                         : "newest in the forecast folder at start")) {
+      start_trying_ = fs::path(path).filename().string();
+      tried_any_start_candidate_ = true;
+      return;
+    }
+    tried_any_start_candidate_ = true;
+  }
 }
 
 void Daemon::send_position(double time, const Vec2& p) {
@@ -387,6 +414,10 @@ void Daemon::forecast_loaded(const RuntimeEvent& e) {
   }
   status_.last_forecast = f;
   log_.info("forecast_loaded", e.forecast.label + " as version " + std::to_string(e.forecast.version));
+  if (e.forecast.label == start_trying_) {
+    start_candidates_.clear();
+    start_trying_.clear();
+  }
 }
 
 void Daemon::forecast_rejected(const RuntimeEvent& e) {
@@ -395,6 +426,12 @@ void Daemon::forecast_rejected(const RuntimeEvent& e) {
   submitted_.erase(e.forecast.label);
   status_.last_rejected = DaemonStatus::Rejected{e.forecast.label, e.message, now_unix_s()};
   note_error("forecast_rejected", e.forecast.label + ": " + e.message + "; the last good plan stays in place");
+  if (!start_trying_.empty() && e.forecast.label == start_trying_) {
+    if (!start_candidates_.empty())
+      log_.info("forecast_start", e.forecast.label + " was rejected: trying the next newest forecast file, " +
+                                      fs::path(start_candidates_.front()).filename().string());
+    submit_next_start_candidate();
+  }
 }
 
 void Daemon::fallback_triggered(const RuntimeEvent& e) {
@@ -640,13 +677,16 @@ void Daemon::resume_or_start() {
     resumed_stamp = daemon::stamp_of(f);
     submit_forecast(f, "resumed from status.json");
   }
-  if (const auto newest = watcher_->newest()) {
-    const auto s = daemon::stamp_of(*newest);
+  start_candidates_.clear();
+  for (const auto& path : watcher_->newest_first()) {
+    const auto s = daemon::stamp_of(path);
     const bool newer = !resumed_stamp || (s && (s->mtime.tv_sec > resumed_stamp->mtime.tv_sec ||
                                                (s->mtime.tv_sec == resumed_stamp->mtime.tv_sec &&
                                                 s->mtime.tv_nsec > resumed_stamp->mtime.tv_nsec)));
-    if (newer) submit_forecast(*newest, "newest in the forecast folder at start");
+    if (!newer) break;  // newest first: the rest are older still
+    start_candidates_.push_back(path);
   }
+  submit_next_start_candidate();
 }
 
 void Daemon::reload() {
@@ -697,6 +737,8 @@ void Daemon::reload() {
     start_runtime();
   }
   count("reloads");
+  start_candidates_.clear();
+  start_trying_.clear();
   submitted_.clear();
   submitted_stamps_.clear();
   status_.fallback_active = false;  // the battery monitor decides afresh on the replayed reading
@@ -850,6 +892,11 @@ void Daemon::poll_once() {
   if (watcher_->polling() || (fds.size() > 1 && fds[1].fd == watcher_->fd() && fds[1].revents))
     watcher_->collect(files, notes);
   for (const auto& n : notes) log_.warn("forecast_watch", n, "forecast_watch");
+  if (!files.empty()) {
+    // A file newer than every start candidate: an older one loaded after it would replace it.
+    start_candidates_.clear();
+    start_trying_.clear();
+  }
   for (const auto& f : files) submit_forecast(f, "new in the forecast folder");
   notes.clear();
   if (rc < 0)

@@ -10,6 +10,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <stdexcept>
@@ -135,20 +136,25 @@ void ForecastWatcher::collect(std::vector<std::string>& files, std::vector<std::
 }
 
 std::optional<std::string> ForecastWatcher::newest() const {
+  const std::vector<std::string> all = newest_first();
+  if (all.empty()) return std::nullopt;
+  return all.front();
+}
+
+std::vector<std::string> ForecastWatcher::newest_first() const {
   std::map<std::string, FileStamp> all;
   try {
     all = list_forecasts(config_);
   } catch (const std::runtime_error&) {
-    return std::nullopt;
+    return {};
   }
-  std::optional<std::string> best;
-  FileStamp best_stamp;
-  for (const auto& [path, stamp] : all)
-    if (!best || later(stamp, path, best_stamp, *best)) {
-      best = path;
-      best_stamp = stamp;
-    }
-  return best;
+  std::vector<std::pair<std::string, FileStamp>> files(all.begin(), all.end());
+  std::sort(files.begin(), files.end(),
+            [](const auto& a, const auto& b) { return later(a.second, a.first, b.second, b.first); });
+  std::vector<std::string> out;
+  out.reserve(files.size());
+  for (auto& f : files) out.push_back(std::move(f.first));
+  return out;
 }
 
 // ---------------------------------------------------------------------------------------------

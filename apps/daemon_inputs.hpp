@@ -49,6 +49,9 @@ class ForecastWatcher {
   void collect(std::vector<std::string>& files, std::vector<std::string>& notes);
   /// The newest forecast file in the folder (latest mtime, then greatest name), if any.
   std::optional<std::string> newest() const;
+  /// Every forecast file in the folder, newest first (the order of newest()); empty when the
+  /// folder cannot be listed.
+  std::vector<std::string> newest_first() const;
 
  private:
   void scan(std::vector<std::string>& files);

@@ -87,4 +87,19 @@ grep -A3 '"last_rejected_forecast"' "$STATUS" | grep '"message"' | grep -q 'hyco
 pass "truncated netCDF rejected ($(grep -A3 '"last_rejected_forecast"' "$STATUS" | grep -m1 '"message"' | cut -c1-120)...); plan kept"
 
 stop_daemon TERM
+
+# A first start (no status.json) on a folder whose newest file is the truncated one: the reader
+# rejects it and the daemon goes on to the good file before it, instead of waiting for the next.
+rm -rf "$WORK/out"
+: >"$WORK/daemon.log"
+start_daemon "$CONFIG"
+wait_until 30 value_at_least plans_written 1 "$STATUS" || fail "no plan at a first start whose newest forecast file is corrupt"
+[ "$(json_value label "$STATUS")" = hycom_2024060100.nc ] || fail "the first start did not load the good forecast before the corrupt one"
+log_has 'forecast_submitted: hycom_2024060200.nc (newest in the forecast folder at start)' ||
+  fail "the first start did not try the newest file first"
+log_has 'forecast_start: hycom_2024060200.nc was rejected: trying the next newest forecast file, hycom_2024060100.nc' ||
+  fail "the log does not say the start went on to the next newest file"
+grep -q '"status": "found"' "$ROUTE" || fail "no route from the good forecast at a first start"
+pass "first start: the corrupt newest file rejected, the good one before it loaded and planned"
+stop_daemon TERM
 echo "all geographic daemon checks passed"

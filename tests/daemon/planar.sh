@@ -131,9 +131,12 @@ grep -q '"state": "stopped"' "$STATUS" || fail "status.json does not say stopped
 pass "SIGTERM: clean stop"
 
 # --- restart: carries on from status.json ---------------------------------------------------
-# A forecast arrives while the daemon is down: the restart reloads the last one, then this one.
+# Two forecasts arrive while the daemon is down, a good one then a corrupt one: the restart
+# reloads the last one, rejects the corrupt newest and loads the good one before it.
 last_label=$(json_value label "$STATUS")
 drop "$WORK/jet4.yaml" jet4.field.yaml
+sleep 0.05  # distinct mtimes even on a coarse-timestamp file system
+drop "$WORK/bad.yaml" jet5.field.yaml
 echo 'partial' >"$WORK/out/status.json.tmp.99999"  # what a kill -9 mid-write leaves
 start_daemon "$CONFIG"
 wait_until 10 bash -c "grep -q '\"pid\": $DAEMON_PID' '$STATUS'" || fail "the restarted daemon wrote no status.json"
@@ -143,9 +146,12 @@ wait_until 10 value_is label jet4.field.yaml "$STATUS" || fail "the restart did 
 wait_until 10 bash -c "grep -A4 '\"last_plan\"' '$STATUS' | grep -q '\"forecast_version\": 2'" || fail "no plan on the newer forecast after the restart"
 log_has 'resume: carrying on from' || fail "the restart did not resume from status.json"
 log_has "forecast_submitted: $last_label (resumed from status.json)" || fail "the restart did not reload the last forecast $last_label"
+log_has 'jet5.field.yaml' || fail "the restart did not try the corrupt newest file jet5"
+log_has 'forecast_submitted: jet4.field.yaml (the next newest at start: the newer one was rejected)' ||
+  fail "the restart did not go on from the corrupt jet5 to jet4"
 grep -A3 '"position"' "$STATUS" | grep -q '"x": 2.4' || fail "the restart lost the last position fix"
 grep -q '"departure_time": 2.5' "$ROUTE" || fail "the restarted plan does not depart at the last fix time 2.5"
-pass "restart: forecast $last_label reloaded, jet4 picked up, the fix at t=2.5 resumed"
+pass "restart: forecast $last_label reloaded, corrupt jet5 rejected, jet4 picked up, the fix at t=2.5 resumed"
 
 # --- a battery drop below the reserve: the plan goes to the fallback point -----------------
 send '{"time": 2.6, "battery_wh": 5}'
