@@ -9,6 +9,7 @@ add_library(meander_report STATIC
   output_writer.cpp
   report_writers.cpp
   operator_writers.cpp
+  progress.cpp
 )
 target_include_directories(meander_report PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(meander_report PUBLIC meander_domain PRIVATE nlohmann_json::nlohmann_json meander_options)
@@ -60,3 +61,23 @@ foreach(layout hycom copernicus)
   list(APPEND meander_example_files ${file})
 endforeach()
 add_custom_target(example_forecasts ALL DEPENDS ${meander_example_files})
+
+# The man page and bash completion, generated from the binary's own help (scripts/manpage.sh,
+# scripts/completion.sh) so they cannot drift from it; installed with the binary.
+find_program(MEANDER_BASH_FOR_DOCS bash)
+if(MEANDER_BASH_FOR_DOCS)
+  set(man_page ${CMAKE_BINARY_DIR}/share/man/man1/meander.1)
+  set(completion ${CMAKE_BINARY_DIR}/share/bash-completion/completions/meander)
+  add_custom_command(OUTPUT ${man_page} ${completion}
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_BINARY_DIR}/share/man/man1
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_BINARY_DIR}/share/bash-completion/completions
+    COMMAND ${MEANDER_BASH_FOR_DOCS} -c "\"$0\" \"$1\" \"$2\" > \"$3\"" ${MEANDER_BASH_FOR_DOCS} ${PROJECT_SOURCE_DIR}/scripts/manpage.sh $<TARGET_FILE:meander> ${man_page}
+    COMMAND ${MEANDER_BASH_FOR_DOCS} -c "\"$0\" \"$1\" \"$2\" > \"$3\"" ${MEANDER_BASH_FOR_DOCS} ${PROJECT_SOURCE_DIR}/scripts/completion.sh $<TARGET_FILE:meander> ${completion}
+    DEPENDS meander ${PROJECT_SOURCE_DIR}/scripts/manpage.sh ${PROJECT_SOURCE_DIR}/scripts/completion.sh
+    COMMENT "Writing the meander(1) man page and bash completion from the help"
+    VERBATIM)
+  add_custom_target(manpage ALL DEPENDS ${man_page} ${completion})
+  install(FILES ${man_page} DESTINATION share/man/man1)
+  install(FILES ${completion} DESTINATION share/bash-completion/completions)
+endif()
+install(TARGETS meander RUNTIME DESTINATION bin)

@@ -16,6 +16,10 @@ struct PlanOptions {
   std::string config_path;  ///< empty: the embedded default mission
   std::string out_dir = "meander-out";
   std::string algorithm;    ///< empty: the config's
+  std::string start;        ///< --start LON,LAT (X,Y planar); empty: mission.start
+  std::string depart;       ///< --depart ISO|now (a number planar); empty: mission.departure_time
+  bool quiet = false;       ///< no progress on stderr (errors still)
+  bool verbose = false;     ///< every stage on stderr as it begins and ends
   bool example_config = false;
 };
 int run_plan(const PlanOptions& o);
@@ -23,7 +27,11 @@ int run_plan(const PlanOptions& o);
 struct ScanOptions {
   std::string config_path;
   std::string algorithm;
-  std::vector<double> window;  ///< {t0, t1}, empty: the config's scan.window
+  std::string start, depart;   ///< as PlanOptions
+  bool quiet = false, verbose = false;
+  /// {t0, t1}, empty: the config's scan.window. Geographic: ISO 8601 UTC, +6h/+2d/+90m from the
+  /// departure, or seconds after it; planar: numbers.
+  std::vector<std::string> window;
   int steps = 0;               ///< 0: the config's scan.steps
   std::string out_dir;         ///< empty: print only
 };

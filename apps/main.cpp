@@ -3,15 +3,32 @@
 
 #include <CLI/CLI.hpp>
 
+#include <cstdio>
 #include <exception>
 #include <iostream>
+#include <string>
+
+namespace {
+
+const char* const kExitCodes =
+    "\nExit codes:\n"
+    "  0  success (plan, scan: a route was found)\n"
+    "  1  an I/O failure (a file that cannot be written, a disk error)\n"
+    "  2  bad input: the message names the file, the key or option, and why\n"
+    "  3  no route (plan, scan, scenario): the reason is on stderr and in route.json\n"
+    "\nDocumentation: docs/ (config.md for every key, daemon.md, scenarios.md), man meander.";
+
+}  // namespace
 
 int main(int argc, char** argv) {
   using namespace meander::app;
+  // Results go to stdout line by line even through a pipe (tee, a supervisor's log).
+  std::setvbuf(stdout, nullptr, _IOLBF, 0);
   CLI::App app{"meander: robust time-optimal route planning for underwater gliders "
                "through time-varying, uncertain ocean currents"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "meander 0.1.0");
+  app.footer(kExitCodes);
 
   PlanOptions plan;
   auto* p = app.add_subcommand("plan", "plan one route and write route.json, route.csv, plot.svg");
@@ -19,12 +36,27 @@ int main(int argc, char** argv) {
   p->add_option("--out", plan.out_dir, "output directory")->capture_default_str();
   p->add_option("--algorithm", plan.algorithm,
                 "override search.algorithm: TVE, A*TVE, ZTVE, ZA*TVE, RTVE, RA*TVE, RZTVE, RZA*TVE");
+  p->add_option("--start", plan.start,
+                "start here instead of mission.start: LON,LAT in degrees (X,Y for a planar mission)");
+  p->add_option("--depart", plan.depart,
+                "depart at this UTC time instead of mission.departure_time: ISO 8601 or 'now' "
+                "(a number for a planar mission)");
+  p->add_flag("-q,--quiet", plan.quiet, "no progress on stderr (errors are still printed)");
+  p->add_flag("-v,--verbose", plan.verbose, "print every stage on stderr as it begins and ends");
   p->add_flag("--example-config", plan.example_config, "print a commented example config and exit");
 
   ScanOptions scan;
   auto* s = app.add_subcommand("scan", "scan departure times: travel-time curve and optimum");
   s->add_option("--config", scan.config_path, "mission YAML (default: the embedded default mission)");
-  s->add_option("--window", scan.window, "departure window T0 T1 (time units)")->expected(2);
+  s->add_option("--window", scan.window,
+                "departure window T0 T1: UTC times (ISO 8601), offsets from the departure (+6h, +2d, "
+                "+90m) or seconds after it; a planar mission's time units")
+      ->expected(2)
+      ->allow_extra_args(false);
+  s->add_option("--start", scan.start, "as plan --start");
+  s->add_option("--depart", scan.depart, "as plan --depart: the time offsets and seconds of --window count from it");
+  s->add_flag("-q,--quiet", scan.quiet, "no progress on stderr");
+  s->add_flag("-v,--verbose", scan.verbose, "every stage on stderr");
   s->add_option("--steps", scan.steps, "departures over the window (default: scan.steps)");
   s->add_option("--algorithm", scan.algorithm, "override search.algorithm");
   s->add_option("--out", scan.out_dir, "also write scan.csv into this directory");
@@ -68,11 +100,30 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"paper", "throughput", "accuracy", "forecast", "actors"}));
   b->add_flag("--quick", bench.quick, "fewer repetitions (smoke test; figures less stable)");
 
+  std::string help_topic;
+  auto* h = app.add_subcommand("help", "print this help, or a command's: meander help plan");
+  h->add_option("command", help_topic, "plan, scan, forecast, scenario, daemon or bench");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     const int rc = app.exit(e);
     return rc == 0 ? kExitOk : kExitBadInput;
+  }
+  if (h->parsed()) {
+    if (help_topic.empty()) {
+      // Not app.help(): after parsing it gives the selected sub-command's (help's own) help.
+      std::cout << app.get_formatter()->make_help(&app, "meander", CLI::AppFormatMode::Normal);
+      return kExitOk;
+    }
+    for (CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; }))
+      if (sub->get_name() == help_topic && sub != h) {
+        std::cout << sub->help("meander");
+        return kExitOk;
+      }
+    std::cerr << "meander: help: no command '" << help_topic
+              << "' (commands: plan, scan, forecast, scenario, daemon, bench)\n";
+    return kExitBadInput;
   }
   try {
     if (p->parsed()) return run_plan(plan);

@@ -70,6 +70,14 @@ Json interval_json(double lo, double hi) {
   return j;
 }
 
+Json band_json(const DepthBand& b) {
+  Json j;
+  j["top_m"] = number(b.top_m);
+  j["bottom_m"] = number(b.bottom_m);
+  j["label"] = depth_band_text(b);
+  return j;
+}
+
 Json problem_json(const PlanningProblem& problem, const GeoFrame* geo) {
   Json p;
   p["frame"] = geo ? "geographic" : "planar";
@@ -120,6 +128,17 @@ Json problem_json(const PlanningProblem& problem, const GeoFrame* geo) {
   unc["parameter_sets"] = u.sets().size();
   p["uncertainty"] = std::move(unc);
   p["dphi_max_deg"] = number(problem.search.dphi_max_rad * 180.0 / kPi);
+  // The depth bands the search could fly, by profile index (the waypoints' dive_profile).
+  Json bands = Json::array();
+  for (std::size_t k = 0; k < problem.dive_profiles.size(); ++k)
+    if (const auto band = problem.dive_profiles[k] ? problem.dive_profiles[k]->depth_band() : std::nullopt) {
+      Json e = band_json(*band);
+      e["dive_profile"] = k;
+      bands.push_back(std::move(e));
+    }
+  if (bands.empty() && problem.field)
+    if (const auto band = problem.field->depth_band()) bands.push_back(band_json(*band));
+  if (!bands.empty()) p["dive_bands"] = std::move(bands);
   return p;
 }
 
@@ -166,6 +185,7 @@ std::string route_json(const PlanningProblem& problem, const SearchResult& resul
       wp["t_max_utc"] = utc_json(*geo, w.arrival.hi);
     }
     if (several_profiles && w.profile >= 0) wp["dive_profile"] = w.profile;
+    if (const auto b = leg_band(problem, w)) wp["dive_band"] = band_json(*b);
     if (w.hold > 0.0) wp["hold_time"] = number(w.hold);  // held here before the next leg
     waypoints.push_back(std::move(wp));
   }
@@ -203,6 +223,15 @@ std::string route_json(const PlanningProblem& problem, const SearchResult& resul
   return j.dump(2, ' ', false, Json::error_handler_t::replace) + "\n";
 }
 
+std::optional<DepthBand> leg_band(const PlanningProblem& problem, const Waypoint& w) {
+  if (w.profile < 0) return std::nullopt;  // the start: no leg into it
+  const auto k = static_cast<std::size_t>(w.profile);
+  const CurrentField* f = problem.dive_profiles.empty() ? problem.field.get()
+                          : k < problem.dive_profiles.size() ? problem.dive_profiles[k].get()
+                                                             : nullptr;
+  return f ? f->depth_band() : std::nullopt;
+}
+
 std::string route_csv(const SearchResult& result) {
   std::ostringstream out;
   out.imbue(std::locale::classic());
@@ -213,6 +242,33 @@ std::string route_csv(const SearchResult& result) {
   for (const Waypoint& w : result.path) {
     out << index++ << ',' << w.position.x() << ',' << w.position.y() << ',' << w.arrival.lo << ','
         << w.arrival.hi << '\n';
+  }
+  return out.str();
+}
+
+std::string route_csv(const PlanningProblem& problem, const SearchResult& result, const GeoFrame* geo_in) {
+  const GeoFrame* geo = usable(geo_in);
+  if (!geo) return route_csv(result);
+  std::ostringstream out;
+  out.imbue(std::locale::classic());
+  out << "index,lon,lat,utc_min,utc_max,hours_min,hours_max,dive_band,hold_h,x_m,y_m\n";
+  auto fixed = [&](double v, int digits) {
+    if (!std::isfinite(v)) return std::string();
+    char buf[48];
+    std::snprintf(buf, sizeof buf, "%.*f", digits, v);
+    return std::string(buf);
+  };
+  std::size_t index = 0;
+  for (const Waypoint& w : result.path) {
+    double lon = 0.0, lat = 0.0;
+    lon_lat(*geo, w.position, lon, lat);
+    const auto band = leg_band(problem, w);
+    // Hours after the departure; lon/lat to 1e-6 degree (0.1 m); x, y to the millimetre.
+    out << index++ << ',' << fixed(lon, 6) << ',' << fixed(lat, 6) << ',' << utc_text(*geo, w.arrival.lo) << ','
+        << utc_text(*geo, w.arrival.hi) << ',' << fixed((w.arrival.lo - result.depart_time) / 3600.0, 3) << ','
+        << fixed((w.arrival.hi - result.depart_time) / 3600.0, 3) << ','
+        << (band ? depth_band_text(*band) : std::string()) << ',' << (w.hold > 0.0 ? fixed(w.hold / 3600.0, 3) : "")
+        << ',' << fixed(w.position.x(), 3) << ',' << fixed(w.position.y(), 3) << '\n';
   }
   return out.str();
 }

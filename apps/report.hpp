@@ -6,6 +6,7 @@
 #include "domain/search.hpp"
 
 #include <cstdint>
+#include <optional>
 #include <string>
 
 namespace meander {
@@ -29,7 +30,9 @@ struct PublicationStamp {
 /// and t_max_utc (ISO 8601), the top level departure_utc and arrival_time.min_utc/max_utc, and
 /// the problem summary the origin and geographic box; x, y stay planning-frame metres and times
 /// seconds after the departure. Waypoints carry "dive_profile" (index) when the leg into them
-/// was flown in a dive profile and the problem has several.
+/// was flown in a dive profile and the problem has several, and "dive_band" {top_m, bottom_m,
+/// label} when the leg's field has a depth band (leg_band); problem.dive_bands lists the bands
+/// the search could fly, with their dive_profile index.
 ///
 /// With `publication` (the daemon), route.json ends with a "daemon" object: plan_number,
 /// published_utc (ISO 8601), forecast_version, forecast_label, to_fallback, pid.
@@ -37,8 +40,19 @@ std::string route_json(const PlanningProblem& problem, const SearchResult& resul
                        double wall_time_s, const GeoFrame* geo = nullptr,
                        const PublicationStamp* publication = nullptr);
 
-/// route.csv: header "index,x,y,t_min,t_max" then one line per waypoint.
+/// route.csv of a planar mission: header "index,x,y,t_min,t_max" then one line per waypoint.
 std::string route_csv(const SearchResult& result);
+
+/// route.csv: with a usable `geo` (a geographic mission) what a pilot reads, header
+/// "index,lon,lat,utc_min,utc_max,hours_min,hours_max,dive_band,hold_h,x_m,y_m": WGS84 degrees
+/// (6 decimals), the arrival interval in ISO 8601 UTC and in hours after the departure, the
+/// depth band of the leg into the waypoint ("0-15 m"; empty for the start), the hold before
+/// the next leg in hours (empty: none) and the planning-frame metres. Without: route_csv(result).
+std::string route_csv(const PlanningProblem& problem, const SearchResult& result, const GeoFrame* geo);
+
+/// The depth band of the leg into waypoint `w`: its dive profile's band, or the field's when
+/// the problem has one profile; nullopt for the start and for fields without depth.
+std::optional<DepthBand> leg_band(const PlanningProblem& problem, const Waypoint& w);
 
 /// plot.svg: current speed (colour) and arrows at the departure time over the graph's domain,
 /// land cells, the route, start and goal (the paper's Figure 6), and beneath it the arrival

@@ -19,7 +19,7 @@ class RouteCsvWriter final : public OutputWriter {
  public:
   std::string file_name(const PlanOutputContext&) const override { return "route.csv"; }
   bool applies(const PlanOutputContext&) const override { return true; }
-  std::string render(const PlanOutputContext& ctx) const override { return route_csv(ctx.result); }
+  std::string render(const PlanOutputContext& ctx) const override { return route_csv(ctx.problem, ctx.result, ctx.geo); }
 };
 
 class PlotSvgWriter final : public OutputWriter {

@@ -2,6 +2,7 @@
 # meander_forecast (forecast.cmake): netCDF reading and forecast snapshots, no YAML.
 add_library(meander_config STATIC
   mission_config.cpp
+  mission_overrides.cpp
   keep_out_config.cpp
   problem_builder.cpp
   field_sources.cpp

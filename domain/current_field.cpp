@@ -1,6 +1,19 @@
 #include "current_field.hpp"
 
+#include <locale>
+#include <sstream>
+
 namespace meander {
+
+std::string depth_band_text(const DepthBand& b) {
+  std::ostringstream s;
+  s.imbue(std::locale::classic());
+  if (b.top_m == b.bottom_m)
+    s << b.top_m << " m";
+  else
+    s << b.top_m << "-" << b.bottom_m << " m";
+  return s.str();
+}
 
 const char* to_string(FieldStatus s) noexcept {
   switch (s) {

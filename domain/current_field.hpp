@@ -4,6 +4,7 @@
 #include "enum_names.hpp"
 #include "geometry.hpp"
 
+#include <optional>
 #include <string>
 
 namespace meander {
@@ -28,6 +29,16 @@ struct FlowGradient {
   double v_x = 0.0;
   double v_y = 0.0;
 };
+
+/// The depth band a glider's saw-tooth dives sweep, metres positive down:
+/// 0 <= top_m <= bottom_m (top_m == bottom_m selects a single depth).
+struct DepthBand {
+  double top_m = 0.0;
+  double bottom_m = 0.0;
+};
+
+/// "0-15 m", or "20 m" for a single depth.
+std::string depth_band_text(const DepthBand& b);
 
 /// A time-varying 2-D current field c(x, y, t) = (u, v).
 ///
@@ -88,6 +99,9 @@ class CurrentField {
 
   /// One-line human description for logs and reports.
   virtual std::string describe() const = 0;
+  /// The depth band the field's currents are averaged over (a dive profile), for operator
+  /// outputs; nullopt for a field without depth (the analytic ones).
+  virtual std::optional<DepthBand> depth_band() const noexcept { return std::nullopt; }
 };
 
 }  // namespace meander

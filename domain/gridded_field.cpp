@@ -812,11 +812,7 @@ std::string GriddedField::describe() const {
   s << "gridded forecast " << lon_.values.size() << "x" << lat_.values.size() << " points, " << nt
     << (nt == 1 ? " time " : " times ") << format_utc(time_.values.front());
   if (nt > 1) s << ".." << format_utc(time_.values.back());
-  if (band_.top_m == band_.bottom_m) {
-    s << ", depth " << band_.top_m << " m";
-  } else {
-    s << ", band " << band_.top_m << "-" << band_.bottom_m << " m";
-  }
+  s << (band_.top_m == band_.bottom_m ? ", depth " : ", band ") << depth_band_text(band_);
   if (opt_.hold_last_slice) s << ", holding first/last slice";
   return s.str();
 }

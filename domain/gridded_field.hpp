@@ -8,17 +8,11 @@
 #include "geometry.hpp"
 
 #include <cstddef>
+#include <optional>
 #include <string>
 #include <vector>
 
 namespace meander {
-
-/// The depth band a glider's saw-tooth dives sweep, metres positive down:
-/// 0 <= top_m <= bottom_m (top_m == bottom_m selects a single depth).
-struct DepthBand {
-  double top_m = 0.0;
-  double bottom_m = 0.0;
-};
 
 /// How a GriddedField reads its forecast.
 struct GriddedFieldOptions {
@@ -241,6 +235,7 @@ class GriddedField final : public CurrentField {
   double last_time_unix_s() const noexcept { return time_.values.back(); }
   /// The band this field averages over (metres).
   DepthBand band() const noexcept { return band_; }
+  std::optional<DepthBand> depth_band() const noexcept override { return band_; }
   /// Bytes held by the field: band-averaged samples (and errors, when present), lookup table and
   /// axes.
   std::size_t stored_bytes() const noexcept;

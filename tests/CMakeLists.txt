@@ -21,6 +21,10 @@ add_test(NAME config_tests COMMAND config_tests)
 add_executable(report_tests report_tests.cpp operator_outputs_tests.cpp plot_layers_tests.cpp)
 target_link_libraries(report_tests PRIVATE meander_report Catch2::Catch2WithMain nlohmann_json::nlohmann_json meander_options)
 add_test(NAME report_tests COMMAND report_tests)
+add_executable(operator_text_tests operator_text_tests.cpp)
+target_link_libraries(operator_text_tests PRIVATE meander_report meander_geodesy Catch2::Catch2WithMain
+                      nlohmann_json::nlohmann_json meander_options)
+add_test(NAME operator_text_tests COMMAND operator_text_tests)
 
 # Keep-out zones: the exact predicate, and random missions whose routes and thinned legs keep
 # out of them (the thinning lives in meander_report).
@@ -35,6 +39,7 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/gridded_field_tests.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_tests.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/cli/floor_cli_tests.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/cli/gis_cli_tests.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/cli/operator_cli_tests.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/actor_tests.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/actor_scan_tests.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/battery_tests.cmake)

@@ -163,7 +163,7 @@ foreach(layout hycom copernicus)
                      ARGS plan --config ${PROJECT_SOURCE_DIR}/config/examples/nj_shelf_${layout}.yaml
                           --out ${out}
                      EXIT 0
-                     STDOUT "status +found.*arrival UTC +2024-06-0"
+                     STDOUT "status +found.*arrival +2024-06-0[0-9]T[0-9:]+Z \\.\\. 2024-06-0.*travel time +[0-9.]+ h"
                      CLEAN_DIR ${out}
                      FILES ${out}/route.json ${out}/route.csv ${out}/plot.svg ${out}/route.geojson
                            ${out}/goto_l10.ma ${out}/moos_points.txt)
@@ -178,7 +178,7 @@ meander_cli_expect(NAME cli_plan_nj_shelf_keep_out_routes_around_the_zones
                    ARGS plan --config ${PROJECT_SOURCE_DIR}/config/examples/nj_shelf_keep_out.yaml
                         --out ${out}
                    EXIT 0
-                   STDOUT "status +found.*arrival UTC +2024-06-0"
+                   STDOUT "status +found.*arrival +2024-06-0[0-9]T[0-9:]+Z \\.\\. 2024-06-0.*travel time +[0-9.]+ h"
                    CLEAN_DIR ${out}
                    FILES ${out}/route.json ${out}/plot.svg ${out}/route.geojson ${out}/goto_l10.ma
                          ${out}/moos_points.txt)
