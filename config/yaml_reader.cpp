@@ -7,7 +7,9 @@
 
 #include <algorithm>
 #include <cctype>
+#include <optional>
 #include <sstream>
+#include <vector>
 
 namespace meander::yaml {
 
@@ -105,6 +107,72 @@ std::size_t count_documents(const std::string& text) {
   return n;
 }
 
+/// Where the '[' or '{' that is still open at byte `pos` of `text` was opened: yaml-cpp reports
+/// an unclosed flow ("end of map flow not found") at the token where it gave up, usually on the
+/// next line, while the mistake is the bracket never closed. Skips quoted scalars and comments;
+/// in block context a bracket counts only where a value starts (after ": ", "- ", "? " or at
+/// the start of a line), so plain text like `a[1]` is no bracket. Nothing when no bracket is open.
+std::optional<YAML::Mark> unclosed_flow(const std::string& text, std::size_t pos) {
+  struct Open {
+    char c;
+    YAML::Mark mark;
+  };
+  std::vector<Open> stack;
+  YAML::Mark at;
+  at.pos = 0;
+  at.line = 0;
+  at.column = 0;
+  bool value_start = true;  // block context: the next non-blank character may start a value
+  pos = std::min(pos, text.size());
+  for (std::size_t i = 0; i < pos; ++i) {
+    const char c = text[i];
+    auto advance = [&](char ch) {
+      ++at.pos;
+      if (ch == '\n') {
+        ++at.line;
+        at.column = 0;
+      } else {
+        ++at.column;
+      }
+    };
+    const bool flow = !stack.empty();
+    const bool after_blank = i == 0 || text[i - 1] == ' ' || text[i - 1] == '\t' || text[i - 1] == '\n';
+    if (c == '#' && after_blank) {  // a comment, to the end of the line
+      while (i < pos && text[i] != '\n') advance(text[i++]);
+      if (i < pos) {
+        advance(text[i]);
+        value_start = true;
+      }
+      continue;
+    }
+    if ((c == '"' || c == '\'') && (flow || value_start)) {  // a quoted scalar
+      advance(text[i++]);
+      while (i < pos && text[i] != c) {
+        if (c == '"' && text[i] == '\\' && i + 1 < pos) advance(text[i++]);
+        advance(text[i++]);
+      }
+      if (i < pos) advance(text[i]);
+      value_start = false;
+      continue;
+    }
+    if ((c == '[' || c == '{') && (flow || value_start)) {
+      stack.push_back({c, at});
+    } else if ((c == ']' || c == '}') && flow) {
+      stack.pop_back();
+    }
+    if (c == '\n') {
+      value_start = true;
+    } else if (!flow && c != ' ' && c != '\t') {
+      // ": ", "- " and "? " open a value; anything else is plain text until the line ends
+      const char next = i + 1 < text.size() ? text[i + 1] : '\n';
+      value_start = (c == ':' || c == '-' || c == '?') && (next == ' ' || next == '\n' || next == '\t');
+    }
+    advance(c);
+  }
+  if (stack.empty()) return std::nullopt;
+  return stack.back().mark;
+}
+
 }  // namespace
 
 YAML::Node load_document(const std::string& text, const std::string& source,
@@ -115,11 +183,23 @@ YAML::Node load_document(const std::string& text, const std::string& source,
     if (n == 1) documents.push_back(YAML::Load(text));
     else documents.resize(n);
   } catch (const YAML::Exception& e) {
-    std::string where;
-    if (!e.mark.is_null() && e.mark.line >= 0)
-      where = " at line " + std::to_string(e.mark.line + 1) + ", column " +
-              std::to_string(e.mark.column + 1);
-    throw ConfigError(source, "", "YAML syntax error" + where + ": " + e.msg);
+    auto line_col = [](const YAML::Mark& m) {
+      return "line " + std::to_string(m.line + 1) + ", column " + std::to_string(m.column + 1);
+    };
+    std::string where, tail;
+    if (!e.mark.is_null() && e.mark.line >= 0) {
+      where = " at " + line_col(e.mark);
+      // An unclosed [ or {: point at it, not at the next line where the parser gave up.
+      if (e.msg.find("flow not found") != std::string::npos && e.mark.pos >= 0)
+        if (const auto open = unclosed_flow(text, static_cast<std::size_t>(e.mark.pos))) {
+          if (open->line != e.mark.line) {
+            where = " at " + line_col(*open);
+            tail = ": the '" + std::string(1, text[static_cast<std::size_t>(open->pos)]) +
+                   "' opened here is never closed (the parser gave up at " + line_col(e.mark) + ")";
+          }
+        }
+    }
+    throw ConfigError(source, "", "YAML syntax error" + where + ": " + e.msg + tail);
   }
   if (documents.size() > 1)
     throw ConfigError(source, "",
