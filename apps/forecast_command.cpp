@@ -8,6 +8,8 @@
 #include <cstdio>
 #include <iostream>
 #include <memory>
+#include <string>
+#include <utility>
 
 namespace meander::app {
 
@@ -57,6 +59,21 @@ int run_forecast_synth(const ForecastSynthOptions& o) {
     return kExitBadInput;
   }
   s.layout = *layout;
+  // The grid-size options shape the jet only; never drop one silently.
+  for (const auto& [name, value] : {std::pair<const char*, int>{"--nlon", o.nlon}, {"--nlat", o.nlat},
+                                    {"--ntimes", o.ntimes}}) {
+    if (value != 0 && o.kind == "nj-shelf") {
+      std::cerr << "meander: forecast synth: " << name
+                << ": only --kind jet takes a grid size; the nj-shelf example's grid is fixed (66 x 51 "
+                   "points, 12 depths, 121 hourly times)\n";
+      return kExitBadInput;
+    }
+    if (value < 0 || (value == 1 && std::string(name) != "--ntimes")) {
+      std::cerr << "meander: forecast synth: " << name << ": must be >= "
+                << (std::string(name) == "--ntimes" ? 1 : 2) << " (got " << value << ")\n";
+      return kExitBadInput;
+    }
+  }
   if (o.kind == "nj-shelf") {
     s.lon0_deg = -74.8;
     s.lon1_deg = -72.2;
