@@ -1874,6 +1874,28 @@ ForecastGrid read_forecast_series(const std::vector<std::string>& paths,
   return out;
 }
 
+std::pair<double, double> forecast_series_time_span(const std::vector<std::string>& paths,
+                                                    const ForecastReadOptions& options) {
+  if (paths.empty()) throw std::invalid_argument("forecast_series_time_span: no files");
+  double first = kInf, last = -kInf;
+  for (const auto& path : paths) {
+    const std::lock_guard<std::mutex> lock(netcdf_mutex());
+    const NcFile f(path);
+    const VarMeta u = find_component(f, options.u_var, kEast);
+    const VarLayout lu = analyse_variable(f, u);
+    std::vector<double> t{0.0};
+    if (const DimRole* r = lu.role(Axis::t))
+      t = time_values(f, *r->coord, read_coordinate_values(f, *r->coord));
+    else if (auto c = scalar_coordinate(f, u, Axis::t))
+      t = time_values(f, *c, read_coordinate_values(f, *c));
+    for (double x : t) {
+      first = std::min(first, x);
+      last = std::max(last, x);
+    }
+  }
+  return {first, last};
+}
+
 void write_synthetic_forecast(const std::string& path, const SyntheticForecastSpec& spec) {
   if (spec.nlon < 1 || spec.nlat < 1 || spec.ntimes < 1)
     throw std::invalid_argument("write_synthetic_forecast: nlon, nlat and ntimes must be >= 1");

@@ -89,6 +89,15 @@ ForecastGrid read_forecast(const std::string& path, const ForecastReadOptions& o
 ForecastGrid read_forecast_series(const std::vector<std::string>& paths,
                                   const ForecastReadOptions& options = {});
 
+/// The first and last time (seconds since 1970-01-01T00:00:00Z) the series of `paths` covers
+/// as a whole, whatever options.time_min_s/time_max_s say: the earliest first time and the
+/// latest last time over the files (joining never removes a file's ends). Reads only the
+/// velocity variables' time coordinates (found with options.u_var/v_var as read_forecast_series
+/// does); a file without a time axis counts as time 0. For messages that must name a file's true
+/// coverage when a time window kept only part of it. Throws ForecastError as read_forecast.
+std::pair<double, double> forecast_series_time_span(const std::vector<std::string>& paths,
+                                                    const ForecastReadOptions& options = {});
+
 /// Parses CF time units "<unit> since <reference>".
 ///
 /// Units: seconds (s, sec, secs, second), minutes (min, mins, minute), hours (h, hr, hrs, hour),
