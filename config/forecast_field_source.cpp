@@ -4,6 +4,7 @@
 #include "config/number_text.hpp"
 #include "config/field_sources.hpp"
 
+#include <algorithm>
 #include <sstream>
 
 namespace meander {
@@ -31,6 +32,14 @@ void read_forecast_field(const yaml::Reader& r, const yaml::Section& in, FieldCo
            "set both u_var and v_var, or neither");
   if (in.has("hold_last_slice"))
     fc.hold_last_slice = r.boolean(in.find("hold_last_slice"), in.key("hold_last_slice"));
+  fc.hold_limit_h = in.number("hold_limit_h", fc.hold_limit_h);
+  in.check(fc.hold_limit_h >= 0.0, "hold_limit_h", "must be >= 0 hours" + got(fc.hold_limit_h));
+  in.check(!in.has("hold_limit_h") || fc.hold_last_slice, "hold_limit_h",
+           "only means something with field.hold_last_slice: true");
+  fc.surface_layer_m = in.number("surface_layer_m", fc.surface_layer_m);
+  in.check(fc.surface_layer_m >= 0.0 && fc.surface_layer_m <= 50.0, "surface_layer_m",
+           "must be between 0 and 50 m (the depth of the first level that still stands for the "
+           "surface)" + got(fc.surface_layer_m));
   fc.table_spacing_m = in.number("table_spacing_m", fc.table_spacing_m);
   in.check(fc.table_spacing_m > 0.0, "table_spacing_m", "must be > 0" + got(fc.table_spacing_m));
   fc.altimeter_margin_m = in.number("altimeter_margin_m", fc.altimeter_margin_m);
@@ -50,8 +59,15 @@ void read_forecast_field(const yaml::Reader& r, const yaml::Section& in, FieldCo
       const auto b = r.numbers(list[i], item_key, 2, "[top_m, bottom_m]");
       if (!(b[0] >= 0.0 && b[1] >= b[0])) {
         const YAML::Node item = list[i];
+        // Depths written up (negative) or the wrong way round: say which way they go.
+        std::string hint;
+        if (b[0] <= 0.0 && b[1] <= 0.0 && (b[0] < 0.0 || b[1] < 0.0))
+          hint = "; depths are metres positive down: [" + format_number(std::min(-b[0], -b[1]) + 0.0) +
+                 ", " + format_number(std::max(-b[0], -b[1])) + "]?";
+        else if (b[0] >= 0.0 && b[1] >= 0.0)
+          hint = "; the top comes first: [" + format_number(b[1]) + ", " + format_number(b[0]) + "]?";
         r.fail(item_key, "must be [top_m, bottom_m] with 0 <= top_m <= bottom_m (got [" +
-                             format_number(b[0]) + ", " + format_number(b[1]) + "])",
+                             format_number(b[0]) + ", " + format_number(b[1]) + "])" + hint,
                &item);
       }
       fc.dive_profiles.push_back(DepthBand{b[0], b[1]});
@@ -64,7 +80,8 @@ void read_forecast_field(const yaml::Reader& r, const yaml::Section& in, FieldCo
 FieldSource forecast_field_source() {
   FieldSource s{FieldConfig::Kind::forecast, "forecast",
                 {"kind", "files", "u_var", "v_var", "u_err_var", "v_err_var", "hold_last_slice",
-                 "dive_profiles", "table_spacing_m", "altimeter_margin_m", "min_water_m"}};
+                 "hold_limit_h", "dive_profiles", "surface_layer_m", "table_spacing_m",
+                 "altimeter_margin_m", "min_water_m"}};
   s.geographic = true;
   s.read = read_forecast_field;
   s.file_snapshot = read_forecast_snapshot;

@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <tuple>
 #include <utility>
 
 namespace meander {
@@ -75,25 +76,75 @@ ForecastSnapshot read_forecast_snapshot(const MissionConfig& m, const std::vecto
   const std::string forecast_note = use.snapshot ? std::string() : " (forecast " + files + ")";
   const std::string in_files_note = use.snapshot ? std::string() : " in " + files;
   // A departure at (or after) the last forecast time could not leave: the forecast must cover
-  // some time after it, unless the last slice is held on purpose.
+  // some time after it, unless the last slice is held on purpose, and then not too far out.
   const double need_unix_s = use.snapshot ? g.depart_unix_s + use.coverage_time_s : g.depart_unix_s;
-  if (!fc.hold_last_slice && (need_unix_s < grid.time_s.front() || !(need_unix_s < grid.time_s.back()))) {
+  const bool outside = need_unix_s < grid.time_s.front() || !(need_unix_s < grid.time_s.back());
+  // How far outside, against the grid's own ends (the time window keeps the first slice when
+  // the departure precedes the file, and the last when it follows it).
+  const double outside_s = need_unix_s < grid.time_s.front() ? grid.time_s.front() - need_unix_s
+                                                             : need_unix_s - grid.time_s.back();
+  const double limit_s = fc.hold_limit_h * 3600.0;
+  if (outside && (!fc.hold_last_slice || outside_s > limit_s)) {
+    // The time window kept only the slices near the departure: name the files' true span.
+    double first = grid.time_s.front(), last = grid.time_s.back();
+    try {
+      std::tie(first, last) = forecast_series_time_span(in_files, o);
+    } catch (const std::exception&) {
+      // the grid was read from these files a moment ago; keep its own ends if this fails
+    }
+    const bool before = need_unix_s < first;
+    std::ostringstream where;
+    where.precision(1);
+    where << std::fixed << (before ? first - need_unix_s : need_unix_s - last) / 3600.0 << " h "
+          << (before ? "before its first time " + iso8601_utc(first)
+                     : "after its last time " + iso8601_utc(last));
+    const std::string span = "[" + iso8601_utc(first) + ", " + iso8601_utc(last) + "]";
+    const std::string limit = "field.hold_limit_h = " + format_number(fc.hold_limit_h) + " h";
+    std::string why = before ? std::string() : "; a departure needs forecast times after it";
+    if (!fc.hold_last_slice)
+      why += outside_s > limit_s
+                 ? " (field.hold_last_slice: true holds the first and last slices, but only up to " +
+                       limit + "; get a forecast that covers the time)"
+                 : " (field.hold_last_slice: true holds the first and last slices, up to " + limit + ")";
+    else
+      why += "; field.hold_last_slice holds a slice at most " + limit +
+             ": a slice that old is no forecast (get a forecast that covers the time, or raise "
+             "field.hold_limit_h to plan on the stale slice anyway)";
     if (!use.snapshot)
       throw ConfigError(m.source, "mission.departure_time",
-                        iso8601_utc(g.depart_unix_s) + " is outside the forecast's times [" +
-                            iso8601_utc(grid.time_s.front()) + ", " + iso8601_utc(grid.time_s.back()) +
-                            ") in " + files + " (field.hold_last_slice holds the first and last times)");
+                        iso8601_utc(g.depart_unix_s) + " is outside the forecast's times, " +
+                            where.str() + ": " + files + " covers " + span + why);
     throw ConfigError(files, "",
                       "does not cover the vehicle's time " + iso8601_utc(need_unix_s) + " (" +
-                          format_number(use.coverage_time_s) +
-                          " s after the departure): the forecast's times are [" +
-                          iso8601_utc(grid.time_s.front()) + ", " + iso8601_utc(grid.time_s.back()) +
-                          ") (field.hold_last_slice holds the first and last times)");
+                          format_number(use.coverage_time_s) + " s after the departure), " +
+                          where.str() + ": it covers " + span + why);
   }
+
+  // A band from the surface needs a first level near it: say so with the key that sets it.
+  // (Depths are often float in the file: 6 digits, "1.0182" rather than "1.01820003986".)
+  const auto depth_text = [](double d) {
+    std::ostringstream os;
+    os.precision(6);
+    os << d;
+    return os.str();
+  };
+  if (grid.depth_m.size() > 1 && grid.depth_m.front() > fc.surface_layer_m)
+    for (std::size_t i = 0; i < fc.dive_profiles.size(); ++i)
+      if (fc.dive_profiles[i].top_m < grid.depth_m.front())
+        throw ConfigError(error_file, "field.dive_profiles[" + std::to_string(i) + "]",
+                          "starts at " + format_number(fc.dive_profiles[i].top_m) +
+                              " m, above the forecast's first depth level " +
+                              depth_text(grid.depth_m.front()) +
+                              " m, which is deeper than field.surface_layer_m (" +
+                              format_number(fc.surface_layer_m) +
+                              " m) and so does not stand for the surface: start the band at " +
+                              depth_text(grid.depth_m.front()) +
+                              " m, or raise field.surface_layer_m to at least that" + forecast_note);
 
   GriddedFieldOptions go;
   go.epoch_unix_s = g.depart_unix_s;
   go.hold_last_slice = fc.hold_last_slice;
+  go.surface_layer_m = fc.surface_layer_m;
   go.table_spacing_m = fc.table_spacing_m;
   go.altimeter_margin_m = fc.altimeter_margin_m;
   go.min_water_m = fc.min_water_m;

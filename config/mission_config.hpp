@@ -46,6 +46,15 @@ struct ForecastFieldConfig {
   std::string u_var, v_var;        ///< velocity variable overrides; empty: discovered
   std::string u_err_var, v_err_var;  ///< optional error standard-deviation variables
   bool hold_last_slice = false;    ///< hold the first/last time outside the forecast
+  /// With hold_last_slice: the longest (hours, >= 0) the departure (or, for a forecast that
+  /// arrives under way, the vehicle's time) may lie outside the forecast's times; further out
+  /// is an error, as a slice that old is no forecast. `field.hold_limit_h`.
+  double hold_limit_h = 24.0;
+  /// A first depth level at most this deep (metres, >= 0) stands for the water above it, so a
+  /// band may start at the surface; see GriddedFieldOptions::surface_layer_m.
+  /// `field.surface_layer_m`. 3 m: Copernicus global (0.49 m), Mediterranean (1.02 m) and
+  /// HYCOM (0 m) first levels all qualify.
+  double surface_layer_m = 3.0;
   /// Depth bands a glider may fly (metres, positive down); each edge takes the fastest.
   std::vector<DepthBand> dive_profiles{DepthBand{0.0, 0.0}};
   double table_spacing_m = 500.0;  ///< planar -> geographic lookup table spacing
