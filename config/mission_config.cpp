@@ -75,10 +75,42 @@ void read_field(const Reader& r, const YAML::Node& root, MissionConfig& m) {
   if (read_field_map(r, n, m.field).geographic) m.geo.enabled = true;
 }
 
+// ---------------------------------------------------------------------------------------------
+// Plausible ranges. A geographic mission is in metres, seconds and m/s, so a value far outside
+// what gliders do is most likely a unit slip (cm/s for m/s, a percentage for a fraction, hours
+// for seconds); it is an error with a guess at the slip, and a documented key lets a real
+// outlier through. Planar (dimensionless) missions get none of these, except the relative
+// uncertainty bounds, which are fractions in every frame.
+
+constexpr double kGliderSpeedMin = 0.01, kGliderSpeedMax = 2.5;  // m/s (gliders fly 0.1-1.5)
+constexpr double kSpacingMin = 10.0;                              // m
+constexpr double kHoldMin = 60.0;                                 // s
+constexpr double kAbsCurrentErrorMax = 3.0;                       // m/s
+constexpr double kForecastSigmaMax = 10.0;                        // standard deviations
+
+bool inside(double v, double lo, double hi) { return v >= lo && v <= hi; }
+
+/// `flag: true` when the optional boolean key is present and true.
+bool allowed(const Reader& r, const Section& s, const std::string& k) {
+  return s.has(k) && r.boolean(s.find(k), s.key(k));
+}
+
 void read_vehicle(const Reader& r, const YAML::Node& root, MissionConfig& m) {
-  const Section s = section(r, root, "vehicle", {"speed"}, true);
+  const Section s = section(r, root, "vehicle", {"speed", "allow_unusual_speed"}, true);
   m.vehicle_speed = s.required_number("speed", "speed through water, velocity units, > 0");
   s.check(m.vehicle_speed > 0.0, "speed", "must be > 0" + got(m.vehicle_speed));
+  const bool unusual = allowed(r, s, "allow_unusual_speed");
+  const double v = m.vehicle_speed;
+  if (m.geo.enabled && !unusual && !inside(v, kGliderSpeedMin, kGliderSpeedMax)) {
+    std::string why = format_number(v) + " m/s is no glider speed (gliders fly 0.1-1.5 m/s; a " +
+                      "geographic mission takes " + format_number(kGliderSpeedMin) + "-" +
+                      format_number(kGliderSpeedMax) + " m/s)";
+    if (inside(v / 100.0, kGliderSpeedMin, kGliderSpeedMax))
+      why += "; " + format_number(v / 100.0) + " m/s, given in cm/s?";
+    else if (inside(v / 1000.0, kGliderSpeedMin, kGliderSpeedMax))
+      why += "; " + format_number(v / 1000.0) + " m/s, given in mm/s?";
+    s.check(false, "speed", why + " (vehicle.allow_unusual_speed: true accepts it)");
+  }
 }
 
 ErrorMode read_mode(const Reader& r, const Section& s, const std::string& k) {
@@ -97,7 +129,7 @@ ErrorMode read_mode(const Reader& r, const Section& s, const std::string& k) {
 void read_uncertainty(const Reader& r, const YAML::Node& root, MissionConfig& m) {
   const Section s = section(r, root, "uncertainty",
                             {"current", "current_u", "current_v", "speed", "current_mode",
-                             "speed_mode", "interior_points"},
+                             "speed_mode", "interior_points", "allow_unusual"},
                             false);
   ErrorBounds& e = m.errors;
   e = ErrorBounds{};
@@ -116,9 +148,35 @@ void read_uncertainty(const Reader& r, const YAML::Node& root, MissionConfig& m)
     s.check(m.field.kind == FieldConfig::Kind::forecast && !m.field.forecast.u_err_var.empty(),
             "current_mode",
             "forecast needs a forecast field with error variables (field.u_err_var, field.v_err_var)");
+  // Bounds far outside what a forecast's error can be: a percentage for a fraction, cm/s for
+  // m/s, or sigmas that are no box.
+  if (!allowed(r, s, "allow_unusual"))
+    for (const char* k : {"current", "current_u", "current_v"}) {
+      if (!s.has(k)) continue;
+      const double v = s.number(k, 0.0);
+      const std::string hint = " (uncertainty.allow_unusual: true accepts it)";
+      if (e.current_mode == ErrorMode::relative && v > 1.0)
+        s.check(false, k,
+                format_number(v) + " is relative (a fraction of the local current, current_mode " +
+                    "relative): " + format_number(v / 100.0) + " for " + format_number(v) +
+                    " %? A bound above 1 lets the current reverse" + hint);
+      if (e.current_mode == ErrorMode::absolute && m.geo.enabled && v > kAbsCurrentErrorMax)
+        s.check(false, k,
+                format_number(v) + " m/s is no current error (current_mode absolute is in m/s, " +
+                    "at most " + format_number(kAbsCurrentErrorMax) + "); " + format_number(v / 100.0) +
+                    " m/s, given in cm/s?" + hint);
+      if (e.current_mode == ErrorMode::forecast && v > kForecastSigmaMax)
+        s.check(false, k,
+                format_number(v) + " standard deviations of the forecast's error is no box " +
+                    "(current_mode forecast: 2 is a 2-sigma box; at most " +
+                    format_number(kForecastSigmaMax) + ")" + hint);
+    }
   if (e.speed_mode == ErrorMode::relative)
     s.check(e.speed < 1.0, "speed",
-            "a relative speed bound must be < 1, or the vehicle could stop" + got(e.speed));
+            "a relative speed bound must be < 1, or the vehicle could stop" + got(e.speed) +
+                (e.speed < 100.0 ? "; " + format_number(e.speed / 100.0) + " for " +
+                                       format_number(e.speed) + " %?"
+                                 : std::string()));
   else
     s.check(e.speed < m.vehicle_speed, "speed",
             "an absolute speed bound must be less than vehicle.speed (" +
@@ -253,11 +311,21 @@ void read_domain(const Reader& r, const YAML::Node& root, MissionConfig& m) {
 double grid_count(double extent, double spacing) { return std::floor(extent / spacing + 1e-9) + 1.0; }
 
 void read_graph(const Reader& r, const YAML::Node& root, MissionConfig& m) {
-  const Section s = section(r, root, "graph", {"spacing", "connectivity", "forbidden", "keep_out"}, true);
+  const Section s = section(r, root, "graph",
+                            {"spacing", "connectivity", "forbidden", "keep_out", "allow_unusual_spacing"}, true);
   m.spacing = s.required_number(
       "spacing", m.geo.enabled ? "distance between grid vertices, metres, > 0"
                                : "distance between grid vertices, length units, > 0");
   s.check(m.spacing > 0.0, "spacing", "must be > 0" + got(m.spacing));
+  if (m.geo.enabled && m.spacing < kSpacingMin && !allowed(r, s, "allow_unusual_spacing")) {
+    std::string why = format_number(m.spacing) + " m is finer than any forecast resolves (a " +
+                      "geographic mission's spacing is in metres, at least " +
+                      format_number(kSpacingMin) + ")";
+    why += m.spacing < 1.0 ? "; " + format_number(m.spacing) + " degrees is about " +
+                                 format_number(std::round(m.spacing * 111.32)) + " km: given in degrees?"
+                           : "; " + format_number(m.spacing * 1000.0) + " m, given in km?";
+    s.check(false, "spacing", why + " (graph.allow_unusual_spacing: true accepts it)");
+  }
   const double nx = grid_count(m.domain.x_max - m.domain.x_min, m.spacing);
   const double ny = grid_count(m.domain.y_max - m.domain.y_min, m.spacing);
   const std::string grid = "a grid of " + format_number(nx) + " x " + format_number(ny) + " vertices";
@@ -359,6 +427,17 @@ void read_cost(const Reader& r, const YAML::Node& root, MissionConfig& m) {
     m.cost.hold_step = s.number("hold_step", 0.0);
     s.check(m.cost.hold_step > 0.0, "hold_step", "must be > 0" + got(m.cost.hold_step));
   }
+  // Geographic holds are seconds: a hold under a minute is most likely hours or minutes.
+  if (m.geo.enabled)
+    for (const char* k : {"max_hold", "hold_step"}) {
+      const double v = k == std::string("max_hold") ? m.cost.max_hold : m.cost.hold_step;
+      if (s.has(k) && v > 0.0 && v < kHoldMin)
+        s.check(false, k,
+                format_number(v) + " s is no hold for a glider (seconds in a geographic mission, " +
+                    "at least " + format_number(kHoldMin) + "); " + format_number(v * 3600.0) +
+                    " s for " + format_number(v) + " h, or " + format_number(v * 60.0) +
+                    " s for " + format_number(v) + " min?");
+    }
 }
 
 void read_robust(const Reader& r, const YAML::Node& root, MissionConfig& m) {
@@ -490,7 +569,8 @@ void read_runtime(const Reader& r, const YAML::Node& root, MissionConfig& m) {
 void read_energy(const Reader& r, const YAML::Node& root, MissionConfig& m) {
   const Section s = section(r, root, "energy",
                             {"enabled", "hotel_w", "pump_j_per_dive", "dive_depth_m",
-                             "vertical_speed_mps", "reserve_wh", "seconds_per_time_unit", "fallback"},
+                             "vertical_speed_mps", "reserve_wh", "seconds_per_time_unit", "fallback",
+                             "allow_unusual"},
                             false);
   EnergyConfig& e = m.energy;
   e = EnergyConfig{};
@@ -499,6 +579,7 @@ void read_energy(const Reader& r, const YAML::Node& root, MissionConfig& m) {
   if (!s.node().IsDefined() || s.node().size() == 0) return;
   e.enabled = s.has("enabled") ? r.boolean(s.find("enabled"), s.key("enabled")) : true;
   GliderEnergyModel& g = e.model;
+  const bool unusual = s.has("allow_unusual") && r.boolean(s.find("allow_unusual"), s.key("allow_unusual"));
   const auto at_least = [&](const char* k, double fallback, bool strict) {
     const double v = s.number(k, fallback);
     s.check(strict ? v > 0.0 : v >= 0.0, k, std::string(strict ? "must be > 0" : "must be >= 0") + got(v));
@@ -510,6 +591,17 @@ void read_energy(const Reader& r, const YAML::Node& root, MissionConfig& m) {
   g.vertical_speed_mps = at_least("vertical_speed_mps", g.vertical_speed_mps, true);
   g.reserve_wh = at_least("reserve_wh", g.reserve_wh, false);
   g.seconds_per_time_unit = at_least("seconds_per_time_unit", g.seconds_per_time_unit, true);
+  // Glider figures: a hotel load of hundreds of watts is milliwatts, a vertical speed of metres
+  // per second centimetres per second.
+  if (m.geo.enabled && !unusual) {
+    const std::string hint = " (energy.allow_unusual: true accepts it)";
+    s.check(g.hotel_w <= 50.0, "hotel_w",
+            format_number(g.hotel_w) + " W is no glider hotel load (0.2-5 W, at most 50); " +
+                format_number(g.hotel_w / 1000.0) + " W, given in mW?" + hint);
+    s.check(g.vertical_speed_mps <= 1.0, "vertical_speed_mps",
+            format_number(g.vertical_speed_mps) + " m/s is no glider dive rate (0.1-0.3 m/s, at " +
+                "most 1); " + format_number(g.vertical_speed_mps / 100.0) + " m/s, given in cm/s?" + hint);
+  }
   if (m.geo.enabled)
     s.check(g.seconds_per_time_unit == 1.0, "seconds_per_time_unit",
             "must be 1 in a geographic mission: its planning time is in seconds" +
@@ -648,6 +740,7 @@ field:                    # required: the ocean current
 
 vehicle:                  # required
   speed: 0.5              # required: speed through water (velocity units), > 0
+  allow_unusual_speed: false  # geographic missions: true accepts a speed outside 0.01-2.5 m/s
 
 uncertainty:              # optional: the robust algorithms' error bounds; all 0 = nominal
   current: 0.0            # bound on both current components u and v, >= 0
@@ -658,6 +751,8 @@ uncertainty:              # optional: the robust algorithms' error bounds; all 0
   speed_mode: relative    # relative (fraction of speed) | absolute (velocity units, < speed)
   interior_points: []     # extra parameter sets [s_u, s_v, s_speed], each in [-1, 1],
                           # e.g. [[0, 0, 0]]; the 8 corners (+-1) are always used
+  allow_unusual: false    # true accepts relative bounds > 1 (20 is 2000 %, not 20 %), and in
+                          # geographic missions absolute > 3 m/s and forecast > 10 sigma
 
 domain:                   # required: the planning rectangle (length units)
   x: [0, 10]              # required: [x_min, x_max], x_max > x_min
@@ -666,6 +761,7 @@ domain:                   # required: the planning rectangle (length units)
 graph:                    # required: the search grid
   spacing: 0.25           # required: vertex spacing (length units), > 0 (default mission: 0.1)
   connectivity: 16        # neighbours per vertex: 8 | 16 | 32
+  allow_unusual_spacing: false  # geographic missions: true accepts a spacing under 10 m
   forbidden: []           # land rectangles, e.g. [{x: [4, 5], y: [-1, 1]}]; grid cells whose
                           # centre lies inside one are never crossed
   keep_out: []            # keep-out zones, e.g. [{name: farm, x: [4, 5, 5, 4], y: [-1, -1, 1, 1],
@@ -716,6 +812,7 @@ runtime:                  # optional: the actor runtime (meander scenario, meand
 #   reserve_wh: 100       # energy to keep at the end of any plan (Wh), >= 0
 #   seconds_per_time_unit: 1  # seconds per planning time unit (1 in geographic missions)
 #   fallback: [2, -3]     # required: the recovery point ({lon, lat} in geographic missions)
+#   allow_unusual: false  # geographic missions: true accepts hotel_w > 50 W, vertical_speed_mps > 1
 # daemon: ...             # read by `meander daemon` (docs/daemon.md)
 
 # --- A geographic mission plans from forecast files (docs/config.md, docs/forecasts.md). Then:
@@ -725,7 +822,9 @@ runtime:                  # optional: the actor runtime (meander scenario, meand
 #   # u_var: water_u, v_var: water_v       # overrides; default: discovered
 #   # u_err_var: u_std, v_err_var: v_std   # error std-dev variables (current_mode: forecast)
 #   hold_last_slice: false                 # outside the forecast's times: refuse (default)
+#   # hold_limit_h: 24                     # with hold_last_slice: at most this far outside (h)
 #   dive_profiles: [[0, 50], [0, 100]]     # depth bands (m); each leg flies the fastest
+#   surface_layer_m: 3                     # a first level this shallow stands for the surface
 #   table_spacing_m: 500
 #   altimeter_margin_m: 10                 # a band deeper than the water turns this far off the floor
 #   min_water_m: 5                         # ... and needs this much water below its top, else land
