@@ -2,6 +2,7 @@
 # list (output_writer.hpp): a library so tests can check them without files.
 add_library(meander_report STATIC
   report.cpp
+  coverage_note.cpp
   svg_canvas.cpp
   plot_layers.cpp
   operator_outputs.cpp

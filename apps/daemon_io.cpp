@@ -1,6 +1,8 @@
 // Telemetry parsing, line framing, status.json and the daemon log.
 #include "apps/daemon_io.hpp"
 
+#include "apps/coverage_note.hpp"
+
 #include "domain/utc_time.hpp"
 
 #include <nlohmann/json.hpp>
@@ -60,7 +62,33 @@ std::optional<std::string> get_number(const Json& j, const char* key, double& ou
   return std::nullopt;
 }
 
-Json plan_json(const DaemonStatus::Plan& p, const GeoFrame& f) {
+/// The plan's coverage against its forecast (coverage_note.hpp), when that forecast is the
+/// last one loaded (only its times are known) and covers a finite span of a geographic mission.
+std::optional<CoverageNote> plan_coverage_note(const DaemonStatus::Plan& p, const GeoFrame& f,
+                                               const std::optional<DaemonStatus::Forecast>& fc) {
+  if (!f.mapping || !fc || fc->version != p.forecast_version ||
+      !std::isfinite(fc->coverage_begin_unix_s) || !std::isfinite(fc->coverage_end_unix_s))
+    return std::nullopt;
+  return make_coverage_note(fc->coverage_begin_unix_s, fc->coverage_end_unix_s,
+                            f.epoch_unix_s + p.depart_time, f.epoch_unix_s + p.arrival_max_time);
+}
+
+Json coverage_json(const std::optional<CoverageNote>& c) {
+  if (!c) return nullptr;
+  Json j;
+  j["forecast_first_utc"] = iso8601_utc(c->forecast_first_unix_s);
+  j["forecast_last_utc"] = iso8601_utc(c->forecast_last_unix_s);
+  j["route_first_utc"] = iso8601_utc(c->route_first_unix_s);
+  j["route_last_utc"] = iso8601_utc(c->route_last_unix_s);
+  j["held_before_s"] = number(c->held_before_s);
+  j["held_after_s"] = number(c->held_after_s);
+  j["leans_on_held_slice"] = c->leans_on_held_slice();
+  j["warning"] = c->leans_on_held_slice() ? Json(c->warning()) : Json(nullptr);
+  return j;
+}
+
+Json plan_json(const DaemonStatus::Plan& p, const GeoFrame& f,
+               const std::optional<DaemonStatus::Forecast>& fc) {
   Json j;
   j["published_utc"] = iso8601_utc(p.published_unix_s);
   j["status"] = p.status;
@@ -81,6 +109,7 @@ Json plan_json(const DaemonStatus::Plan& p, const GeoFrame& f) {
   j["to_fallback"] = p.to_fallback;
   j["goal"] = point(f, p.goal);
   j["route_files_written"] = p.written;
+  j["coverage"] = coverage_json(plan_coverage_note(p, f, fc));
   return j;
 }
 
@@ -255,8 +284,14 @@ std::string status_json(const DaemonStatus& s, double now, const GeoFrame& f) {
   } else {
     j["last_rejected_forecast"] = nullptr;
   }
-  j["last_plan"] = s.last_plan ? plan_json(*s.last_plan, f) : Json(nullptr);
-  j["last_good_plan"] = s.last_good_plan ? plan_json(*s.last_good_plan, f) : Json(nullptr);
+  j["last_plan"] = s.last_plan ? plan_json(*s.last_plan, f, s.last_forecast) : Json(nullptr);
+  j["last_good_plan"] = s.last_good_plan ? plan_json(*s.last_good_plan, f, s.last_forecast) : Json(nullptr);
+  // The plan on disk leaning on a held forecast slice, in one line for a glance at the file.
+  {
+    const auto c = s.last_good_plan ? plan_coverage_note(*s.last_good_plan, f, s.last_forecast)
+                                    : std::optional<CoverageNote>();
+    j["coverage_warning"] = c && c->leans_on_held_slice() ? Json(c->warning()) : Json(nullptr);
+  }
   j["plan_age_s"] = s.last_good_plan ? Json(now - s.last_good_plan->published_unix_s) : Json(nullptr);
 
   if (s.position) {

@@ -1,5 +1,6 @@
 #include "apps/report.hpp"
 
+#include "apps/coverage_note.hpp"
 #include "apps/operator_outputs.hpp"
 #include "apps/plot_layers.hpp"
 #include "apps/svg_canvas.hpp"
@@ -178,6 +179,19 @@ std::string route_json(const PlanningProblem& problem, const SearchResult& resul
   j["counters"] = std::move(counters);
   j["wall_time_s"] = number(wall_time_s);
   j["problem"] = problem_json(problem, geo);
+  // Forecast missions: how far the plan leans on a slice held outside the forecast's times.
+  if (const auto c = plan_coverage(problem, result, geo)) {
+    Json cov;
+    cov["forecast_first_utc"] = iso8601_utc(c->forecast_first_unix_s);
+    cov["forecast_last_utc"] = iso8601_utc(c->forecast_last_unix_s);
+    cov["route_first_utc"] = iso8601_utc(c->route_first_unix_s);
+    cov["route_last_utc"] = iso8601_utc(c->route_last_unix_s);
+    cov["held_before_s"] = number(c->held_before_s);
+    cov["held_after_s"] = number(c->held_after_s);
+    cov["leans_on_held_slice"] = c->leans_on_held_slice();
+    cov["warning"] = c->leans_on_held_slice() ? Json(c->warning()) : Json(nullptr);
+    j["coverage"] = std::move(cov);
+  }
   if (publication) {
     Json d;
     d["plan_number"] = publication->plan_number;
