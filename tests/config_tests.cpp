@@ -135,7 +135,8 @@ const std::vector<std::string> kAllKeys{
     "cost.min_ground_speed", "cost.max_hold", "cost.hold_step",
     "robust.start_time_spacing_fraction", "robust.max_extra_start_times", "mission.start",
     "mission.goal", "mission.departure_time", "scan.window", "scan.steps", "scan.refine_levels",
-    "scan.refine_steps"};
+    "scan.refine_steps", "vehicle.allow_unusual_speed", "uncertainty.allow_unusual",
+    "graph.allow_unusual_spacing"};
 
 }  // namespace
 
@@ -586,7 +587,7 @@ TEST_CASE("lists of the wrong shape are rejected") {
                 "graph.forbidden", "must be a list of rectangles");
   require_error(mission_yaml({{"graph", "{ spacing: 0.5, forbidden: [[1, 2, 1, 2]] }"}}),
                 "graph.forbidden[0]", "must be a map of keys (x, y)");
-  require_error(mission_yaml({{"vehicle", "0.5"}}), "vehicle", "must be a map of keys (speed)");
+  require_error(mission_yaml({{"vehicle", "0.5"}}), "vehicle", "must be a map of keys (speed, allow_unusual_speed)");
   require_error(mission_yaml({{"field", "meandering_jet"}}), "field", "must be a map");
   require_error(mission_yaml({{"scan", "{ window: 5 }"}}), "scan.window", "must be a list [min, max]");
 }
@@ -1356,4 +1357,172 @@ TEST_CASE("cost.max_hold and cost.hold_step are read and checked") {
   require_error(mission_yaml({{"cost", "{ max_hold: 3600, hold_step: 10 }"}}), "cost.hold_step",
                 "more than 64 holds");
   require_error(mission_yaml({{"cost", "{ max_hold: soon, hold_step: 10 }"}}), "cost.max_hold", "");
+}
+
+// ---------------------------------------------------------------------------------------------
+// Issue 10: plausible ranges, coverage messages, the surface layer, YAML line numbers.
+
+namespace {
+
+/// A geographic mission (parsed only: the file is not read) with `changes` replacing its lines
+/// as mission_yaml does.
+std::string geo_yaml(const Changes& changes) {
+  Changes sections{
+      {"field", "{ kind: forecast, files: [f.nc] }"},
+      {"vehicle", "{ speed: 0.3 }"},
+      {"domain", "{ lon: [-73.95, -73.05], lat: [39.2, 39.8] }"},
+      {"graph", "{ spacing: 2000 }"},
+      {"mission", "{ start: { lon: -73.6, lat: 39.5 }, goal: { lon: -73.3, lat: 39.5 }, "
+                  "departure_time: \"2024-06-01T02:00:00Z\" }"},
+  };
+  for (const auto& c : changes) {
+    bool replaced = false;
+    for (auto& s : sections)
+      if (s.first == c.first) {
+        s.second = c.second;
+        replaced = true;
+      }
+    if (!replaced) sections.push_back(c);
+  }
+  std::string text;
+  for (const auto& s : sections) text += s.first + ": " + s.second + "\n";
+  return text;
+}
+
+}  // namespace
+
+TEST_CASE("a geographic mission refuses a glider speed given in cm/s and says so") {
+  require_error(geo_yaml({{"vehicle", "{ speed: 30 }"}}), "vehicle.speed",
+                "30 m/s is no glider speed (gliders fly 0.1-1.5 m/s");
+  require_error(geo_yaml({{"vehicle", "{ speed: 30 }"}}), "vehicle.speed", "; 0.3 m/s, given in cm/s?");
+  require_error(geo_yaml({{"vehicle", "{ speed: 300 }"}}), "vehicle.speed", "0.3 m/s, given in mm/s?");
+  require_error(geo_yaml({{"vehicle", "{ speed: 0.005 }"}}), "vehicle.speed",
+                "vehicle.allow_unusual_speed: true accepts it");
+  // The unusual vehicle, said so; and the dimensionless jet keeps any speed.
+  CHECK(parse(geo_yaml({{"vehicle", "{ speed: 4, allow_unusual_speed: true }"}})).vehicle_speed == 4.0);
+  CHECK(parse(mission_yaml({{"vehicle", "{ speed: 30 }"}})).vehicle_speed == 30.0);
+  require_error(geo_yaml({{"vehicle", "{ speed: 0.3, allow_unusual_speed: yes please }"}}),
+                "vehicle.allow_unusual_speed", "must be true or false");
+}
+
+TEST_CASE("a relative uncertainty above 1 is taken for a percentage") {
+  require_error(mission_yaml({{"uncertainty", "{ current: 20 }"}}), "uncertainty.current",
+                "20 is relative (a fraction of the local current, current_mode relative): 0.2 for 20 %?");
+  require_error(geo_yaml({{"uncertainty", "{ current_v: 5 }"}}), "uncertainty.current_v", "0.05 for 5 %?");
+  require_error(mission_yaml({{"uncertainty", "{ speed: 5 }"}}), "uncertainty.speed", "0.05 for 5 %?");
+  // Absolute bounds in m/s (geographic) and sigma multiples have their own ceilings.
+  require_error(geo_yaml({{"uncertainty", "{ current: 20, current_mode: absolute }"}}),
+                "uncertainty.current", "20 m/s is no current error");
+  CHECK(parse(mission_yaml({{"uncertainty", "{ current: 20, current_mode: absolute }"}})).errors.current_u == 20.0);
+  // What was meant, and the explicit outlier.
+  CHECK(parse(mission_yaml({{"uncertainty", "{ current: 0.2 }"}})).errors.current_u == 0.2);
+  CHECK(parse(mission_yaml({{"uncertainty", "{ current: 1.5, allow_unusual: true }"}})).errors.current_u == 1.5);
+}
+
+TEST_CASE("a geographic spacing, hold or energy figure in the wrong unit is refused with a guess") {
+  require_error(geo_yaml({{"graph", "{ spacing: 2 }"}}), "graph.spacing", "2000 m, given in km?");
+  require_error(geo_yaml({{"graph", "{ spacing: 0.02 }"}}), "graph.spacing", "about 2 km: given in degrees?");
+  CHECK(parse(geo_yaml({{"graph", "{ spacing: 5, allow_unusual_spacing: true }"}})).spacing == 5.0);
+  CHECK(parse(mission_yaml({{"graph", "{ spacing: 0.5 }"}})).spacing == 0.5);  // planar: units are the frame's
+  require_error(geo_yaml({{"cost", "{ max_hold: 6, hold_step: 1 }"}}), "cost.max_hold", "21600 s for 6 h");
+  CHECK(parse(geo_yaml({{"cost", "{ max_hold: 3600, hold_step: 600 }"}})).cost.hold_step == 600.0);
+  require_error(geo_yaml({{"energy", "{ hotel_w: 750, fallback: { lon: -73.5, lat: 39.5 } }"}}),
+                "energy.hotel_w", "0.75 W, given in mW?");
+  require_error(geo_yaml({{"energy", "{ vertical_speed_mps: 15, fallback: { lon: -73.5, lat: 39.5 } }"}}),
+                "energy.vertical_speed_mps", "0.15 m/s, given in cm/s?");
+  CHECK(parse(geo_yaml({{"energy", "{ hotel_w: 75, allow_unusual: true, fallback: { lon: -73.5, lat: 39.5 } }"}}))
+            .energy.model.hotel_w == 75.0);
+}
+
+TEST_CASE("field.surface_layer_m and field.hold_limit_h are read and checked") {
+  const MissionConfig d = parse(geo_yaml({}));
+  CHECK(d.field.forecast.surface_layer_m == 3.0);
+  CHECK(d.field.forecast.hold_limit_h == 24.0);
+  const MissionConfig m = parse(geo_yaml(
+      {{"field", "{ kind: forecast, files: [f.nc], surface_layer_m: 5, hold_last_slice: true, hold_limit_h: 48 }"}}));
+  CHECK(m.field.forecast.surface_layer_m == 5.0);
+  CHECK(m.field.forecast.hold_limit_h == 48.0);
+  require_error(geo_yaml({{"field", "{ kind: forecast, files: [f.nc], surface_layer_m: -1 }"}}),
+                "field.surface_layer_m", "must be between 0 and 50 m");
+  require_error(geo_yaml({{"field", "{ kind: forecast, files: [f.nc], hold_limit_h: 48 }"}}),
+                "field.hold_limit_h", "only means something with field.hold_last_slice: true");
+  require_error(geo_yaml({{"field", "{ kind: forecast, files: [f.nc], dive_profiles: [[-100, 0]] }"}}),
+                "field.dive_profiles[0]", "depths are metres positive down: [0, 100]?");
+}
+
+TEST_CASE("a departure after the forecast names the file's true coverage and the time needed") {
+  TempDir dir;
+  const fs::path nc = dir.path() / "f.nc";
+  write_forecast(nc, 24, 0.0, 0.1);  // 2024-06-01T00Z .. 23Z
+  auto plan_error = [&](const std::string& field_extra, const std::string& departure) {
+    std::string text = geo_mission(nc);
+    text.replace(text.find("] }"), 3, "]" + field_extra + " }");
+    text.replace(text.find("2024-06-01T02:00:00Z"), 20, departure);
+    const MissionConfig m = parse_mission_config(text, (dir.path() / "m.yaml").string());
+    return error_of([&] { meander::make_problem(m); });
+  };
+  // A month late: the file's span, not the one slice the time window kept.
+  std::string e = plan_error("", "2024-07-01T23:00:00Z");
+  INFO(e);
+  CHECK(e.find("m.yaml: mission.departure_time: 2024-07-01T23:00:00Z is outside the forecast's times, "
+               "720.0 h after its last time 2024-06-01T23:00:00Z") != std::string::npos);
+  CHECK(e.find("covers [2024-06-01T00:00:00Z, 2024-06-01T23:00:00Z]") != std::string::npos);
+  CHECK(e.find("but only up to field.hold_limit_h = 24 h") != std::string::npos);
+  // Following the hint is refused too, past the limit...
+  e = plan_error(", hold_last_slice: true", "2024-07-01T23:00:00Z");
+  CHECK(e.find("field.hold_last_slice holds a slice at most field.hold_limit_h = 24 h") != std::string::npos);
+  // ...and allowed within it, or with the limit raised on purpose.
+  CHECK(plan_error(", hold_last_slice: true", "2024-06-02T05:00:00Z") == "");
+  CHECK(plan_error(", hold_last_slice: true, hold_limit_h: 1000", "2024-07-01T23:00:00Z") == "");
+  // Before the forecast.
+  e = plan_error("", "2024-05-31T21:00:00Z");
+  CHECK(e.find("3.0 h before its first time 2024-06-01T00:00:00Z") != std::string::npos);
+}
+
+TEST_CASE("a surface band on a first level deeper than field.surface_layer_m names that key") {
+  TempDir dir;
+  const fs::path nc = dir.path() / "med.nc";
+  meander::SyntheticForecastSpec s;
+  s.lon0_deg = -74.0;
+  s.lon1_deg = -73.0;
+  s.lat0_deg = 39.0;
+  s.lat1_deg = 40.0;
+  s.nlon = 11;
+  s.nlat = 11;
+  s.depths_m = {4.5, 10.0, 50.0, 150.0};
+  s.ntimes = 24;
+  s.start_hours = (kJune1 - 946684800.0) / 3600.0;
+  s.velocity_mps = [](double, double, double, double) { return std::pair<double, double>{0.1, 0.0}; };
+  meander::write_synthetic_forecast(nc.string(), s);
+  auto plan_error = [&](const std::string& field_extra) {
+    std::string text = geo_mission(nc);
+    text.replace(text.find("] }"), 3, "], dive_profiles: [[0, 100]]" + field_extra + " }");
+    const MissionConfig m = parse_mission_config(text, (dir.path() / "m.yaml").string());
+    return error_of([&] { meander::make_problem(m); });
+  };
+  const std::string e = plan_error("");
+  INFO(e);
+  CHECK(e.find("m.yaml: field.dive_profiles[0]: starts at 0 m, above the forecast's first depth level "
+               "4.5 m, which is deeper than field.surface_layer_m (3 m)") != std::string::npos);
+  CHECK(plan_error(", surface_layer_m: 5") == "");
+}
+
+TEST_CASE("a YAML syntax error of an unclosed bracket points at the bracket's line") {
+  const std::string text =
+      "field: { kind: uniform, u: 0.1, v: 0 }  # a comment with [ and {\n"
+      "vehicle: { speed: 0.5\n"
+      "domain: { x: [0, 10], y: [-4, 4] }\n"
+      "graph: { spacing: 0.5 }\n"
+      "mission: { start: [1, -3], goal: [9, 3] }\n";
+  const ConfigError e = config_error(text);
+  INFO(e.what());
+  CHECK(std::string(e.what()).find("YAML syntax error at line 2, column 10: end of map flow not found: "
+                                   "the '{' opened here is never closed (the parser gave up at line 3") !=
+        std::string::npos);
+  const ConfigError l = config_error("field: { kind: uniform, u: 0.1, v: 0 }\nvehicle:\n  speed: [0.5\n"
+                                     "domain: { x: [0, 10], y: [-4, 4] }\n");
+  CHECK(std::string(l.what()).find("at line 3, column 10: end of sequence flow not found") != std::string::npos);
+  // A bracket inside quoted text is no bracket.
+  const ConfigError q = config_error("field: { kind: uniform, u: 0.1, v: \"[\" }\nvehicle: [0.5\ngraph: 1\n");
+  CHECK(std::string(q.what()).find("at line 2, column 10") != std::string::npos);
 }

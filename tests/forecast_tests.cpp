@@ -1396,3 +1396,20 @@ TEST_CASE("Concurrent reads from several threads are serialised and agree", "[th
 }
 
 }  // namespace
+
+TEST_CASE("forecast_series_time_span gives the files' whole span whatever the time window") {
+  TempDir dir;
+  const std::string a = dir.file("a.nc"), b = dir.file("b.nc");
+  write_synthetic_forecast(a, series_spec(0.0, 4, 0.1, ""));    // 2020-01-01T00Z .. 01-02T12Z
+  write_synthetic_forecast(b, series_spec(24.0, 4, 0.2, ""));   // 2020-01-02T00Z .. 01-03T12Z
+  const double t2020 = 1577836800.0;
+  ForecastReadOptions o;
+  o.time_min_s = t2020 + 30.0 * 86400.0;  // a month after both: each file keeps its last slice
+  const ForecastGrid g = read_forecast_series({a, b}, o);
+  CHECK(g.nt() == 2);
+  CHECK(g.time_s.front() == Approx(t2020 + 36.0 * 3600.0));
+  const auto span = meander::forecast_series_time_span({a, b}, o);
+  CHECK(span.first == Approx(t2020));
+  CHECK(span.second == Approx(t2020 + 60.0 * 3600.0));
+  CHECK_THROWS_AS(meander::forecast_series_time_span({dir.file("none.nc")}), ForecastError);
+}

@@ -943,3 +943,92 @@ TEST_CASE("write_plan_outputs writes what applies and removes what does not", "[
   CHECK(files == 2);  // route.json, route.csv: no temporary left
   std::filesystem::remove_all(dir);
 }
+
+// ---------------------------------------------------------------------------------------------
+// Honest coverage (issue 10): route.json's coverage block and the terminal summary's warning.
+
+#include "apps/coverage_note.hpp"
+#include "domain/gridded_field.hpp"
+
+namespace {
+
+/// A gridded forecast over the test frame's box with two slices, an hour before and after the
+/// epoch, holding its first and last slices outside them.
+std::shared_ptr<const meander::GriddedField> held_forecast(const meander::GeoFrame& frame) {
+  meander::ForecastGrid g;
+  g.lon_deg = {-70.4, -69.6};
+  g.lat_deg = {39.7, 40.3};
+  g.depth_m = {0.0};
+  g.time_s = {kEpoch_unix_s - 3600.0, kEpoch_unix_s + 3600.0};
+  g.u_mps.assign(8, 0.1f);
+  g.v_mps.assign(8, 0.0f);
+  meander::GriddedFieldOptions o;
+  o.epoch_unix_s = kEpoch_unix_s;
+  o.hold_last_slice = true;
+  return std::make_shared<const meander::GriddedField>(
+      g, meander::DepthBand{0.0, 0.0}, *frame.mapping, meander::Rect{-20000, 20000, -15000, 15000}, o);
+}
+
+}  // namespace
+
+TEST_CASE("route_json's coverage block says how far the route leans on a held last slice",
+          "[report][geo][coverage]") {
+  const meander::GeoFrame frame = test_frame();
+  meander::PlanningProblem p = geo_problem();
+  p.field = held_forecast(frame);
+  const meander::SearchResult r = geo_result();  // arrives 7261.6 .. 8000 s after the epoch
+  const auto j = nlohmann::json::parse(meander::route_json(p, r, 0.1, &frame));
+  REQUIRE(j.contains("coverage"));
+  const auto& c = j["coverage"];
+  CHECK(c["forecast_first_utc"] == "2024-06-01T11:00:00Z");
+  CHECK(c["forecast_last_utc"] == "2024-06-01T13:00:00Z");
+  CHECK(c["route_first_utc"] == "2024-06-01T12:00:00Z");
+  CHECK(c["held_before_s"].get<double>() == 0.0);
+  CHECK(c["held_after_s"].get<double>() == Approx(8000.0 - 3600.0));
+  CHECK(c["leans_on_held_slice"] == true);
+  const std::string w = c["warning"].get<std::string>();
+  CHECK(w.rfind("WARNING: the route leans on the forecast's last slice held 1.2 h past its end "
+                "(2024-06-01T13:00:00Z)", 0) == 0);
+
+  // The terminal summary's line is the same.
+  meander::PlanOutputContext ctx(p, r);
+  ctx.geo = &frame;
+  const auto line = meander::coverage_warning(ctx);
+  REQUIRE(line.has_value());
+  CHECK(*line == w);
+}
+
+TEST_CASE("a route inside the forecast's times has a quiet coverage block, an analytic field none",
+          "[report][geo][coverage]") {
+  const meander::GeoFrame frame = test_frame();
+  meander::PlanningProblem p = geo_problem();
+  p.field = held_forecast(frame);
+  meander::SearchResult r = geo_result();
+  for (auto& w : r.path) w.arrival = {w.arrival.lo / 4.0, w.arrival.hi / 4.0};  // within the hour
+  r.arrival = r.path.back().arrival;
+  auto j = nlohmann::json::parse(meander::route_json(p, r, 0.1, &frame));
+  CHECK(j["coverage"]["leans_on_held_slice"] == false);
+  CHECK(j["coverage"]["held_after_s"].get<double>() == 0.0);
+  CHECK(j["coverage"]["warning"].is_null());
+  meander::PlanOutputContext ctx(p, r);
+  ctx.geo = &frame;
+  CHECK_FALSE(meander::coverage_warning(ctx).has_value());
+
+  // A departure before the forecast leans on its first slice.
+  const meander::CoverageNote before =
+      meander::make_coverage_note(kEpoch_unix_s, kEpoch_unix_s + 7200.0, kEpoch_unix_s - 3.0 * 3600.0,
+                                  kEpoch_unix_s + 3600.0);
+  CHECK(before.held_before_s == Approx(3.0 * 3600.0));
+  CHECK(before.warning().find("first slice held 3.0 h before its start (2024-06-01T12:00:00Z)") !=
+        std::string::npos);
+  // No route (an infinite arrival): only the departure counts.
+  CHECK(meander::make_coverage_note(kEpoch_unix_s, kEpoch_unix_s + 7200.0, kEpoch_unix_s,
+                                    std::numeric_limits<double>::infinity())
+            .held_after_s == 0.0);
+
+  p.field = std::make_shared<meander::UniformField>(Vec2{0.2, 0.1});
+  j = nlohmann::json::parse(meander::route_json(p, r, 0.1, &frame));
+  CHECK_FALSE(j.contains("coverage"));
+  meander::PlanOutputContext planar(p, r);
+  CHECK_FALSE(meander::coverage_warning(planar).has_value());
+}

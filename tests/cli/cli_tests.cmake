@@ -54,6 +54,9 @@ set(meander_cli_bad_fixtures
   "string_for_number" "vehicle\\.speed: must be a number \\(got 'fast'\\)"
   "start_outside_domain" "mission\\.start: \\[-1, -3\\] lies outside the domain"
   "syntax_error" "YAML syntax error at line [0-9]+"
+  "unclosed_flow" "YAML syntax error at line 5, column 10: end of map flow not found: the '\\{' opened here is never closed \\(the parser gave up at line 6"
+  "speed_in_cm_per_s" "vehicle\\.speed: 30 m/s is no glider speed \\(gliders fly 0\\.1-1\\.5 m/s.*. 0\\.3 m/s, given in cm/s\\?"
+  "relative_uncertainty_percent" "uncertainty\\.current: 20 is relative \\(a fraction of the local current, current_mode relative\\): 0\\.2 for 20 %\\?"
   "wrong_field_kind_key" "field\\.B0: not a key of field kind uniform"
   "start_on_land" "mission\\.start: .*land"
   "start_in_keep_out" "mission\\.start: \\[1, -3\\] lies in the keep-out zone 'range' \\(graph\\.keep_out\\[0\\]\\), closed at the departure"
@@ -212,3 +215,7 @@ meander_cli_expect(NAME cli_forecast_synth_rejects_an_unknown_layout
                    ARGS forecast synth --layout roms --out ${MEANDER_CLI_BINARY_DIR}/roms.nc
                    EXIT 2
                    STDERR "layout")
+
+# Issue 10 (operator-grade interfaces): forecast coverage, the surface layer and forecast synth
+# options, on a python-written file (tests/cli/sanity_cli_tests.cmake).
+include(${MEANDER_CLI_SOURCE_DIR}/sanity_cli_tests.cmake)
