@@ -1,5 +1,6 @@
 // `meander plan` and `meander scan`.
 #include "apps/commands.hpp"
+#include "apps/coverage_note.hpp"
 #include "apps/output_writer.hpp"
 #include "apps/plan_outputs.hpp"
 #include "apps/progress.hpp"
@@ -290,16 +291,23 @@ int run_plan(const PlanOptions& o) {
   if (r.status == SearchStatus::found) {
     const Interval travel{r.arrival.lo - r.depart_time, r.arrival.hi - r.depart_time};
     if (geo_ptr) {
-      std::printf("  arrival      %s .. %s\n", iso8601_utc(geo.epoch_unix_s + r.arrival.lo).c_str(),
-                  iso8601_utc(geo.epoch_unix_s + r.arrival.hi).c_str());
-      std::printf("  travel time  %s .. %s over %zu waypoints\n", hours_text(travel.lo).c_str(),
-                  hours_text(travel.hi).c_str(), r.path.size());
+      // A nominal plan's interval is one instant: printed once.
+      const bool point = r.arrival.lo == r.arrival.hi;
+      std::printf("  arrival      %s%s%s\n", iso8601_utc(geo.epoch_unix_s + r.arrival.lo).c_str(), point ? "" : " .. ",
+                  point ? "" : iso8601_utc(geo.epoch_unix_s + r.arrival.hi).c_str());
+      std::printf("  travel time  %s%s%s over %zu waypoints\n", hours_text(travel.lo).c_str(), point ? "" : " .. ",
+                  point ? "" : hours_text(travel.hi).c_str(), r.path.size());
     } else {
       std::printf("  arrival      %s (travel time %s) over %zu waypoints\n",
                   interval_text(r.arrival).c_str(), interval_text(travel).c_str(), r.path.size());
     }
     if (const std::string legs = legs_by_band(problem, r); !legs.empty() && problem.dive_profiles.size() > 1)
       std::printf("  legs         %s\n", legs.c_str());
+  }
+  // Loudly, in the summary and where errors go: a route on a held slice flies stale currents.
+  if (const auto warning = coverage_warning(outputs)) {
+    std::printf("  %s\n", warning->c_str());
+    std::cerr << "meander: " << m.source << ": " << *warning << "\n";
   }
   std::printf("  work         RCFC %llu, CFC %llu, CMC %llu, expanded %llu in %.3f s\n",
               static_cast<unsigned long long>(r.counters.rcfc),

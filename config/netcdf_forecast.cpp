@@ -1239,6 +1239,14 @@ AxisSelection select_longitude(const NcFile& f, const std::string& name, std::ve
   if (s[n - 1] - s[0] >= 360.0) {
     f.fail(name, "longitudes span " + fmt(s[n - 1] - s[0]) + " degrees (more than 360)");
   }
+  // Degrees east lie within a few turns of 0. Beyond that the shift below would never end
+  // (1e300 + 360 == 1e300: a fuzzing finding, docs/hardening.md); such values are no longitudes.
+  constexpr double kMaxLongitude_deg = 1080.0;
+  if (!(std::abs(s[0]) <= kMaxLongitude_deg && std::abs(s[n - 1]) <= kMaxLongitude_deg)) {
+    f.fail(name, "longitudes " + fmt(s[0]) + ".." + fmt(s[n - 1]) +
+                     " are not degrees east (beyond +-" + fmt(kMaxLongitude_deg) +
+                     "; check units, scale_factor and add_offset)");
+  }
   // Bring the file's range into [-180, 360) without changing its convention when it already is.
   double shift = 0.0;
   while (s[0] + shift < -180.0) shift += 360.0;

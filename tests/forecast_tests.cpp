@@ -978,6 +978,32 @@ TEST_CASE("A classic header netCDF-C would crash or choke on is a ForecastError,
              Contains("attribute count 1073741824 does not fit in the file's"));
 }
 
+TEST_CASE("Longitudes far beyond any turn are an error, not an endless normalisation", "[bad]") {
+  // Fuzzing finding (fuzz_netcdf, an hour's run; docs/hardening.md): a longitude of -1e300 (a
+  // bad scale_factor does it) made the reader add 360 for ever, hanging plan and daemon alike.
+  TempDir dir;
+  const std::string path = dir.file("huge_lon.nc");
+  for (const std::vector<double>& lon :
+       {std::vector<double>{-1e300, -69.5, -69.0, -68.5, -68.0}, std::vector<double>{-70.0, -69.5, -69.0, -68.5, 1e300},
+        std::vector<double>{-1e6, -69.5, -69.0, -68.5, 5e5}}) {
+    FileSpec s = plain_file();
+    s.var("lon").data = lon;
+    write_file(path, s);
+    INFO("lon " << lon.front() << " .. " << lon.back());
+    CHECK_THAT(error_of([&] { read_forecast(path); }),
+               Contains(path) && Contains("lon") && Contains("are not degrees east"));
+    ForecastReadOptions o;
+    o.lon_min_deg = -69.5;
+    o.lon_max_deg = -68.5;
+    CHECK_THAT(error_of([&] { read_forecast(path, o); }), Contains("are not degrees east"));
+  }
+  // A grid a turn or two away is still read (0..360 and -540.. conventions exist).
+  FileSpec s = plain_file();
+  s.var("lon").data = {290.0, 290.5, 291.0, 291.5, 292.0};
+  write_file(path, s);
+  CHECK(read_forecast(path).lon_deg.size() == 5);
+}
+
 TEST_CASE("A file that is not netCDF is reported", "[bad]") {
   TempDir dir;
   const std::string path = dir.file("notes.nc");

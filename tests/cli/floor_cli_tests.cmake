@@ -61,7 +61,7 @@ meander_floor_mission(bad_margin "  altimeter_margin_m: -1\n")
 meander_cli_expect(NAME cli_plan_to_the_floor_on_a_shelf
                    ARGS plan --config ${floor_dir}/mission_plain.yaml --out ${floor_dir}/out_plain
                    EXIT 0
-                   STDOUT "band 0-1000 m.*status +found.*arrival UTC +2024-06-0"
+                   STDOUT "band 0-1000 m.*status +found.*arrival +2024-06-0"
                    CLEAN_DIR ${floor_dir}/out_plain
                    FILES ${floor_dir}/out_plain/route.json ${floor_dir}/out_plain/goto_l10.ma)
 # Less water than min_water_m everywhere: the start is land in every profile, as before.

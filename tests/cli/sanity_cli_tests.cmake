@@ -74,6 +74,8 @@ meander_cli_expect(NAME cli_plan_holding_a_slice_a_month_old_is_refused
 meander_cli_expect(NAME cli_plan_on_a_held_slice_plans_when_allowed
                    ARGS plan --config ${sanity_dir}/mission_late_hold_allowed.yaml --out ${sanity_dir}/out_late_hold_allowed
                    EXIT 0
+                   STDOUT "status +found.*WARNING: the route leans on the forecast's last slice held [0-9.]+ h past its end \\(2025-03-13T23:00:00Z\\)"
+                   STDERR "mission_late_hold_allowed\\.yaml: WARNING: the route leans on the forecast's last slice held"
                    CLEAN_DIR ${sanity_dir}/out_late_hold_allowed
                    FILES ${sanity_dir}/out_late_hold_allowed/route.json)
 set_tests_properties(cli_plan_on_a_held_slice_plans_when_allowed PROPERTIES FIXTURES_SETUP med_held_route)
