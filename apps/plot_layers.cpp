@@ -1,12 +1,17 @@
-// The layers of plot.svg (moved out of report.cpp's plot_svg; the drawing is unchanged).
+// The layers of plot.svg, scan.svg and scenario.svg: field, smooth land, graticule, route and markers.
 #include "apps/plot_layers.hpp"
 
+#include "domain/gridded_field.hpp"
 #include "domain/utc_time.hpp"
 
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <ctime>
 #include <limits>
+#include <unordered_map>
 
 namespace meander::plot {
 
@@ -96,6 +101,38 @@ Rect geo_box(const GeoFrame& geo, const Rect& planar) {
   if (r.valid()) return r;
   return Rect{geo.origin_lon_deg - 0.5, geo.origin_lon_deg + 0.5, geo.origin_lat_deg - 0.5,
               geo.origin_lat_deg + 0.5};
+}
+
+/// The drawn direction (du, dv) in map units of planning-frame velocity `c` at (x, y), map
+/// coordinates (u, v): `c` itself for a planar map; geographically (east, north) with east
+/// stretched by u_scale / cos(lat). False where the mapping cannot say.
+bool map_direction(const MapView& view, double x, double y, double v_lat, const Vec2& c,
+                   double& du, double& dv) {
+  du = c.x();
+  dv = c.y();
+  if (!view.geo) return true;
+  const double to_x_rad = view.geo->mapping->east_to_x_angle_rad(x, y);
+  const double cos_lat = std::cos(v_lat * kPi / 180.0);
+  if (!std::isfinite(to_x_rad) || !(cos_lat > 1e-6)) return false;
+  // (x, y) = R(a) (e, n), so (e, n) = R(-a) (x, y)
+  const double east = c.x() * std::cos(to_x_rad) + c.y() * std::sin(to_x_rad);
+  const double north = -c.x() * std::sin(to_x_rad) + c.y() * std::cos(to_x_rad);
+  du = east * view.u_scale / cos_lat;
+  dv = north;
+  return true;
+}
+
+/// The points of an arrow of pixel length `len` centred on (cx, cy) along unit (ux, uy).
+svg::Points arrow_points(double cx, double cy, double ux, double uy, double len, double sw) {
+  const double nx = -uy, ny = ux;
+  const double head = std::min(0.4 * len, 7.0);
+  const double hw = std::max(0.45 * head, 1.6);  // head half-width
+  const double tx = cx - 0.5 * len * ux, ty = cy - 0.5 * len * uy;    // tail
+  const double px_ = cx + 0.5 * len * ux, py_ = cy + 0.5 * len * uy;  // tip
+  const double bx = px_ - head * ux, by = py_ - head * uy;            // head base
+  return {{tx + sw * nx, ty + sw * ny}, {bx + sw * nx, by + sw * ny}, {bx + hw * nx, by + hw * ny},
+          {px_, py_},                   {bx - hw * nx, by - hw * ny}, {bx - sw * nx, by - sw * ny},
+          {tx - sw * nx, ty - sw * ny}};
 }
 
 /// UTC text of planning time t_s, "?" when there is none.
@@ -267,11 +304,33 @@ void draw_speed(Canvas& svg, const MapPanel& map, const FieldSamples& f) {
   svg.rect(map.x0, map.y0, map.w, map.h, kNoDataGrey);
   o << "<g id=\"speed\" shape-rendering=\"crispEdges\">\n";
   const double cw = map.w / ncols, ch = map.h / nrows;
+  // The coastline (draw_land) is smooth and the field's land cells are not: cells the field
+  // calls land within a few raster cells of water take the nearest water's colour, so no grey
+  // notches show between the two. Further inland the land polygon covers them.
+  std::vector<double> speed = f.speed;
+  if (map.view.geo && f.kind.size() == speed.size()) {
+    constexpr int kReach = 4;
+    for (int r = 0; r < nrows; ++r)
+      for (int c = 0; c < ncols; ++c) {
+        const std::size_t i = static_cast<std::size_t>(r) * ncols + c;
+        if (f.kind[i] != FieldSamples::kFieldLand) continue;
+        int best = kReach * kReach + 1;
+        for (int dr = -kReach; dr <= kReach; ++dr)
+          for (int dc = -kReach; dc <= kReach; ++dc) {
+            const int rr = r + dr, cc = c + dc, d2 = dr * dr + dc * dc;
+            if (rr < 0 || cc < 0 || rr >= nrows || cc >= ncols || d2 >= best) continue;
+            const std::size_t j = static_cast<std::size_t>(rr) * ncols + cc;
+            if (f.kind[j] != FieldSamples::kCurrent) continue;
+            best = d2;
+            speed[i] = f.speed[j];
+          }
+      }
+  }
   for (int r = 0; r < nrows; ++r) {
     const double y_top = ay(dom.y_min + (r + 1) * dy / nrows);
     int c = 0;
     while (c < ncols) {
-      const double s = f.speed[static_cast<std::size_t>(r) * ncols + c];
+      const double s = speed[static_cast<std::size_t>(r) * ncols + c];
       if (std::isnan(s)) {
         ++c;
         continue;
@@ -279,7 +338,7 @@ void draw_speed(Canvas& svg, const MapPanel& map, const FieldSamples& f) {
       const std::string colour = viridis(s / f.cmax);
       int e = c + 1;
       while (e < ncols) {
-        const double s2 = f.speed[static_cast<std::size_t>(r) * ncols + e];
+        const double s2 = speed[static_cast<std::size_t>(r) * ncols + e];
         if (std::isnan(s2) || viridis(s2 / f.cmax) != colour) break;
         ++e;
       }
@@ -325,6 +384,240 @@ void draw_arrows(Canvas& svg, const MapPanel& map, const FieldSamples& f) {
 
 // ---------------------------------------------------------------------------------------------
 // Land and grid
+
+std::vector<Ring> contour_rings(const std::vector<double>& values, int ncols, int nrows,
+                                double level, double outside) {
+  std::vector<Ring> rings;
+  if (ncols <= 0 || nrows <= 0 || values.size() != static_cast<std::size_t>(ncols) * nrows)
+    return rings;
+  // The lattice is taken one node wider all round (i in [-1, ncols], j in [-1, nrows]), those
+  // nodes `outside`: every crossing then lies on an edge shared by exactly two cells.
+  auto val = [&](int i, int j) {
+    if (i < 0 || j < 0 || i >= ncols || j >= nrows) return outside;
+    const double v = values[static_cast<std::size_t>(j) * ncols + i];
+    return std::isnan(v) ? outside : v;
+  };
+  auto above = [&](int i, int j) { return val(i, j) >= level; };
+  const std::int64_t W = ncols + 2;
+  // edge id: node (i, j) and direction (0: to (i + 1, j), 1: to (i, j + 1))
+  auto edge_id = [W](int i, int j, int dir) {
+    return ((static_cast<std::int64_t>(j) + 1) * W + (i + 1)) * 2 + dir;
+  };
+  auto edge_point = [&](std::int64_t id) {
+    const int dir = static_cast<int>(id % 2);
+    const std::int64_t n = id / 2;
+    const int i = static_cast<int>(n % W) - 1, j = static_cast<int>(n / W) - 1;
+    const int i2 = dir == 0 ? i + 1 : i, j2 = dir == 0 ? j : j + 1;
+    const double a = val(i, j), b = val(i2, j2);
+    double f = (b != a) ? (level - a) / (b - a) : 0.5;
+    f = std::clamp(f, 0.0, 1.0);
+    return std::make_pair(i + f * (i2 - i), j + f * (j2 - j));
+  };
+  struct Segment {
+    std::int64_t a, b;
+  };
+  std::vector<Segment> segs;
+  for (int j = -1; j < nrows; ++j)
+    for (int i = -1; i < ncols; ++i) {
+      const int code = (above(i, j) ? 1 : 0) | (above(i + 1, j) ? 2 : 0) |
+                       (above(i + 1, j + 1) ? 4 : 0) | (above(i, j + 1) ? 8 : 0);
+      if (code == 0 || code == 15) continue;
+      const std::int64_t bottom = edge_id(i, j, 0), top = edge_id(i, j + 1, 0);
+      const std::int64_t left = edge_id(i, j, 1), right = edge_id(i + 1, j, 1);
+      const bool centre_above =
+          0.25 * (val(i, j) + val(i + 1, j) + val(i + 1, j + 1) + val(i, j + 1)) >= level;
+      auto add = [&segs](std::int64_t a, std::int64_t b) { segs.push_back({a, b}); };
+      switch (code) {
+        case 1: case 14: add(left, bottom); break;
+        case 2: case 13: add(bottom, right); break;
+        case 3: case 12: add(left, right); break;
+        case 4: case 11: add(right, top); break;
+        case 6: case 9: add(bottom, top); break;
+        case 7: case 8: add(left, top); break;
+        case 5:  // bl and tr above
+          if (centre_above) { add(bottom, right); add(top, left); }
+          else { add(left, bottom); add(right, top); }
+          break;
+        case 10:  // br and tl above
+          if (centre_above) { add(left, bottom); add(right, top); }
+          else { add(bottom, right); add(top, left); }
+          break;
+        default: break;
+      }
+    }
+  // Each crossing joins exactly two segments: walk them into rings.
+  std::unordered_map<std::int64_t, std::array<std::int32_t, 2>> at;
+  at.reserve(segs.size() * 2);
+  for (std::size_t k = 0; k < segs.size(); ++k)
+    for (const std::int64_t e : {segs[k].a, segs[k].b}) {
+      auto it = at.find(e);
+      if (it == at.end()) at.emplace(e, std::array<std::int32_t, 2>{static_cast<std::int32_t>(k), -1});
+      else it->second[1] = static_cast<std::int32_t>(k);
+    }
+  std::vector<bool> used(segs.size(), false);
+  for (std::size_t k0 = 0; k0 < segs.size(); ++k0) {
+    if (used[k0]) continue;
+    Ring ring;
+    std::size_t k = k0;
+    std::int64_t from = segs[k0].a;
+    while (true) {
+      used[k] = true;
+      ring.push_back(edge_point(from));
+      const std::int64_t to = segs[k].a == from ? segs[k].b : segs[k].a;
+      const auto& pair = at[to];
+      const std::int32_t next = pair[0] == static_cast<std::int32_t>(k) ? pair[1] : pair[0];
+      if (next < 0 || used[static_cast<std::size_t>(next)]) break;
+      k = static_cast<std::size_t>(next);
+      from = to;
+    }
+    if (ring.size() >= 3) rings.push_back(std::move(ring));
+  }
+  return rings;
+}
+
+namespace {
+
+/// Moving average of a row-major raster over (2 ku + 1) x (2 kv + 1) samples (separable),
+/// edges replicated.
+std::vector<double> box_filter(const std::vector<double>& in, int nc, int nr, int ku, int kv) {
+  std::vector<double> tmp(in.size()), out(in.size());
+  for (int j = 0; j < nr; ++j)
+    for (int i = 0; i < nc; ++i) {
+      double s = 0.0;
+      for (int d = -ku; d <= ku; ++d) s += in[static_cast<std::size_t>(j) * nc + std::clamp(i + d, 0, nc - 1)];
+      tmp[static_cast<std::size_t>(j) * nc + i] = s / (2 * ku + 1);
+    }
+  for (int j = 0; j < nr; ++j)
+    for (int i = 0; i < nc; ++i) {
+      double s = 0.0;
+      for (int d = -kv; d <= kv; ++d) s += tmp[static_cast<std::size_t>(std::clamp(j + d, 0, nr - 1)) * nc + i];
+      out[static_cast<std::size_t>(j) * nc + i] = s / (2 * kv + 1);
+    }
+  return out;
+}
+
+/// `in` (nc x nr) with `pad` more nodes on every side holding the nearest edge value.
+std::vector<double> pad_replicate(const std::vector<double>& in, int nc, int nr, int pad) {
+  const int NC = nc + 2 * pad, NR = nr + 2 * pad;
+  std::vector<double> out(static_cast<std::size_t>(NC) * NR);
+  for (int j = 0; j < NR; ++j)
+    for (int i = 0; i < NC; ++i)
+      out[static_cast<std::size_t>(j) * NC + i] =
+          in[static_cast<std::size_t>(std::clamp(j - pad, 0, nr - 1)) * nc + std::clamp(i - pad, 0, nc - 1)];
+  return out;
+}
+
+}  // namespace
+
+std::vector<Ring> land_rings(const MapView& view, const CurrentField* field, const GridGraph* g) {
+  std::vector<Ring> out;
+  if (!view.geo) {
+    if (!g || !g->has_land() || g->nx() < 2 || g->ny() < 2) return out;
+    const int nc = static_cast<int>(g->nx()) - 1, nr = static_cast<int>(g->ny()) - 1;
+    std::vector<double> mask(static_cast<std::size_t>(nc) * nr, 0.0);
+    for (int j = 0; j < nr; ++j)
+      for (int i = 0; i < nc; ++i)
+        if (g->land_cell(i, j)) mask[static_cast<std::size_t>(j) * nc + i] = 1.0;
+    constexpr int kPad = 2;
+    const auto rings = contour_rings(pad_replicate(mask, nc, nr, kPad), nc + 2 * kPad, nr + 2 * kPad, 0.5);
+    const double h = g->spacing();
+    const Rect& d = g->domain();
+    for (const Ring& r : rings) {
+      Ring m;
+      m.reserve(r.size());
+      for (const auto& [i, j] : r)
+        m.emplace_back(d.x_min + (i - kPad + 0.5) * h, d.y_min + (j - kPad + 0.5) * h);
+      out.push_back(std::move(m));
+    }
+    return out;
+  }
+  const bool grid_land = g && g->has_land();
+  if (!field && !grid_land) return out;
+  const Rect& box = view.box;
+  const double dx = box.x_max - box.x_min, dy = box.y_max - box.y_min;
+  const double aspect = view.aspect();
+  const int nc = aspect <= 1.0 ? 300 : std::clamp(static_cast<int>(std::lround(300 / aspect)), 40, 300);
+  const int nr = std::clamp(static_cast<int>(std::lround(nc * aspect)), 40, 300);
+  const double du = dx / nc, dv = dy / nr;
+  std::vector<double> mask(static_cast<std::size_t>(nc) * nr, 0.0);
+  bool any = false;
+  for (int j = 0; j < nr; ++j)
+    for (int i = 0; i < nc; ++i) {
+      const double u = box.x_min + (i + 0.5) * du, v = box.y_min + (j + 0.5) * dv;
+      double x = 0.0, y = 0.0;
+      if (!view.to_planning(u, v, x, y)) continue;
+      bool land = false;
+      if (field) {
+        Vec2 c{0.0, 0.0};
+        land = field->velocity(x, y, 0.0, c) == FieldStatus::land;
+        if (!land) {
+          // the plot's field time may be outside the forecast: ask at its first time too
+          const auto* gf = dynamic_cast<const GriddedField*>(field);
+          land = gf && gf->is_land(x, y);
+        }
+      }
+      if (!land && grid_land) {  // off the grid is no land here (land_cell says it is)
+        const double h = g->spacing();
+        const double ci = std::floor((x - g->domain().x_min) / h);
+        const double cj = std::floor((y - g->domain().y_min) / h);
+        land = ci >= 0 && cj >= 0 && ci + 1 < g->nx() && cj + 1 < g->ny() &&
+               g->land_cell(static_cast<std::int64_t>(ci), static_cast<std::int64_t>(cj));
+      }
+      if (land) {
+        mask[static_cast<std::size_t>(j) * nc + i] = 1.0;
+        any = true;
+      }
+    }
+  if (!any) return out;
+  // One forecast cell wide box filter: the cell mask interpolated bilinearly.
+  int ku = 0, kv = 0;
+  if (field) {  // a GriddedField, or a field wrapping one (a scenario's scaled truth)
+    const double cell_m = 20.0 * field->gradient_step();
+    const double lat_mid_rad = 0.5 * (box.y_min + box.y_max) * kPi / 180.0;
+    const double m_per_deg = 111195.0;
+    const double cell_v = cell_m / m_per_deg;
+    const double cell_u = cell_m / (m_per_deg * std::max(std::cos(lat_mid_rad), 0.05));
+    if (cell_m > 0.0 && std::isfinite(cell_u) && std::isfinite(cell_v)) {
+      ku = std::clamp(static_cast<int>(std::lround(0.5 * cell_u / du)), 0, 40);
+      kv = std::clamp(static_cast<int>(std::lround(0.5 * cell_v / dv)), 0, 40);
+    }
+  }
+  if (ku > 0 || kv > 0) mask = box_filter(mask, nc, nr, ku, kv);
+  const int pad = 2;
+  const auto rings = contour_rings(pad_replicate(mask, nc, nr, pad), nc + 2 * pad, nr + 2 * pad, 0.5);
+  for (const Ring& r : rings) {
+    Ring m;
+    m.reserve(r.size());
+    for (const auto& [i, j] : r) m.emplace_back(box.x_min + (i - pad + 0.5) * du, box.y_min + (j - pad + 0.5) * dv);
+    out.push_back(std::move(m));
+  }
+  return out;
+}
+
+bool inside_rings(const std::vector<Ring>& rings, double u, double v) noexcept {
+  bool in = false;
+  for (const Ring& r : rings)
+    for (std::size_t k = 0, j = r.empty() ? 0 : r.size() - 1; k < r.size(); j = k++) {
+      const auto& [ui, vi] = r[k];
+      const auto& [uj, vj] = r[j];
+      if ((vi > v) != (vj > v) && u < (uj - ui) * (v - vi) / (vj - vi) + ui) in = !in;
+    }
+  return in;
+}
+
+void draw_land(Canvas& svg, const MapPanel& map, const std::vector<Ring>& rings) {
+  if (rings.empty()) return;
+  const Axis ax = map.ax(), ay = map.ay();
+  std::string d;
+  for (const Ring& r : rings) {
+    for (std::size_t k = 0; k < r.size(); ++k)
+      d += (k == 0 ? "M" : "L") + px(ax(r[k].first)) + "," + px(ay(r[k].second));
+    d += "Z";
+  }
+  svg.out() << "<g id=\"land\" clip-path=\"url(#map-clip)\">\n<path d=\"" << d << "\" fill=\""
+            << svg::kLandFill << "\" fill-rule=\"evenodd\" stroke=\"" << svg::kCoastStroke
+            << "\" stroke-width=\"1.1\" stroke-linejoin=\"round\"/>\n</g>\n";
+}
 
 void draw_grid_land(Canvas& svg, const MapPanel& map, const GridGraph& g) {
   auto& o = svg.out();
@@ -481,21 +774,49 @@ void draw_grid_boundary(Canvas& svg, const MapPanel& map, const GridGraph& g) {
 // ---------------------------------------------------------------------------------------------
 // Route, markers, axes, legend
 
-void draw_route(Canvas& svg, const MapPanel& map, const std::vector<Waypoint>& path) {
+const char* profile_colour(std::size_t k) noexcept {
+  static constexpr std::array<const char*, 6> kPalette{"#ff3b30", "#ff9f0a", "#f5f5f5",
+                                                       "#ff2dd1", "#64d2ff", "#30d158"};
+  return kPalette[k % kPalette.size()];
+}
+
+void draw_route(Canvas& svg, const MapPanel& map, const std::vector<Waypoint>& path,
+                const std::vector<std::string>* leg_colours) {
   auto& o = svg.out();
   const Axis ax = map.ax(), ay = map.ay();
   svg::Points pts;
+  std::vector<int> profile;  // per drawn point: the profile of the leg into it
   for (const Waypoint& w : path) {
     double u = 0.0, v = 0.0;
-    if (map.view.to_map(w.position, u, v)) pts.emplace_back(ax(u), ay(v));
+    if (map.view.to_map(w.position, u, v)) {
+      pts.emplace_back(ax(u), ay(v));
+      profile.push_back(w.profile);
+    }
   }
   const std::string attr = points_attr(pts);
   o << "<g id=\"route\" clip-path=\"url(#map-clip)\" fill=\"none\" stroke-linejoin=\"round\" "
        "stroke-linecap=\"round\">\n";
   o << "<polyline points=\"" << attr << "\" stroke=\"#000000\" stroke-width=\"5\" "
        "stroke-opacity=\"0.85\"/>\n";
-  o << "<polyline points=\"" << attr << "\" stroke=\"" << kRouteRed
-    << "\" stroke-width=\"2.6\"/>\n";
+  if (leg_colours && !leg_colours->empty() && pts.size() >= 2) {
+    // runs of legs in one profile, each one polyline in its colour
+    std::size_t k = 1;
+    while (k < pts.size()) {
+      const int p = profile[k];
+      std::size_t e = k + 1;
+      while (e < pts.size() && profile[e] == p) ++e;
+      const svg::Points run(pts.begin() + static_cast<std::ptrdiff_t>(k - 1),
+                            pts.begin() + static_cast<std::ptrdiff_t>(e));
+      const std::string colour =
+          p >= 0 && static_cast<std::size_t>(p) < leg_colours->size() ? (*leg_colours)[p] : kRouteRed;
+      o << "<polyline class=\"leg\" data-profile=\"" << p << "\" points=\"" << points_attr(run)
+        << "\" stroke=\"" << colour << "\" stroke-width=\"2.6\"/>\n";
+      k = e;
+    }
+  } else {
+    o << "<polyline points=\"" << attr << "\" stroke=\"" << kRouteRed
+      << "\" stroke-width=\"2.6\"/>\n";
+  }
   if (pts.size() <= 400) {
     o << "<g fill=\"#ffffff\" stroke=\"#000000\" stroke-width=\"0.6\">\n";
     for (std::size_t k = 1; k + 1 < pts.size(); ++k)
@@ -523,6 +844,163 @@ void draw_start_goal(Canvas& svg, const MapPanel& map, const Vec2& start, const 
   }
 }
 
+void draw_leg_currents(Canvas& svg, const MapPanel& map, const std::vector<Waypoint>& path,
+                       const std::vector<const CurrentField*>& fields, double cmax) {
+  if (path.size() < 2 || fields.empty() || !(cmax > 0.0)) return;
+  auto& o = svg.out();
+  const Axis ax = map.ax(), ay = map.ay();
+  auto mid = [](const Interval& a) { return 0.5 * (a.lo + a.hi); };
+  constexpr double kSpacingPx = 44.0, kMinLenPx = 11.0, kMaxLenPx = 32.0, kOffsetPx = 13.0;
+  o << "<g id=\"leg-currents\" clip-path=\"url(#map-clip)\" fill=\"#000000\" stroke=\"#ffffff\" "
+       "stroke-width=\"0.9\" stroke-linejoin=\"round\">\n";
+  double since_px = kSpacingPx;  // distance from the last arrow's leg middle; the first leg gets one
+  double prev_half_px = 0.0;
+  for (std::size_t k = 1; k < path.size(); ++k) {
+    const Waypoint& a = path[k - 1];
+    const Waypoint& b = path[k];
+    double ua = 0.0, va = 0.0, ub = 0.0, vb = 0.0;
+    if (!map.view.to_map(a.position, ua, va) || !map.view.to_map(b.position, ub, vb)) continue;
+    const double half_px = 0.5 * std::hypot(ax(ub) - ax(ua), ay(vb) - ay(va));
+    since_px += prev_half_px + half_px;
+    prev_half_px = half_px;
+    if (since_px < kSpacingPx) continue;
+    const Vec2 m = 0.5 * (a.position + b.position);
+    const double t = 0.5 * (mid(a.arrival) + a.hold + mid(b.arrival));
+    const CurrentField* f =
+        b.profile >= 0 && static_cast<std::size_t>(b.profile) < fields.size() ? fields[b.profile] : fields[0];
+    Vec2 c{0.0, 0.0};
+    double um = 0.0, vm = 0.0;
+    if (!f || !std::isfinite(t) || f->velocity(m.x(), m.y(), t, c) != FieldStatus::ok ||
+        !finite_point(c) || !map.view.to_map(m, um, vm))
+      continue;
+    double du = 0.0, dv = 0.0;
+    // at least kMinLenPx so the direction shows however weak the current
+    const double len = kMinLenPx + (kMaxLenPx - kMinLenPx) * std::min(1.0, c.norm() / cmax);
+    if (!map_direction(map.view, m.x(), m.y(), vm, c, du, dv) || !(c.norm() > 1e-9)) continue;
+    const double dn = std::hypot(du, dv);
+    if (!(dn > 0.0)) continue;
+    // beside the leg (to the left of the direction of travel), not over it
+    double lx = ax(ub) - ax(ua), ly = ay(vb) - ay(va);
+    const double ln = std::hypot(lx, ly);
+    double ox = 0.0, oy = 0.0;
+    if (ln > 0.0) {
+      lx /= ln;
+      ly /= ln;
+      ox = ly * kOffsetPx;
+      oy = -lx * kOffsetPx;
+    }
+    o << "<polygon points=\""
+      << points_attr(arrow_points(ax(um) + ox, ay(vm) + oy, du / dn, -dv / dn, len, 1.2)) << "\"/>\n";
+    since_px = 0.0;
+  }
+  o << "</g>\n";
+}
+
+void draw_goto_markers(Canvas& svg, const MapPanel& map, const std::vector<Vec2>& goto_m) {
+  if (goto_m.empty()) return;
+  auto& o = svg.out();
+  const Axis ax = map.ax(), ay = map.ay();
+  o << "<g id=\"goto\" font-size=\"9\" font-weight=\"bold\" text-anchor=\"middle\">\n";
+  for (std::size_t k = 0; k < goto_m.size(); ++k) {
+    double u = 0.0, v = 0.0;
+    if (!map.view.to_map(goto_m[k], u, v)) continue;
+    double x = ax(u), y = ay(v);
+    const bool goal = k + 1 == goto_m.size();
+    if (goal) {  // beside the goal's star, not over it
+      x += 15.0;
+      y -= 13.0;
+    }
+    o << "<circle class=\"goto\" cx=\"" << px(x) << "\" cy=\"" << px(y)
+      << "\" r=\"7.5\" fill=\"#0b3d91\" stroke=\"#ffffff\" stroke-width=\"1.4\"/>\n";
+    o << "<text x=\"" << px(x) << "\" y=\"" << px(y + 3.2) << "\" fill=\"#ffffff\">" << k
+      << "</text>\n";
+  }
+  o << "</g>\n";
+}
+
+std::string dms_label(double deg, bool is_lat, bool whole_degrees) {
+  if (!std::isfinite(deg)) return "?";
+  const char hemi = is_lat ? (deg > 0 ? 'N' : 'S') : (deg > 0 ? 'E' : 'W');
+  long total_min = std::lround(std::abs(deg) * 60.0);
+  const long d = total_min / 60, m = total_min % 60;
+  std::string s = std::to_string(d) + "\u00b0";
+  if (!whole_degrees || m != 0) {
+    char buf[8];
+    std::snprintf(buf, sizeof buf, "%02ld", m);
+    s += std::string(buf) + "\u2032";
+  }
+  if (total_min != 0) s += hemi;
+  return s;
+}
+
+GeoTicks geo_ticks(double lo, double hi, int target) {
+  GeoTicks t;
+  if (!(std::isfinite(lo) && std::isfinite(hi)) || hi <= lo) return t;
+  static constexpr std::array<double, 13> kStepsMin{1, 2, 5, 10, 15, 20, 30, 60, 120, 300, 600, 900, 1800};
+  double step_min = kStepsMin.back();
+  for (const double st : kStepsMin) {
+    const double n = std::floor(hi * 60.0 / st + 1e-9) - std::ceil(lo * 60.0 / st - 1e-9) + 1;
+    if (n <= std::max(target, 2)) {
+      step_min = st;
+      break;
+    }
+  }
+  t.whole_degrees = step_min >= 60.0;
+  for (double k = std::ceil(lo * 60.0 / step_min - 1e-9); k * step_min <= hi * 60.0 + 1e-9; k += 1.0)
+    t.values.push_back(k * step_min / 60.0);
+  return t;
+}
+
+void draw_graticule(Canvas& svg, const MapPanel& map) {
+  if (!map.view.geo) return;
+  const Axis ax = map.ax(), ay = map.ay();
+  const Rect& b = map.view.box;
+  auto& o = svg.out();
+  o << "<g id=\"graticule\" clip-path=\"url(#map-clip)\" stroke=\"#ffffff\" stroke-opacity=\"0.45\" "
+       "stroke-width=\"0.7\">\n";
+  for (const double v : geo_ticks(b.x_min, b.x_max, std::max(3, static_cast<int>(map.w / 90))).values)
+    svg.line(ax(v), map.y0, ax(v), map.y1(), "#ffffff", 0.7);
+  for (const double v : geo_ticks(b.y_min, b.y_max, std::max(3, static_cast<int>(map.h / 70))).values)
+    svg.line(map.x0, ay(v), map.x1(), ay(v), "#ffffff", 0.7);
+  o << "</g>\n";
+}
+
+double draw_scale_and_north(Canvas& svg, const MapPanel& map) {
+  if (!map.view.geo) return 0.0;
+  auto& o = svg.out();
+  const Rect& b = map.view.box;
+  const double lat_mid_rad = 0.5 * (b.y_min + b.y_max) * kPi / 180.0;
+  const double km_per_px = (b.x_max - b.x_min) * 111.195 * std::cos(lat_mid_rad) / map.w;
+  if (!(km_per_px > 0.0) || !std::isfinite(km_per_px)) return 0.0;
+  // the largest 1, 2, 5 x 10^n km no longer than a fifth of the map
+  const double target_km = 0.2 * map.w * km_per_px;
+  const double p10 = std::pow(10.0, std::floor(std::log10(target_km)));
+  double len_km = p10;
+  for (const double m : {2.0, 5.0, 10.0})
+    if (m * p10 <= target_km) len_km = m * p10;
+  const double len_px = len_km / km_per_px;
+  const double x0 = map.x0 + 14.0, y0 = map.y1() - 16.0;
+  o << "<g id=\"scale-bar\">\n";
+  svg.rect(x0 - 8, y0 - 20, len_px + 44, 30, "#ffffff", " fill-opacity=\"0.8\" rx=\"3\"");
+  for (int k = 0; k < 4; ++k)
+    svg.rect(x0 + k * len_px / 4, y0 - 3, len_px / 4, 6, k % 2 == 0 ? "#000000" : "#ffffff",
+             " stroke=\"#000000\" stroke-width=\"0.8\"");
+  svg.text(x0, y0 - 7, "0", "middle", 10.0);
+  svg.text(x0 + len_px, y0 - 7, human(len_km) + " km", "start", 10.0);
+  o << "</g>\n";
+  // north arrow, upper right inside the map
+  const double nx = map.x1() - 22.0, ny = map.y0 + 16.0;
+  o << "<g id=\"north-arrow\">\n";
+  svg.rect(nx - 13, ny - 8, 26, 44, "#ffffff", " fill-opacity=\"0.8\" rx=\"3\"");
+  o << "<polygon points=\"" << px(nx) << ',' << px(ny + 4) << ' ' << px(nx + 7) << ',' << px(ny + 30)
+    << ' ' << px(nx) << ',' << px(ny + 24) << "\" fill=\"#ffffff\" stroke=\"#000000\" stroke-width=\"1\"/>\n";
+  o << "<polygon points=\"" << px(nx) << ',' << px(ny + 4) << ' ' << px(nx - 7) << ',' << px(ny + 30)
+    << ' ' << px(nx) << ',' << px(ny + 24) << "\" fill=\"#000000\" stroke=\"#000000\" stroke-width=\"1\"/>\n";
+  svg.text(nx, ny + 3, "N", "middle", 10.0, " font-weight=\"bold\"");
+  o << "</g>\n";
+  return len_km;
+}
+
 void draw_map_axes(Canvas& svg, const MapPanel& map) {
   auto& o = svg.out();
   const Axis ax = map.ax(), ay = map.ay();
@@ -531,25 +1009,40 @@ void draw_map_axes(Canvas& svg, const MapPanel& map) {
   const double map_x0 = map.x0, map_x1 = map.x1(), map_y0 = map.y0, map_y1 = map.y1();
   o << "<rect x=\"" << px(map_x0) << "\" y=\"" << px(map_y0) << "\" width=\"" << px(map.w)
     << "\" height=\"" << px(map.h) << "\" fill=\"none\" stroke=\"#000000\" stroke-width=\"1\"/>\n";
-  const std::string unit = geo ? "\u00b0" : "";
-  const Ticks tx = nice_ticks(dom.x_min, dom.x_max, std::max(3, static_cast<int>(map.w / 80)));
-  for (const double v : tx.values) {
-    const double x = ax(v);
-    svg.line(x, map_y1, x, map_y1 + 5, "#000000", 1);
-    svg.text(x, map_y1 + 18, tick_label(v, tx) + unit, "middle", 11.0);
-  }
-  svg.text(0.5 * (map_x0 + map_x1), map_y1 + 36, geo ? "longitude (\u00b0E)" : "x (east)",
-           "middle", 12.0);
-  const Ticks ty = nice_ticks(dom.y_min, dom.y_max, std::max(3, static_cast<int>(map.h / 70)));
-  for (const double v : ty.values) {
-    const double y = ay(v);
-    svg.line(map_x0 - 5, y, map_x0, y, "#000000", 1);
-    svg.text(map_x0 - 8, y + 4, tick_label(v, ty) + unit, "end", 11.0);
+  if (geo) {
+    const GeoTicks tx = geo_ticks(dom.x_min, dom.x_max, std::max(3, static_cast<int>(map.w / 90)));
+    for (const double v : tx.values) {
+      const double x = ax(v);
+      svg.line(x, map_y1, x, map_y1 + 5, "#000000", 1);
+      svg.text(x, map_y1 + 18, dms_label(v, false, tx.whole_degrees), "middle", 11.0);
+    }
+    svg.text(0.5 * (map_x0 + map_x1), map_y1 + 36, "longitude", "middle", 12.0);
+    const GeoTicks ty = geo_ticks(dom.y_min, dom.y_max, std::max(3, static_cast<int>(map.h / 70)));
+    for (const double v : ty.values) {
+      const double y = ay(v);
+      svg.line(map_x0 - 5, y, map_x0, y, "#000000", 1);
+      svg.text(map_x0 - 8, y + 4, dms_label(v, true, ty.whole_degrees), "end", 11.0);
+    }
+  } else {
+    const Ticks tx = nice_ticks(dom.x_min, dom.x_max, std::max(3, static_cast<int>(map.w / 80)));
+    for (const double v : tx.values) {
+      const double x = ax(v);
+      svg.line(x, map_y1, x, map_y1 + 5, "#000000", 1);
+      svg.text(x, map_y1 + 18, tick_label(v, tx), "middle", 11.0);
+    }
+    svg.text(0.5 * (map_x0 + map_x1), map_y1 + 36, "x (east)", "middle", 12.0);
+    const Ticks ty = nice_ticks(dom.y_min, dom.y_max, std::max(3, static_cast<int>(map.h / 70)));
+    for (const double v : ty.values) {
+      const double y = ay(v);
+      svg.line(map_x0 - 5, y, map_x0, y, "#000000", 1);
+      svg.text(map_x0 - 8, y + 4, tick_label(v, ty), "end", 11.0);
+    }
   }
   const double ly = 0.5 * (map_y0 + map_y1);
-  o << "<text x=\"18\" y=\"" << px(ly) << "\" font-size=\"12\" text-anchor=\"middle\" "
-    << "transform=\"rotate(-90 18 " << px(ly) << ")\">"
-    << (geo ? "latitude (\u00b0N)" : "y (north)") << "</text>\n";
+  const double lx = geo ? 12.0 : 18.0;  // degree-and-minute labels are wider
+  o << "<text x=\"" << px(lx) << "\" y=\"" << px(ly) << "\" font-size=\"12\" text-anchor=\"middle\" "
+    << "transform=\"rotate(-90 " << px(lx) << ' ' << px(ly) << ")\">"
+    << (geo ? "latitude" : "y (north)") << "</text>\n";
 }
 
 double draw_colour_bar(Canvas& svg, const MapPanel& map, double cmax, const std::string& label,
@@ -577,17 +1070,29 @@ double draw_colour_bar(Canvas& svg, const MapPanel& map, double cmax, const std:
   return by0 + bh;
 }
 
-void draw_legend(Canvas& svg, double bx, double y, bool geo, bool planning_grid, bool keep_out) {
+double draw_legend(Canvas& svg, double bx, double y, const LegendItems& it) {
   auto& o = svg.out();
   double ly = y;
-  auto legend_text = [&](const std::string& s) { svg.text(bx + 26, ly + 4, s, "start", 11.0); };
-  o << "<line x1=\"" << px(bx - 2) << "\" y1=\"" << px(ly) << "\" x2=\"" << px(bx + 20)
-    << "\" y2=\"" << px(ly) << "\" stroke=\"#000000\" stroke-width=\"5\" "
-    << "stroke-linecap=\"round\"/>\n";
-  o << "<line x1=\"" << px(bx - 2) << "\" y1=\"" << px(ly) << "\" x2=\"" << px(bx + 20)
-    << "\" y2=\"" << px(ly) << "\" stroke=\"" << kRouteRed << "\" stroke-width=\"2.6\" "
-    << "stroke-linecap=\"round\"/>\n";
-  legend_text("route");
+  auto legend_text = [&](const std::string& t) { svg.text(bx + 26, ly + 4, t, "start", 11.0); };
+  auto route_line = [&](const std::string& colour) {
+    o << "<line x1=\"" << px(bx - 2) << "\" y1=\"" << px(ly) << "\" x2=\"" << px(bx + 20)
+      << "\" y2=\"" << px(ly) << "\" stroke=\"#000000\" stroke-width=\"5\" "
+      << "stroke-linecap=\"round\"/>\n";
+    o << "<line x1=\"" << px(bx - 2) << "\" y1=\"" << px(ly) << "\" x2=\"" << px(bx + 20)
+      << "\" y2=\"" << px(ly) << "\" stroke=\"" << colour << "\" stroke-width=\"2.6\" "
+      << "stroke-linecap=\"round\"/>\n";
+  };
+  if (it.dive_bands.empty()) {
+    route_line(kRouteRed);
+    legend_text("route");
+  } else {
+    svg.text(bx - 2, ly + 4, "route, by dive band:", "start", 11.0);
+    for (const auto& [label, colour] : it.dive_bands) {
+      ly += 18;
+      route_line(colour);
+      legend_text(label);
+    }
+  }
   ly += 20;
   o << "<circle cx=\"" << px(bx + 9) << "\" cy=\"" << px(ly) << "\" r=\"5.5\" fill=\"#ffffff\" "
     << "stroke=\"#000000\" stroke-width=\"2\"/>\n";
@@ -596,32 +1101,52 @@ void draw_legend(Canvas& svg, double bx, double y, bool geo, bool planning_grid,
   o << "<polygon points=\"" << star_points(bx + 9, ly, 8.0, 3.4)
     << "\" fill=\"#ffd60a\" stroke=\"#000000\" stroke-width=\"1.3\"/>\n";
   legend_text("goal");
+  if (it.goto_points) {
+    ly += 20;
+    o << "<circle cx=\"" << px(bx + 9) << "\" cy=\"" << px(ly) << "\" r=\"7\" fill=\"#0b3d91\" "
+      << "stroke=\"#ffffff\" stroke-width=\"1.2\"/>\n";
+    svg.text(bx + 9, ly + 3.2, "0", "middle", 9.0, " font-weight=\"bold\" fill=\"#ffffff\"");
+    legend_text("goto waypoint Gn");
+  }
   ly += 20;
-  svg.rect(bx + 2, ly - 6, 14, 12, kLandGrey, " stroke=\"#000000\" stroke-width=\"0.5\"");
-  legend_text(geo ? "land" : "land (grid)");
+  svg.rect(bx + 2, ly - 6, 14, 12, svg::kLandFill,
+           " stroke=\"#4d3f22\" stroke-width=\"1\"");
+  legend_text(it.geographic ? "land, coastline" : "land (grid)");
   ly += 20;
   svg.rect(bx + 2, ly - 6, 14, 12, kNoDataGrey, " stroke=\"#000000\" stroke-width=\"0.5\"");
   legend_text("no current data");
   ly += 20;
-  o << "<polygon points=\"" << px(bx) << ',' << px(ly - 0.8) << ' ' << px(bx + 11) << ','
-    << px(ly - 0.8) << ' ' << px(bx + 11) << ',' << px(ly - 3.5) << ' ' << px(bx + 18) << ','
-    << px(ly) << ' ' << px(bx + 11) << ',' << px(ly + 3.5) << ' ' << px(bx + 11) << ','
-    << px(ly + 0.8) << ' ' << px(bx) << ',' << px(ly + 0.8)
+  o << "<polygon points=\"" << points_attr(arrow_points(bx + 9, ly, 1.0, 0.0, 18.0, 0.8))
     << "\" fill=\"#ffffff\" stroke=\"#1a1a1a\" stroke-width=\"0.6\"/>\n";
-  legend_text("current");
-  if (planning_grid) {
+  legend_text("current at departure");
+  if (it.leg_currents) {
+    ly += 20;
+    o << "<polygon points=\"" << points_attr(arrow_points(bx + 9, ly, 1.0, 0.0, 18.0, 1.1))
+      << "\" fill=\"#000000\" stroke=\"#ffffff\" stroke-width=\"0.9\"/>\n";
+    legend_text("leg current, as flown");
+  }
+  if (it.planning_grid) {
     ly += 20;
     o << "<line x1=\"" << px(bx - 2) << "\" y1=\"" << px(ly) << "\" x2=\"" << px(bx + 20)
       << "\" y2=\"" << px(ly) << "\" stroke=\"#555555\" stroke-width=\"1.4\" "
       << "stroke-dasharray=\"6 4\"/>\n";
     legend_text("planning grid");
   }
-  if (keep_out) {
+  if (it.keep_out) {
     ly += 20;
     svg.rect(bx + 2, ly - 6, 14, 12, "url(#keep-out-hatch)",
              " stroke=\"#b0006a\" stroke-width=\"1.4\"");
     legend_text("keep-out zone");
   }
+  return ly + 14;
+}
+
+void draw_legend(Canvas& svg, double bx, double y, bool geo, bool planning_grid, bool keep_out) {
+  LegendItems it;
+  it.geographic = geo;
+  it.planning_grid = planning_grid;
+  it.keep_out = keep_out;
+  draw_legend(svg, bx, y, it);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -637,6 +1162,34 @@ void draw_title(Canvas& svg, double x, const std::string& title, double title_si
   }
 }
 
+std::vector<UtcTick> utc_ticks(const GeoFrame& geo, double t0_s, double t1_s, int target) {
+  std::vector<UtcTick> out;
+  if (!(std::isfinite(t0_s) && std::isfinite(t1_s)) || t1_s < t0_s) return out;
+  const double u0 = geo.epoch_unix_s + t0_s, u1 = geo.epoch_unix_s + t1_s;
+  if (!(u0 >= kUtcMin_unix_s && u1 <= kUtcMax_unix_s)) return out;
+  static constexpr std::array<double, 7> kStepsH{1, 2, 3, 6, 12, 24, 48};
+  double step_s = kStepsH.back() * 3600.0;
+  for (const double h : kStepsH) {
+    const double st = h * 3600.0;
+    if (std::floor(u1 / st) - std::ceil(u0 / st) + 1 <= std::max(target, 2)) {
+      step_s = st;
+      break;
+    }
+  }
+  static constexpr std::array<const char*, 12> kMonths{"Jan", "Feb", "Mar", "Apr", "May", "Jun",
+                                                       "Jul", "Aug", "Sep", "Oct", "Nov", "Dec"};
+  for (double u = std::ceil(u0 / step_s) * step_s; u <= u1 + 1e-6; u += step_s) {
+    const std::time_t tt = static_cast<std::time_t>(std::llround(u));
+    std::tm tm{};
+    if (!gmtime_r(&tt, &tm)) continue;
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%s %d %02dZ", kMonths[static_cast<std::size_t>(tm.tm_mon) % 12],
+                  tm.tm_mday, tm.tm_hour);
+    out.push_back({u - geo.epoch_unix_s, buf});
+  }
+  return out;
+}
+
 void draw_interval_panel(Canvas& svg, double panel_x0, double panel_x1, double py0, double panel_h,
                          const std::vector<Waypoint>& path, double depart_time, const GeoFrame* geo) {
   auto& o = svg.out();
@@ -647,7 +1200,7 @@ void draw_interval_panel(Canvas& svg, double panel_x0, double panel_x1, double p
   const double t0_s = std::isfinite(depart_time) ? depart_time : 0.0;
   auto tv = [geo, t0_s](double time) { return geo ? (time - t0_s) / 3600.0 : time; };
   std::string panel_title = "arrival interval [t\u2212, t+] at each waypoint";
-  if (geo) panel_title += ", hours after departure " + utc_or_unknown(*geo, t0_s);
+  if (geo) panel_title += " (UTC; departure " + utc_or_unknown(*geo, t0_s) + ")";
   svg.text(panel_x0, py0 - 12, panel_title, "start", 13.0, " font-weight=\"bold\"");
   std::vector<std::size_t> idx;  // waypoints with finite intervals
   double tlo = kInfinity, thi = -kInfinity, wmax = 0.0;
@@ -688,8 +1241,16 @@ void draw_interval_panel(Canvas& svg, double panel_x0, double panel_x1, double p
   o << "<rect x=\"" << px(panel_x0) << "\" y=\"" << px(py0) << "\" width=\""
     << px(panel_x1 - panel_x0) << "\" height=\"" << px(panel_h)
     << "\" fill=\"#ffffff\" stroke=\"none\"/>\n";
-  for (const double v : ty.values) {  // light grid
-    svg.line(panel_x0, pt_axis(v), panel_x1, pt_axis(v), "#e3e3e3", 1);
+  // Geographic: UTC on the left (whole hours), hours after departure on the right.
+  std::vector<UtcTick> utc;
+  if (geo) utc = utc_ticks(*geo, t0_s + y_lo * 3600.0, t0_s + y_hi * 3600.0, 6);
+  if (geo && !utc.empty()) {
+    for (const UtcTick& u : utc) {  // light grid
+      const double y = pt_axis(tv(u.t_s));
+      svg.line(panel_x0, y, panel_x1, y, u.label.find(" 00Z") != std::string::npos ? "#c4c4c4" : "#e3e3e3", 1);
+    }
+  } else {
+    for (const double v : ty.values) svg.line(panel_x0, pt_axis(v), panel_x1, pt_axis(v), "#e3e3e3", 1);
   }
   // band between t- and t+
   svg::Points lo_pts, hi_pts;
@@ -725,9 +1286,22 @@ void draw_interval_panel(Canvas& svg, double panel_x0, double panel_x1, double p
   o << "<rect x=\"" << px(panel_x0) << "\" y=\"" << px(py0) << "\" width=\""
     << px(panel_x1 - panel_x0) << "\" height=\"" << px(panel_h)
     << "\" fill=\"none\" stroke=\"#000000\" stroke-width=\"1\"/>\n";
-  for (const double v : ty.values) {
-    svg.line(panel_x0 - 5, pt_axis(v), panel_x0, pt_axis(v), "#000000", 1);
-    svg.text(panel_x0 - 8, pt_axis(v) + 4, tick_label(v, ty), "end", 11.0);
+  if (geo && !utc.empty()) {
+    for (const UtcTick& u : utc) {
+      const double y = pt_axis(tv(u.t_s));
+      svg.line(panel_x0 - 5, y, panel_x0, y, "#000000", 1);
+      svg.text(panel_x0 - 7, y + 4, u.label, "end", 10.0);
+    }
+    for (const double v : ty.values) {
+      svg.line(panel_x1, pt_axis(v), panel_x1 + 5, pt_axis(v), "#000000", 1);
+      svg.text(panel_x1 + 8, pt_axis(v) + 4, tick_label(v, ty) + nbsp + "h", "start", 10.0,
+               " fill=\"#444444\"");
+    }
+  } else {
+    for (const double v : ty.values) {
+      svg.line(panel_x0 - 5, pt_axis(v), panel_x0, pt_axis(v), "#000000", 1);
+      svg.text(panel_x0 - 8, pt_axis(v) + 4, tick_label(v, ty), "end", 11.0);
+    }
   }
   const Ticks tx = nice_ticks(0.0, n_last, std::min(10, static_cast<int>(n_last)));
   for (const double v : tx.values) {
@@ -735,11 +1309,30 @@ void draw_interval_panel(Canvas& svg, double panel_x0, double panel_x1, double p
     svg.line(px_axis(v), py1, px_axis(v), py1 + 5, "#000000", 1);
     svg.text(px_axis(v), py1 + 18, fixed(v, 0), "middle", 11.0);
   }
-  svg.text(0.5 * (panel_x0 + panel_x1), py1 + 36, "waypoint index (0 = start)", "middle", 12.0);
+  if (geo) svg.text(panel_x0, py1 + 36, "waypoint index (0 = start)", "start", 12.0);
+  else svg.text(0.5 * (panel_x0 + panel_x1), py1 + 36, "waypoint index (0 = start)", "middle", 12.0);
   const double ly = 0.5 * (py0 + py1);
-  o << "<text x=\"18\" y=\"" << px(ly) << "\" font-size=\"12\" text-anchor=\"middle\" "
-    << "transform=\"rotate(-90 18 " << px(ly) << ")\">"
-    << (geo ? "hours after departure" : "time") << "</text>\n";
+  if (!geo) {
+    o << "<text x=\"18\" y=\"" << px(ly) << "\" font-size=\"12\" text-anchor=\"middle\" "
+      << "transform=\"rotate(-90 18 " << px(ly) << ")\">time</text>\n";
+  } else {
+    // the right axis: hours after departure
+    const double rx = panel_x1 + 52;
+    o << "<text x=\"" << px(rx) << "\" y=\"" << px(ly) << "\" font-size=\"11\" text-anchor=\"middle\" "
+      << "fill=\"#444444\" transform=\"rotate(90 " << px(rx) << ' ' << px(ly)
+      << ")\">hours after departure</text>\n";
+    // legend below the panel, right aligned
+    const double by = py1 + 36;
+    double bx = panel_x1 - 250;
+    svg.line(bx, by - 4, bx + 18, by - 4, "#d62728", 2);
+    svg.text(bx + 22, by, "t+", "start", 11.0);
+    bx += 46;
+    svg.line(bx, by - 4, bx + 18, by - 4, "#1f77b4", 2);
+    svg.text(bx + 22, by, "t\u2212", "start", 11.0);
+    bx += 46;
+    svg.text(bx, by, "max spread " + human(wmax) + nbsp + "h", "start", 11.0);
+    return;
+  }
   // legend and the final spread, which the band may be too thin to show
   const double lx = panel_x1 + 10;
   svg.line(lx, py0 + 10, lx + 18, py0 + 10, "#d62728", 2);

@@ -3,6 +3,7 @@
 #include "apps/operator_outputs.hpp"
 #include "apps/plot_layers.hpp"
 #include "apps/svg_canvas.hpp"
+#include "domain/gridded_field.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -218,7 +219,7 @@ std::string route_csv(const SearchResult& result) {
 }
 
 std::string plot_svg(const PlanningProblem& problem, const SearchResult& result,
-                     const GeoFrame* geo_in) {
+                     const GeoFrame* geo_in, const std::vector<Vec2>* goto_m) {
   using svg::human;
   const GeoFrame* geo = usable(geo_in);
   plot::MapPanel map;
@@ -229,7 +230,7 @@ std::string plot_svg(const PlanningProblem& problem, const SearchResult& result,
   constexpr double kMarginLeft = 72.0;
   constexpr double kMaxMapW = 760.0;
   constexpr double kMaxMapH = 600.0;
-  constexpr double kSideW = 150.0;  // colour bar and legend
+  const double kSideW = geo ? 185.0 : 170.0;  // colour bar and legend
   double map_w = std::min(kMaxMapW, kMaxMapH / aspect);
   double map_h = map_w * aspect;
   if (map_h < 60.0) map_h = 60.0;  // a very long thin domain: keep a visible strip
@@ -294,7 +295,15 @@ std::string plot_svg(const PlanningProblem& problem, const SearchResult& result,
   const double panel_h = 220.0;
   const double height = panel_top + panel_h + 56.0;
 
-  const plot::FieldSamples field = plot::sample_field(problem.field.get(), map.view, t);
+  plot::FieldSamples field = plot::sample_field(problem.field.get(), map.view, t);
+  // Land as smooth coastlines; the current's arrows are not drawn on it.
+  const std::vector<plot::Ring> land =
+      plot::land_rings(map.view, geo ? problem.field.get() : nullptr, problem.graph.get());
+  field.arrows.erase(std::remove_if(field.arrows.begin(), field.arrows.end(),
+                                    [&land](const plot::FieldSamples::Arrow& a) {
+                                      return plot::inside_rings(land, a.u, a.v);
+                                    }),
+                     field.arrows.end());
 
   svg::Canvas svg;
   plot::begin_document(svg, width, height, map);
@@ -307,25 +316,58 @@ std::string plot_svg(const PlanningProblem& problem, const SearchResult& result,
   }
   plot::draw_title(svg, map.x0, title, title_size, summary, details);
 
-  // Map panel
+  // Map panel: field, land, graticule, zones, route and what rides on it, markers, furniture.
   plot::draw_speed(svg, map, field);
-  if (!geo && problem.graph && problem.graph->has_land()) plot::draw_grid_land(svg, map, *problem.graph);
+  plot::draw_land(svg, map, land);
   if (geo) {
-    plot::draw_geo_land(svg, map, field, problem.graph.get());
+    plot::draw_graticule(svg, map);
     // The planning grid's outline: where routes can go inside the geographic box.
     if (problem.graph) plot::draw_grid_boundary(svg, map, *problem.graph);
   }
   plot::draw_arrows(svg, map, field);
   const bool keep_out = problem.keep_out && !problem.keep_out->empty();
   if (keep_out) plot::draw_keep_out(svg, map, *problem.keep_out, geo);
-  if (has_route) plot::draw_route(svg, map, result.path);
+  plot::LegendItems legend;
+  legend.geographic = geo != nullptr;
+  legend.planning_grid = geo && problem.graph;
+  legend.keep_out = keep_out;
+  // Several dive profiles: each leg in its profile's colour, the bands in the legend.
+  std::vector<std::string> leg_colours;
+  if (has_route && problem.dive_profiles.size() > 1) {
+    std::vector<bool> flown(problem.dive_profiles.size(), false);
+    for (const Waypoint& w : result.path)
+      if (w.profile >= 0 && static_cast<std::size_t>(w.profile) < flown.size()) flown[w.profile] = true;
+    for (std::size_t k = 0; k < problem.dive_profiles.size(); ++k) {
+      leg_colours.emplace_back(plot::profile_colour(k));
+      if (!flown[k]) continue;
+      std::string label = "profile " + std::to_string(k);
+      if (const auto* g = dynamic_cast<const GriddedField*>(problem.dive_profiles[k].get())) {
+        const DepthBand b = g->band();
+        label = b.top_m == b.bottom_m ? "dive " + human(b.top_m) + nbsp + "m"
+                                      : "dive " + human(b.top_m) + "\u2013" + human(b.bottom_m) + nbsp + "m";
+      }
+      legend.dive_bands.emplace_back(label, leg_colours.back());
+    }
+  }
+  if (has_route) plot::draw_route(svg, map, result.path, leg_colours.empty() ? nullptr : &leg_colours);
+  if (has_route) {
+    std::vector<const CurrentField*> fields;
+    for (const auto& f : problem.dive_profiles) fields.push_back(f.get());
+    if (fields.empty()) fields.push_back(problem.field.get());
+    plot::draw_leg_currents(svg, map, result.path, fields, field.cmax);
+    legend.leg_currents = result.path.size() >= 2 && fields.front() != nullptr;
+  }
   plot::draw_start_goal(svg, map, problem.start, problem.goal);
+  if (geo && has_route && goto_m && !goto_m->empty()) {
+    plot::draw_goto_markers(svg, map, *goto_m);
+    legend.goto_points = true;
+  }
   plot::draw_map_axes(svg, map);
+  if (geo) plot::draw_scale_and_north(svg, map);
   const double bar_bottom =
       geo ? plot::draw_colour_bar(svg, map, field.cmax, "|c| (m/s) at departure", -12)
           : plot::draw_colour_bar(svg, map, field.cmax, "|c| at t = " + human(t), -2);
-  plot::draw_legend(svg, map.x1() + 22, bar_bottom + 30, geo != nullptr, geo && problem.graph,
-                    keep_out);
+  plot::draw_legend(svg, map.x1() + 22, bar_bottom + 30, legend);
 
   // Arrival intervals along the route (Figure 9)
   plot::draw_interval_panel(svg, kMarginLeft, width - 90.0, panel_top, panel_h, result.path,

@@ -48,8 +48,14 @@ std::string route_csv(const SearchResult& result);
 /// (axes in degrees east/north, aspect true at the box's mid latitude), with land from the
 /// field's statuses and the graph's land cells, current arrows at departure and the route; the
 /// interval panel labels times in hours after the departure (UTC of the departure in the title).
+///
+/// The map (docs/maps.md): land as smooth filled coastlines, the current at departure, the
+/// route coloured by dive band when the problem has several profiles, the current on each leg
+/// when it is flown, and geographically a lon/lat graticule in degrees and minutes, a scale bar,
+/// a north arrow and, with `goto_m` (planning metres, upload order, the goal last), the goto
+/// waypoints actually uploaded as numbered markers.
 std::string plot_svg(const PlanningProblem& problem, const SearchResult& result,
-                     const GeoFrame* geo = nullptr);
+                     const GeoFrame* geo = nullptr, const std::vector<Vec2>* goto_m = nullptr);
 
 /// Writes `content` to `path` atomically (temporary file in the same directory, fsync, rename).
 /// Throws std::runtime_error naming the path and the system error.

@@ -35,6 +35,8 @@ std::string viridis(double s);
 constexpr const char* kLandGrey = "#8a8a8a";
 constexpr const char* kNoDataGrey = "#c8c8c8";
 constexpr const char* kRouteRed = "#ff3b30";
+constexpr const char* kLandFill = "#e2d6b4";    ///< land on the map: chart buff
+constexpr const char* kCoastStroke = "#4d3f22"; ///< the coastline drawn round it
 
 /// Ticks at 1, 2, 2.5 or 5 times a power of ten.
 struct Ticks {

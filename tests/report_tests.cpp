@@ -572,13 +572,13 @@ TEST_CASE("plot_svg with a GeoFrame draws a well-formed map in longitude and lat
   CHECK(count(svg, "<svg") == 1);
   CHECK(count(svg, "<g") == count(svg, "</g>"));
   CHECK(count(svg, "<text") == count(svg, "</text>"));
-  CHECK(svg.find("longitude (\xC2\xB0" "E)") != std::string::npos);
-  CHECK(svg.find("latitude (\xC2\xB0N)") != std::string::npos);
+  CHECK(svg.find(">longitude</text>") != std::string::npos);
+  CHECK(svg.find(">latitude</text>") != std::string::npos);
   CHECK(svg.find("x (east)") == std::string::npos);
-  CHECK(svg.find(">-70.0\xC2\xB0</text>") != std::string::npos);  // a degree tick
+  CHECK(svg.find(">70\xC2\xB0" "00\xE2\x80\xB2W</text>") != std::string::npos);  // 70°00′W
   CHECK(svg.find("|c| (m/s) at departure") != std::string::npos);
   CHECK(svg.find("hours after departure") != std::string::npos);
-  CHECK(svg.find("hours after departure 2024-06-01T12:00:00Z") != std::string::npos);
+  CHECK(svg.find("(UTC; departure 2024-06-01T12:00:00Z)") != std::string::npos);
   CHECK(svg.find("arrival [2024-06-01T14:01:02Z, 2024-06-01T14:13:20Z]") != std::string::npos);
   CHECK(svg.find("id=\"route\"") != std::string::npos);
   CHECK(svg.find("id=\"start\"") != std::string::npos);
@@ -657,9 +657,10 @@ TEST_CASE("plot_svg with a GeoFrame draws land from the field and from the grid"
   const auto svg = meander::plot_svg(problem, geo_result(), &frame);
   const std::size_t land = svg.find("id=\"land\"");
   REQUIRE(land != std::string::npos);
-  // one run of two cells: a polygon through the 3 + 3 cell corners
+  // two neighbouring cells: one smooth coastline ring, filled
   const std::string group = svg.substr(land, svg.find("id=\"grid-boundary\"", land) - land);
-  CHECK(count(group, "<polygon points=") == 1);
+  CHECK(count(group, "<path d=") == 1);
+  CHECK(count(group, "Z\"") == 1);
 }
 
 TEST_CASE("plot_svg with a GeoFrame copes with no route, no grid and no box", "[report][geo]") {
@@ -675,7 +676,7 @@ TEST_CASE("plot_svg with a GeoFrame copes with no route, no grid and no box", "[
   const auto svg = meander::plot_svg(problem, geo_result(), &frame);
   CHECK(svg.find("</svg>") > svg.size() - 10);
   CHECK(svg.find("longitude") != std::string::npos);
-  CHECK(svg.find(">-70.0\xC2\xB0</text>") != std::string::npos);
+  CHECK(svg.find(">70\xC2\xB0" "00\xE2\x80\xB2W</text>") != std::string::npos);
   CHECK(svg.find("id=\"grid-boundary\"") == std::string::npos);
   const std::regex non_finite("=\"[^\"]*(nan|inf)[^\"]*\"", std::regex::icase);
   CHECK_FALSE(std::regex_search(svg, non_finite));
