@@ -4,6 +4,8 @@ add_library(meander_report STATIC
   report.cpp
   svg_canvas.cpp
   plot_layers.cpp
+  scan_plot.cpp
+  scenario_plot.cpp
   operator_outputs.cpp
   gis_outputs.cpp
   output_writer.cpp

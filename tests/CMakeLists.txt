@@ -18,7 +18,7 @@ add_executable(config_tests config_tests.cpp forecast_mission_tests.cpp keep_out
 target_link_libraries(config_tests PRIVATE meander_config meander_netcdf_c Catch2::Catch2WithMain meander_options)
 add_test(NAME config_tests COMMAND config_tests)
 
-add_executable(report_tests report_tests.cpp operator_outputs_tests.cpp plot_layers_tests.cpp)
+add_executable(report_tests report_tests.cpp operator_outputs_tests.cpp plot_layers_tests.cpp plot_tests.cpp)
 target_link_libraries(report_tests PRIVATE meander_report Catch2::Catch2WithMain nlohmann_json::nlohmann_json meander_options)
 add_test(NAME report_tests COMMAND report_tests)
 
