@@ -17,6 +17,7 @@
 #include "apps/plan_session.hpp"
 #include "apps/commands.hpp"
 #include "apps/report.hpp"
+#include "apps/scenario_plot.hpp"
 #include "config/netcdf_forecast.hpp"
 #include "config/scenario_config.hpp"
 #include "domain/glider_sim.hpp"
@@ -70,6 +71,8 @@ class Runner : private SessionListener {
 
   /// Runs the whole scenario; returns the summary.
   json run(const std::vector<std::shared_ptr<const CurrentField>>& truth);
+  /// What scenario.svg draws, complete after run() (its field: the truth passed to run()).
+  const ScenarioPlotData& plot_data() const { return plot_; }
 
  private:
   // --- log records -------------------------------------------------------------------------
@@ -166,9 +169,16 @@ class Runner : private SessionListener {
   // --- flying --------------------------------------------------------------------------------
   /// Flies to `t1`; returns false when the scenario ended on the way.
   bool fly(double t1);
+  /// A point of the flown track, and an event marked on the picture.
+  void track_point(double t, const Vec2& p, bool jump = false) { plot_.flown.push_back({t, p, jump}); }
+  void mark(double t, const Vec2& p, const char* kind, const std::string& text) {
+    plot_.events.push_back({t, p, kind, text});
+  }
   void end(double t, const std::string& outcome, const std::string& message) {
     outcome_ = outcome;
     outcome_message_ = message;
+    track_point(t, sim_->position());
+    mark(t, sim_->position(), "end", "end: " + outcome);
     json j = record(t, "end");
     j["outcome"] = outcome;
     j["message"] = message;
@@ -201,6 +211,8 @@ class Runner : private SessionListener {
   std::uint64_t plans_followed_ = 0, waypoints_reached_ = 0;
   double ground_distance_ = 0.0, drift_duration_ = 0.0;
   std::optional<SearchResult> last_plan_;
+  ScenarioPlotData plot_;
+  std::shared_ptr<const GridGraph> plot_graph_;  // planar land for the picture
 };
 
 void Runner::forecast_loaded(const RuntimeEvent& e) {
@@ -210,6 +222,7 @@ void Runner::forecast_loaded(const RuntimeEvent& e) {
   j["label"] = e.forecast.label;
   write(j);
   say(t, "forecast v" + std::to_string(e.forecast.version) + " loaded: " + e.forecast.label);
+  mark(t, sim_->position(), "forecast", "forecast v" + std::to_string(e.forecast.version) + " loaded");
 }
 
 void Runner::forecast_rejected(const RuntimeEvent& e) {
@@ -219,6 +232,7 @@ void Runner::forecast_rejected(const RuntimeEvent& e) {
   j["message"] = e.message;
   write(j);
   say(t, "forecast rejected (the last good one stays): " + e.message);
+  mark(t, sim_->position(), "event", "forecast rejected");
 }
 
 void Runner::fallback_triggered(const RuntimeEvent& e) {
@@ -231,6 +245,8 @@ void Runner::fallback_triggered(const RuntimeEvent& e) {
   write(j);
   say(t, "battery cannot cover the plan (margin " + fixed(e.energy.margin_wh, 1) +
              " Wh): diverting to the fallback " + where(e.fallback_goal));
+  mark(t, sim_->position(), "fallback",
+       "battery margin " + fixed(e.energy.margin_wh, 1) + " Wh: to the fallback");
 }
 
 void Runner::plan(const PublishedPlan& p) {
@@ -284,6 +300,12 @@ void Runner::plan(const PublishedPlan& p) {
     have_plan_ = true;
     ++plans_followed_;
     last_plan_ = r;
+    ScenarioPlotData::Plan drawn;
+    drawn.t = t;
+    drawn.to_fallback = e.to_fallback;
+    drawn.forecast_version = e.forecast.version;
+    for (const Waypoint& w : r.path) drawn.path.push_back(w.position);
+    plot_.plans.push_back(std::move(drawn));
     return;
   }
   if (r.status == SearchStatus::cancelled) return;  // superseded; the newer plan follows
@@ -307,12 +329,14 @@ bool Runner::fly(double t1) {
   }
   const SimResult r = sim_->advance(t_stop);
   ground_distance_ += r.ground_distance;
+
   drift_duration_ += r.drift_duration;
   if (battery_wh_) battery_wh_ = drain_battery(m_.energy.model, *battery_wh_, t0, r.time).remaining_wh;
   for (const SimEvent& ev : r.events) {
     switch (ev.kind) {
       case SimEvent::Kind::waypoint_reached:
         ++waypoints_reached_;
+        track_point(ev.time, ev.position);
         break;
       case SimEvent::Kind::drift_began:
       case SimEvent::Kind::drift_ended: {
@@ -320,6 +344,9 @@ bool Runner::fly(double t1) {
         put_point(j, "position", ev.position);
         j["waypoint"] = ev.waypoint;
         write(j);
+        track_point(ev.time, ev.position);
+        mark(ev.time, ev.position, ev.kind == SimEvent::Kind::drift_began ? "drift_began" : "drift_ended",
+             ev.kind == SimEvent::Kind::drift_began ? "drifting: current too strong" : "holding the track again");
         say(ev.time, ev.kind == SimEvent::Kind::drift_began
                          ? "drifting: the current is too strong to hold the track at " + where(ev.position)
                          : "holding the track again at " + where(ev.position));
@@ -328,6 +355,7 @@ bool Runner::fly(double t1) {
       case SimEvent::Kind::goal_reached: {
         ++waypoints_reached_;
         arrival_time_ = ev.time;
+        track_point(ev.time, ev.position);
         json j = record(ev.time, "arrived");
         j["at"] = to_fallback_ ? "fallback" : "goal";
         put_point(j, "position", ev.position);
@@ -340,6 +368,7 @@ bool Runner::fly(double t1) {
         break;  // reported by end() below
     }
   }
+  track_point(r.time, r.position);  // where advance() stopped, after its events
   if (r.status == SimStatus::goal_reached) {
     end(r.time, to_fallback_ ? "fallback" : "goal",
         std::string("arrived at the ") + (to_fallback_ ? "fallback " : "goal ") + where(goal_) + " at " +
@@ -375,6 +404,24 @@ json Runner::run(const std::vector<std::shared_ptr<const CurrentField>>& truth) 
   fix_pos_ = m_.start;
   goal_ = m_.goal;
   log_start();
+  plot_.title = s_.name.empty() ? s_.source : s_.name;
+  if (m_.geo.enabled) plot_.geo = geo_frame(m_);
+  plot_.domain = m_.domain;
+  plot_.field = truth.empty() ? nullptr : truth.front().get();
+  plot_.field_time = s_.start_time();
+  plot_.field_label = m_.geo.enabled ? "true |c| (m/s) at start" : "true |c| at start";
+  plot_.start = m_.start;
+  plot_.goal = m_.goal;
+  if (m_.energy.enabled) plot_.fallback = m_.energy.fallback;
+  if (!m_.geo.enabled) {
+    try {  // an analytic mission's land, for the picture only
+      plot_graph_ = make_problem(m_).graph;
+      plot_.graph = plot_graph_.get();
+    } catch (const std::exception&) {
+      plot_.graph = nullptr;
+    }
+  }
+  track_point(s_.start_time(), m_.start);
 
   session_ = std::make_unique<PlanSession>(m_, SessionOutputs{});
   bool running = true;
@@ -475,6 +522,8 @@ void Runner::post_event(double t, const ScenarioEvent& e) {
       write(j);
       if (e.position) {
         sim_->set_position(p);
+        track_point(t, p, true);
+        mark(t, p, "fix", "position fix (moved there)");
         say(t, "position fix " + where(p) + " (the glider is moved there)");
       }
       post_fix(t, p, e.position ? "timeline" : "simulated");
@@ -491,6 +540,7 @@ void Runner::post_event(double t, const ScenarioEvent& e) {
       put_point(j, "goal", e.goal);
       write(j);
       say(t, "new goal " + where(e.goal));
+      mark(t, e.goal, "goal", "new goal");
       runtime().set_goal(e.goal);
       wait("a new goal", t);
       return;
@@ -574,9 +624,13 @@ int run_scenario(const ScenarioOptions& o) {
   std::cout << "\n";
 
   json summary;
+  std::string picture;  // scenario.svg
   try {
     Runner runner(s, log, o.idle_timeout_s);
     summary = runner.run(truth);
+    ScenarioPlotData d = runner.plot_data();
+    d.outcome = summary["outcome"].get<std::string>() + ": " + summary["message"].get<std::string>();
+    picture = plot_scenario_svg(d);
   } catch (const RuntimeHang& e) {
     std::cerr << "meander: " << o.scenario_path << ": " << e.what() << "\n";
     return kExitIo;
@@ -585,8 +639,10 @@ int run_scenario(const ScenarioOptions& o) {
     return kExitBadInput;
   }
   log.close();
+  const std::string picture_path = (fs::path(o.out_dir) / "scenario.svg").string();
   try {
     write_file_atomic(summary_path, summary.dump(2) + "\n");
+    write_file_atomic(picture_path, picture);
   } catch (const std::exception& e) {
     std::cerr << "meander: " << e.what() << "\n";
     return kExitIo;
@@ -598,7 +654,7 @@ int run_scenario(const ScenarioOptions& o) {
   std::cout << "  replans      " << summary["replans"].get<std::uint64_t>() << " (plans "
             << summary["plans"].get<std::uint64_t>() << ", fallback decisions "
             << summary["fallback_decisions"].get<std::uint64_t>() << ")\n";
-  std::cout << "  wrote        " << log_path << ", " << summary_path << "\n";
+  std::cout << "  wrote        " << log_path << ", " << summary_path << ", " << picture_path << "\n";
   return outcome == "no_route" ? kExitNoRoute : kExitOk;
 }
 
