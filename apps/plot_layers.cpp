@@ -218,15 +218,16 @@ bool FieldSamples::has_field_land() const {
   return std::find(kind.begin(), kind.end(), static_cast<unsigned char>(kFieldLand)) != kind.end();
 }
 
-FieldSamples sample_field(const CurrentField* field, const MapView& view, double t) {
+FieldSamples sample_field(const CurrentField* field, const MapView& view, double t, int columns,
+                          int arrow_columns) {
   const Rect& dom = view.box;
   const double dx = dom.x_max - dom.x_min;
   const double dy = dom.y_max - dom.y_min;
   const double aspect = view.aspect();
   const GeoFrame* geo = view.geo;
   FieldSamples f;
-  f.ncols = 120;
-  f.nrows = std::clamp(static_cast<int>(std::lround(f.ncols * aspect)), 4, 240);
+  f.ncols = std::clamp(columns, 4, 600);
+  f.nrows = std::clamp(static_cast<int>(std::lround(f.ncols * aspect)), 4, 2 * f.ncols);
   const int ncols = f.ncols, nrows = f.nrows;
   f.speed.assign(static_cast<std::size_t>(ncols) * nrows, std::numeric_limits<double>::quiet_NaN());
   f.kind.assign(f.speed.size(), FieldSamples::kNoData);
@@ -255,8 +256,8 @@ FieldSamples sample_field(const CurrentField* field, const MapView& view, double
   // in map units drawn to scale: the velocity itself in the planar frame; geographically the
   // velocity turned back to (east, north), with east stretched by 1 / cos(lat) (a degree of
   // longitude is that much shorter) and shrunk by the drawn u_scale.
-  f.acols = 20;
-  f.arows = std::clamp(static_cast<int>(std::lround(f.acols * aspect)), 2, 40);
+  f.acols = std::clamp(arrow_columns, 2, 100);
+  f.arows = std::clamp(static_cast<int>(std::lround(f.acols * aspect)), 2, 2 * f.acols);
   const int acols = f.acols, arows = f.arows;
   if (field) {
     for (int r = 0; r < arows; ++r)
@@ -1147,6 +1148,78 @@ void draw_legend(Canvas& svg, double bx, double y, bool geo, bool planning_grid,
   it.planning_grid = planning_grid;
   it.keep_out = keep_out;
   draw_legend(svg, bx, y, it);
+}
+
+bool position_at(const std::vector<Waypoint>& path, double t, Vec2& out) {
+  if (path.empty()) return false;
+  auto mid = [](const Interval& a) { return 0.5 * (a.lo + a.hi); };
+  out = path.front().position;
+  for (std::size_t k = 1; k < path.size(); ++k) {
+    const double t0 = mid(path[k - 1].arrival) + path[k - 1].hold, t1 = mid(path[k].arrival);
+    if (!(std::isfinite(t0) && std::isfinite(t1))) continue;
+    if (t < t0) return true;  // before this leg: where the last one ended (or the start)
+    if (t <= t1) {
+      const double f = t1 > t0 ? (t - t0) / (t1 - t0) : 1.0;
+      out = path[k - 1].position + f * (path[k].position - path[k - 1].position);
+      return true;
+    }
+    out = path[k].position;
+  }
+  return true;
+}
+
+double draw_small_multiples(Canvas& svg, const MapPanel& map, double x0, double y0, double w,
+                            const CurrentField* field, const std::vector<Ring>& land,
+                            const std::vector<Waypoint>& path, const std::vector<double>& times,
+                            const std::vector<std::string>& labels, double cmax) {
+  if (times.empty() || !(w > 0.0) || !(map.w > 0.0)) return 0.0;
+  auto& o = svg.out();
+  const double gap = 14.0;
+  const std::size_t n = times.size();
+  const double pw = (w - gap * static_cast<double>(n - 1)) / static_cast<double>(n);
+  const double s = pw / map.w;  // each panel is the map scaled by s
+  const double ph = map.h * s;
+  const Axis ax = map.ax(), ay = map.ay();
+  svg::Points route;
+  for (const Waypoint& wp : path) {
+    double u = 0.0, v = 0.0;
+    if (map.view.to_map(wp.position, u, v)) route.emplace_back(ax(u), ay(v));
+  }
+  o << "<g id=\"small-multiples\">\n";
+  for (std::size_t k = 0; k < n; ++k) {
+    const double px0 = x0 + static_cast<double>(k) * (pw + gap);
+    FieldSamples f = sample_field(field, map.view, times[k], 36, 10);
+    f.cmax = cmax;
+    f.arrows.erase(std::remove_if(f.arrows.begin(), f.arrows.end(),
+                                  [&land](const FieldSamples::Arrow& a) { return inside_rings(land, a.u, a.v); }),
+                   f.arrows.end());
+    o << "<g class=\"snapshot\" transform=\"translate(" << px(px0 - map.x0 * s) << ' '
+      << px(y0 - map.y0 * s) << ") scale(" << svg::fixed(s, 5) << ")\">\n";
+    draw_speed(svg, map, f);
+    draw_land(svg, map, land);
+    draw_arrows(svg, map, f);
+    if (route.size() >= 2) {
+      const double lw = 1.6 / s;
+      o << "<polyline points=\"" << points_attr(route) << "\" fill=\"none\" stroke=\"#000000\" "
+        << "stroke-width=\"" << px(lw * 1.9) << "\" stroke-opacity=\"0.7\" stroke-linejoin=\"round\"/>\n";
+      o << "<polyline points=\"" << points_attr(route) << "\" fill=\"none\" stroke=\"" << kRouteRed
+        << "\" stroke-width=\"" << px(lw) << "\" stroke-linejoin=\"round\"/>\n";
+    }
+    Vec2 at{0.0, 0.0};
+    double u = 0.0, v = 0.0;
+    if (position_at(path, times[k], at) && map.view.to_map(at, u, v)) {
+      o << "<circle class=\"glider\" cx=\"" << px(ax(u)) << "\" cy=\"" << px(ay(v)) << "\" r=\""
+        << px(4.5 / s) << "\" fill=\"#ffffff\" stroke=\"#000000\" stroke-width=\"" << px(1.5 / s)
+        << "\"/>\n";
+    }
+    o << "<rect x=\"" << px(map.x0) << "\" y=\"" << px(map.y0) << "\" width=\"" << px(map.w)
+      << "\" height=\"" << px(map.h) << "\" fill=\"none\" stroke=\"#000000\" stroke-width=\""
+      << px(1.0 / s) << "\"/>\n";
+    o << "</g>\n";
+    svg.text(px0, y0 - 5, k < labels.size() ? labels[k] : std::string(), "start", 10.5);
+  }
+  o << "</g>\n";
+  return ph;
 }
 
 // ---------------------------------------------------------------------------------------------

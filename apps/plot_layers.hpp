@@ -84,11 +84,12 @@ struct FieldSamples {
   bool has_field_land() const;
 };
 
-/// Samples `field` (may be null: nothing sampled) at time t over the view, the raster 120 cells
-/// wide, the arrows 20, rows in proportion to the view's aspect. Geographically each cell
+/// Samples `field` (may be null: nothing sampled) at time t over the view, the raster `columns`
+/// cells wide, the arrows `arrow_columns`, rows in proportion to the view's aspect. Geographically each cell
 /// centre's longitude and latitude are mapped into the planning frame, where the field lives,
 /// and the arrows turned back to (east, north), east stretched by 1 / cos(lat).
-FieldSamples sample_field(const CurrentField* field, const MapView& view, double t);
+FieldSamples sample_field(const CurrentField* field, const MapView& view, double t,
+                          int columns = 120, int arrow_columns = 20);
 
 /// Layer: the no-data background, then |c| in viridis with runs of equal colour merged. On a
 /// geographic map the field's land cells within 4 raster cells of water take the nearest
@@ -229,6 +230,21 @@ double draw_legend(svg::Canvas& svg, double x, double y, const LegendItems& item
 /// grid's outline and with `keep_out` the keep-out hatch.
 void draw_legend(svg::Canvas& svg, double x, double y, bool geographic, bool planning_grid,
                  bool keep_out = false);
+
+/// Nominal position along `path` at time t: linear between the waypoints' mid arrival times
+/// (holds included); the start before the departure, the last waypoint after arrival. False
+/// for an empty path.
+bool position_at(const std::vector<Waypoint>& path, double t, Vec2& out);
+
+/// Layer: small multiples, the current over the trip: `times.size()` small copies of `map`'s
+/// view in a row from (x0, y0), `w` pixels wide in all, each the field at its time (colours
+/// to `cmax`, coarse arrows), the land, the route thin and the glider's nominal position
+/// (position_at) as a white dot, titled by `labels[k]`. Each panel is `map` scaled into place
+/// (the map's clip path scales with it). Returns the row's height in pixels.
+double draw_small_multiples(svg::Canvas& svg, const MapPanel& map, double x0, double y0, double w,
+                            const CurrentField* field, const std::vector<Ring>& land,
+                            const std::vector<Waypoint>& path, const std::vector<double>& times,
+                            const std::vector<std::string>& labels, double cmax);
 
 // ---------------------------------------------------------------------------------------------
 // Title and interval panel

@@ -291,7 +291,28 @@ std::string plot_svg(const PlanningProblem& problem, const SearchResult& result,
   map.y0 = 66.0 + 15.0 * static_cast<double>(details.size()) + 12.0;
   map.w = map_w;
   map.h = map_h;
-  const double panel_top = map.y1() + 78.0;
+  // Small multiples: the current at four times over the trip, between the map and the strip.
+  std::vector<double> snap_times;
+  std::vector<std::string> snap_labels;
+  const double trip_end = has_route && result.arrival.finite() ? 0.5 * (result.arrival.lo + result.arrival.hi)
+                                                               : result.depart_time;
+  if (has_route && problem.field && trip_end > result.depart_time) {
+    for (int k = 0; k < 4; ++k) {
+      const double ts = result.depart_time + (trip_end - result.depart_time) * k / 3.0;
+      snap_times.push_back(ts);
+      if (geo) {
+        std::string u = plot::utc_text(*geo, ts);
+        if (u.size() >= 16) u = u.substr(5, 11) + "Z";
+        snap_labels.push_back(u + " (+" + human((ts - result.depart_time) / 3600.0) + nbsp + "h)");
+      } else {
+        snap_labels.push_back("t = " + human(ts));
+      }
+    }
+  }
+  const double snaps_w = width - 90.0 - kMarginLeft;
+  const double snaps_h = snap_times.empty() ? 0.0 : snaps_w / 4.0 * (map.h / map.w);  // gaps aside
+  const double snaps_top = map.y1() + 78.0;
+  const double panel_top = snap_times.empty() ? map.y1() + 78.0 : snaps_top + snaps_h + 60.0;
   const double panel_h = 220.0;
   const double height = panel_top + panel_h + 56.0;
 
@@ -369,6 +390,13 @@ std::string plot_svg(const PlanningProblem& problem, const SearchResult& result,
           : plot::draw_colour_bar(svg, map, field.cmax, "|c| at t = " + human(t), -2);
   plot::draw_legend(svg, map.x1() + 22, bar_bottom + 30, legend);
 
+  if (!snap_times.empty()) {
+    svg.text(kMarginLeft, snaps_top - 24,
+             "the current over the trip (white dot: the glider at its nominal time; colours as above)", "start",
+             13.0, " font-weight=\"bold\"");
+    plot::draw_small_multiples(svg, map, kMarginLeft, snaps_top, snaps_w, problem.field.get(), land,
+                               result.path, snap_times, snap_labels, field.cmax);
+  }
   // Arrival intervals along the route (Figure 9)
   plot::draw_interval_panel(svg, kMarginLeft, width - 90.0, panel_top, panel_h, result.path,
                             result.depart_time, geo);

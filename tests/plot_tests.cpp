@@ -337,3 +337,42 @@ TEST_CASE("the scenario picture has the planned and the flown track and lists th
   CHECK(svg.find("id=\"start\"") != std::string::npos);
   CHECK(svg.find("id=\"goal\"") != std::string::npos);
 }
+
+TEST_CASE("the glider's nominal position moves along the route with time", "[plot][multiples]") {
+  const std::vector<meander::Waypoint> path{{Vec2{0, 0}, meander::kNoVertex, {0, 0}, -1},
+                                            {Vec2{10, 0}, meander::kNoVertex, {9, 11}, 0},
+                                            {Vec2{10, 10}, meander::kNoVertex, {18, 22}, 0}};
+  Vec2 p;
+  REQUIRE(plot::position_at(path, -5.0, p));
+  CHECK(p == Vec2(0, 0));
+  REQUIRE(plot::position_at(path, 5.0, p));
+  CHECK(p.x() == Approx(5.0));
+  CHECK(p.y() == Approx(0.0));
+  REQUIRE(plot::position_at(path, 15.0, p));
+  CHECK(p.x() == Approx(10.0));
+  CHECK(p.y() == Approx(5.0));
+  REQUIRE(plot::position_at(path, 99.0, p));
+  CHECK(p == Vec2(10, 10));
+  CHECK_FALSE(plot::position_at({}, 0.0, p));
+}
+
+TEST_CASE("plot.svg of a found route shows the field at four times over the trip", "[plot][multiples]") {
+  meander::PlanningProblem p;
+  p.field = std::make_shared<const meander::UniformField>(Vec2(0.1, 0.0));
+  p.graph = std::make_shared<const meander::GridGraph>(meander::Rect{0, 10, 0, 10}, 1.0, 8);
+  p.vehicle_speed = 1.0;
+  p.start = {1, 1};
+  p.goal = {9, 9};
+  meander::SearchResult r;
+  r.status = meander::SearchStatus::found;
+  r.path = {{Vec2{1, 1}, meander::kNoVertex, {0, 0}, -1}, {Vec2{9, 9}, meander::kNoVertex, {12, 12}, 0}};
+  r.arrival = {12, 12};
+  const std::string svg = meander::plot_svg(p, r);
+  check_balanced(svg);
+  CHECK(count(svg, "<g class=\"snapshot\"") == 4);
+  CHECK(count(svg, "class=\"glider\"") == 4);
+  CHECK(svg.find(">t = 12</text>") != std::string::npos);
+  meander::SearchResult none;
+  none.status = meander::SearchStatus::no_route;
+  CHECK(meander::plot_svg(p, none).find("small-multiples") == std::string::npos);
+}
