@@ -689,12 +689,17 @@ void draw_geo_land(Canvas& svg, const MapPanel& map, const FieldSamples& f, cons
   o << "</g>\n";
 }
 
-void draw_keep_out(Canvas& svg, const MapPanel& map, const KeepOutSet& zones, const GeoFrame* geo) {
+namespace {
+
+/// The keep-out layer's zones (`shapes`) and their labels (`labels`), in one group.
+void keep_out_layer(Canvas& svg, const MapPanel& map, const KeepOutSet& zones, const GeoFrame* geo,
+                    bool shapes, bool labels) {
   if (zones.empty()) return;
   auto& o = svg.out();
   const Axis ax = map.ax(), ay = map.ay();
-  o << "<g id=\"keep-out\" clip-path=\"url(#map-clip)\">\n";
-  o << "<defs><pattern id=\"keep-out-hatch\" patternUnits=\"userSpaceOnUse\" width=\"7\" "
+  o << "<g id=\"" << (shapes ? "keep-out" : "keep-out-labels") << "\" clip-path=\"url(#map-clip)\">\n";
+  if (shapes)
+    o << "<defs><pattern id=\"keep-out-hatch\" patternUnits=\"userSpaceOnUse\" width=\"7\" "
        "height=\"7\" patternTransform=\"rotate(45)\"><rect width=\"7\" height=\"7\" "
        "fill=\"#ffffff\" fill-opacity=\"0.25\"/><line x1=\"0\" y1=\"0\" x2=\"0\" y2=\"7\" "
        "stroke=\"#b0006a\" stroke-width=\"2\"/></pattern></defs>\n";
@@ -725,11 +730,11 @@ void draw_keep_out(Canvas& svg, const MapPanel& map, const KeepOutSet& zones, co
       };
       ring(poly.outer);
       for (const auto& h : poly.holes) ring(h);
-      if (d.empty()) continue;
+      if (d.empty() || !shapes) continue;
       o << "<path d=\"" << d << "\" fill=\"url(#keep-out-hatch)\" fill-rule=\"evenodd\" "
         << "stroke=\"#b0006a\" stroke-width=\"1.6\" stroke-linejoin=\"round\"/>\n";
     }
-    if (!(u_min <= u_max)) continue;
+    if (!(u_min <= u_max) || !labels) continue;
     // Below the zone, so the label never hides what it names: the name (and buffer), then the
     // first closed window.
     std::vector<std::string> lines{z.name};
@@ -748,6 +753,18 @@ void draw_keep_out(Canvas& svg, const MapPanel& map, const KeepOutSet& zones, co
     }
   }
   o << "</g>\n";
+}
+
+}  // namespace
+
+void draw_keep_out(Canvas& svg, const MapPanel& map, const KeepOutSet& zones, const GeoFrame* geo,
+                   bool labels) {
+  keep_out_layer(svg, map, zones, geo, true, labels);
+}
+
+void draw_keep_out_labels(Canvas& svg, const MapPanel& map, const KeepOutSet& zones,
+                          const GeoFrame* geo) {
+  keep_out_layer(svg, map, zones, geo, false, true);
 }
 
 void draw_grid_boundary(Canvas& svg, const MapPanel& map, const GridGraph& g) {

@@ -145,8 +145,13 @@ void draw_geo_land(svg::Canvas& svg, const MapPanel& map, const FieldSamples& f,
 /// labelled at its box's centre with the zone's name, its buffer ("+500 m buffer", metres when
 /// `geo`, else length units) and its first closed window (UTC with `geo`, else field time; "+N
 /// more" when it has several). The buffer itself is noted, not drawn. Nothing for an empty set.
+/// With `labels` false the labels are left to draw_keep_out_labels (drawn later, over the
+/// route and markers, so nothing hides them).
 void draw_keep_out(svg::Canvas& svg, const MapPanel& map, const KeepOutSet& zones,
-                   const GeoFrame* geo);
+                   const GeoFrame* geo, bool labels = true);
+/// Layer: draw_keep_out's labels alone, in a group "keep-out-labels".
+void draw_keep_out_labels(svg::Canvas& svg, const MapPanel& map, const KeepOutSet& zones,
+                          const GeoFrame* geo);
 
 /// Layer (geographic maps): the planning grid's outline, dashed white.
 void draw_grid_boundary(svg::Canvas& svg, const MapPanel& map, const GridGraph& g);

@@ -347,7 +347,7 @@ std::string plot_svg(const PlanningProblem& problem, const SearchResult& result,
   }
   plot::draw_arrows(svg, map, field);
   const bool keep_out = problem.keep_out && !problem.keep_out->empty();
-  if (keep_out) plot::draw_keep_out(svg, map, *problem.keep_out, geo);
+  if (keep_out) plot::draw_keep_out(svg, map, *problem.keep_out, geo, false);
   plot::LegendItems legend;
   legend.geographic = geo != nullptr;
   legend.planning_grid = geo && problem.graph;
@@ -383,6 +383,7 @@ std::string plot_svg(const PlanningProblem& problem, const SearchResult& result,
     plot::draw_goto_markers(svg, map, *goto_m);
     legend.goto_points = true;
   }
+  if (keep_out) plot::draw_keep_out_labels(svg, map, *problem.keep_out, geo);  // over the route
   plot::draw_map_axes(svg, map);
   if (geo) plot::draw_scale_and_north(svg, map);
   const double bar_bottom =
