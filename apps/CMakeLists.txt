@@ -5,6 +5,8 @@ add_library(meander_report STATIC
   coverage_note.cpp
   svg_canvas.cpp
   plot_layers.cpp
+  scan_plot.cpp
+  scenario_plot.cpp
   operator_outputs.cpp
   gis_outputs.cpp
   output_writer.cpp
