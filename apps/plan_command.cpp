@@ -5,6 +5,7 @@
 #include "apps/plan_outputs.hpp"
 #include "apps/progress.hpp"
 #include "apps/report.hpp"
+#include "apps/scan_plot.hpp"
 #include "config/mission_config.hpp"
 #include "config/mission_overrides.hpp"
 #include "config/problem_builder.hpp"
@@ -442,7 +443,11 @@ int run_scan(const ScanOptions& o) {
                 << "\n";
       return kExitIo;
     }
-    write_file_atomic((std::filesystem::path(o.out_dir) / "scan.csv").string(), csv.str());
+    const std::filesystem::path dir(o.out_dir);
+    write_file_atomic((dir / "scan.csv").string(), csv.str());
+    write_file_atomic((dir / "scan.svg").string(),
+                      plot_scan_svg(r, s, geo_ptr, "meander scan: " + m.source + ", " + name(m.search.algorithm)));
+    std::printf("  wrote        %s, %s\n", (dir / "scan.csv").string().c_str(), (dir / "scan.svg").string().c_str());
   }
   return r.best ? kExitOk : kExitNoRoute;
 }

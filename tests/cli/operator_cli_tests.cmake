@@ -54,7 +54,7 @@ meander_cli_expect(NAME cli_scan_geographic_window_and_table_in_utc
                    EXIT 0
                    STDOUT "window 2024-06-01T06:00:00Z \\.\\. 2024-06-01T12:00:00Z, 2 steps.*departure \\(UTC\\).*2024-06-01T06:00:00Z +found +2024-06-0[0-9]T[0-9:]+Z \\.\\. .*<- optimum.*optimum: depart 2024-06-01T[0-9:]+Z, worst-case travel time [0-9.]+ h"
                    CLEAN_DIR ${out}
-                   FILES ${out}/scan.csv)
+                   FILES ${out}/scan.csv ${out}/scan.svg)
 meander_cli_expect(NAME cli_scan_window_that_is_no_time
                    ARGS scan --config ${nj} --window 2024-06-01T06:00:00Z tomorrow
                    EXIT 2
