@@ -11,7 +11,7 @@ add_library(meander_report STATIC
   operator_writers.cpp
 )
 target_include_directories(meander_report PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(meander_report PUBLIC meander_domain PRIVATE nlohmann_json::nlohmann_json meander_options)
+target_link_libraries(meander_report PUBLIC meander_domain PRIVATE meander_geodesy nlohmann_json::nlohmann_json meander_options)
 
 # The daemon's pieces that tests check without the actor runtime (telemetry, status.json,
 # inputs), and the operator files shared by `plan` and `daemon`.

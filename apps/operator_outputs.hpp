@@ -146,7 +146,9 @@ std::vector<std::size_t> thin_route_clear_of_land(const std::vector<Waypoint>& p
                                                   std::size_t max_points,
                                                   const KeepOutSet* keep_out);
 
-/// The MOOS-IvP waypoint update "points=x1,y1:x2,y2:..." in local metres (one decimal).
+/// The MOOS-IvP waypoint update "points=x1,y1:x2,y2:..." in local metres (one decimal), in
+/// whichever grid the caller converted to (moos_points.txt: MOOS's UTM grid by default,
+/// outputs.moos_grid; config/geodesy.hpp MoosUtmGrid).
 std::string moos_points(const std::vector<Vec2>& xy_m);
 
 }  // namespace meander

@@ -5,6 +5,7 @@
 
 #include "domain/gridded_field.hpp"
 
+#include <cmath>
 #include <cstdio>
 #include <stdexcept>
 
@@ -208,15 +209,44 @@ class SlocumGotoWriter final : public OperatorWriter {
   }
 };
 
+/// moos_points.txt: two `//` comment lines (the origin as MOOS's LatOrigin/LongOrigin, and the
+/// grid the numbers are in), then the points= update. With MoosGrid::utm (the default) the
+/// goto points' WGS84 positions in MOOS-IvP's own UTM local grid (MoosUtmGrid); with
+/// MoosGrid::tangent the planning-frame metres, which are not MOOS's grid (docs/gis.md).
 class MoosPointsWriter final : public OperatorWriter {
  public:
   std::string file_name(const PlanOutputContext&) const override { return "moos_points.txt"; }
   std::string render(const PlanOutputContext& ctx) const override {
     const GeoFrame& geo = *ctx.geographic();
-    char origin[160];
-    std::snprintf(origin, sizeof origin, "// LatOrigin = %.7f, LongOrigin = %.7f\n",
-                  geo.origin_lat_deg, geo.origin_lon_deg);
-    return std::string(origin) + moos_points(sent_route(ctx).moos_m) + "\n";
+    // MOOS reads LongOrigin in [-180, 180].
+    double lon0 = std::remainder(geo.origin_lon_deg, 360.0);
+    if (lon0 == -180.0) lon0 = 180.0;
+    const SentRoute s = sent_route(ctx);
+    char line[320];
+    std::snprintf(line, sizeof line, "// LatOrigin = %.7f, LongOrigin = %.7f\n", geo.origin_lat_deg, lon0);
+    std::string text = line;
+    if (ctx.outputs.moos_grid == MoosGrid::tangent) {
+      text += "// grid: tangent (Meander's planning frame, the WGS84 tangent plane at the origin; "
+              "NOT MOOS-IvP's UTM grid: docs/gis.md)\n";
+      return text + moos_points(s.moos_m) + "\n";
+    }
+    try {
+      const MoosUtmGrid grid(lon0, geo.origin_lat_deg);
+      std::vector<Vec2> xy;
+      for (const auto& p : s.goto_points) {
+        double x = 0.0, y = 0.0;
+        grid.to_local(p.lon_deg, p.lat_deg, x, y);
+        xy.emplace_back(x, y);
+      }
+      std::snprintf(line, sizeof line,
+                    "// grid: utm (MOOS-IvP's LatLong2LocalUTM: WGS84 UTM zone %s easting/northing "
+                    "minus the origin's %.2f E, %.2f N)\n",
+                    grid.zone_text().c_str(), grid.origin_easting_m(), grid.origin_northing_m());
+      return text + line + moos_points(xy) + "\n";
+    } catch (const std::invalid_argument& e) {
+      throw std::runtime_error(std::string("outputs.moos_grid utm: ") + e.what() +
+                               "; use outputs.moos_grid: tangent");
+    }
   }
 };
 

@@ -10,6 +10,7 @@
 
 #include "apps/operator_outputs.hpp"
 #include "apps/report.hpp"
+#include "config/geodesy.hpp"
 #include "domain/geo_mapping.hpp"
 #include "domain/search.hpp"
 
@@ -27,6 +28,7 @@ namespace meander {
 struct OutputSettings {
   GotoOptions goto_options;                ///< the goto list's b_args and waypoint cap
   std::string goto_file = "goto_l10.ma";   ///< file name of the goto list
+  MoosGrid moos_grid = MoosGrid::utm;      ///< local grid of moos_points.txt
 };
 
 /// Everything a writer may need about one plan. The referenced problem, result and frame must

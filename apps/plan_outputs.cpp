@@ -10,6 +10,7 @@ OutputSettings output_settings(const OutputConfig& outputs) {
   s.goto_options.initial_wpt = outputs.goto_initial_wpt;
   s.goto_options.num_legs_to_run = outputs.goto_num_legs_to_run;
   s.goto_file = outputs.goto_file;
+  s.moos_grid = outputs.moos_grid;
   return s;
 }
 

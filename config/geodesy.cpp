@@ -4,6 +4,7 @@
 #include <GeographicLib/Geodesic.hpp>
 #include <GeographicLib/GeodesicLine.hpp>
 #include <GeographicLib/LocalCartesian.hpp>
+#include <GeographicLib/UTMUPS.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -138,6 +139,67 @@ std::vector<std::pair<double, double>> geodesic_points(double lon1_deg, double l
     out.emplace_back(lon, lat);
   }
   return out;
+}
+
+const char* to_string(MoosGrid grid) noexcept {
+  switch (grid) {
+    case MoosGrid::utm:
+      return "utm";
+    case MoosGrid::tangent:
+      return "tangent";
+  }
+  return "?";
+}
+
+std::optional<MoosGrid> parse_moos_grid(std::string_view text) noexcept {
+  if (text == "utm") return MoosGrid::utm;
+  if (text == "tangent") return MoosGrid::tangent;
+  return std::nullopt;
+}
+
+MoosUtmGrid::MoosUtmGrid(double origin_lon_deg, double origin_lat_deg) {
+  if (!(std::isfinite(origin_lon_deg) && std::isfinite(origin_lat_deg) && origin_lat_deg >= -80.0 &&
+        origin_lat_deg <= 84.0)) {
+    std::ostringstream msg;
+    msg << "MOOS UTM grid: origin (lon " << origin_lon_deg << " deg, lat " << origin_lat_deg
+        << " deg) must be finite with lat in [-80, 84] (UTM's range)";
+    throw std::invalid_argument(msg.str());
+  }
+  // The standard zone (MOOS's LLtoUTM applies the same Norway/Svalbard rules). At lat 84 the
+  // standard rules would pick UPS: the UTM pseudo-zone keeps UTM there.
+  zone_ = GeographicLib::UTMUPS::StandardZone(origin_lat_deg, origin_lon_deg,
+                                              GeographicLib::UTMUPS::UTM);
+  GeographicLib::UTMUPS::Forward(origin_lat_deg, origin_lon_deg, zone_, north_, origin_easting_m_,
+                                 origin_northing_m_, zone_);
+}
+
+std::string MoosUtmGrid::zone_text() const {
+  return std::to_string(zone_) + (north_ ? "N" : "S");
+}
+
+void MoosUtmGrid::to_local(double lon_deg, double lat_deg, double& x_m, double& y_m) const {
+  auto fail = [&](const std::string& why) {
+    std::ostringstream msg;
+    msg.precision(10);
+    msg << "MOOS UTM grid (zone " << zone_text() << "): point (lon " << lon_deg << ", lat " << lat_deg
+        << ") " << why;
+    throw std::invalid_argument(msg.str());
+  };
+  if (!(std::isfinite(lon_deg) && std::isfinite(lat_deg) && std::abs(lat_deg) <= 90.0))
+    fail("is not a finite WGS84 position");
+  int zone = 0;
+  bool north = true;
+  double e = 0.0, n = 0.0;
+  try {
+    GeographicLib::UTMUPS::Forward(lat_deg, lon_deg, zone, north, e, n, zone_);
+  } catch (const GeographicLib::GeographicErr& err) {
+    fail(std::string("cannot be placed in the origin's zone: ") + err.what());
+  }
+  // Continue the origin hemisphere's northing across the equator, as PROJ's fixed
+  // `+proj=utm [+south]` does.
+  if (north != north_) n += north_ ? -GeographicLib::UTMUPS::UTMShift() : GeographicLib::UTMUPS::UTMShift();
+  x_m = e - origin_easting_m_;
+  y_m = n - origin_northing_m_;
 }
 
 }  // namespace meander

@@ -1,11 +1,15 @@
 #pragma once
 /// GeographicLib implementation of the domain's GeoMapping: the planning frame as the WGS84
-/// tangent plane at the mission origin. GeographicLib is a private dependency: this header does
-/// not include it.
+/// tangent plane at the mission origin; and MOOS-IvP's UTM local grid (MoosUtmGrid), which
+/// moos_points.txt is written in. GeographicLib is a private dependency: this header does not
+/// include it.
 
 #include "domain/geo_mapping.hpp"
 
 #include <memory>
+#include <optional>
+#include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -71,5 +75,58 @@ double geodesic_distance_m(double lon1_deg, double lat1_deg, double lon2_deg, do
 std::vector<std::pair<double, double>> geodesic_points(double lon1_deg, double lat1_deg,
                                                        double lon2_deg, double lat2_deg,
                                                        double max_step_m);
+
+/// The local grid moos_points.txt is written in (`outputs.moos_grid`, docs/gis.md).
+enum class MoosGrid {
+  utm,      ///< MOOS-IvP's own: UTM easting/northing minus the origin's (MoosUtmGrid)
+  tangent,  ///< Meander's planning frame (LocalCartesianMapping), which MOOS-IvP does not use
+};
+/// "utm", "tangent".
+const char* to_string(MoosGrid grid) noexcept;
+/// The grid named `text` ("utm", "tangent"), else nullopt.
+std::optional<MoosGrid> parse_moos_grid(std::string_view text) noexcept;
+
+/// MOOS-IvP's local grid about LatOrigin/LongOrigin as CMOOSGeodesy::LatLong2LocalUTM computes
+/// it (pNodeReporter's NAV_X/NAV_Y and pMarineViewer in MOOS-IvP's default USE_UTM build, so
+/// what pHelmIvP's waypoint `points=` are flown in): x = easting - origin easting, y = northing
+/// - origin northing, metres, WGS84 UTM in the ORIGIN's zone and hemisphere for every point,
+/// as MOOSGeodesy's default PROJ backend (`+proj=utm +zone=<origin's> [+south]`) does. The
+/// zone is the standard one of the origin (6-degree zones with the Norway and Svalbard
+/// exceptions, as MOOS's LLtoUTM picks it). UTM by GeographicLib::UTMUPS (about 5 nm).
+///
+/// - y runs along the grid north of the origin's zone, not true north: at the NJ shelf
+///   origin (-73.7, 39.3) the grid is turned 0.82 degree (the meridian convergence) from the
+///   tangent plane, which puts the example's goal, 30 km east, 434 m from its tangent-plane
+///   position.
+/// - A point in another zone than the origin keeps the origin's zone (PROJ does; MOOSGeodesy's
+///   plain fallback backend switches to the point's zone and jumps by hundreds of km there).
+/// - A point on the other side of the equator keeps the origin's hemisphere: its northing is
+///   continued across the equator (no 10 000 km jump).
+///
+/// Immutable; safe to call from many threads at once.
+class MoosUtmGrid {
+ public:
+  /// Origin in degrees, as MOOS's LatOrigin/LongOrigin. Throws std::invalid_argument unless
+  /// both are finite and lat is in [-80, 84] (UTM's range, which MOOSGeodesy's Initialise
+  /// also demands). Any longitude convention (286.3 is -73.7).
+  MoosUtmGrid(double origin_lon_deg, double origin_lat_deg);
+
+  /// Local metres of a WGS84 point (x grid east, y grid north). Throws std::invalid_argument
+  /// naming the point when it is not finite, or lies too far from the origin's zone for UTM
+  /// (easting outside [0, 1000] km: about 500 km or more from the zone's central meridian).
+  void to_local(double lon_deg, double lat_deg, double& x_m, double& y_m) const;
+
+  int zone() const noexcept { return zone_; }          ///< 1..60
+  bool north() const noexcept { return north_; }       ///< the origin's hemisphere
+  std::string zone_text() const;                       ///< "18N", "56S"
+  double origin_easting_m() const noexcept { return origin_easting_m_; }   ///< in zone()
+  double origin_northing_m() const noexcept { return origin_northing_m_; } ///< false northing included
+
+ private:
+  int zone_ = 0;
+  bool north_ = true;
+  double origin_easting_m_ = 0.0;
+  double origin_northing_m_ = 0.0;
+};
 
 }  // namespace meander

@@ -443,7 +443,7 @@ void read_mission(const Reader& r, const YAML::Node& root, MissionConfig& m) {
 void read_outputs(const Reader& r, const YAML::Node& root, MissionConfig& m) {
   const Section s = section(r, root, "outputs",
                             {"goto_max_waypoints", "goto_wpt_dist_m", "goto_initial_wpt",
-                             "goto_num_legs_to_run", "goto_file"},
+                             "goto_num_legs_to_run", "goto_file", "moos_grid"},
                             false);
   OutputConfig& o = m.outputs;
   o = OutputConfig{};
@@ -457,6 +457,33 @@ void read_outputs(const Reader& r, const YAML::Node& root, MissionConfig& m) {
     o.goto_file = r.text(s.find("goto_file"), s.key("goto_file"));
     s.check(o.goto_file.find('/') == std::string::npos && o.goto_file != "." && o.goto_file != "..",
             "goto_file", "must be a file name, not a path");
+  }
+  if (s.has("moos_grid")) {
+    const YAML::Node n = s.find("moos_grid");
+    const std::string text = r.text(n, s.key("moos_grid"));
+    const auto grid = parse_moos_grid(text);
+    if (!grid) r.fail(s.key("moos_grid"), "must be utm or tangent (got '" + text + "')", &n);
+    o.moos_grid = *grid;
+  }
+  if (m.geo.enabled && o.moos_grid == MoosGrid::utm) {
+    // MOOS's UTM grid must place every point of the domain (its corners and edge midpoints
+    // reach farthest from the origin's zone), or moos_points.txt could not be written.
+    const std::string why = std::string(s.has("moos_grid") ? "" : "utm (the default): ") +
+                            "MOOS-IvP's UTM grid cannot hold this mission (";
+    try {
+      const MoosUtmGrid grid(m.geo.origin_lon_deg, m.geo.origin_lat_deg);
+      const Rect& d = m.domain;
+      for (const double fx : {0.0, 0.5, 1.0})
+        for (const double fy : {0.0, 0.5, 1.0}) {
+          double lon = 0.0, lat = 0.0, x = 0.0, y = 0.0;
+          m.geo.mapping->to_geographic(d.x_min + fx * (d.x_max - d.x_min), d.y_min + fy * (d.y_max - d.y_min),
+                                       lon, lat);
+          grid.to_local(lon, lat, x, y);
+        }
+    } catch (const std::invalid_argument& e) {
+      const YAML::Node n = s.find("moos_grid");
+      r.fail(s.key("moos_grid"), why + e.what() + "); use outputs.moos_grid: tangent", &n);
+    }
   }
 }
 

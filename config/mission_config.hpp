@@ -4,6 +4,7 @@
 /// PlanningProblem and forecast snapshots, config/forecast_snapshot.hpp reads forecast files.
 /// docs/config.md documents every key; `meander plan --example-config` prints a commented example.
 
+#include "config/geodesy.hpp"
 #include "domain/departure_scan.hpp"
 #include "domain/energy_model.hpp"
 #include "domain/fields.hpp"
@@ -109,6 +110,7 @@ struct OutputConfig {
   int goto_initial_wpt = 0;           ///< initial_wpt: 0..N-1, -1 after last achieved, -2 closest
   int goto_num_legs_to_run = -2;      ///< -2 traverse once, -1 loop, N > 0 legs
   std::string goto_file = "goto_l10.ma";  ///< file name of the goto list
+  MoosGrid moos_grid = MoosGrid::utm;  ///< local grid of moos_points.txt (MOOS-IvP's own: UTM)
 };
 
 /// How the actor runtime runs a mission (section `runtime`; `meander scenario`, `meander daemon`

@@ -19,7 +19,7 @@ target_link_libraries(config_tests PRIVATE meander_config meander_netcdf_c Catch
 add_test(NAME config_tests COMMAND config_tests)
 
 add_executable(report_tests report_tests.cpp operator_outputs_tests.cpp plot_layers_tests.cpp)
-target_link_libraries(report_tests PRIVATE meander_report Catch2::Catch2WithMain nlohmann_json::nlohmann_json meander_options)
+target_link_libraries(report_tests PRIVATE meander_report meander_geodesy Catch2::Catch2WithMain nlohmann_json::nlohmann_json meander_options)
 add_test(NAME report_tests COMMAND report_tests)
 
 # Keep-out zones: the exact predicate, and random missions whose routes and thinned legs keep

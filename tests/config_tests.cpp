@@ -1357,3 +1357,39 @@ TEST_CASE("cost.max_hold and cost.hold_step are read and checked") {
                 "more than 64 holds");
   require_error(mission_yaml({{"cost", "{ max_hold: soon, hold_step: 10 }"}}), "cost.max_hold", "");
 }
+
+TEST_CASE("outputs.moos_grid is utm by default, read, and checked against the mission") {
+  // A geographic mission (the forecast file is not read while parsing).
+  const Changes geo{{"field", "{ kind: forecast, files: [f.nc] }"},
+                    {"domain", "{ lon: [-74.5, -72.9], lat: [38.8, 39.8] }"},
+                    {"graph", "{ spacing: 2000, connectivity: 16 }"},
+                    {"mission", "{ start: { lon: -74.15, lat: 39.45 }, goal: { lon: -73.35, lat: 39.30 }, "
+                                "departure_time: \"2024-06-01T06:00:00Z\" }"}};
+  CHECK(parse(mission_yaml(geo)).outputs.moos_grid == meander::MoosGrid::utm);
+  CHECK(parse(mission_yaml({})).outputs.moos_grid == meander::MoosGrid::utm);  // planar: unused
+  Changes tangent = geo;
+  tangent.emplace_back("outputs", "{ moos_grid: tangent }");
+  CHECK(parse(mission_yaml(tangent)).outputs.moos_grid == meander::MoosGrid::tangent);
+  require_error(mission_yaml({{"outputs", "{ moos_grid: UTM }"}}), "outputs.moos_grid",
+                "must be utm or tangent (got 'UTM') (line 6)");
+  require_error(mission_yaml({{"outputs", "{ moos_grid: [utm] }"}}), "outputs.moos_grid", "");
+  // A box too wide for one UTM zone (-80 lies 11 degrees from zone 19's central meridian at
+  // the equator), and one beyond UTM's 84 N: utm, even by default, names the key; tangent is
+  // accepted.
+  Changes wide{{"field", "{ kind: forecast, files: [f.nc] }"},
+               {"domain", "{ lon: [-80, -60], lat: [0, 2] }"},
+               {"graph", "{ spacing: 20000, connectivity: 16 }"},
+               {"mission", "{ start: { lon: -75, lat: 1 }, goal: { lon: -65, lat: 1 }, "
+                           "departure_time: \"2024-06-01T06:00:00Z\" }"}};
+  require_error(mission_yaml(wide), "outputs.moos_grid",
+                "utm (the default): MOOS-IvP's UTM grid cannot hold this mission (MOOS UTM grid (zone 19N): point");
+  wide.emplace_back("outputs", "{ moos_grid: tangent }");
+  CHECK(parse(mission_yaml(wide)).outputs.moos_grid == meander::MoosGrid::tangent);
+  const Changes polar{{"field", "{ kind: forecast, files: [f.nc] }"},
+                      {"domain", "{ lon: [10, 12], lat: [84.2, 84.8] }"},
+                      {"graph", "{ spacing: 2000, connectivity: 16 }"},
+                      {"mission", "{ start: { lon: 10.5, lat: 84.5 }, goal: { lon: 11.5, lat: 84.5 }, "
+                                  "departure_time: \"2024-06-01T06:00:00Z\" }"},
+                      {"outputs", "{ moos_grid: utm }"}};
+  require_error(mission_yaml(polar), "outputs.moos_grid", "must be finite with lat in [-80, 84]");
+}

@@ -1,4 +1,5 @@
 #include "apps/operator_outputs.hpp"
+#include "config/geodesy.hpp"
 
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
@@ -506,4 +507,101 @@ TEST_CASE("the test XML reader rejects malformed XML", "[operator][gis]") {
 TEST_CASE("the MOOS points string joins local metres", "[operator]") {
   CHECK(moos_points({{0, 0}, {120.26, -35.04}}) == "points=0.0,0.0:120.3,-35.0");
   CHECK(moos_points({}) == "points=");
+}
+
+// --- MOOS-IvP's UTM local grid (issue 10, item 9) ---------------------------------------------
+// Expected UTM numbers from PROJ 9.1.1, an implementation independent of GeographicLib and the
+// library MOOSGeodesy's default backend calls (`+proj=utm +zone=<origin's> [+south]`):
+//   printf -- '-73.7 39.3\n-73.35 39.30\n' |
+//     gdaltransform -s_srs EPSG:4326 -t_srs EPSG:32618 -output_xy
+// (EPSG:326NN is WGS84 UTM zone NN north, 327NN south; GDAL 3.6.2.)
+
+namespace {
+
+/// (x, y) of (lon, lat) in MOOS's UTM grid about (lon0, lat0).
+Vec2 moos_utm(double lon0, double lat0, double lon, double lat) {
+  const meander::MoosUtmGrid grid(lon0, lat0);
+  double x = 0.0, y = 0.0;
+  grid.to_local(lon, lat, x, y);
+  return {x, y};
+}
+
+}  // namespace
+
+TEST_CASE("MOOS's UTM grid about the NJ shelf origin matches PROJ's UTM zone 18N", "[operator][moos]") {
+  const meander::MoosUtmGrid grid(-73.7, 39.3);
+  CHECK(grid.zone() == 18);
+  CHECK(grid.north());
+  CHECK(grid.zone_text() == "18N");
+  CHECK(grid.origin_easting_m() == Approx(612094.2950).margin(1e-3));
+  CHECK(grid.origin_northing_m() == Approx(4350874.2923).margin(1e-3));
+  // The goal of config/examples/nj_shelf_*.yaml: E 642275.0192, N 4351366.5157.
+  const Vec2 goal = moos_utm(-73.7, 39.3, -73.35, 39.30);
+  CHECK(goal.x() == Approx(642275.0192 - 612094.2950).margin(1e-3));
+  CHECK(goal.y() == Approx(4351366.5157 - 4350874.2923).margin(1e-3));
+  // The origin itself is (0, 0); any longitude convention.
+  CHECK(moos_utm(-73.7, 39.3, -73.7, 39.3).norm() < 1e-9);
+  CHECK((moos_utm(286.3, 39.3, 286.65, 39.30) - goal).norm() < 1e-6);
+}
+
+TEST_CASE("MOOS's UTM grid keeps the origin's zone and hemisphere for every point", "[operator][moos]") {
+  // Origin in zone 18, point in zone 19 (-71.5): PROJ's zone 18 numbers (EPSG:32618), not the
+  // point's own zone (which MOOSGeodesy's plain backend would switch to: E 290374.0856).
+  Vec2 p = moos_utm(-72.5, 41.0, -71.5, 41.2);
+  CHECK(p.x() == Approx(793488.2289 - 710263.2417).margin(1e-3));
+  CHECK(p.y() == Approx(4566867.8415 - 4541767.5862).margin(1e-3));
+  // Origin south of the equator (zone 37S, EPSG:32737), point north of it: the northing goes on
+  // past 10 000 km as PROJ's +south does.
+  CHECK(meander::MoosUtmGrid(36.8, -0.5).zone_text() == "37S");
+  p = moos_utm(36.8, -0.5, 36.9, 0.3);
+  CHECK(p.x() == Approx(266273.0736 - 255143.7693).margin(1e-3));
+  CHECK(p.y() == Approx(10033181.4516 - 9944693.9249).margin(1e-3));
+  // ... and the other way round (zone 37N: the point's northing continues below 0).
+  const Vec2 back = moos_utm(36.9, 0.3, 36.8, -0.5);
+  CHECK(meander::MoosUtmGrid(36.9, 0.3).zone_text() == "37N");
+  CHECK(back.x() == Approx(-p.x()).margin(1e-3));
+  CHECK(back.y() == Approx(-p.y()).margin(1e-3));
+  // Norway's exception: 5 E at 60 N is zone 32 (EPSG:32632), not 31.
+  CHECK(meander::MoosUtmGrid(5.0, 60.0).zone() == 32);
+  p = moos_utm(5.0, 60.0, 5.5, 60.2);
+  CHECK(p.x() == Approx(306018.7180 - 276979.9264).margin(1e-3));
+  CHECK(p.y() == Approx(6678828.8233 - 6658157.2024).margin(1e-3));
+}
+
+TEST_CASE("MOOS's UTM grid refuses origins and points UTM cannot hold", "[operator][moos]") {
+  CHECK_THROWS_AS(meander::MoosUtmGrid(0.0, 84.5), std::invalid_argument);
+  CHECK_THROWS_AS(meander::MoosUtmGrid(0.0, -80.5), std::invalid_argument);
+  CHECK_THROWS_AS(meander::MoosUtmGrid(std::nan(""), 40.0), std::invalid_argument);
+  CHECK_NOTHROW(meander::MoosUtmGrid(0.0, 84.0));
+  const meander::MoosUtmGrid grid(-73.7, 39.3);
+  double x = 0.0, y = 0.0;
+  // 15 degrees west of zone 18's central meridian: easting below 0.
+  CHECK_THROWS_WITH(grid.to_local(-90.0, 39.3, x, y),
+                    Catch::StartsWith("MOOS UTM grid (zone 18N): point (lon -90, lat 39.3) cannot be placed"));
+  CHECK_THROWS_AS(grid.to_local(-73.0, std::nan(""), x, y), std::invalid_argument);
+}
+
+TEST_CASE("on the NJ shelf the goal lies 434 m apart in MOOS's grid and the tangent plane",
+          "[operator][moos]") {
+  // The measured difference docs/gis.md quotes: the origin is the domain's centre of
+  // config/examples/nj_shelf_hycom.yaml (-73.7, 39.3), the goal (-73.35, 39.30).
+  const meander::LocalCartesianMapping tangent(-73.7, 39.3);
+  double tx = 0.0, ty = 0.0;
+  tangent.to_planar(-73.35, 39.30, tx, ty);
+  const Vec2 utm = moos_utm(-73.7, 39.3, -73.35, 39.30);
+  CHECK(tx == Approx(30190.604).margin(1e-2));
+  CHECK(ty == Approx(58.405).margin(1e-2));
+  CHECK((utm - Vec2(tx, ty)).norm() == Approx(433.93).margin(0.01));
+  // Almost all of it is the grid's turn (the meridian convergence at the origin, 0.82 deg):
+  // the lengths differ by only 0.0004 (UTM's scale there, 0.99986, against the tangent plane's).
+  const double turn_deg = (std::atan2(ty, tx) - std::atan2(utm.y(), utm.x())) * 180.0 / std::acos(-1.0);
+  CHECK(turn_deg == Approx(-0.82).margin(0.01));
+  CHECK(utm.norm() / std::hypot(tx, ty) == Approx(1.0).margin(5e-4));
+}
+
+TEST_CASE("outputs.moos_grid names round-trip", "[operator][moos]") {
+  for (const auto g : {meander::MoosGrid::utm, meander::MoosGrid::tangent})
+    CHECK(meander::parse_moos_grid(meander::to_string(g)) == g);
+  CHECK_FALSE(meander::parse_moos_grid("UTM").has_value());
+  CHECK_FALSE(meander::parse_moos_grid("").has_value());
 }

@@ -786,8 +786,17 @@ TEST_CASE("a geographic plan has the operator files only when a route was found"
   CHECK(writer(ctx, "route.json").render(ctx) ==
         meander::route_json(problem, found, ctx.wall_time_s, &frame));
   const std::string moos = writer(ctx, "moos_points.txt").render(ctx);
-  CHECK(moos.rfind("// LatOrigin = 40.0000000, LongOrigin = -70.0000000\npoints=", 0) == 0);
-  CHECK(moos.find(":16000.0,12000.0\n") != std::string::npos);  // ends at the goal
+  // MOOS-IvP's own UTM grid by default, ending at the goal; the tangent plane on request.
+  CHECK(moos.rfind("// LatOrigin = 40.0000000, LongOrigin = -70.0000000\n// grid: utm (", 0) == 0);
+  double goal_lon = 0.0, goal_lat = 0.0, goal_x = 0.0, goal_y = 0.0;
+  frame.mapping->to_geographic(16000.0, 12000.0, goal_lon, goal_lat);
+  meander::MoosUtmGrid(-70.0, 40.0).to_local(goal_lon, goal_lat, goal_x, goal_y);
+  char goal_text[64];
+  std::snprintf(goal_text, sizeof goal_text, ":%.1f,%.1f\n", goal_x, goal_y);
+  CHECK(moos.find(goal_text) != std::string::npos);
+  ctx.outputs.moos_grid = meander::MoosGrid::tangent;
+  CHECK(writer(ctx, "moos_points.txt").render(ctx).find(":16000.0,12000.0\n") != std::string::npos);
+  ctx.outputs.moos_grid = meander::MoosGrid::utm;
   const std::string goto_list = writer(ctx, "goto_l10.ma").render(ctx);
   CHECK(goto_list.rfind("behavior_name=goto_list\n", 0) == 0);
   CHECK(goto_list.find("num_waypoints(nodim) 2\n") != std::string::npos);  // the start dropped
@@ -841,6 +850,7 @@ TEST_CASE("the goto list and MOOS points send the glider to the context's goal",
   ctx.geo = &frame;
   ctx.goal_m = Vec2{16100.0, 12100.0};
   ctx.goal_lonlat_deg = Vec2{-69.5, 40.5};
+  ctx.outputs.moos_grid = meander::MoosGrid::tangent;  // the planning metres, as given
   CHECK(writer(ctx, "moos_points.txt").render(ctx).find(":16100.0,12100.0\n") != std::string::npos);
   CHECK(writer(ctx, "goto_l10.ma").render(ctx).find("-6930.0000 4030.0000\n<end:waypoints>") !=
         std::string::npos);

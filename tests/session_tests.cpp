@@ -287,6 +287,8 @@ TEST_CASE("a geographic plan to the battery fallback sends the goto list and MOO
   CHECK(to_fallback.find("-7312.0000 3936.0000") == std::string::npos);
   const std::string moos = slurp(out_dir / "moos_points.txt");
   char last_point[64];
-  std::snprintf(last_point, sizeof last_point, ":%.1f,%.1f", m.energy.fallback.x(), m.energy.fallback.y());
+  double fallback_x = 0.0, fallback_y = 0.0;  // MOOS's UTM grid (outputs.moos_grid's default)
+  MoosUtmGrid(m.geo.origin_lon_deg, m.geo.origin_lat_deg).to_local(-73.7, 39.3, fallback_x, fallback_y);
+  std::snprintf(last_point, sizeof last_point, ":%.1f,%.1f", fallback_x, fallback_y);
   CHECK(moos.find(last_point) != std::string::npos);
 }
