@@ -43,6 +43,13 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/runtime_tests.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/daemon_tests.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/session_tests.cmake)
 
+# The systemd unit (config/systemd/meander-daemon@.service): `systemd-analyze verify` must be
+# clean; skipped where systemd-analyze is not installed (tests/systemd/verify_unit.sh).
+add_test(NAME systemd_unit_verifies_clean
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/systemd/verify_unit.sh
+                 ${PROJECT_SOURCE_DIR}/config/systemd/meander-daemon@.service $<TARGET_FILE:meander>)
+set_tests_properties(systemd_unit_verifies_clean PROPERTIES SKIP_RETURN_CODE 77 LABELS systemd)
+
 # libFuzzer harnesses (MEANDER_FUZZ=ON, clang): tests/fuzz/, docs/hardening.md.
 if(MEANDER_FUZZ)
   add_subdirectory(fuzz)
