@@ -19,7 +19,7 @@ target_link_libraries(config_tests PRIVATE meander_config meander_netcdf_c Catch
 add_test(NAME config_tests COMMAND config_tests)
 
 add_executable(report_tests report_tests.cpp operator_outputs_tests.cpp plot_layers_tests.cpp plot_tests.cpp)
-target_link_libraries(report_tests PRIVATE meander_report Catch2::Catch2WithMain nlohmann_json::nlohmann_json meander_options)
+target_link_libraries(report_tests PRIVATE meander_report meander_geodesy Catch2::Catch2WithMain nlohmann_json::nlohmann_json meander_options)
 add_test(NAME report_tests COMMAND report_tests)
 add_executable(operator_text_tests operator_text_tests.cpp)
 target_link_libraries(operator_text_tests PRIVATE meander_report meander_geodesy Catch2::Catch2WithMain
@@ -47,6 +47,13 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/scenario_tests.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/runtime_tests.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/daemon_tests.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/session_tests.cmake)
+
+# The systemd unit (config/systemd/meander-daemon@.service): `systemd-analyze verify` must be
+# clean; skipped where systemd-analyze is not installed (tests/systemd/verify_unit.sh).
+add_test(NAME systemd_unit_verifies_clean
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/systemd/verify_unit.sh
+                 ${PROJECT_SOURCE_DIR}/config/systemd/meander-daemon@.service $<TARGET_FILE:meander>)
+set_tests_properties(systemd_unit_verifies_clean PROPERTIES SKIP_RETURN_CODE 77 LABELS systemd)
 
 # libFuzzer harnesses (MEANDER_FUZZ=ON, clang): tests/fuzz/, docs/hardening.md.
 if(MEANDER_FUZZ)
