@@ -1525,6 +1525,7 @@ TEST_CASE("a YAML syntax error of an unclosed bracket points at the bracket's li
   // A bracket inside quoted text is no bracket.
   const ConfigError q = config_error("field: { kind: uniform, u: 0.1, v: \"[\" }\nvehicle: [0.5\ngraph: 1\n");
   CHECK(std::string(q.what()).find("at line 2, column 10") != std::string::npos);
+}
 
 TEST_CASE("outputs.moos_grid is utm by default, read, and checked against the mission") {
   // A geographic mission (the forecast file is not read while parsing).
