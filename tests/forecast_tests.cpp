@@ -983,9 +983,11 @@ TEST_CASE("Longitudes far beyond any turn are an error, not an endless normalisa
   // bad scale_factor does it) made the reader add 360 for ever, hanging plan and daemon alike.
   TempDir dir;
   const std::string path = dir.file("huge_lon.nc");
+  // Narrow grids far out: 1e17 is 2.8e14 turns of 360 from anything (spacing 16, one ulp there).
   for (const std::vector<double>& lon :
-       {std::vector<double>{-1e300, -69.5, -69.0, -68.5, -68.0}, std::vector<double>{-70.0, -69.5, -69.0, -68.5, 1e300},
-        std::vector<double>{-1e6, -69.5, -69.0, -68.5, 5e5}}) {
+       {std::vector<double>{-1e17, -1e17 + 16, -1e17 + 32, -1e17 + 48, -1e17 + 64},
+        std::vector<double>{1e17, 1e17 + 16, 1e17 + 32, 1e17 + 48, 1e17 + 64},
+        std::vector<double>{-2000.0, -1999.5, -1999.0, -1998.5, -1998.0}}) {
     FileSpec s = plain_file();
     s.var("lon").data = lon;
     write_file(path, s);
@@ -997,6 +999,11 @@ TEST_CASE("Longitudes far beyond any turn are an error, not an endless normalisa
     o.lon_max_deg = -68.5;
     CHECK_THAT(error_of([&] { read_forecast(path, o); }), Contains("are not degrees east"));
   }
+  // Wide ones are refused by their span, as before.
+  FileSpec wide = plain_file();
+  wide.var("lon").data = {-1e300, -69.5, -69.0, -68.5, -68.0};
+  write_file(path, wide);
+  CHECK_THAT(error_of([&] { read_forecast(path); }), Contains("more than 360"));
   // A grid a turn or two away is still read (0..360 and -540.. conventions exist).
   FileSpec s = plain_file();
   s.var("lon").data = {290.0, 290.5, 291.0, 291.5, 292.0};
