@@ -493,10 +493,26 @@ void Daemon::plan(const PublishedPlan& pp) {
     ++plan_failures_;
   }
   status_.last_plan = p;
-  char buf[240];
-  std::snprintf(buf, sizeof buf, "%s on forecast version %llu, departing %.10g, arrival [%.10g, %.10g], %zu waypoints%s%s",
-                p.status.c_str(), static_cast<unsigned long long>(p.forecast_version),
-                p.depart_time, p.arrival_min_time, p.arrival_max_time, p.waypoints,
+  // A geographic mission's log speaks UTC (and the travel time in hours); a planar one its units.
+  std::string when;
+  if (frame_.mapping) {
+    when = "departing " + iso8601_utc(frame_.epoch_unix_s + p.depart_time);
+    if (std::isfinite(p.arrival_min_time) && std::isfinite(p.arrival_max_time)) {
+      char travel[64];
+      std::snprintf(travel, sizeof travel, " (%.2f .. %.2f h)", (p.arrival_min_time - p.depart_time) / 3600.0,
+                    (p.arrival_max_time - p.depart_time) / 3600.0);
+      when += ", arriving " + iso8601_utc(frame_.epoch_unix_s + p.arrival_min_time) + " .. " +
+              iso8601_utc(frame_.epoch_unix_s + p.arrival_max_time) + travel;
+    }
+  } else {
+    char t[96];
+    std::snprintf(t, sizeof t, "departing %.10g, arrival [%.10g, %.10g]", p.depart_time, p.arrival_min_time,
+                  p.arrival_max_time);
+    when = t;
+  }
+  char buf[400];
+  std::snprintf(buf, sizeof buf, "%s on forecast version %llu, %s, %zu waypoints%s%s", p.status.c_str(),
+                static_cast<unsigned long long>(p.forecast_version), when.c_str(), p.waypoints,
                 p.to_fallback ? ", to the fallback goal" : "", p.written ? "; written" : "; files kept");
   if (e.plan.status == SearchStatus::found)
     log_.info("plan", (p.written ? "plan " + std::to_string(status_.daemon_counters["plans_written"]) + ": " : std::string()) + buf);

@@ -36,6 +36,8 @@ for f in route.json route.csv plot.svg route.geojson route_waypoints.geojson got
   [ -s "$WORK/out/$f" ] || fail "$f missing after a geographic plan"
 done
 grep -q 'forecast hycom_2024060100.nc' "$WORK/out/route.gpx" || fail "route.gpx does not name its forecast"
+log_has 'plan: plan 1: found on forecast version 1, departing 2024-06-01T06:00:00Z, arriving 2024-06-0[0-9]T[0-9:]*Z \.\. 2024-06-0[0-9]T[0-9:]*Z ([0-9.]* \.\. [0-9.]* h)' ||
+  fail "the log does not give the plan's departure and arrival in UTC"
 grep -q '"departure_utc": "2024-06-01T06:00:00Z"' "$STATUS" || fail "status.json last_plan departure_utc is not the mission's"
 grep -A3 '"arrival"' "$STATUS" | grep -q '"min_utc": "2024-06-0' || fail "status.json has no UTC arrival"
 grep -q 'behavior_name=goto_list' "$WORK/out/goto_l10.ma" || fail "goto_l10.ma is not a goto list"
