@@ -863,7 +863,8 @@ runtime:                  # optional: the actor runtime (meander scenario, meand
 #   goal:  { lon: -73.35, lat: 39.30 }
 #   departure_time: "2024-06-01T06:00:00Z"               # UTC, ISO 8601
 # outputs:  { goto_max_waypoints: 8, goto_wpt_dist_m: 100, goto_initial_wpt: 0,
-#             goto_num_legs_to_run: -2, goto_file: goto_l10.ma }
+#             goto_num_legs_to_run: -2, goto_file: goto_l10.ma,
+#             moos_grid: utm }                           # utm (MOOS-IvP's own) or tangent
 )";
   return text;
 }
