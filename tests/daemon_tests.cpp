@@ -804,3 +804,31 @@ TEST_CASE("socket telemetry listens on loopback and serves several clients", "[d
   close(c1);
   close(c2);
 }
+
+TEST_CASE("status.json says when the plan on disk leans on a held forecast slice", "[daemon][status]") {
+  const GeoFrame geo = geographic_frame();  // epoch 2024-06-01T06:00:00Z
+  DaemonStatus s = sample_status();         // departs 07:00Z, arrives 08:00Z .. 08:30Z
+  s.last_forecast->coverage_begin_unix_s = geo.epoch_unix_s;
+  s.last_forecast->coverage_end_unix_s = geo.epoch_unix_s + 12 * 3600.0;  // to 18:00Z: inside
+  const auto inside = nlohmann::json::parse(status_json(s, 1717221830.0, geo));
+  CHECK(inside["coverage_warning"].is_null());
+  CHECK(inside["last_good_plan"]["coverage"]["leans_on_held_slice"] == false);
+  CHECK(inside["last_good_plan"]["coverage"]["held_after_s"].get<double>() == 0.0);
+
+  s.last_forecast->coverage_end_unix_s = geo.epoch_unix_s + 7200.0;  // ends 08:00Z: 30 min held
+  const auto held = nlohmann::json::parse(status_json(s, 1717221830.0, geo));
+  CHECK(held["last_good_plan"]["coverage"]["forecast_last_utc"] == "2024-06-01T08:00:00Z");
+  CHECK(held["last_good_plan"]["coverage"]["route_last_utc"] == "2024-06-01T08:30:00Z");
+  CHECK(held["last_good_plan"]["coverage"]["held_after_s"].get<double>() == 1800.0);
+  CHECK(held["last_good_plan"]["coverage"]["leans_on_held_slice"] == true);
+  REQUIRE(held["coverage_warning"].is_string());
+  CHECK(held["coverage_warning"].get<std::string>().find("held 0.5 h past its end (2024-06-01T08:00:00Z)") !=
+        std::string::npos);
+
+  // A plan made on an older forecast than the current one: its coverage is not known.
+  s.last_good_plan->forecast_version = 2;
+  s.last_plan->forecast_version = 2;
+  const auto older = nlohmann::json::parse(status_json(s, 1717221830.0, geo));
+  CHECK(older["last_good_plan"]["coverage"].is_null());
+  CHECK(older["coverage_warning"].is_null());
+}
