@@ -204,6 +204,9 @@ class Daemon : private SessionListener {
   /// Hands a forecast file to the runtime (or rejects it here: an analytic file that does not
   /// parse, netCDF on a planar mission). True when the runtime got it.
   bool submit_forecast(const std::string& path, const char* why);
+  /// Hands netCDF files to the runtime as one forecast (a series joined in time), labelled by
+  /// the last (newest) file's name; `alone` marks the retry of a file without its series.
+  void submit_files(std::vector<std::string> files, const std::string& why, bool alone = false);
   /// At start: the next of start_candidates_ (newest first), until the runtime has one.
   void submit_next_start_candidate();
   void handle_line(const std::string& line);
@@ -240,9 +243,16 @@ class Daemon : private SessionListener {
   double last_status_write_ = 0.0;
   /// Forecast files handed to the runtime, by label (the file name), until their event says
   /// how they went: the file a restart loads again.
-  std::map<std::string, std::string> submitted_;  ///< label -> file
+  struct Pending {
+    std::vector<std::string> files;  ///< what the runtime reads (a netCDF series; or the one file)
+    bool alone = false;              ///< the newest file retried without its series
+  };
+  std::map<std::string, Pending> submitted_;  ///< label (newest file name) -> what was sent
   std::map<std::string, daemon::FileStamp> submitted_stamps_;
-  std::string last_good_path_;  ///< the file of the last forecast loaded
+  std::string last_good_path_;  ///< the (newest) file of the last forecast loaded
+  /// The netCDF files of the last forecast loaded, oldest run first: a new file is joined with
+  /// them (DaemonConfig::series_max_files). Empty before one, or after an analytic forecast.
+  std::vector<std::string> series_;
   /// At start, the forecast files newer than the resumed one (all of them on a first start),
   /// newest first and not yet tried: while the one being tried (start_trying_, a label) is
   /// rejected, the next is, so a corrupt file that arrived while the daemon was down does not
@@ -309,13 +319,39 @@ bool Daemon::submit_forecast(const std::string& path, const char* why) {
     note_error("forecast_rejected", reason + "; the last good plan stays in place");
     return false;
   } else {
-    source.files = {path};
+    // Joined in time with the current forecast's files that are still there (newest kept).
+    std::vector<std::string> files;
+    for (const auto& f : series_)
+      if (f != path && fs::exists(f)) files.push_back(f);
+    const auto keep = static_cast<std::size_t>(std::max(config_.series_max_files, 1) - 1);
+    if (files.size() > keep) files.erase(files.begin(), files.end() - static_cast<std::ptrdiff_t>(keep));
+    files.push_back(path);
+    submit_files(std::move(files), why);
+    return true;
   }
   log_.info("forecast_submitted", name + " (" + why + ")");
-  submitted_[name] = path;
+  submitted_[name] = Pending{{path}, false};
   runtime().load_forecast(std::move(source));
   dirty_ = true;
   return true;
+}
+
+void Daemon::submit_files(std::vector<std::string> files, const std::string& why, bool alone) {
+  if (files.empty()) return;
+  const std::string name = fs::path(files.back()).filename().string();
+  std::string with;
+  if (files.size() > 1) {
+    with = ", joined with";
+    for (std::size_t k = 0; k + 1 < files.size(); ++k)
+      with += (k ? ", " : " ") + fs::path(files[k]).filename().string();
+  }
+  log_.info("forecast_submitted", name + " (" + why + with + ")");
+  ForecastSource source;
+  source.label = name;
+  source.files = files;
+  submitted_[name] = Pending{std::move(files), alone};
+  runtime().load_forecast(std::move(source));
+  dirty_ = true;
 }
 
 void Daemon::submit_next_start_candidate() {
@@ -408,8 +444,10 @@ void Daemon::forecast_loaded(const RuntimeEvent& e) {
   f.coverage_begin_unix_s = e.forecast.coverage_begin_unix_s;
   f.coverage_end_unix_s = e.forecast.coverage_end_unix_s;
   if (const auto it = submitted_.find(e.forecast.label); it != submitted_.end()) {
-    f.files = {it->second};
-    last_good_path_ = it->second;
+    f.files = it->second.files;
+    last_good_path_ = it->second.files.back();
+    // A netCDF forecast's files are the series the next file joins; an analytic one has none.
+    series_ = is_analytic_forecast_name(e.forecast.label) ? std::vector<std::string>{} : it->second.files;
     submitted_.erase(it);
   }
   status_.last_forecast = f;
@@ -423,9 +461,21 @@ void Daemon::forecast_loaded(const RuntimeEvent& e) {
 void Daemon::forecast_rejected(const RuntimeEvent& e) {
   dirty_ = true;
   sync_energy();
-  submitted_.erase(e.forecast.label);
+  Pending pending;
+  if (const auto it = submitted_.find(e.forecast.label); it != submitted_.end()) {
+    pending = std::move(it->second);
+    submitted_.erase(it);
+  }
   status_.last_rejected = DaemonStatus::Rejected{e.forecast.label, e.message, now_unix_s()};
   note_error("forecast_rejected", e.forecast.label + ": " + e.message + "; the last good plan stays in place");
+  // Joined with earlier files, the new one may still be good alone (another product's grid, an
+  // earlier file damaged since): it is tried once by itself before it counts as bad.
+  if (pending.files.size() > 1 && !pending.alone) {
+    log_.info("forecast_series", e.forecast.label + " with " + std::to_string(pending.files.size() - 1) +
+                                     " earlier file(s) was rejected: trying it alone");
+    submit_files({pending.files.back()}, "alone, after the series was rejected", true);
+    return;
+  }
   if (!start_trying_.empty() && e.forecast.label == start_trying_) {
     if (!start_candidates_.empty())
       log_.info("forecast_start", e.forecast.label + " was rejected: trying the next newest forecast file, " +
@@ -685,13 +735,26 @@ void Daemon::resume_or_start() {
   }
   // The forecast: the previous one when it is still there, then anything newer in the folder.
   std::optional<daemon::FileStamp> resumed_stamp;
+  std::vector<std::string> resumed_files;
   for (const auto& f : resume.forecast_files) {
     if (!fs::exists(f)) {
       log_.warn("resume", "the last forecast '" + f + "' is gone");
       continue;
     }
-    resumed_stamp = daemon::stamp_of(f);
-    submit_forecast(f, "resumed from status.json");
+    const auto s = daemon::stamp_of(f);
+    if (s && (!resumed_stamp || s->mtime.tv_sec > resumed_stamp->mtime.tv_sec ||
+              (s->mtime.tv_sec == resumed_stamp->mtime.tv_sec && s->mtime.tv_nsec > resumed_stamp->mtime.tv_nsec)))
+      resumed_stamp = s;
+    resumed_files.push_back(f);
+  }
+  // The previous forecast again, as the one series it was (an analytic file is one file).
+  if (resumed_files.size() == 1 || (!resumed_files.empty() && is_analytic_forecast_name(fs::path(resumed_files.back()).filename().string()))) {
+    submit_forecast(resumed_files.back(), "resumed from status.json");
+  } else if (!resumed_files.empty()) {
+    for (const auto& f : resumed_files)
+      if (const auto st = daemon::stamp_of(f)) submitted_stamps_[f] = *st;
+    series_ = resumed_files;  // what a new file joins, should this load fail
+    submit_files(resumed_files, "resumed from status.json");
   }
   start_candidates_.clear();
   for (const auto& path : watcher_->newest_first()) {
@@ -753,6 +816,7 @@ void Daemon::reload() {
     start_runtime();
   }
   count("reloads");
+  const std::vector<std::string> series = series_;
   start_candidates_.clear();
   start_trying_.clear();
   submitted_.clear();
@@ -779,7 +843,10 @@ void Daemon::reload() {
     }
     send_position(convert_time(status_.position->time), p);
   }
-  if (!last_good_path_.empty()) submit_forecast(last_good_path_, "replanning after SIGHUP");
+  if (series.size() > 1)
+    submit_files(series, "replanning after SIGHUP");
+  else if (!last_good_path_.empty())
+    submit_forecast(last_good_path_, "replanning after SIGHUP");
   log_.info("reload", "configuration reloaded; runtime rebuilt");
   dirty_ = true;
 }

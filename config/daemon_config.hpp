@@ -43,6 +43,10 @@ struct DaemonConfig {
   TelemetryConfig telemetry;
   double heartbeat_s = 10.0;     ///< status.json rewritten at least this often (0.1 .. 3600 s)
   int poll_ms = 100;             ///< main-loop wake-up: event drain, directory poll (10 .. 5000)
+  /// netCDF forecasts: a new file is joined in time with up to this many files of the current
+  /// forecast, newest first (read_forecast_series: a newer run replaces the overlap); 1: each
+  /// file alone (1 .. 64).
+  int series_max_files = 8;
   std::string log_path;          ///< empty: stderr; otherwise an absolute file path (appended)
 };
 
