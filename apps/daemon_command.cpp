@@ -451,7 +451,19 @@ void Daemon::forecast_loaded(const RuntimeEvent& e) {
     submitted_.erase(it);
   }
   status_.last_forecast = f;
-  log_.info("forecast_loaded", e.forecast.label + " as version " + std::to_string(e.forecast.version));
+  status_.stale_forecast_h = config_.stale_forecast_h;
+  log_.info("forecast_loaded", e.forecast.label + " as version " + std::to_string(e.forecast.version) +
+                                   (std::isfinite(f.run_unix_s) ? ", run " + iso8601_utc(f.run_unix_s) : std::string()));
+  if (std::isfinite(f.run_unix_s) && config_.stale_forecast_h > 0.0) {
+    const double age_h = (f.loaded_unix_s - f.run_unix_s) / 3600.0;
+    if (age_h > config_.stale_forecast_h) {
+      char age[128];
+      std::snprintf(age, sizeof age, " is %.1f h old (more than daemon.stale_forecast_h, %g h)", age_h,
+                    config_.stale_forecast_h);
+      log_.warn("forecast_stale", e.forecast.label + ": its run " + iso8601_utc(f.run_unix_s) + age +
+                                      "; planning on it anyway: no newer forecast has arrived");
+    }
+  }
   if (e.forecast.label == start_trying_) {
     start_candidates_.clear();
     start_trying_.clear();

@@ -266,6 +266,11 @@ std::string status_json(const DaemonStatus& s, double now, const GeoFrame& f) {
     fc["version"] = s.last_forecast->version;
     fc["loaded_utc"] = iso8601_utc(s.last_forecast->loaded_unix_s);
     fc["run_utc"] = utc_or_null(s.last_forecast->run_unix_s);
+    // Age of the run now (not at loading): a forecast goes stale while the daemon waits.
+    const double run = s.last_forecast->run_unix_s;
+    const double age_h = std::isfinite(run) ? (now - run) / 3600.0 : std::numeric_limits<double>::quiet_NaN();
+    fc["age_h"] = number(age_h);
+    fc["stale"] = std::isfinite(age_h) && s.stale_forecast_h > 0.0 && age_h > s.stale_forecast_h;
     if (std::isfinite(s.last_forecast->coverage_begin_unix_s))
       fc["coverage_utc"] = Json::array({iso8601_utc(s.last_forecast->coverage_begin_unix_s),
                                         iso8601_utc(s.last_forecast->coverage_end_unix_s)});

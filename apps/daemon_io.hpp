@@ -89,6 +89,9 @@ struct DaemonStatus {
     double coverage_end_unix_s = std::numeric_limits<double>::quiet_NaN();
   };
   std::optional<Forecast> last_forecast;  ///< the last forecast loaded (not rejected)
+  /// A forecast whose run (issue) time is older than this, in hours, is stale: status.json's
+  /// last_forecast says `stale: true` (daemon.stale_forecast_h; 0: never).
+  double stale_forecast_h = 48.0;
   struct Rejected {
     std::string label, message;
     double at_unix_s = 0.0;

@@ -116,7 +116,7 @@ DaemonConfig parse_daemon_config(const std::string& yaml_text, const std::string
     throw ConfigError(source_name, kPrefix,
                       "required section is missing (forecast_dir, output_dir, telemetry, ...; see docs/daemon.md)");
   const std::vector<std::string> keys{"forecast_dir", "output_dir", "forecast_patterns",
-                                      "forecast_watch", "telemetry", "heartbeat_s", "poll_ms", "series_max_files", "log"};
+                                      "forecast_watch", "telemetry", "heartbeat_s", "poll_ms", "series_max_files", "stale_forecast_h", "log"};
   r.check_keys(d, kPrefix, keys);
 
   DaemonConfig c;
@@ -155,6 +155,8 @@ DaemonConfig parse_daemon_config(const std::string& yaml_text, const std::string
     c.poll_ms = r.integer(n, key_of("poll_ms"), 10, 5000);
   if (const YAML::Node n = d["series_max_files"]; n.IsDefined())
     c.series_max_files = r.integer(n, key_of("series_max_files"), 1, 64);
+  if (const YAML::Node n = d["stale_forecast_h"]; n.IsDefined())
+    c.stale_forecast_h = r.number(n, key_of("stale_forecast_h"), 0.0, 8760.0);
   if (const YAML::Node n = d["log"]; n.IsDefined()) {
     const std::string l = r.text(n, key_of("log"));
     c.log_path = l == "stderr" ? std::string() : absolute_path(l, base_dir);

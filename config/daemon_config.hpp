@@ -47,6 +47,9 @@ struct DaemonConfig {
   /// forecast, newest first (read_forecast_series: a newer run replaces the overlap); 1: each
   /// file alone (1 .. 64).
   int series_max_files = 8;
+  /// Hours after its run (issue) time a forecast counts as stale: a warning in the log when it
+  /// loads and `stale` in status.json (0: never; 0 .. 8760).
+  double stale_forecast_h = 48.0;
   std::string log_path;          ///< empty: stderr; otherwise an absolute file path (appended)
 };
 

@@ -36,6 +36,10 @@ for f in route.json route.csv plot.svg route.geojson route_waypoints.geojson got
   [ -s "$WORK/out/$f" ] || fail "$f missing after a geographic plan"
 done
 grep -q 'forecast hycom_2024060100.nc' "$WORK/out/route.gpx" || fail "route.gpx does not name its forecast"
+# The example's run (2024-06-01T00Z) is years old by the wall clock: loaded, planned, and flagged.
+log_has 'WARN forecast_stale: hycom_2024060100.nc: its run 2024-06-01T00:00:00Z is [0-9.]* h old (more than daemon.stale_forecast_h, 48 h)' ||
+  fail "the log does not warn that the forecast is stale"
+grep -A14 '"last_forecast"' "$STATUS" | grep -q '"stale": true' || fail "status.json does not flag the stale forecast"
 log_has 'plan: plan 1: found on forecast version 1, departing 2024-06-01T06:00:00Z, arriving 2024-06-0[0-9]T[0-9:]*Z \.\. 2024-06-0[0-9]T[0-9:]*Z ([0-9.]* \.\. [0-9.]* h)' ||
   fail "the log does not give the plan's departure and arrival in UTC"
 grep -q '"departure_utc": "2024-06-01T06:00:00Z"' "$STATUS" || fail "status.json last_plan departure_utc is not the mission's"
