@@ -313,8 +313,8 @@ void quiet_hdf5_diagnostics_on_this_thread() {
 /// nc_open rather than fail it, found by fuzzing (docs/hardening.md): a variable or attribute
 /// type the format does not have (NC_STRING, 12, has size 0 and nc_open divides by it:
 /// SIGFPE, which would kill the daemon), and a count or name length larger than the file
-/// (nc_open allocates what it says before reading). Checked before nc_open; nullopt when the
-/// header has neither, or is not a classic header, or ends early (left to netCDF-C).
+/// (nc_open allocates what it says before reading), or a header cut by the end of the file.
+/// Checked before nc_open; nullopt when the header has none of these or is not a classic header.
 std::optional<std::string> classic_header_defect(const std::string& path) {
   std::error_code ec;
   const std::uint64_t file_size = std::filesystem::file_size(path, ec);
@@ -395,6 +395,11 @@ std::optional<std::string> classic_header_defect(const std::string& path) {
     read(count_bytes);   // vsize
     read(offset_bytes);  // begin
   }
+  // A header that runs past the end of the file: netCDF-C 4.9 then reads beyond it and takes
+  // what it finds for counts and lengths (a fuzzing finding: a 154-byte file made nc_open ask
+  // for 3.5 GB). No classic file is shorter than its own header.
+  if (!ok && !defect)
+    defect = "the header is cut: it describes more than the file's " + std::to_string(file_size) + " bytes hold";
   return defect;
 }
 

@@ -1011,6 +1011,33 @@ TEST_CASE("Longitudes far beyond any turn are an error, not an endless normalisa
   CHECK(read_forecast(path).lon_deg.size() == 5);
 }
 
+TEST_CASE("A classic file cut inside its header is a ForecastError, at every cut", "[bad]") {
+  // Fuzzing finding (fuzz_netcdf, an hour's run; docs/hardening.md): a 154-byte file whose
+  // header runs past its end made netCDF-C 4.9's nc_open take what lay beyond for a name length
+  // and ask for 3.5 GB. Every cut of a well-formed header must be refused before nc_open.
+  TempDir dir;
+  const std::string path = dir.file("cut_header.nc");
+  const std::string whole = classic_bytes(6);
+  const std::size_t header = whole.size() - 16;  // the data are the last 16 bytes
+  for (std::size_t n = 4; n < header; ++n) {
+    INFO("cut at byte " << n << " of a " << header << "-byte header");
+    std::ofstream(path, std::ios::binary | std::ios::trunc) << whole.substr(0, n);
+    CHECK_THAT(error_of([&] { read_forecast(path); }),
+               Contains(path) && Contains("not a valid netCDF file") &&
+                   (Contains("the header is cut: it describes more than the file's " + std::to_string(n) + " bytes hold") ||
+                    Contains("does not fit in the file's " + std::to_string(n) + " bytes")));
+  }
+  // The finding itself, as the fuzzer saved it.
+  const unsigned char found[] = {
+      0x43, 0x44, 0x46, 0x01, 0, 0, 0, 0, 0, 0, 0, 0x0a, 0, 0, 0, 0x04, 0, 0, 0, 0x04, 't', 'i', 'm', 'e',
+      0, 0, 0, 0x02, 0, 0, 0, 0x74};
+  std::string bytes(reinterpret_cast<const char*>(found), sizeof found);
+  bytes.append(116, 'x');
+  bytes.append("\x00\x00\xd0\x28", 4);  // its length; the file ends before the next name
+  std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes;
+  CHECK_THAT(error_of([&] { read_forecast(path); }), Contains("the header is cut"));
+}
+
 TEST_CASE("A file that is not netCDF is reported", "[bad]") {
   TempDir dir;
   const std::string path = dir.file("notes.nc");
