@@ -60,6 +60,7 @@ endif()
 
 add_library(meander_forecast STATIC
   ${CMAKE_CURRENT_SOURCE_DIR}/netcdf_forecast.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/roms_forecast.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/forecast_snapshot.cpp)
 target_include_directories(meander_forecast PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(meander_forecast PUBLIC meander_domain PRIVATE meander_netcdf_c meander_options ${CMAKE_DL_LIBS})

@@ -1,4 +1,5 @@
 #include "config/netcdf_forecast.hpp"
+#include "config/roms_forecast.hpp"
 
 #include <dlfcn.h>
 #include <netcdf.h>
@@ -1660,6 +1661,11 @@ ReadResult read_one(const std::string& path, const ForecastReadOptions& o, bool 
   validate_options(o);
   const std::lock_guard<std::mutex> lock(netcdf_mutex());
   const NcFile f(path);
+  if (roms::is_roms_layout(f.id())) {  // ROMS (curvilinear, staggered, s-levels): roms_forecast.cpp
+    ReadResult r{roms::read_roms_forecast(f.id(), path, o), std::nullopt};
+    if (want_run_time) r.run_time_s = find_run_time(f);
+    return r;
+  }
 
   const VarMeta u = find_component(f, o.u_var, kEast);
   const VarMeta v = find_component(f, o.v_var, kNorth);
@@ -1889,6 +1895,12 @@ std::pair<double, double> forecast_series_time_span(const std::vector<std::strin
   for (const auto& path : paths) {
     const std::lock_guard<std::mutex> lock(netcdf_mutex());
     const NcFile f(path);
+    if (roms::is_roms_layout(f.id())) {
+      const auto span = roms::roms_time_span(f.id(), path, options);
+      first = std::min(first, span.first);
+      last = std::max(last, span.second);
+      continue;
+    }
     const VarMeta u = find_component(f, options.u_var, kEast);
     const VarLayout lu = analyse_variable(f, u);
     std::vector<double> t{0.0};
