@@ -33,6 +33,20 @@ target_link_libraries(keep_out_tests PRIVATE meander_report Catch2::Catch2WithMa
 add_test(NAME keep_out_tests COMMAND keep_out_tests)
 
 include(${CMAKE_CURRENT_SOURCE_DIR}/forecast_tests.cmake)
+
+# The ROMS reader (issue 11): its pure pieces, and files that tests/data/write_roms_forecast.py
+# writes with python3-netcdf4 and numpy (file tests warn and skip without them).
+set(meander_roms_python "")
+execute_process(COMMAND /usr/bin/python3 -c "import netCDF4, numpy" RESULT_VARIABLE meander_roms_rc
+                OUTPUT_QUIET ERROR_QUIET)
+if(meander_roms_rc EQUAL 0)
+  set(meander_roms_python /usr/bin/python3)
+endif()
+add_executable(roms_tests roms_tests.cpp)
+target_link_libraries(roms_tests PRIVATE meander_forecast meander_netcdf_c Catch2::Catch2WithMain meander_options)
+target_compile_definitions(roms_tests PRIVATE MEANDER_TEST_PYTHON="${meander_roms_python}"
+                           MEANDER_ROMS_WRITER="${CMAKE_CURRENT_SOURCE_DIR}/data/write_roms_forecast.py")
+add_test(NAME roms_tests COMMAND roms_tests)
 include(${CMAKE_CURRENT_SOURCE_DIR}/gridded_field_tests.cmake)
 
 # Command-line behaviour of build/bin/meander (expected output, WILL_FAIL for bad input).
@@ -40,6 +54,7 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_tests.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/cli/floor_cli_tests.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/cli/gis_cli_tests.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/cli/operator_cli_tests.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/cli/roms_cli_tests.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/actor_tests.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/actor_scan_tests.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/battery_tests.cmake)
