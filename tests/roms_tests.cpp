@@ -62,10 +62,19 @@ void grid_index(double lon, double lat, double& xi, double& eta) {
 // --- fixtures --------------------------------------------------------------------------------
 std::string python() { return MEANDER_TEST_PYTHON; }
 
+/// This run's scratch directory, removed when the tests end.
 std::filesystem::path temp_dir() {
-  const auto d = std::filesystem::temp_directory_path() / ("meander_roms_tests_" + std::to_string(::getpid()));
-  std::filesystem::create_directories(d);
-  return d;
+  struct Dir {
+    std::filesystem::path path = std::filesystem::temp_directory_path() /
+                                 ("meander_roms_tests_" + std::to_string(::getpid()));
+    Dir() { std::filesystem::create_directories(path); }
+    ~Dir() {
+      std::error_code ec;
+      std::filesystem::remove_all(path, ec);
+    }
+  };
+  static const Dir dir;
+  return dir.path;
 }
 
 /// The python-written ROMS file (Vtransform 1 or 2), written once per run; empty when python3
