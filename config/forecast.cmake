@@ -64,3 +64,12 @@ add_library(meander_forecast STATIC
 target_include_directories(meander_forecast PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(meander_forecast PUBLIC meander_domain PRIVATE meander_netcdf_c meander_options ${CMAKE_DL_LIBS})
 add_library(meander_netcdf ALIAS meander_forecast)
+
+# The reader's unpacking must round exactly as `p * scale + offset`, then `* unit`, in double
+# (bit-identical results on every target): no fused multiply-adds, whatever -march says.
+# -fno-trapping-math lets GCC if-convert, and so vectorise, its branch-free unpacking loops;
+# it changes no value (the reader never looks at floating-point exception flags).
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/netcdf_forecast.cpp PROPERTIES
+    COMPILE_OPTIONS "-ffp-contract=off;-fno-trapping-math")
+endif()

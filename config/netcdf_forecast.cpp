@@ -110,20 +110,26 @@ int days_in_month(int y, int m, bool julian) {
   return m == 2 && leap ? 29 : kDays[m - 1];
 }
 
-enum class Calendar { mixed_gregorian, proleptic_gregorian };
+enum class Calendar { mixed_gregorian, proleptic_gregorian, julian };
 
+// The Julian calendar is a real calendar: every Julian date is one day (Julian day number), so
+// a reference in it and a fixed-length unit map to UTC exactly. The model calendars below have
+// dates that are not days (360_day's 30 February) or skip days (noleap), so a time in them is
+// not an instant a planner can use without guessing.
 Calendar parse_calendar(const std::string& calendar) {
   const std::string c = lower(trim(calendar));
   if (c.empty() || c == "standard" || c == "gregorian") return Calendar::mixed_gregorian;
   if (c == "proleptic_gregorian") return Calendar::proleptic_gregorian;
+  if (c == "julian") return Calendar::julian;
   if (c == "noleap" || c == "365_day" || c == "all_leap" || c == "366_day" || c == "360_day" ||
-      c == "julian" || c == "none") {
+      c == "none") {
     throw std::invalid_argument("calendar '" + calendar +
-                                "' cannot be mapped to UTC (supported: standard, gregorian, "
-                                "proleptic_gregorian)");
+                                "' cannot be mapped to UTC: its dates are not the days of the "
+                                "real calendar (supported: standard, gregorian, "
+                                "proleptic_gregorian, julian)");
   }
   throw std::invalid_argument("unknown calendar '" + calendar +
-                              "' (supported: standard, gregorian, proleptic_gregorian)");
+                              "' (supported: standard, gregorian, proleptic_gregorian, julian)");
 }
 
 // Parses "YYYY-MM-DD[( |T)hh[:mm[:ss[.fff]]]][ ][zone]" into seconds since the unix epoch.
@@ -206,8 +212,9 @@ double parse_timestamp(const std::string& text, Calendar calendar) {
   }
   if (month < 1 || month > 12) throw bad("month out of range");
   if (year < 1) throw bad("years before 0001 are not supported");
-  const bool julian = calendar == Calendar::mixed_gregorian &&
-                      (year < 1582 || (year == 1582 && (month < 10 || (month == 10 && day < 15))));
+  const bool julian = calendar == Calendar::julian ||
+                      (calendar == Calendar::mixed_gregorian &&
+                       (year < 1582 || (year == 1582 && (month < 10 || (month == 10 && day < 15)))));
   if (day < 1 || day > days_in_month(year, month, julian)) throw bad("day out of range");
   if (calendar == Calendar::mixed_gregorian && year == 1582 && month == 10 && day > 4 && day < 15)
     throw bad("1582-10-05..14 do not exist in the standard calendar");
@@ -1050,7 +1057,29 @@ struct Packing {
   double packed_max = kInf;
   double unpacked_min = -kInf;
   double unpacked_max = kInf;
+  /// `_Unsigned = "true"` on a signed integer variable: its bits are read as the unsigned type
+  /// of the same width, and so are _FillValue, missing_value and valid_* of the variable's type.
+  bool is_unsigned = false;
 };
+
+// Bits of the signed integer types that `_Unsigned` may reinterpret; 0 for every other type.
+int signed_integer_bits(nc_type t) {
+  switch (t) {
+    case NC_BYTE:
+      return 8;
+    case NC_SHORT:
+      return 16;
+    case NC_INT:
+      return 32;
+    case NC_INT64:
+      return 64;
+    default:
+      return 0;
+  }
+}
+
+// A value of a signed integer type read as the unsigned type of the same width.
+double as_unsigned(double x, int bits) { return x < 0.0 ? x + std::ldexp(1.0, bits) : x; }
 
 Packing packing_for(const NcFile& f, const VarMeta& v) {
   Packing p;
@@ -1063,9 +1092,22 @@ Packing packing_for(const NcFile& f, const VarMeta& v) {
     f.fail(v.name + ":units",
            "unsupported velocity unit " + in_quotes(*units) + " (expected m/s, m s-1, cm/s, ...)");
   }
+  // netCDF-C's classic convention for unsigned data in formats without unsigned types (and
+  // what netCDF-Java, xarray and netCDF4-python honour): a signed byte/short/int/int64 holding
+  // unsigned values. Their bits are the unsigned type's; so are those of the variable's own
+  // _FillValue, missing_value and valid_* (NUG). Unsigned types need no flag; on a float or
+  // double the flag is meaningless and refused rather than ignored.
+  const int unsigned_bits = signed_integer_bits(v.type);
   if (const auto u = text_att(f, v.id, "_Unsigned"); u && lower(trim(*u)) == "true") {
-    f.fail(v.name + ":_Unsigned", "unsigned packing is not supported");
+    if (v.type == NC_FLOAT || v.type == NC_DOUBLE)
+      f.fail(v.name + ":_Unsigned", "is set on a floating-point variable; it applies only to "
+                                    "integer variables (byte, short, int)");
+    p.is_unsigned = unsigned_bits > 0;
   }
+  // An attribute in the variable's own (signed) type, read as the unsigned type when flagged.
+  auto own_type_value = [&](const char* att, double x) {
+    return p.is_unsigned && att_type(f, v.id, att) == v.type ? as_unsigned(x, unsigned_bits) : x;
+  };
   std::optional<nc_type> packed_type;
   if (const auto s = num_att(f, v.id, "scale_factor")) {
     p.scale = (*s)[0];
@@ -1080,14 +1122,15 @@ Packing packing_for(const NcFile& f, const VarMeta& v) {
       f.fail(v.name + ":add_offset", "must be finite (got " + fmt(p.offset) + ")");
   }
   if (const auto fill = num_att(f, v.id, "_FillValue")) {
-    p.missing.push_back(in_var_type((*fill)[0], v.type));
+    p.missing.push_back(own_type_value("_FillValue", in_var_type((*fill)[0], v.type)));
   } else {
     bool has = false;
     const double d = type_default_fill(v.type, has);
-    if (has) p.missing.push_back(d);
+    // The default fill netCDF-C writes is the signed type's; its bits read unsigned.
+    if (has) p.missing.push_back(p.is_unsigned ? as_unsigned(d, unsigned_bits) : d);
   }
   if (const auto mv = num_att(f, v.id, "missing_value")) {
-    for (double m : *mv) p.missing.push_back(in_var_type(m, v.type));
+    for (double m : *mv) p.missing.push_back(own_type_value("missing_value", in_var_type(m, v.type)));
   }
   // valid_* are in the packed type per CF; netCDF-Java's rule: an attribute of the scale_factor
   // type on a packed integer variable was written unpacked.
@@ -1100,12 +1143,12 @@ Packing packing_for(const NcFile& f, const VarMeta& v) {
     double& max_ref = unpacked ? p.unpacked_max : p.packed_max;
     if (lo && hi) {
       if (values->size() != 2) f.fail(v.name + ":" + att, "must have two values");
-      min_ref = (*values)[0];
-      max_ref = (*values)[1];
+      min_ref = own_type_value(att, (*values)[0]);
+      max_ref = own_type_value(att, (*values)[1]);
     } else if (lo) {
-      min_ref = (*values)[0];
+      min_ref = own_type_value(att, (*values)[0]);
     } else {
-      max_ref = (*values)[0];
+      max_ref = own_type_value(att, (*values)[0]);
     }
   };
   double dummy = 0.0;
@@ -1497,104 +1540,352 @@ void check_same_grid(const NcFile& f, const VarLayout& a, const VarLayout& b, bo
 }
 
 // ---------------------------------------------------------------------------------------------
-// Reading data, one time slice at a time
+// Reading data: chunk-aligned blocks of time slices in the file's own type
 // ---------------------------------------------------------------------------------------------
 
+// Memory for one block of packed values (per variable, besides the float output). A block is
+// a whole number of the file's time chunks whenever one chunk row fits, so every chunk is read
+// and decompressed once: slice-by-slice reads of a file chunked 240 times deep decompressed
+// each chunk 240 times (issue 11).
+constexpr std::size_t kBlockBudgetBytes = std::size_t{32} << 20;
+// Largest chunk cache the reader asks for when a chunk row does not fit one block.
+constexpr std::size_t kChunkCacheCapBytes = std::size_t{256} << 20;
+
+/// The CF rules of one variable, applied per value by `unpack_row` (docs/forecasts.md).
+struct Unpacker {
+  static constexpr std::size_t kFastMissing = 4;
+  double scale = 1.0, offset = 0.0, unit_to_si = 1.0;
+  double packed_min = -kInf, packed_max = kInf;
+  double unpacked_min = -kInf, unpacked_max = kInf;
+  double missing[kFastMissing];  ///< padded with NaN, which equals nothing
+  std::vector<double> more_missing;
+  bool is_error = false;
+
+  explicit Unpacker(const Packing& p, bool error)
+      : scale(p.scale),
+        offset(p.offset),
+        unit_to_si(p.unit_to_si),
+        packed_min(p.packed_min),
+        packed_max(p.packed_max),
+        unpacked_min(p.unpacked_min),
+        unpacked_max(p.unpacked_max),
+        is_error(error) {
+    for (std::size_t i = 0; i < kFastMissing; ++i)
+      missing[i] = i < p.missing.size() ? p.missing[i] : std::numeric_limits<double>::quiet_NaN();
+    if (p.missing.size() > kFastMissing)
+      more_missing.assign(p.missing.begin() + kFastMissing, p.missing.end());
+  }
+};
+
+// The per-value rules, in the order docs/forecasts.md gives, as branch-free arithmetic so that
+// contiguous rows vectorise. Bit for bit what the slice-by-slice reader computed: the packed
+// value exactly as a double, `p * scale + offset` then `* unit` in double (this file is built
+// with -ffp-contract=off), one rounding to float; a missing value is the float quiet NaN.
+// A kept value that is implausible (or a negative error) is written as +inf, which no kept
+// value can be; returns true when the row holds one, and the caller finds it and reports it.
+// (Selects in double and a marker instead of a flag: GCC vectorises neither a bool reduction
+// nor a float select under a double mask at SSE2.)
+template <class T>
+void unpack_values(const T* __restrict in, std::ptrdiff_t stride, std::size_t n,
+                   float* __restrict out, const Unpacker& k) {
+  const double scale = k.scale, offset = k.offset, unit = k.unit_to_si;
+  const double pmin = k.packed_min, pmax = k.packed_max;
+  const double umin = k.unpacked_min, umax = k.unpacked_max;
+  const double m0 = k.missing[0], m1 = k.missing[1], m2 = k.missing[2], m3 = k.missing[3];
+  // Plausible: |value| <= 20 m/s; an error standard deviation must also be >= 0.
+  const double lowest = k.is_error ? 0.0 : -kMaxPlausibleSpeedMps;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double marker = kInf;
+  // Bitwise | (not ||): no control flow in the loop.
+  auto one = [&](double raw) {
+    const bool packed_bad = !(raw >= pmin) | !(raw <= pmax) | (raw == m0) | (raw == m1) |
+                            (raw == m2) | (raw == m3);
+    const double unpacked = raw * scale + offset;
+    const bool missing = packed_bad | (unpacked < umin) | (unpacked > umax);
+    const double value = unpacked * unit;
+    const bool bad = !(value <= kMaxPlausibleSpeedMps) | !(value >= lowest);
+    const double kept = bad ? marker : value;
+    return static_cast<float>(missing ? nan : kept);
+  };
+  if (stride == 1) {
+    for (std::size_t i = 0; i < n; ++i) out[i] = one(static_cast<double>(in[i]));
+  } else {
+    for (std::size_t i = 0; i < n; ++i)
+      out[i] = one(static_cast<double>(in[static_cast<std::ptrdiff_t>(i) * stride]));
+  }
+}
+
+template <class T>
+bool unpack_row(const T* in, std::ptrdiff_t stride, std::size_t n, float* out, const Unpacker& k) {
+  unpack_values(in, stride, n, out, k);
+  if (!k.more_missing.empty()) {  // more than four missing values: rare, so not vectorised
+    for (std::size_t i = 0; i < n; ++i) {
+      const double raw = static_cast<double>(in[static_cast<std::ptrdiff_t>(i) * stride]);
+      if (std::find(k.more_missing.begin(), k.more_missing.end(), raw) != k.more_missing.end())
+        out[i] = kNaNf;
+    }
+  }
+  return std::find(out, out + n, std::numeric_limits<float>::infinity()) != out + n;
+}
+
+// The first implausible kept value of a row whose unpack_row returned true, in row order (the
+// order of the error the slice-by-slice reader reported); npos when the extra missing values
+// removed it.
+template <class T>
+std::size_t first_implausible(const T* in, std::ptrdiff_t stride, std::size_t n, const Unpacker& k,
+                              double& value_out) {
+  for (std::size_t i = 0; i < n; ++i) {
+    const double raw = static_cast<double>(in[static_cast<std::ptrdiff_t>(i) * stride]);
+    if (std::isnan(raw) || raw < k.packed_min || raw > k.packed_max) continue;
+    if (std::find(std::begin(k.missing), std::end(k.missing), raw) != std::end(k.missing)) continue;
+    if (std::find(k.more_missing.begin(), k.more_missing.end(), raw) != k.more_missing.end())
+      continue;
+    const double unpacked = raw * k.scale + k.offset;
+    if (unpacked < k.unpacked_min || unpacked > k.unpacked_max) continue;
+    const double value = unpacked * k.unit_to_si;
+    if (!(std::abs(value) <= kMaxPlausibleSpeedMps) || (k.is_error && value < 0.0)) {
+      value_out = value;
+      return i;
+    }
+  }
+  return static_cast<std::size_t>(-1);
+}
+
+std::size_t next_prime(std::size_t n) {
+  auto prime = [](std::size_t x) {
+    if (x < 2) return false;
+    for (std::size_t d = 2; d * d <= x; ++d)
+      if (x % d == 0) return false;
+    return true;
+  };
+  while (!prime(n)) ++n;
+  return n;
+}
+
+/// The hyperslab of one x run over file times [t0, t0 + nt) and where each axis lies in it.
+struct Slab {
+  std::vector<std::size_t> start, count;
+  std::size_t sx = 0, sy = 0, sz = 0, st = 0;  ///< strides in the slab buffer, elements
+  std::size_t elems = 1;
+};
+
+Slab slab_for(const VarLayout& lay, const Run& xrun, const Run& yrun, const Run& zrun,
+              std::size_t t0, std::size_t nt) {
+  const std::size_t ndims = lay.dims.size();
+  Slab s;
+  s.start.assign(ndims, 0);
+  s.count.assign(ndims, 1);
+  for (std::size_t d = 0; d < ndims; ++d) {
+    switch (lay.dims[d].axis) {
+      case Axis::x:
+        s.start[d] = xrun.start;
+        s.count[d] = xrun.count;
+        break;
+      case Axis::y:
+        s.start[d] = yrun.start;
+        s.count[d] = yrun.count;
+        break;
+      case Axis::z:
+        s.start[d] = zrun.start;
+        s.count[d] = zrun.count;
+        break;
+      case Axis::t:
+        s.start[d] = t0;
+        s.count[d] = nt;
+        break;
+      case Axis::none:
+        break;
+    }
+  }
+  for (std::size_t d = ndims; d-- > 0;) {
+    switch (lay.dims[d].axis) {
+      case Axis::x:
+        s.sx = s.elems;
+        break;
+      case Axis::y:
+        s.sy = s.elems;
+        break;
+      case Axis::z:
+        s.sz = s.elems;
+        break;
+      case Axis::t:
+        s.st = s.elems;
+        break;
+      default:
+        break;
+    }
+    s.elems *= s.count[d];
+  }
+  return s;
+}
+
+/// Reads `lay` in the storage type T (the file's type, or its unsigned twin for `_Unsigned`).
+template <class T>
+void read_typed(const NcFile& f, const VarLayout& lay, const Selections& sel, const Unpacker& k,
+                std::size_t block_bytes, std::vector<float>& out) {
+  const std::size_t nx = sel.x.values.size();
+  const std::size_t ny = sel.y.values.size();
+  const std::size_t nz = sel.z.values.size();
+  const Run& zrun = sel.z.runs.front();
+  const Run& yrun = sel.y.runs.front();
+  const Run& trun = sel.t.runs.front();
+  const std::size_t ndims = lay.dims.size();
+
+  // The file's chunks along time (1 for contiguous and classic storage).
+  std::size_t tdim = ndims;
+  for (std::size_t d = 0; d < ndims; ++d)
+    if (lay.dims[d].axis == Axis::t) tdim = d;
+  int storage = NC_CONTIGUOUS;
+  std::vector<std::size_t> chunk(ndims, 1);
+  if (nc_inq_var_chunking(f.id(), lay.var.id, &storage, chunk.data()) != NC_NOERR)
+    storage = NC_CONTIGUOUS;
+  const bool chunked = storage == NC_CHUNKED;
+  const std::size_t chunk_t = chunked && tdim < ndims ? std::max<std::size_t>(chunk[tdim], 1) : 1;
+
+  const std::size_t slice_bytes = nx * ny * nz * sizeof(T);
+  const std::size_t budget_slices = std::max<std::size_t>(1, block_bytes / slice_bytes);
+  // Block length in slices. Blocks end on chunk-row boundaries (file time indices).
+  const bool whole_rows = chunk_t <= budget_slices;
+  std::size_t block = budget_slices / chunk_t * chunk_t;  // whole chunk rows
+  if (!whole_rows) {
+    // A chunk row does not fit: split each row into equal blocks and keep the row's chunks in
+    // the cache while its blocks are read, so each is still decompressed once.
+    const std::size_t parts = (chunk_t + budget_slices - 1) / budget_slices;
+    block = (chunk_t + parts - 1) / parts;
+  }
+  const bool revisits = chunked && (chunk_t > block || sel.x.runs.size() > 1);
+  if (revisits) {
+    std::size_t chunk_bytes = sizeof(T), nchunks = 1;
+    for (std::size_t d = 0; d < ndims; ++d) {
+      const std::size_t c = std::max<std::size_t>(chunk[d], 1);
+      chunk_bytes *= c;
+      if (d == tdim) continue;
+      std::size_t across = 0;
+      const auto add_range = [&](std::size_t s0, std::size_t n) {
+        across += (s0 + n - 1) / c - s0 / c + 1;
+      };
+      switch (lay.dims[d].axis) {
+        case Axis::x:
+          for (const Run& r : sel.x.runs) add_range(r.start, r.count);
+          break;
+        case Axis::y:
+          add_range(yrun.start, yrun.count);
+          break;
+        case Axis::z:
+          add_range(zrun.start, zrun.count);
+          break;
+        default:
+          across = 1;
+          break;
+      }
+      nchunks *= across;
+    }
+    const std::size_t want = std::min(kChunkCacheCapBytes, nchunks * chunk_bytes + chunk_bytes);
+    // A failure only costs speed, never correctness.
+    (void)nc_set_var_chunk_cache(f.id(), lay.var.id, want, next_prime(std::max<std::size_t>(1009, 10 * nchunks)),
+                                 0.75f);
+  }
+
+  // Blocks of file time indices, visited in output time order.
+  const std::size_t f0 = trun.start, f1 = trun.start + trun.count;
+  std::vector<std::pair<std::size_t, std::size_t>> blocks;
+  for (std::size_t b = f0; b < f1;) {
+    const std::size_t row_start = b / chunk_t * chunk_t;
+    const std::size_t e = whole_rows ? std::min(f1, row_start + block)
+                                     : std::min({f1, row_start + chunk_t, b + block});
+    blocks.emplace_back(b, e);
+    b = e;
+  }
+  if (trun.reversed) std::reverse(blocks.begin(), blocks.end());
+
+  std::vector<std::vector<T>> buffers(sel.x.runs.size());
+  std::vector<Slab> slabs(sel.x.runs.size());
+  for (const auto& [b0, b1] : blocks) {
+    for (std::size_t r = 0; r < sel.x.runs.size(); ++r) {
+      slabs[r] = slab_for(lay, sel.x.runs[r], yrun, zrun, b0, b1 - b0);
+      buffers[r].resize(slabs[r].elems);
+      f.check(nc_get_vara(f.id(), lay.var.id, slabs[r].start.data(), slabs[r].count.data(),
+                          buffers[r].data()),
+              lay.var.name,
+              "cannot read data (time indices " + std::to_string(b0) + ".." +
+                  std::to_string(b1 - 1) + ")");
+    }
+    for (std::size_t i = 0; i < b1 - b0; ++i) {
+      const std::size_t ft = trun.reversed ? b1 - 1 - i : b0 + i;
+      const std::size_t ot = trun.reversed ? f1 - 1 - ft : ft - f0;
+      for (std::size_t r = 0; r < sel.x.runs.size(); ++r) {
+        const Run& xrun = sel.x.runs[r];
+        const Slab& s = slabs[r];
+        for (std::size_t oz = 0; oz < nz; ++oz) {
+          const std::size_t bz = zrun.reversed ? nz - 1 - oz : oz;
+          for (std::size_t oy = 0; oy < ny; ++oy) {
+            const std::size_t by = yrun.reversed ? ny - 1 - oy : oy;
+            const T* in = buffers[r].data() + (ft - b0) * s.st + bz * s.sz + by * s.sy;
+            auto stride = static_cast<std::ptrdiff_t>(s.sx);
+            if (xrun.reversed) {
+              in += (xrun.count - 1) * s.sx;
+              stride = -stride;
+            }
+            float* row = &out[((ot * nz + oz) * ny + oy) * nx + xrun.out_offset];
+            if (!unpack_row(in, stride, xrun.count, row, k)) continue;
+            double value = 0.0;
+            const std::size_t ox = first_implausible(in, stride, xrun.count, k, value);
+            if (ox == static_cast<std::size_t>(-1)) continue;
+            f.fail(lay.var.name,
+                   std::string(k.is_error && value < 0.0 ? "negative error standard deviation "
+                                                         : "implausible velocity ") +
+                       fmt(value) + " m/s at lon " + fmt(sel.x.values[xrun.out_offset + ox]) +
+                       ", lat " + fmt(sel.y.values[oy]) + ", depth " + fmt(sel.z.values[oz]) +
+                       " m, time " + fmt(sel.t.values[ot]) +
+                       " s (an undeclared fill value or wrong units?)");
+          }
+        }
+      }
+    }
+  }
+}
+
 void read_variable(const NcFile& f, const VarLayout& lay, const Selections& sel, bool is_error,
-                   std::vector<float>& out) {
+                   std::size_t block_bytes, std::vector<float>& out) {
   const Packing p = packing_for(f, lay.var);
   const std::size_t nx = sel.x.values.size();
   const std::size_t ny = sel.y.values.size();
   const std::size_t nz = sel.z.values.size();
   const std::size_t nt = sel.t.values.size();
   out.assign(nt * nz * ny * nx, kNaNf);
-
-  const std::size_t ndims = lay.dims.size();
-  std::vector<std::size_t> start(ndims, 0);
-  std::vector<std::size_t> count(ndims, 1);
-  std::vector<double> buffer;
-  const Run& zrun = sel.z.runs.front();
-  const Run& yrun = sel.y.runs.front();
-  const Run& trun = sel.t.runs.front();
-
-  for (std::size_t ot = 0; ot < nt; ++ot) {
-    const std::size_t ft = trun.start + (trun.reversed ? trun.count - 1 - ot : ot);
-    for (const Run& xrun : sel.x.runs) {
-      std::size_t sx = 0, sy = 0, sz = 0;
-      for (std::size_t d = 0; d < ndims; ++d) {
-        switch (lay.dims[d].axis) {
-          case Axis::x:
-            start[d] = xrun.start;
-            count[d] = xrun.count;
-            break;
-          case Axis::y:
-            start[d] = yrun.start;
-            count[d] = yrun.count;
-            break;
-          case Axis::z:
-            start[d] = zrun.start;
-            count[d] = zrun.count;
-            break;
-          case Axis::t:
-            start[d] = ft;
-            count[d] = 1;
-            break;
-          case Axis::none:
-            start[d] = 0;
-            count[d] = 1;
-            break;
-        }
-      }
-      std::size_t stride = 1;
-      for (std::size_t d = ndims; d-- > 0;) {
-        switch (lay.dims[d].axis) {
-          case Axis::x:
-            sx = stride;
-            break;
-          case Axis::y:
-            sy = stride;
-            break;
-          case Axis::z:
-            sz = stride;
-            break;
-          default:
-            break;
-        }
-        stride *= count[d];
-      }
-      buffer.resize(stride);
-      f.check(nc_get_vara_double(f.id(), lay.var.id, start.data(), count.data(), buffer.data()),
-              lay.var.name, "cannot read data (time index " + std::to_string(ft) + ")");
-
-      for (std::size_t oz = 0; oz < nz; ++oz) {
-        const std::size_t bz = zrun.reversed ? nz - 1 - oz : oz;
-        for (std::size_t oy = 0; oy < ny; ++oy) {
-          const std::size_t by = yrun.reversed ? ny - 1 - oy : oy;
-          const std::size_t base = bz * sz + by * sy;
-          float* row = &out[((ot * nz + oz) * ny + oy) * nx + xrun.out_offset];
-          for (std::size_t ox = 0; ox < xrun.count; ++ox) {
-            const std::size_t bx = xrun.reversed ? xrun.count - 1 - ox : ox;
-            const double raw = buffer[base + bx * sx];
-            if (std::isnan(raw) || raw < p.packed_min || raw > p.packed_max) continue;
-            if (std::find(p.missing.begin(), p.missing.end(), raw) != p.missing.end()) continue;
-            const double unpacked = raw * p.scale + p.offset;
-            if (unpacked < p.unpacked_min || unpacked > p.unpacked_max) continue;
-            const double value = unpacked * p.unit_to_si;
-            if (!(std::abs(value) <= kMaxPlausibleSpeedMps) || (is_error && value < 0.0)) {
-              f.fail(lay.var.name,
-                     std::string(is_error && value < 0.0 ? "negative error standard deviation "
-                                                         : "implausible velocity ") +
-                         fmt(value) + " m/s at lon " + fmt(sel.x.values[xrun.out_offset + ox]) +
-                         ", lat " + fmt(sel.y.values[oy]) + ", depth " + fmt(sel.z.values[oz]) +
-                         " m, time " + fmt(sel.t.values[ot]) +
-                         " s (an undeclared fill value or wrong units?)");
-            }
-            row[ox] = static_cast<float>(value);
-          }
-        }
-      }
-    }
+  const Unpacker k(p, is_error);
+  const bool u = p.is_unsigned;
+  const std::size_t bb = block_bytes > 0 ? block_bytes : kBlockBudgetBytes;
+  switch (lay.var.type) {
+    case NC_BYTE:
+      return u ? read_typed<std::uint8_t>(f, lay, sel, k, bb, out)
+               : read_typed<std::int8_t>(f, lay, sel, k, bb, out);
+    case NC_UBYTE:
+      return read_typed<std::uint8_t>(f, lay, sel, k, bb, out);
+    case NC_SHORT:
+      return u ? read_typed<std::uint16_t>(f, lay, sel, k, bb, out)
+               : read_typed<std::int16_t>(f, lay, sel, k, bb, out);
+    case NC_USHORT:
+      return read_typed<std::uint16_t>(f, lay, sel, k, bb, out);
+    case NC_INT:
+      return u ? read_typed<std::uint32_t>(f, lay, sel, k, bb, out)
+               : read_typed<std::int32_t>(f, lay, sel, k, bb, out);
+    case NC_UINT:
+      return read_typed<std::uint32_t>(f, lay, sel, k, bb, out);
+    case NC_INT64:
+      return u ? read_typed<std::uint64_t>(f, lay, sel, k, bb, out)
+               : read_typed<std::int64_t>(f, lay, sel, k, bb, out);
+    case NC_UINT64:
+      return read_typed<std::uint64_t>(f, lay, sel, k, bb, out);
+    case NC_FLOAT:
+      return read_typed<float>(f, lay, sel, k, bb, out);
+    case NC_DOUBLE:
+      return read_typed<double>(f, lay, sel, k, bb, out);
+    default:
+      break;
   }
+  // analyse_variable has refused every other type.
+  f.fail(lay.var.name, "is not numeric");
 }
 
 void validate_options(const ForecastReadOptions& o) {
@@ -1685,11 +1976,11 @@ ReadResult read_one(const std::string& path, const ForecastReadOptions& o, bool 
   g.lat_deg = sel.y.values;
   g.depth_m = sel.z.values;
   g.time_s = sel.t.values;
-  read_variable(f, lu, sel, false, g.u_mps);
-  read_variable(f, lv, sel, false, g.v_mps);
+  read_variable(f, lu, sel, false, o.read_block_bytes, g.u_mps);
+  read_variable(f, lv, sel, false, o.read_block_bytes, g.v_mps);
   if (lue) {
-    read_variable(f, *lue, sel, true, g.u_err_mps);
-    read_variable(f, *lve, sel, true, g.v_err_mps);
+    read_variable(f, *lue, sel, true, o.read_block_bytes, g.u_err_mps);
+    read_variable(f, *lve, sel, true, o.read_block_bytes, g.v_err_mps);
   }
   // Land is land for both components: a point with one component missing has no current.
   std::size_t valid = 0;

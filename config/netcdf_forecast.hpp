@@ -6,6 +6,7 @@
 /// around its netCDF calls, so calls from several threads are serialised (safe, not parallel).
 /// Nothing else in the process may call netCDF-C concurrently with them.
 
+#include <cstddef>
 #include <functional>
 #include <optional>
 #include <stdexcept>
@@ -62,6 +63,12 @@ struct ForecastReadOptions {
   /// planner reports "forecast does not cover t" as a status instead of failing to load.
   std::optional<double> time_min_s;
   std::optional<double> time_max_s;
+
+  /// Memory for one block of packed values while a variable is read, bytes (besides the float
+  /// grid returned); 0 = 32 MiB. The reader reads whole rows of the file's time chunks when
+  /// one fits, else splits each row into blocks and sizes the variable's chunk cache to hold
+  /// the row (up to 256 MiB), so no chunk is decompressed twice either way.
+  std::size_t read_block_bytes = 0;
 };
 
 /// Reads one forecast file into a grid normalised to the `ForecastGrid` conventions.
@@ -69,7 +76,8 @@ struct ForecastReadOptions {
 /// Discovers the velocity variables and their coordinates whatever their names and dimension
 /// order, unpacks (scale_factor, add_offset), turns _FillValue/missing_value/valid_* and NaN into
 /// NaN, converts units to m/s and times to unix seconds, flips descending axes, and reads only
-/// the hyperslab the options ask for, one time slice at a time.
+/// the hyperslab the options ask for, in blocks aligned to the file's chunks, in the file's own
+/// packed type.
 /// Throws ForecastError for anything it cannot read or does not support (see docs/forecasts.md)
 /// and std::invalid_argument for inconsistent options (a NaN bound, min > max, half a box).
 ForecastGrid read_forecast(const std::string& path, const ForecastReadOptions& options = {});
@@ -105,8 +113,9 @@ std::pair<double, double> forecast_series_time_span(const std::vector<std::strin
 /// Reference: "YYYY-MM-DD", optionally followed by " " or "T" and "hh[:mm[:ss[.fff]]]", then an
 /// optional zone "Z", "UTC", "GMT", "+hh", "+hh:mm" or "+hhmm" (east of UTC positive).
 /// Calendar: "standard"/"gregorian" (Julian before 1582-10-15, as CF defines them),
-/// "proleptic_gregorian", or empty; every other calendar (noleap, 365_day, all_leap, 366_day,
-/// 360_day, julian, none) is rejected because its dates cannot be mapped to UTC.
+/// "proleptic_gregorian", "julian" (Julian throughout), or empty; every other calendar (noleap,
+/// 365_day, all_leap, 366_day, 360_day, none) is rejected because its dates cannot be mapped to
+/// UTC.
 /// Returns (seconds per unit, reference epoch in seconds since 1970-01-01T00:00:00Z).
 /// Throws std::invalid_argument with the reason.
 std::pair<double, double> parse_cf_time_units(const std::string& units,

@@ -4,13 +4,16 @@
 #include <netcdf.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <limits>
 #include <map>
 #include <stdexcept>
 #include <string>
@@ -748,7 +751,7 @@ TEST_CASE("CF time references honour time zone offsets", "[time]") {
 
 TEST_CASE("CF calendars that cannot be mapped to UTC are rejected", "[time]") {
   for (const char* cal :
-       {"noleap", "365_day", "all_leap", "366_day", "360_day", "julian", "none", "martian"}) {
+       {"noleap", "365_day", "all_leap", "366_day", "360_day", "none", "martian"}) {
     CHECK_THROWS_WITH(parse_cf_time_units("days since 2000-01-01", cal), Contains(cal));
   }
   for (const char* cal : {"standard", "gregorian", "proleptic_gregorian", "", "Gregorian"})
@@ -1445,4 +1448,314 @@ TEST_CASE("forecast_series_time_span gives the files' whole span whatever the ti
   CHECK(span.first == Approx(t2020));
   CHECK(span.second == Approx(t2020 + 60.0 * 3600.0));
   CHECK_THROWS_AS(meander::forecast_series_time_span({dir.file("none.nc")}), ForecastError);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Chunk-aligned reading in the file's own type (issue 11) against a per-value reference
+// ---------------------------------------------------------------------------------------------
+
+namespace {
+
+/// A packed, chunked, deflated file: dims (time, depth, lat, lon) = (30, 3, 6, 9), latitudes
+/// north to south, u/v of `type` (`_Unsigned` short when `unsigned_short`), with fill values,
+/// missing values, out-of-range and NaN data sprinkled in.
+struct PackedFileSpec {
+  nc_type type = NC_SHORT;
+  bool unsigned_short = false;
+  std::vector<std::size_t> chunks;  ///< (time, depth, lat, lon)
+};
+
+constexpr std::size_t kPt = 30, kPz = 3, kPy = 6, kPx = 9;
+
+void write_packed_file(const std::string& path, const PackedFileSpec& p) {
+  int id = -1;
+  nc_ok(nc_create(path.c_str(), NC_CLOBBER | NC_NETCDF4, &id), "create");
+  int dt, dz, dy, dx;
+  nc_ok(nc_def_dim(id, "time", NC_UNLIMITED, &dt), "time");
+  nc_ok(nc_def_dim(id, "depth", kPz, &dz), "depth");
+  nc_ok(nc_def_dim(id, "lat", kPy, &dy), "lat");
+  nc_ok(nc_def_dim(id, "lon", kPx, &dx), "lon");
+  auto coord_var = [&](const char* name, int dim, const char* units) {
+    int v;
+    nc_ok(nc_def_var(id, name, NC_DOUBLE, 1, &dim, &v), name);
+    nc_ok(nc_put_att_text(id, v, "units", std::strlen(units), units), name);
+    return v;
+  };
+  const int vt = coord_var("time", dt, "hours since 2020-01-01");
+  const int vz = coord_var("depth", dz, "m");
+  const int vy = coord_var("lat", dy, "degrees_north");
+  const int vx = coord_var("lon", dx, "degrees_east");
+  const int dims[4] = {dt, dz, dy, dx};
+  const bool packed = p.type != NC_FLOAT;
+  const double scale = p.unsigned_short ? 1e-4 : 0.001, offset = p.unsigned_short ? -3.0 : 0.05;
+  int uv[2];
+  for (int c = 0; c < 2; ++c) {
+    const char* name = c == 0 ? "u" : "v";
+    nc_ok(nc_def_var(id, name, p.type, 4, dims, &uv[c]), name);
+    nc_ok(nc_def_var_chunking(id, uv[c], NC_CHUNKED, p.chunks.data()), "chunking");
+    nc_ok(nc_def_var_deflate(id, uv[c], 1, 1, 4), "deflate");
+    nc_ok(nc_put_att_text(id, uv[c], "units", 3, "m/s"), "units");
+    if (packed) {
+      const float sf = static_cast<float>(scale), ao = static_cast<float>(offset);
+      nc_ok(nc_put_att_float(id, uv[c], "scale_factor", NC_FLOAT, 1, &sf), "scale_factor");
+      nc_ok(nc_put_att_float(id, uv[c], "add_offset", NC_FLOAT, 1, &ao), "add_offset");
+    }
+    if (p.unsigned_short) {
+      nc_ok(nc_put_att_text(id, uv[c], "_Unsigned", 4, "true"), "_Unsigned");
+      const short fill = -1, missing = -2;  // 65535 and 65534 unsigned
+      nc_ok(nc_put_att_short(id, uv[c], "_FillValue", NC_SHORT, 1, &fill), "_FillValue");
+      nc_ok(nc_put_att_short(id, uv[c], "missing_value", NC_SHORT, 1, &missing), "missing_value");
+      const short range[2] = {100, -100};  // 100 .. 65436 unsigned
+      nc_ok(nc_put_att_short(id, uv[c], "valid_range", NC_SHORT, 2, range), "valid_range");
+    } else if (p.type == NC_SHORT) {
+      const short fill = -30000, missing = -29999;
+      nc_ok(nc_put_att_short(id, uv[c], "_FillValue", NC_SHORT, 1, &fill), "_FillValue");
+      nc_ok(nc_put_att_short(id, uv[c], "missing_value", NC_SHORT, 1, &missing), "missing_value");
+      const short range[2] = {-15000, 15000};
+      nc_ok(nc_put_att_short(id, uv[c], "valid_range", NC_SHORT, 2, range), "valid_range");
+    } else if (p.type == NC_INT) {
+      const int fill = -2000000000;
+      nc_ok(nc_put_att_int(id, uv[c], "_FillValue", NC_INT, 1, &fill), "_FillValue");
+      const float vmax = 1.5f;  // of the scale_factor type: unpacked (netCDF-Java's rule)
+      nc_ok(nc_put_att_float(id, uv[c], "valid_max", NC_FLOAT, 1, &vmax), "valid_max");
+    } else {
+      const float fill = 1e20f;
+      nc_ok(nc_put_att_float(id, uv[c], "_FillValue", NC_FLOAT, 1, &fill), "_FillValue");
+    }
+  }
+  nc_ok(nc_enddef(id), "enddef");
+  const std::vector<double> t = range(0.0, 1.0, kPt), z{0.0, 10.0, 50.0},
+                            y = range(41.5, -0.25, kPy), x = range(-70.0, 0.25, kPx);
+  const std::size_t s0 = 0, ct = kPt, cz = kPz, cy = kPy, cx = kPx;
+  nc_ok(nc_put_vara_double(id, vt, &s0, &ct, t.data()), "time");
+  nc_ok(nc_put_vara_double(id, vz, &s0, &cz, z.data()), "depth");
+  nc_ok(nc_put_vara_double(id, vy, &s0, &cy, y.data()), "lat");
+  nc_ok(nc_put_vara_double(id, vx, &s0, &cx, x.data()), "lon");
+  const std::size_t n = kPt * kPz * kPy * kPx;
+  for (int c = 0; c < 2; ++c) {
+    std::vector<double> values(n);  // packed values (stored type's range), as doubles
+    for (std::size_t q = 0; q < n; ++q) {
+      const std::size_t i = q % kPx, j = q / kPx % kPy, k = q / (kPx * kPy) % kPz,
+                        l = q / (kPx * kPy * kPz);
+      const double u = 0.9 * std::sin(0.37 * static_cast<double>(q) + c) + 0.01 * static_cast<double>(l);
+      double packed_u = packed ? std::round((u - offset) / scale) : u;
+      if ((i + 2 * j + c) % 11 == 0) packed_u = 1e30;  // fill marker, below
+      if ((i + k + l) % 13 == 5) packed_u = 2e30;      // missing_value / NaN marker
+      if ((i * j + l) % 17 == 3) packed_u = 3e30;      // outside the valid range
+      values[q] = packed_u;
+    }
+    const std::size_t start[4] = {0, 0, 0, 0}, count[4] = {kPt, kPz, kPy, kPx};
+    if (p.type == NC_FLOAT) {
+      std::vector<float> data(n);
+      for (std::size_t q = 0; q < n; ++q)
+        data[q] = values[q] == 1e30   ? 1e20f
+                  : values[q] == 2e30 ? std::numeric_limits<float>::quiet_NaN()
+                  : values[q] == 3e30 ? -0.0f
+                                      : static_cast<float>(values[q]);
+      nc_ok(nc_put_vara_float(id, uv[c], start, count, data.data()), "put");
+    } else if (p.type == NC_INT) {
+      std::vector<int> data(n);
+      for (std::size_t q = 0; q < n; ++q)
+        data[q] = values[q] == 1e30   ? -2000000000
+                  : values[q] == 2e30 ? -2000000000
+                  : values[q] == 3e30 ? 1800  // 1.85 m/s > valid_max
+                                      : static_cast<int>(values[q]);
+      nc_ok(nc_put_vara_int(id, uv[c], start, count, data.data()), "put");
+    } else {
+      std::vector<short> data(n);
+      for (std::size_t q = 0; q < n; ++q) {
+        if (p.unsigned_short) {
+          const double unsigned_value = values[q] == 1e30   ? 65535.0
+                                        : values[q] == 2e30 ? 65534.0
+                                        : values[q] == 3e30 ? 50.0
+                                                            : values[q];
+          const auto bits = static_cast<std::uint16_t>(unsigned_value);
+          std::memcpy(&data[q], &bits, sizeof(short));
+        } else {
+          data[q] = values[q] == 1e30   ? short{-30000}
+                    : values[q] == 2e30 ? short{-29999}
+                    : values[q] == 3e30 ? short{16000}
+                                        : static_cast<short>(values[q]);
+        }
+      }
+      nc_ok(nc_put_vara_short(id, uv[c], start, count, data.data()), "put");
+    }
+  }
+  nc_ok(nc_close(id), "close");
+}
+
+/// The CF rules of docs/forecasts.md applied one value at a time with nc_get_var1_double, on
+/// the whole file, output (time, depth, lat ascending, lon); land for both components.
+std::pair<std::vector<float>, std::vector<float>> reference_read(const std::string& path) {
+  int id = -1;
+  nc_ok(nc_open(path.c_str(), NC_NOWRITE, &id), "open");
+  std::vector<float> out[2];
+  for (int c = 0; c < 2; ++c) {
+    int v = -1;
+    nc_ok(nc_inq_varid(id, c == 0 ? "u" : "v", &v), "varid");
+    nc_type type;
+    nc_ok(nc_inq_vartype(id, v, &type), "type");
+    auto att = [&](const char* name, std::vector<double>& values) {
+      std::size_t len = 0;
+      if (nc_inq_attlen(id, v, name, &len) != NC_NOERR) return false;
+      values.resize(len);
+      nc_ok(nc_get_att_double(id, v, name, values.data()), name);
+      return true;
+    };
+    char flag[8] = {};
+    const bool is_unsigned = nc_get_att_text(id, v, "_Unsigned", flag) == NC_NOERR;
+    auto own = [&](double x) { return is_unsigned && x < 0 ? x + 65536.0 : x; };
+    std::vector<double> a, missing;
+    double scale = 1, offset = 0, pmin = -INFINITY, pmax = INFINITY, umin = -INFINITY,
+           umax = INFINITY;
+    if (att("scale_factor", a)) scale = a[0];
+    if (att("add_offset", a)) offset = a[0];
+    if (att("_FillValue", a)) missing.push_back(own(type == NC_FLOAT ? double(float(a[0])) : a[0]));
+    if (att("missing_value", a)) missing.push_back(own(a[0]));
+    if (att("valid_range", a)) {
+      pmin = own(a[0]);
+      pmax = own(a[1]);
+    }
+    if (att("valid_max", a)) umax = a[0];  // float on a packed int: unpacked
+    out[c].assign(kPt * kPz * kPy * kPx, std::numeric_limits<float>::quiet_NaN());
+    for (std::size_t l = 0; l < kPt; ++l)
+      for (std::size_t k = 0; k < kPz; ++k)
+        for (std::size_t j = 0; j < kPy; ++j)
+          for (std::size_t i = 0; i < kPx; ++i) {
+            const std::size_t idx[4] = {l, k, kPy - 1 - j, i};  // latitude flipped
+            double raw = 0.0;
+            if (is_unsigned) {
+              short s = 0;
+              nc_ok(nc_get_var1_short(id, v, idx, &s), "get");
+              raw = static_cast<std::uint16_t>(s);
+            } else {
+              nc_ok(nc_get_var1_double(id, v, idx, &raw), "get");
+            }
+            if (std::isnan(raw) || raw < pmin || raw > pmax) continue;
+            if (std::find(missing.begin(), missing.end(), raw) != missing.end()) continue;
+            const double unpacked = raw * scale + offset;
+            if (unpacked < umin || unpacked > umax) continue;
+            out[c][((l * kPz + k) * kPy + j) * kPx + i] = static_cast<float>(unpacked);
+          }
+  }
+  nc_close(id);
+  for (std::size_t q = 0; q < out[0].size(); ++q)
+    if (std::isnan(out[0][q]) || std::isnan(out[1][q]))
+      out[0][q] = out[1][q] = std::numeric_limits<float>::quiet_NaN();
+  return {out[0], out[1]};
+}
+
+bool same_bits(const std::vector<float>& a, const std::vector<float>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(float)) == 0;
+}
+
+}  // namespace
+
+TEST_CASE("Chunk-aligned reads in the packed type equal a per-value reference, bit for bit",
+          "[chunks]") {
+  TempDir dir;
+  const std::vector<std::pair<std::string, PackedFileSpec>> cases{
+      {"short, chunks one time deep", {NC_SHORT, false, {1, 3, 6, 9}}},
+      {"short, chunks 24 times deep", {NC_SHORT, false, {24, 2, 4, 4}}},
+      {"_Unsigned short, chunks one time deep", {NC_SHORT, true, {1, 3, 6, 9}}},
+      {"_Unsigned short, chunks 24 times deep", {NC_SHORT, true, {24, 1, 3, 5}}},
+      {"int, chunks 24 times deep", {NC_INT, false, {24, 3, 6, 9}}},
+      {"float, chunks one time deep", {NC_FLOAT, false, {1, 3, 6, 9}}},
+      {"float, chunks 24 times deep", {NC_FLOAT, false, {24, 3, 2, 2}}},
+  };
+  for (const auto& [name, spec] : cases) {
+    SECTION(name) {
+      const std::string path = dir.file("packed.nc");
+      write_packed_file(path, spec);
+      const auto [ru, rv] = reference_read(path);
+      std::size_t valid = 0;
+      for (float x : ru) valid += std::isnan(x) ? 0 : 1;
+      CHECK(valid > ru.size() / 3);
+      CHECK(valid < ru.size());
+      // The default block, a block smaller than one slice (so a chunk row is split and the
+      // chunk cache holds it), and blocks that split a 24-deep row into parts.
+      for (std::size_t block_bytes : {std::size_t{0}, std::size_t{1}, std::size_t{2000}}) {
+        ForecastReadOptions o;
+        o.read_block_bytes = block_bytes;
+        const ForecastGrid g = read_forecast(path, o);
+        REQUIRE(g.nt() == kPt);
+        CHECK(same_bits(g.u_mps, ru));
+        CHECK(same_bits(g.v_mps, rv));
+        // A box, a depth limit and a time window: the reference's sub-grid.
+        o.lon_min_deg = -69.6;
+        o.lon_max_deg = -69.1;
+        o.lat_min_deg = 40.5;
+        o.lat_max_deg = 40.8;
+        o.depth_max_m = 5.0;
+        o.time_min_s = 1577836800.0 + 5.5 * 3600.0;
+        o.time_max_s = 1577836800.0 + 26.5 * 3600.0;
+        const ForecastGrid s = read_forecast(path, o);
+        REQUIRE(s.nx() == 4);
+        REQUIRE(s.ny() == 4);
+        REQUIRE(s.nz() == 2);
+        REQUIRE(s.nt() == 23);
+        std::vector<float> su, sv;
+        for (std::size_t l = 5; l < 28; ++l)
+          for (std::size_t k = 0; k < 2; ++k)
+            for (std::size_t j = 0; j < 4; ++j)
+              for (std::size_t i = 1; i < 5; ++i) {
+                su.push_back(ru[((l * kPz + k) * kPy + j) * kPx + i]);
+                sv.push_back(rv[((l * kPz + k) * kPy + j) * kPx + i]);
+              }
+        CHECK(same_bits(s.u_mps, su));
+        CHECK(same_bits(s.v_mps, sv));
+      }
+    }
+  }
+}
+
+TEST_CASE("_Unsigned shorts read as unsigned, with their fill and range read unsigned too",
+          "[chunks][units]") {
+  TempDir dir;
+  const std::string path = dir.file("unsigned.nc");
+  FileSpec s = plain_file();
+  for (const char* name : {"u", "v"}) {
+    VarSpec& v = s.var(name);
+    v.type = NC_SHORT;
+    v.text["_Unsigned"] = "true";
+    v.num = {{"scale_factor", NC_FLOAT, {1e-4}},
+             {"add_offset", NC_FLOAT, {-3.0}},
+             {"_FillValue", NC_SHORT, {-1.0}}};
+    for (double& x : v.data) x = 40000.0 - 65536.0;  // stored -25536, meant 40000
+  }
+  s.var("u").data[1] = -1.0;  // the fill value, 65535 unsigned
+  write_file(path, s);
+  const ForecastGrid g = read_forecast(path);
+  CHECK(g.u_mps[0] == static_cast<float>(40000.0 * static_cast<double>(1e-4f) +
+                                          static_cast<double>(-3.0f)));
+  CHECK(g.u_mps[0] == Approx(1.0).margin(1e-6));
+  CHECK(std::isnan(g.u_mps[1]));
+  CHECK(std::isnan(g.v_mps[1]));
+  CHECK(g.v_mps[2] == g.u_mps[0]);
+
+  // On a float the flag has no meaning: refused, naming it.
+  FileSpec f = plain_file();
+  f.var("u").text["_Unsigned"] = "true";
+  write_file(path, f);
+  CHECK_THAT(error_of([&] { read_forecast(path); }),
+             Contains("u:_Unsigned") && Contains("integer variables"));
+}
+
+TEST_CASE("A time axis in the julian calendar is read as Julian dates", "[time]") {
+  // Julian 2000-01-01 is Gregorian 2000-01-14; 1900-02-29 exists in the Julian calendar.
+  CHECK(parse_cf_time_units("days since 2000-01-01", "julian").second ==
+        kUnix2000 + 13.0 * 86400.0);
+  CHECK(parse_cf_time_units("days since 1900-02-29", "julian").second ==
+        parse_cf_time_units("days since 1900-03-13").second);
+  CHECK_THROWS_WITH(parse_cf_time_units("days since 1900-02-30", "julian"), Contains("day"));
+  CHECK_THROWS_WITH(parse_cf_time_units("days since 1900-02-29"), Contains("day"));
+  TempDir dir;
+  const std::string path = dir.file("julian.nc");
+  FileSpec s = plain_file();
+  s.var("time").text["calendar"] = "julian";
+  write_file(path, s);
+  const ForecastGrid g = read_forecast(path);
+  REQUIRE(g.nt() == 2);
+  CHECK(g.time_s[0] == kUnix2000 + 13.0 * 86400.0);
+  CHECK(g.time_s[1] == kUnix2000 + 13.0 * 86400.0 + 6.0 * 3600.0);
 }
