@@ -73,3 +73,7 @@ if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/netcdf_forecast.cpp PROPERTIES
     COMPILE_OPTIONS "-ffp-contract=off;-fno-trapping-math")
 endif()
+
+# scripts/bench_forecast_read.sh times the reader with this, next to netCDF4-python and xarray.
+add_executable(forecast_read_bench ${CMAKE_CURRENT_SOURCE_DIR}/forecast_read_bench.cpp)
+target_link_libraries(forecast_read_bench PRIVATE meander_forecast meander_options)
