@@ -1544,7 +1544,7 @@ void check_same_grid(const NcFile& f, const VarLayout& a, const VarLayout& b, bo
 // ---------------------------------------------------------------------------------------------
 
 // Memory for one block of packed values (per variable, besides the float output). A block is
-// a whole number of the file's time chunks whenever one chunk row fits, so every chunk is read
+// one row of the file's time chunks whenever it fits, so every chunk is read
 // and decompressed once: slice-by-slice reads of a file chunked 240 times deep decompressed
 // each chunk 240 times (issue 11).
 constexpr std::size_t kBlockBudgetBytes = std::size_t{32} << 20;
@@ -1745,8 +1745,10 @@ void read_typed(const NcFile& f, const VarLayout& lay, const Selections& sel, co
   const std::size_t slice_bytes = nx * ny * nz * sizeof(T);
   const std::size_t budget_slices = std::max<std::size_t>(1, block_bytes / slice_bytes);
   // Block length in slices. Blocks end on chunk-row boundaries (file time indices).
+  // One chunk row per block (one slice for contiguous storage): the smallest block that
+  // decompresses each chunk once keeps memory low and the buffer warm in the CPU caches.
   const bool whole_rows = chunk_t <= budget_slices;
-  std::size_t block = budget_slices / chunk_t * chunk_t;  // whole chunk rows
+  std::size_t block = chunk_t;
   if (!whole_rows) {
     // A chunk row does not fit: split each row into equal blocks and keep the row's chunks in
     // the cache while its blocks are read, so each is still decompressed once.

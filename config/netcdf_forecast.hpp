@@ -65,8 +65,8 @@ struct ForecastReadOptions {
   std::optional<double> time_max_s;
 
   /// Memory for one block of packed values while a variable is read, bytes (besides the float
-  /// grid returned); 0 = 32 MiB. The reader reads whole rows of the file's time chunks when
-  /// one fits, else splits each row into blocks and sizes the variable's chunk cache to hold
+  /// grid returned); 0 = 32 MiB. The reader reads one row of the file's time chunks per block
+  /// when it fits (one slice for contiguous storage), else splits each row into blocks and sizes the variable's chunk cache to hold
   /// the row (up to 256 MiB), so no chunk is decompressed twice either way.
   std::size_t read_block_bytes = 0;
 };
