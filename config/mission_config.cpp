@@ -718,20 +718,7 @@ MissionConfig parse_mission_node(const YAML::Node& root, const std::string& sour
 }
 
 MissionConfig load_mission_config(const std::string& path) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec))
-    throw ConfigError(path, "", "cannot read the configuration: it is a directory, not a file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    const int err = errno;
-    throw ConfigError(path, "",
-                      std::string("cannot read the configuration: ") +
-                          (err != 0 ? std::strerror(err) : "open failed"));
-  }
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) throw ConfigError(path, "", "cannot read the configuration: read error");
-  return parse_mission_config(text.str(), path);
+  return parse_mission_config(read_config_file(path), path);
 }
 
 const std::string& default_mission_yaml() {

@@ -4,34 +4,14 @@
 #include "config/mission_yaml.hpp"
 #include "config/yaml_reader.hpp"
 
-#include <cerrno>
 #include <charconv>
 #include <cmath>
-#include <cstring>
 #include <ctime>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 
 namespace meander {
 
 namespace {
-
-std::string read_text(const std::string& path) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec))
-    throw ConfigError(path, "", "cannot read the configuration: it is a directory, not a file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    const int err = errno;
-    throw ConfigError(path, "", std::string("cannot read the configuration: ") +
-                                    (err != 0 ? std::strerror(err) : "open failed"));
-  }
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) throw ConfigError(path, "", "cannot read the configuration: read error");
-  return text.str();
-}
 
 /// A finite decimal number, all of `s` (no locale, no trailing text).
 bool parse_number(const std::string& s, double& out) {
@@ -64,7 +44,7 @@ std::string utc_text(double unix_s) {
 
 MissionConfig load_mission_config(const std::string& path, const MissionOverrides& o) {
   const std::string source = path.empty() ? "<embedded default mission>" : path;
-  const std::string text = path.empty() ? default_mission_yaml() : read_text(path);
+  const std::string text = path.empty() ? default_mission_yaml() : yaml::read_config_file(path);
   YAML::Node root = yaml::load_document(text, source, "a mission",
                                         "a mission needs the sections field, vehicle, domain, graph and mission "
                                         "(`meander plan --example-config` prints an example)");

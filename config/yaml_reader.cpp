@@ -7,6 +7,10 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
 #include <optional>
 #include <sstream>
 #include <vector>
@@ -174,6 +178,22 @@ std::optional<YAML::Mark> unclosed_flow(const std::string& text, std::size_t pos
 }
 
 }  // namespace
+
+std::string read_config_file(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    throw ConfigError(path, "", "cannot read the configuration: it is a directory, not a file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    const int err = errno;
+    throw ConfigError(path, "", std::string("cannot read the configuration: ") +
+                                    (err != 0 ? std::strerror(err) : "open failed"));
+  }
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) throw ConfigError(path, "", "cannot read the configuration: read error");
+  return text.str();
+}
 
 YAML::Node load_document(const std::string& text, const std::string& source,
                          const std::string& what, const std::string& empty_hint) {

@@ -33,6 +33,10 @@ std::string index_key(const std::string& key, std::size_t i);
 /// "prefix.key", or "key" at the top level.
 std::string child_key(const std::string& prefix, const std::string& key);
 
+/// The text of the configuration file `path`. ConfigError (file-level) when it is a directory
+/// or cannot be opened or read ("cannot read the configuration: <reason>").
+std::string read_config_file(const std::string& path);
+
 /// The one YAML document of `text`. ConfigError (file-level, empty key) for a syntax error
 /// ("YAML syntax error at line L, column C: ..."), several documents ("holds N YAML documents
 /// (separated by ---); <what> is one document") and an empty text ("is empty: <empty_hint>").
