@@ -76,6 +76,7 @@ def write(path, text, mode="w"):
     os.rename(tmp, path)
 
 proc = None
+sanitized = bool(os.environ.get("ASAN_OPTIONS") or os.environ.get("TSAN_OPTIONS"))
 segments = []          # one per daemon process: {"pid", "samples": [(event, hour, rss_kb, fds)]}
 stats = {"status_reads": 0, "forecasts": 0, "fixes": 0, "corrupt": 0, "hup_good": 0, "hup_bad": 0,
          "log_rotations": 0, "kills": 0, "restarts": 0, "fixes_lost_in_kill": 0, "catch_ups": 0,
@@ -375,7 +376,12 @@ for seg in segments:
     seg_figs.append(fig)
     if max(fds) > fds[0] + 4:
         problems.append(f"pid {seg['pid']}: open descriptors grew from {fds[0]} to {max(fds)}")
-    if growth_kb > a.rss_growth_mb * 1024:
+    # Under ASan or TSan (make sanitize / make tsan export their options) the allocator keeps
+    # freed memory in quarantine (256 MB by default), so RSS says nothing about leaks there:
+    # LeakSanitizer checks those at exit instead. Everything else is still checked.
+    if sanitized:
+        pass
+    elif growth_kb > a.rss_growth_mb * 1024:
         problems.append(f"pid {seg['pid']}: RSS grew {growth_kb} kB over the second half of its life")
 longest = max(seg_figs, key=lambda f: f["samples"])
 all_rss = [r for seg in segments for _, _, r, _ in seg["samples"]]
@@ -391,7 +397,8 @@ print(f"  events {stats['events']}: {stats['forecasts']} forecasts, {stats['fixe
       f"({stats['log_rotations']} log rotations), {stats['kills']} kill -9 + restart")
 print(f"  plans written {stats['plans_written']}, catch-ups verified {stats['catch_ups']} (no plan lost), "
       f"status.json parsed {stats['status_reads']} times, fixes lost in kill windows {stats['fixes_lost_in_kill']}")
-print(f"  RSS kB first/max/last {figures['rss_kb_first_max_last']}, fds {figures['fds_first_max_last']}")
+print(f"  RSS kB first/max/last {figures['rss_kb_first_max_last']}, fds {figures['fds_first_max_last']}"
+      + (" (a sanitizer build: RSS growth not judged, its allocator quarantines freed memory)" if sanitized else ""))
 print(f"  longest-lived process (pid {longest['pid']}, hours {longest['hours'][0]}-{longest['hours'][1]}, "
       f"{longest['samples']} samples): RSS kB {longest['rss_kb']}, fds {longest['fds']}, "
       f"slope {longest['rss_slope_kb_per_100_events']} kB/100 events "
