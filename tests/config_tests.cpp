@@ -36,17 +36,9 @@ const char* const kFile = "test.yaml";
 
 using Changes = std::vector<std::pair<std::string, std::string>>;
 
-/// A small valid mission, one section per line (field on line 1, vehicle 2, domain 3, graph 4,
-/// mission 5). Each change replaces the section of that name (an empty text removes it); other
-/// names are appended as new lines in the order given.
-std::string mission_yaml(const Changes& changes = {}) {
-  Changes sections{
-      {"field", "{ kind: uniform, u: 0.1, v: 0 }"},
-      {"vehicle", "{ speed: 0.5 }"},
-      {"domain", "{ x: [0, 10], y: [-4, 4] }"},
-      {"graph", "{ spacing: 0.5, connectivity: 8 }"},
-      {"mission", "{ start: [1, -3], goal: [9, 3] }"},
-  };
+/// `sections` as YAML, one per line, with each change replacing the section of that name (an
+/// empty text removes it) and other names appended in the order given.
+std::string with_changes(Changes sections, const Changes& changes) {
   for (const auto& c : changes) {
     bool replaced = false;
     for (auto& s : sections)
@@ -60,6 +52,20 @@ std::string mission_yaml(const Changes& changes = {}) {
   for (const auto& s : sections)
     if (!s.second.empty()) text += s.first + ": " + s.second + "\n";
   return text;
+}
+
+/// A small valid mission, one section per line (field on line 1, vehicle 2, domain 3, graph 4,
+/// mission 5). Each change replaces the section of that name (an empty text removes it); other
+/// names are appended as new lines in the order given.
+std::string mission_yaml(const Changes& changes = {}) {
+  Changes sections{
+      {"field", "{ kind: uniform, u: 0.1, v: 0 }"},
+      {"vehicle", "{ speed: 0.5 }"},
+      {"domain", "{ x: [0, 10], y: [-4, 4] }"},
+      {"graph", "{ spacing: 0.5, connectivity: 8 }"},
+      {"mission", "{ start: [1, -3], goal: [9, 3] }"},
+  };
+  return with_changes(std::move(sections), changes);
 }
 
 MissionConfig parse(const std::string& yaml) { return parse_mission_config(yaml, kFile); }
@@ -1375,18 +1381,7 @@ std::string geo_yaml(const Changes& changes) {
       {"mission", "{ start: { lon: -73.6, lat: 39.5 }, goal: { lon: -73.3, lat: 39.5 }, "
                   "departure_time: \"2024-06-01T02:00:00Z\" }"},
   };
-  for (const auto& c : changes) {
-    bool replaced = false;
-    for (auto& s : sections)
-      if (s.first == c.first) {
-        s.second = c.second;
-        replaced = true;
-      }
-    if (!replaced) sections.push_back(c);
-  }
-  std::string text;
-  for (const auto& s : sections) text += s.first + ": " + s.second + "\n";
-  return text;
+  return with_changes(std::move(sections), changes);
 }
 
 }  // namespace
