@@ -15,6 +15,7 @@ add_library(meander_domain STATIC
   message_format.cpp
   energy_model.cpp
   glider_sim.cpp
+  error_field.cpp
 )
 target_include_directories(meander_domain PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(meander_domain PUBLIC Eigen3::Eigen PRIVATE meander_options)
