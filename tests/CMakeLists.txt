@@ -48,6 +48,7 @@ target_compile_definitions(roms_tests PRIVATE MEANDER_TEST_PYTHON="${meander_rom
                            MEANDER_ROMS_WRITER="${CMAKE_CURRENT_SOURCE_DIR}/data/write_roms_forecast.py")
 add_test(NAME roms_tests COMMAND roms_tests)
 include(${CMAKE_CURRENT_SOURCE_DIR}/gridded_field_tests.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/error_field_tests.cmake)
 
 # Command-line behaviour of build/bin/meander (expected output, WILL_FAIL for bad input).
 include(${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_tests.cmake)
