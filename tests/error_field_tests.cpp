@@ -253,6 +253,32 @@ TEST_CASE("every realisation has mean square sigma^2 per component and uncorrela
     }
 }
 
+TEST_CASE("e is the documented sum of its modes, whatever the padding", "[error_field]") {
+  // Reference: sum_i A_i cos(k_i . p - omega_i t + phi_i) with std::cos, for mode counts whose
+  // cosines are not a multiple of the kernel's 4 lanes (6 and 2) and the default.
+  struct Case {
+    int modes;
+    bool df;
+  };
+  Points pts(13);
+  for (const Case c : {Case{3, false}, Case{2, true}, Case{6, true}, Case{256, false}, Case{256, true}}) {
+    const RandomErrorField f(still(), spec(8, c.df, c.modes));
+    const auto modes = f.modes();
+    CHECK(modes.size() == static_cast<std::size_t>(c.df ? c.modes : 2 * c.modes));
+    double sum_a = 0.0;
+    for (const auto& m : modes) sum_a += m.amplitude.norm();
+    double worst = 0.0;
+    for (int i = 0; i < 200; ++i) {
+      const double x = pts.uniform(-40, 40), y = pts.uniform(-40, 40), t = pts.uniform(0, 90);
+      Vec2 ref = Vec2::Zero();
+      for (const auto& m : modes) ref += m.amplitude * std::cos(m.k.x() * x + m.k.y() * y - m.omega * t + m.phase);
+      worst = std::max(worst, (f.error_at(x, y, t) - ref).norm());
+    }
+    INFO(c.modes << " modes, divergence_free " << c.df << ": max |e - reference| " << worst);
+    CHECK(worst <= 1e-13 * sum_a);
+  }
+}
+
 TEST_CASE("the divergence-free variant has zero divergence; the independent one does not",
           "[error_field]") {
   const double h = 1e-4 * kL;
