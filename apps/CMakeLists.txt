@@ -7,6 +7,7 @@ add_library(meander_report STATIC
   plot_layers.cpp
   scan_plot.cpp
   scenario_plot.cpp
+  evaluate_report.cpp
   operator_outputs.cpp
   gis_outputs.cpp
   output_writer.cpp
@@ -45,6 +46,7 @@ add_executable(meander
   forecast_command.cpp
   bench_actors.cpp
   scenario_command.cpp
+  evaluate_command.cpp
   daemon_command.cpp
 )
 target_link_libraries(meander PRIVATE meander_session meander_daemon meander_actors meander_config meander_netcdf meander_geodesy meander_report

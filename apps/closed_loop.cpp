@@ -50,6 +50,7 @@ class Runner : private SessionListener {
         idle_timeout_(std::chrono::milliseconds(static_cast<long long>(o.idle_timeout_s * 1000.0))),
         geo_(m_.geo.enabled ? m_.geo.mapping : nullptr),
         narration_(o.narration),
+        keep_track_(o.keep_track_on_no_route),
         probe_times_(o.probe_times),
         probes_(o.probe_times.size()) {
     std::sort(probe_times_.begin(), probe_times_.end());
@@ -214,6 +215,8 @@ class Runner : private SessionListener {
   ScenarioPlotData plot_;
   std::shared_ptr<const GridGraph> plot_graph_;  // planar land for the picture
   std::ostream* narration_ = nullptr;
+  bool keep_track_ = false;
+  std::uint64_t kept_tracks_ = 0;  // replans without a route while a track was kept
   std::vector<double> probe_times_;              // sorted
   std::vector<std::optional<Vec2>> probes_;      // per probe_times_
   std::size_t next_probe_ = 0;
@@ -315,6 +318,11 @@ void Runner::plan(const PublishedPlan& p) {
     return;
   }
   if (r.status == SearchStatus::cancelled) return;  // superseded; the newer plan follows
+  if (keep_track_ && have_plan_) {  // the vehicle keeps flying the route it has
+    ++kept_tracks_;
+    say(t, "no new route: the glider keeps the route it has");
+    return;
+  }
   // No route from where the glider is: the scenario cannot go on.
   sim_->clear_track();
   have_plan_ = false;
@@ -587,6 +595,7 @@ json Runner::summary(const RuntimeCounters& counters, const SessionState& st, do
   summary["ground_distance"] = ground_distance_;
   summary["drift_duration"] = drift_duration_;
   summary["log_records"] = seq_;
+  if (keep_track_) summary["replans_without_route"] = kept_tracks_;
   json wall;
   wall["elapsed_s"] = elapsed_s;
   wall["searches_started"] = counters.searches_started;

@@ -43,6 +43,10 @@ struct ClosedLoopOptions {
   /// Mission times (planning time units) at which the true position is recorded in
   /// ClosedLoopResult::probes, e.g. "where is the glider 12 h after the departure".
   std::vector<double> probe_times;
+  /// A replan that finds no route while the glider has one: false (`meander scenario`) ends
+  /// the run (outcome no_route); true (`meander evaluate`) keeps the glider on the route it
+  /// has, as the vehicle would, and counts it (summary "replans_without_route").
+  bool keep_track_on_no_route = false;
 };
 
 struct ClosedLoopResult {

@@ -73,6 +73,18 @@ struct ScenarioOptions {
 };
 int run_scenario(const ScenarioOptions& o);
 
+/// `meander evaluate STUDY.yaml` (evaluate_command.cpp, docs/evaluation.md): a study's missions
+/// flown closed-loop under forecast error, per strategy. 0 done, 2 bad input, 1 a run or an
+/// output failed.
+struct EvaluateOptions {
+  std::string study_path;
+  std::string out_dir = "meander-out";
+  int workers = 0;                 ///< parallel runs; 0: one per core
+  bool quiet = false;
+  double idle_timeout_s = 120.0;   ///< hang guard per runtime input (wall seconds)
+};
+int run_evaluate(const EvaluateOptions& o);
+
 /// "model, cores, compiler, build type" of this machine and binary, for benchmark headers.
 std::string machine_description();
 

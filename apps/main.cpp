@@ -88,6 +88,20 @@ int main(int argc, char** argv) {
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
 
+  EvaluateOptions evaluate;
+  auto* ev = app.add_subcommand("evaluate", "fly a study's missions closed-loop under forecast error and compare "
+                                            "strategies (docs/evaluation.md)");
+  ev->add_option("study", evaluate.study_path, "study YAML")->required();
+  ev->add_option("--out", evaluate.out_dir, "output directory (report.md, results.json, runs.csv, summary.csv, plots)")
+      ->capture_default_str();
+  ev->add_option("--workers", evaluate.workers, "runs in parallel (0: one per core); results do not depend on it")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 256));
+  ev->add_option("--idle-timeout", evaluate.idle_timeout_s, "hang guard: wall seconds the runtime may take per input")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  ev->add_flag("-q,--quiet", evaluate.quiet, "print nothing but errors");
+
   DaemonOptions daemon;
   auto* dm = app.add_subcommand("daemon", "run onboard: watch forecasts, read telemetry, write plans and status.json");
   dm->add_option("--config", daemon.config_path, "mission YAML with a daemon: section (docs/daemon.md)")->required();
@@ -102,7 +116,7 @@ int main(int argc, char** argv) {
 
   std::string help_topic;
   auto* h = app.add_subcommand("help", "print this help, or a command's: meander help plan");
-  h->add_option("command", help_topic, "plan, scan, forecast, scenario, daemon or bench");
+  h->add_option("command", help_topic, "plan, scan, forecast, scenario, evaluate, daemon or bench");
 
   try {
     app.parse(argc, argv);
@@ -122,7 +136,7 @@ int main(int argc, char** argv) {
         return kExitOk;
       }
     std::cerr << "meander: help: no command '" << help_topic
-              << "' (commands: plan, scan, forecast, scenario, daemon, bench)\n";
+              << "' (commands: plan, scan, forecast, scenario, evaluate, daemon, bench)\n";
     return kExitBadInput;
   }
   try {
@@ -130,6 +144,7 @@ int main(int argc, char** argv) {
     if (s->parsed()) return run_scan(scan);
     if (b->parsed()) return run_bench(bench);
     if (sc->parsed()) return run_scenario(scenario);
+    if (ev->parsed()) return run_evaluate(evaluate);
     if (dm->parsed()) return run_daemon(daemon);
     if (fs->parsed()) return run_forecast_synth(synth);
   } catch (const std::exception& e) {

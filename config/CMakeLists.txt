@@ -11,6 +11,7 @@ add_library(meander_config STATIC
   yaml_reader.cpp
   daemon_config.cpp
   scenario_config.cpp
+  study_config.cpp
 )
 target_include_directories(meander_config PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(meander_config PUBLIC meander_domain meander_geodesy meander_forecast

@@ -508,6 +508,20 @@ ScenarioConfig parse_scenario_config(const std::string& yaml_text, const std::st
   return s;
 }
 
+MissionConfig read_scenario_mission(const std::string& document_text, const std::string& source_name) {
+  const Reader r(source_name);
+  const YAML::Node root = load_document(document_text, source_name, "a document", "it needs a mission");
+  if (!root.IsMap()) r.fail("", "the top level must be a map (got " + describe(root) + ")", &root);
+  const YAML::Node mission = get(root, "mission");
+  if (!mission.IsDefined() || mission.IsNull())
+    r.fail("mission", "required key is missing (a mission file, or {file, override})");
+  ScenarioConfig s;
+  s.source = source_name;
+  Context c{r, s, YAML::Node(), ""};
+  read_mission(c, mission);
+  return s.mission;
+}
+
 ScenarioConfig load_scenario_config(const std::string& path) {
   std::error_code ec;
   if (fs::is_directory(path, ec)) throw ConfigError(path, "", "cannot read the scenario: it is a directory");

@@ -91,6 +91,12 @@ ScenarioConfig load_scenario_config(const std::string& path);
 /// The same for YAML text; `source_name` is used in messages and its folder resolves paths.
 ScenarioConfig parse_scenario_config(const std::string& yaml_text, const std::string& source_name);
 
+/// The `mission` of a document that writes it as a scenario does (a mission file name, or
+/// {file, override}), read as a scenario reads it (relative paths from `source_name`'s folder).
+/// For other formats that embed a scenario's mission (evaluation studies). Throws ConfigError
+/// naming `source_name` and the key `mission...`; other top-level keys are not looked at.
+MissionConfig read_scenario_mission(const std::string& document_text, const std::string& source_name);
+
 /// The true current of scenario `s`, one field per dive profile of the mission (one field for
 /// an analytic truth): the mission's field or the truth's, through PerturbedField when scale or
 /// offset differ from 1 and 0. For netCDF files this reads them (make_forecast_snapshot) and

@@ -16,6 +16,7 @@ add_library(meander_domain STATIC
   energy_model.cpp
   glider_sim.cpp
   error_field.cpp
+  evaluation.cpp
 )
 target_include_directories(meander_domain PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(meander_domain PUBLIC Eigen3::Eigen PRIVATE meander_options)

@@ -437,11 +437,11 @@ std::string RandomErrorField::describe() const {
   return o.str();
 }
 
-std::vector<ErrorMode> RandomErrorField::modes() const {
-  std::vector<ErrorMode> m;
+std::vector<ErrorFieldMode> RandomErrorField::modes() const {
+  std::vector<ErrorFieldMode> m;
   m.reserve(count_);
   for (std::size_t i = 0; i < count_; ++i)
-    m.push_back(ErrorMode{Vec2(kx_[i], ky_[i]), om_[i], ph_[i], Vec2(ax_[i], ay_[i])});
+    m.push_back(ErrorFieldMode{Vec2(kx_[i], ky_[i]), om_[i], ph_[i], Vec2(ax_[i], ay_[i])});
   return m;
 }
 

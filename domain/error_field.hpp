@@ -63,7 +63,7 @@ struct ErrorFieldSpec {
 };
 
 /// One Fourier mode: adds amplitude * cos(k . p - omega t + phase) to e (for tests and plots).
-struct ErrorMode {
+struct ErrorFieldMode {
   Vec2 k{0.0, 0.0};          ///< wavevector (1 / length)
   double omega = 0.0;        ///< angular frequency (1 / time)
   double phase = 0.0;        ///< rad, in (0, 2 pi)
@@ -121,7 +121,7 @@ class RandomErrorField final : public CurrentField {
   const ErrorFieldSpec& spec() const noexcept { return spec_; }
   const CurrentField& base() const noexcept { return *base_; }
   /// The realisation's modes, in generation order (a copy).
-  std::vector<ErrorMode> modes() const;
+  std::vector<ErrorFieldMode> modes() const;
 
  private:
   std::shared_ptr<const CurrentField> base_;

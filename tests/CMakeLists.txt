@@ -10,6 +10,7 @@ add_executable(domain_tests
   domain_planner_tests.cpp
   domain_enum_tests.cpp
   domain_route_property_tests.cpp
+  domain_evaluation_tests.cpp
 )
 target_link_libraries(domain_tests PRIVATE meander_domain Catch2::Catch2WithMain meander_options)
 add_test(NAME domain_tests COMMAND domain_tests)

@@ -237,7 +237,7 @@ TEST_CASE("every realisation has mean square sigma^2 per component and uncorrela
       double uu = 0.0, vv = 0.0, uv = 0.0;
       const auto modes = f.modes();
       CHECK(modes.size() == (df ? 256u : 512u));
-      for (const ErrorMode& m : modes) {
+      for (const ErrorFieldMode& m : modes) {
         // space-time mean of (A cos(...))^2 is A^2 / 2; distinct modes average to 0
         uu += 0.5 * m.amplitude.x() * m.amplitude.x();
         vv += 0.5 * m.amplitude.y() * m.amplitude.y();
