@@ -16,6 +16,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <regex>
 #include <set>
 
 namespace meander {
@@ -281,6 +282,8 @@ ScenarioConfig study_scenario(const StudyConfig& study, const StudyMission& m, S
     std::string reason = e.what();
     const std::size_t cut = reason.find(": ", study.source.size() + 2);
     reason = cut == std::string::npos ? reason : reason.substr(cut + 2);
+    // Lines of the generated scenario mean nothing to the study's author.
+    reason = std::regex_replace(reason, std::regex(" \\(line [0-9]+\\)$"), "");
     if (k.find("mission.start") != std::string::npos) throw ConfigError(study.source, what + ".start", reason);
     if (k.find("mission.goal") != std::string::npos) throw ConfigError(study.source, what + ".goal", reason);
     throw ConfigError(study.source, what, "the run's scenario fails: " + k + ": " + reason);

@@ -91,3 +91,10 @@ if(MEANDER_SANITIZE MATCHES "undefined" AND CMAKE_CXX_COMPILER_ID MATCHES "Clang
   set_tests_properties(ubsan_canary_vptr PROPERTIES PASS_REGULAR_EXPRESSION
                        "ubsan_canary.cpp:[0-9]+:[0-9]+: runtime error: downcast of address")
 endif()
+
+# `meander evaluate` (docs/evaluation.md): determinism over worker counts, output consistency,
+# bad studies (tests/cli/evaluate_cli.sh).
+add_test(NAME evaluate_cli
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/evaluate_cli.sh $<TARGET_FILE:meander> ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/evaluate_cli)
+set_tests_properties(evaluate_cli PROPERTIES LABELS "cli;evaluate" TIMEOUT 300)
