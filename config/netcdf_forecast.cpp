@@ -1,5 +1,6 @@
 #include "config/netcdf_forecast.hpp"
 #include "config/roms_forecast.hpp"
+#include "domain/utc_time.hpp"
 
 #include <dlfcn.h>
 #include <netcdf.h>
@@ -984,11 +985,17 @@ const ComponentSearch kNorth{"northward velocity",
                               "surface_northward_sea_water_velocity", "sea_water_y_velocity"},
                              {"water_v", "vo", "v"}};
 
-VarMeta find_component(const NcFile& f, const std::string& override_name,
-                       const ComponentSearch& search) {
+/// The component's variable; nullopt when the file has none (`absent`, when given, says what was
+/// looked for, as the error find_component throws would). Ambiguity is always an error.
+std::optional<VarMeta> find_component_if_any(const NcFile& f, const std::string& override_name,
+                                             const ComponentSearch& search,
+                                             std::pair<std::string, std::string>* absent = nullptr) {
   if (!override_name.empty()) {
     if (auto v = find_var(f, override_name)) return *v;
-    f.fail(override_name, std::string("variable not found (requested as the ") + search.what + ")");
+    if (absent)
+      *absent = {override_name,
+                 std::string("variable not found (requested as the ") + search.what + ")"};
+    return std::nullopt;
   }
   const int n = var_count(f);
   std::vector<VarMeta> all;
@@ -1014,10 +1021,24 @@ VarMeta find_component(const NcFile& f, const std::string& override_name,
   for (const auto& name : search.names) {
     if (auto v = find_var(f, name)) return *v;
   }
-  f.fail(search.what, "no variable found: searched standard_name " +
-                          join(search.standard_names, ", ") + " and names " +
-                          join(search.names, ", "));
+  if (absent)
+    *absent = {search.what, "no variable found: searched standard_name " +
+                                join(search.standard_names, ", ") + " and names " +
+                                join(search.names, ", ")};
+  return std::nullopt;
 }
+
+/// The velocity components one file of a series holds, and what pairs a file holding only one
+/// of them with the file holding the other (docs/forecasts.md, "u and v in separate files").
+struct PartInfo {
+  bool has_u = true;  ///< a file holding both components (or a ROMS file) has both set
+  bool has_v = true;
+  std::string u_name, v_name;  ///< the variables found ("" for a missing component)
+  /// For a missing component: the item and reason find_component would have thrown.
+  std::pair<std::string, std::string> u_absent, v_absent;
+  std::vector<double> times_s;  ///< the file's whole time axis (files holding one component)
+  std::optional<double> run_time_s;
+};
 
 // ---------------------------------------------------------------------------------------------
 // Packing, fill values and units of a data variable
@@ -1278,8 +1299,43 @@ struct Selections {
   AxisSelection x, y, z, t;
 };
 
+/// A longitude axis across the seam of its own convention (350, 352, .., 358, 0, 2, .., 10 in a
+/// 0..360 file; 170, .., 180, -178, .., -170 in a -180..180 file) unwrapped by a whole turn after
+/// the seam (350 .. 370; 170 .. 190), in file order. One crossing only, and strictly monotonic
+/// once unwrapped; anything else is an error naming the variable. A step of more than 180
+/// degrees is the seam: no grid is that coarse.
+void unwrap_seam(const NcFile& f, const std::string& name, std::vector<double>& v) {
+  std::optional<std::size_t> seam;
+  for (std::size_t i = 0; i + 1 < v.size(); ++i) {
+    if (!(std::abs(v[i + 1] - v[i]) > 180.0)) continue;
+    if (seam) {
+      f.fail(name, "longitudes jump by more than 180 degrees twice, from " + fmt(v[*seam]) +
+                       " to " + fmt(v[*seam + 1]) + " at index " + std::to_string(*seam) +
+                       " and from " + fmt(v[i]) + " to " + fmt(v[i + 1]) + " at index " +
+                       std::to_string(i) +
+                       ": a longitude axis may cross the seam of its convention once");
+    }
+    seam = i;
+  }
+  if (!seam) return;
+  const double from = v[*seam], to = v[*seam + 1];
+  const double turn = to < from ? 360.0 : -360.0;
+  for (std::size_t k = *seam + 1; k < v.size(); ++k) v[k] += turn;
+  const bool descending = v[1] < v[0];
+  for (std::size_t i = 0; i + 1 < v.size(); ++i) {
+    const double step = v[i + 1] - v[i];
+    if (step != 0.0 && (step < 0.0) == descending) continue;
+    f.fail(name, "longitudes cross the seam from " + fmt(from) + " to " + fmt(to) + " at index " +
+                     std::to_string(*seam) +
+                     " but are not strictly monotonic once unwrapped (a whole turn added after "
+                     "the seam): value " + std::to_string(i) + " is " + fmt(v[i]) + ", value " +
+                     std::to_string(i + 1) + " is " + fmt(v[i + 1]));
+  }
+}
+
 AxisSelection select_longitude(const NcFile& f, const std::string& name, std::vector<double> raw,
                                const ForecastReadOptions& o) {
+  unwrap_seam(f, name, raw);
   FileAxis a = make_file_axis(f, name, std::move(raw), true);
   std::vector<double>& s = a.sorted;
   // A repeated seam column (-180 and 180, or 0 and 360) would make the grid span 360 degrees.
@@ -1511,6 +1567,16 @@ Selections build_selections(const NcFile& f, const VarLayout& u, const ForecastR
     sel.t = single(0.0);  // steady field; documented: the time is nominal
   }
   return sel;
+}
+
+/// The whole time axis of the file's velocity `lay` (unix seconds, file order): its time
+/// coordinate, a scalar time coordinate, or {0} for a steady field.
+std::vector<double> file_times(const NcFile& f, const VarLayout& lay) {
+  if (const DimRole* r = lay.role(Axis::t))
+    return time_values(f, *r->coord, read_coordinate_values(f, *r->coord));
+  if (auto c = scalar_coordinate(f, lay.var, Axis::t))
+    return time_values(f, *c, read_coordinate_values(f, *c));
+  return {0.0};
 }
 
 /// u and v (or a velocity and its error) must lie on the same grid.
@@ -1955,7 +2021,10 @@ struct ReadResult {
   std::optional<double> run_time_s;
 };
 
-ReadResult read_one(const std::string& path, const ForecastReadOptions& o, bool want_run_time) {
+/// One file. With `part` (a file of a series) the file may hold only one velocity component:
+/// the other's grid stays empty and `part` says which it holds (read_forecast_series pairs it).
+ReadResult read_one(const std::string& path, const ForecastReadOptions& o, bool want_run_time,
+                    PartInfo* part = nullptr) {
   validate_options(o);
   const std::lock_guard<std::mutex> lock(netcdf_mutex());
   const NcFile f(path);
@@ -1965,51 +2034,74 @@ ReadResult read_one(const std::string& path, const ForecastReadOptions& o, bool 
     return r;
   }
 
-  const VarMeta u = find_component(f, o.u_var, kEast);
-  const VarMeta v = find_component(f, o.v_var, kNorth);
-  if (u.id == v.id) f.fail(u.name, "found as both the eastward and the northward velocity");
-  const VarLayout lu = analyse_variable(f, u);
-  const VarLayout lv = analyse_variable(f, v);
-  check_same_grid(f, lu, lv, false);
+  std::pair<std::string, std::string> u_absent, v_absent;
+  const std::optional<VarMeta> u = find_component_if_any(f, o.u_var, kEast, &u_absent);
+  const std::optional<VarMeta> v = find_component_if_any(f, o.v_var, kNorth, &v_absent);
+  // A file of a series may hold one component (its partner file the other); nothing else may.
+  if (!u && (!part || !v)) f.fail(u_absent.first, u_absent.second);
+  if (!v && !part) f.fail(v_absent.first, v_absent.second);
+  if (u && v && u->id == v->id)
+    f.fail(u->name, "found as both the eastward and the northward velocity");
+  std::optional<VarLayout> lu, lv;
+  if (u) lu = analyse_variable(f, *u);
+  if (v) lv = analyse_variable(f, *v);
+  if (lu && lv) check_same_grid(f, *lu, *lv, false);
+  const VarLayout& grid_of = lu ? *lu : *lv;  // the grid every variable read must share
   std::optional<VarLayout> lue, lve;
   if (!o.u_err_var.empty()) {
     for (const std::string* name : {&o.u_err_var, &o.v_err_var}) {
+      // A file holding one component holds that component's error; its partner the other.
+      if (!(name == &o.u_err_var ? lu : lv)) continue;
       const auto e = find_var(f, *name);
       if (!e) f.fail(*name, "variable not found (requested as an error standard deviation)");
       VarLayout le = analyse_variable(f, *e);
-      check_same_grid(f, lu, le, true);
+      check_same_grid(f, grid_of, le, true);
       (name == &o.u_err_var ? lue : lve) = std::move(le);
     }
   }
 
-  const Selections sel = build_selections(f, lu, o);
+  const Selections sel = build_selections(f, grid_of, o);
   ReadResult r;
   ForecastGrid& g = r.grid;
   g.lon_deg = sel.x.values;
   g.lat_deg = sel.y.values;
   g.depth_m = sel.z.values;
   g.time_s = sel.t.values;
-  read_variable(f, lu, sel, false, o.read_block_bytes, g.u_mps);
-  read_variable(f, lv, sel, false, o.read_block_bytes, g.v_mps);
-  if (lue) {
-    read_variable(f, *lue, sel, true, o.read_block_bytes, g.u_err_mps);
-    read_variable(f, *lve, sel, true, o.read_block_bytes, g.v_err_mps);
-  }
+  if (lu) read_variable(f, *lu, sel, false, o.read_block_bytes, g.u_mps);
+  if (lv) read_variable(f, *lv, sel, false, o.read_block_bytes, g.v_mps);
+  if (lue) read_variable(f, *lue, sel, true, o.read_block_bytes, g.u_err_mps);
+  if (lve) read_variable(f, *lve, sel, true, o.read_block_bytes, g.v_err_mps);
   // Land is land for both components: a point with one component missing has no current.
+  // (A file holding one component is masked when it is paired with its partner.)
   std::size_t valid = 0;
-  for (std::size_t i = 0; i < g.u_mps.size(); ++i) {
-    if (std::isnan(g.u_mps[i]) || std::isnan(g.v_mps[i])) {
-      g.u_mps[i] = kNaNf;
-      g.v_mps[i] = kNaNf;
-    } else {
-      ++valid;
+  if (lu && lv) {
+    for (std::size_t i = 0; i < g.u_mps.size(); ++i) {
+      if (std::isnan(g.u_mps[i]) || std::isnan(g.v_mps[i])) {
+        g.u_mps[i] = kNaNf;
+        g.v_mps[i] = kNaNf;
+      } else {
+        ++valid;
+      }
     }
+  } else {
+    const std::vector<float>& c = lu ? g.u_mps : g.v_mps;
+    valid = static_cast<std::size_t>(
+        std::count_if(c.begin(), c.end(), [](float x) { return !std::isnan(x); }));
   }
   if (valid == 0) {
     const bool u_empty =
-        std::all_of(g.u_mps.begin(), g.u_mps.end(), [](float x) { return std::isnan(x); });
-    f.fail(u_empty ? u.name : v.name,
+        lu && std::all_of(g.u_mps.begin(), g.u_mps.end(), [](float x) { return std::isnan(x); });
+    f.fail(!lv || u_empty ? u->name : v->name,
            "contains no valid data in the selected region (every value is fill, missing or NaN)");
+  }
+  if (part) {
+    part->has_u = lu.has_value();
+    part->has_v = lv.has_value();
+    part->u_name = u ? u->name : std::string();
+    part->v_name = v ? v->name : std::string();
+    part->u_absent = u_absent;
+    part->v_absent = v_absent;
+    if (!lu || !lv) part->times_s = file_times(f, grid_of);
   }
   g.sources = {path};
   if (want_run_time) r.run_time_s = find_run_time(f);
@@ -2090,28 +2182,247 @@ ForecastGrid read_forecast(const std::string& path, const ForecastReadOptions& o
   return read_one(path, options, false).grid;
 }
 
-ForecastGrid read_forecast_series(const std::vector<std::string>& paths,
-                                  const ForecastReadOptions& options) {
-  if (paths.empty()) throw std::invalid_argument("read_forecast_series: no files");
-  std::vector<ReadResult> parts;
-  parts.reserve(paths.size());
-  for (const auto& p : paths) parts.push_back(read_one(p, options, true));
+namespace {
 
-  auto same = [](const std::vector<double>& a, const std::vector<double>& b, double tol) {
-    if (a.size() != b.size()) return false;
-    for (std::size_t i = 0; i < a.size(); ++i)
-      if (!(std::abs(a[i] - b[i]) <= tol)) return false;
-    return true;
+// ---------------------------------------------------------------------------------------------
+// u and v in separate files: pairing the files of a series that hold one component each
+// ---------------------------------------------------------------------------------------------
+
+constexpr double kSameTimeS = 1.0;  ///< times (and run times) this close are one time
+
+bool same_values(const std::vector<double>& a, const std::vector<double>& b, double tol) {
+  if (a.size() != b.size()) return false;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    if (!(std::abs(a[i] - b[i]) <= tol)) return false;
+  return true;
+}
+
+/// Both runs known and different: files of two runs. A file without a run time matches any.
+bool same_run(const std::optional<double>& a, const std::optional<double>& b) {
+  return !a || !b || std::abs(*a - *b) <= kSameTimeS;
+}
+
+std::string times_text(const std::vector<double>& t) {
+  if (t.empty()) return "no times";
+  if (t.size() == 1) return "1 time, " + iso8601_utc(t.front());
+  return std::to_string(t.size()) + " times " + iso8601_utc(t.front()) + " .. " +
+         iso8601_utc(t.back());
+}
+
+std::string run_text(const std::optional<double>& r) {
+  return r ? "run " + iso8601_utc(*r) : std::string("no run time");
+}
+
+/// "holds only the eastward velocity ('uo')"
+std::string holds_only(const PartInfo& p) {
+  return p.has_u ? "holds only the eastward velocity (" + in_quotes(p.u_name) + ")"
+                 : "holds only the northward velocity (" + in_quotes(p.v_name) + ")";
+}
+
+/// The units of a series in list order (of each unit's last file): one file holding both
+/// components, or a u-file and then the v-file of the same times and run. A file holding one
+/// component whose partner is not in the list is an error naming it and the missing component,
+/// or, with `unpaired`, listed there. Two candidates for one partner are always an error.
+std::vector<std::vector<std::size_t>> pair_components(const std::vector<std::string>& paths,
+                                                      const std::vector<PartInfo>& info,
+                                                      std::vector<std::size_t>* unpaired) {
+  const std::size_t n = paths.size();
+  auto lone = [&](std::size_t i, bool east) {
+    return (east ? info[i].has_u : info[i].has_v) && !(east ? info[i].has_v : info[i].has_u);
   };
+  auto fits = [&](std::size_t a, std::size_t b) {
+    return same_values(info[a].times_s, info[b].times_s, kSameTimeS) &&
+           same_run(info[a].run_time_s, info[b].run_time_s);
+  };
+  auto candidates = [&](std::size_t i, bool east) {  // files of component `east` fitting i
+    std::vector<std::size_t> c;
+    for (std::size_t j = 0; j < n; ++j)
+      if (j != i && lone(j, east) && fits(i, j)) c.push_back(j);
+    return c;
+  };
+  auto cannot_tell = [&](std::size_t i, const std::vector<std::size_t>& c) {
+    const PartInfo& p = info[i];
+    const std::string other = p.has_u ? "northward" : "eastward";
+    throw ForecastError(paths[i], p.has_u ? p.u_name : p.v_name,
+                        holds_only(p) + ", and " + paths[c[0]] + " and " + paths[c[1]] +
+                            " both hold only the " + other + " velocity for its times (" +
+                            times_text(p.times_s) + ", " + run_text(p.run_time_s) +
+                            "): cannot tell which one is its partner; list only one of them");
+  };
+  std::vector<std::ptrdiff_t> partner(n, -1);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!lone(i, true)) continue;
+    const auto vs = candidates(i, false);
+    if (vs.size() > 1) cannot_tell(i, vs);
+    if (vs.empty()) continue;
+    const auto us = candidates(vs[0], true);
+    if (us.size() > 1) cannot_tell(vs[0], us);
+    partner[i] = static_cast<std::ptrdiff_t>(vs[0]);
+    partner[vs[0]] = static_cast<std::ptrdiff_t>(i);
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    if (info[i].has_u == info[i].has_v || partner[i] >= 0) continue;
+    if (unpaired) {
+      unpaired->push_back(i);
+      continue;
+    }
+    const PartInfo& p = info[i];
+    const auto& absent = p.has_u ? p.v_absent : p.u_absent;
+    const std::string other = p.has_u ? "northward" : "eastward";
+    // The nearest thing to a partner: a file of the other component left without one.
+    for (std::size_t j = 0; j < n; ++j) {
+      if (!lone(j, !p.has_u) || partner[j] >= 0) continue;
+      const PartInfo& q = info[j];
+      const std::string why =
+          !same_values(p.times_s, q.times_s, kSameTimeS)
+              ? "their times differ (" + times_text(p.times_s) + " against " +
+                    times_text(q.times_s) + ")"
+              : "their runs differ (" + run_text(p.run_time_s) + " against " +
+                    run_text(q.run_time_s) + ")";
+      throw ForecastError(paths[i], absent.first,
+                          "not in this file, which " + holds_only(p) + "; " + paths[j] + " " +
+                              holds_only(q) + " but cannot be its partner: " + why +
+                              "; the u and v files of a split forecast must have the same times "
+                              "and run");
+    }
+    throw ForecastError(paths[i], absent.first,
+                        absent.second + "; this file " + holds_only(p) +
+                            " and no other file of the series holds the " + other +
+                            " velocity for its times (" + times_text(p.times_s) + ", " +
+                            run_text(p.run_time_s) +
+                            "): list the file with the " + other + " velocity of the same run");
+  }
+  std::vector<std::vector<std::size_t>> units;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (info[i].has_u && info[i].has_v) {
+      units.push_back({i});
+    } else if (partner[i] >= 0 && static_cast<std::size_t>(partner[i]) < i) {
+      const auto j = static_cast<std::size_t>(partner[i]);
+      units.push_back(info[i].has_u ? std::vector<std::size_t>{i, j} : std::vector<std::size_t>{j, i});
+    }
+  }
+  return units;
+}
+
+/// The header facts pair_components needs, without reading any velocity.
+PartInfo probe_part(const std::string& path, const ForecastReadOptions& o) {
+  const std::lock_guard<std::mutex> lock(netcdf_mutex());
+  const NcFile f(path);
+  PartInfo p;
+  if (roms::is_roms_layout(f.id())) return p;
+  const std::optional<VarMeta> u = find_component_if_any(f, o.u_var, kEast, &p.u_absent);
+  const std::optional<VarMeta> v = find_component_if_any(f, o.v_var, kNorth, &p.v_absent);
+  if (!u && !v) f.fail(p.u_absent.first, p.u_absent.second);
+  p.has_u = u.has_value();
+  p.has_v = v.has_value();
+  p.u_name = u ? u->name : std::string();
+  p.v_name = v ? v->name : std::string();
+  if (u && v) return p;
+  p.times_s = file_times(f, analyse_variable(f, u ? *u : *v));
+  p.run_time_s = find_run_time(f);
+  return p;
+}
+
+/// A u-file's grid and its v-file's joined into one forecast (the u-file's grid, the v-file's
+/// northward velocity), land where either is missing.
+ReadResult join_pair(const std::string& u_path, ReadResult u, const PartInfo& ui,
+                     const std::string& v_path, ReadResult v) {
+  ForecastGrid& g = u.grid;
+  const ForecastGrid& h = v.grid;
+  const char* what = nullptr;
+  if (!same_values(h.lon_deg, g.lon_deg, 1e-6))
+    what = "longitude";
+  else if (!same_values(h.lat_deg, g.lat_deg, 1e-6))
+    what = "latitude";
+  else if (!same_values(h.depth_m, g.depth_m, 1e-3))
+    what = "depth";
+  else if (!same_values(h.time_s, g.time_s, kSameTimeS))
+    what = "time";
+  if (what) {
+    auto dims = [](const ForecastGrid& x) {
+      return std::to_string(x.nx()) + "x" + std::to_string(x.ny()) + "x" + std::to_string(x.nz()) +
+             "x" + std::to_string(x.nt());
+    };
+    throw ForecastError(v_path, what,
+                        "grid differs from its eastward partner " + u_path + " (" + dims(h) +
+                            " vs " + dims(g) + " lon x lat x depth x time, from " +
+                            fmt(h.lon_deg.front()) + ", " + fmt(h.lat_deg.front()) + " vs " +
+                            fmt(g.lon_deg.front()) + ", " + fmt(g.lat_deg.front()) +
+                            "); the u and v files of a split forecast must share one grid");
+  }
+  g.v_mps = std::move(v.grid.v_mps);
+  g.v_err_mps = std::move(v.grid.v_err_mps);
+  std::size_t valid = 0;
+  for (std::size_t i = 0; i < g.u_mps.size(); ++i) {
+    if (std::isnan(g.u_mps[i]) || std::isnan(g.v_mps[i])) {
+      g.u_mps[i] = kNaNf;
+      g.v_mps[i] = kNaNf;
+    } else {
+      ++valid;
+    }
+  }
+  if (valid == 0)
+    throw ForecastError(u_path, ui.u_name,
+                        "has no valid value where " + v_path +
+                            " has a northward velocity (every point of the selected region is "
+                            "missing in one of the two files)");
+  g.sources = {u_path, v_path};
+  if (!u.run_time_s) u.run_time_s = v.run_time_s;
+  return u;
+}
+
+}  // namespace
+
+ForecastSeriesGroups group_forecast_series(const std::vector<std::string>& paths,
+                                           const ForecastReadOptions& options) {
+  std::vector<PartInfo> info;
+  info.reserve(paths.size());
+  for (const auto& p : paths) info.push_back(probe_part(p, options));
+  std::vector<std::size_t> unpaired;
+  ForecastSeriesGroups out;
+  for (const auto& unit : pair_components(paths, info, &unpaired)) {
+    out.groups.emplace_back();
+    for (std::size_t i : unit) out.groups.back().push_back(paths[i]);
+  }
+  for (std::size_t i : unpaired) out.unpaired.push_back(paths[i]);
+  return out;
+}
+
+ForecastGrid read_forecast_series(const std::vector<std::string>& in_paths,
+                                  const ForecastReadOptions& options) {
+  if (in_paths.empty()) throw std::invalid_argument("read_forecast_series: no files");
+  std::vector<ReadResult> read;
+  std::vector<PartInfo> info(in_paths.size());
+  read.reserve(in_paths.size());
+  for (std::size_t i = 0; i < in_paths.size(); ++i) {
+    read.push_back(read_one(in_paths[i], options, true, &info[i]));
+    info[i].run_time_s = read.back().run_time_s;
+  }
+  // One part per forecast: a file holding both components, or a u-file joined with its v-file.
+  // `paths[i]` names part i in messages (its u-file), `files[i]` are all its files.
+  std::vector<ReadResult> parts;
+  std::vector<std::string> paths;
+  std::vector<std::vector<std::string>> files;
+  for (const auto& unit : pair_components(in_paths, info, nullptr)) {
+    if (unit.size() == 1) {
+      parts.push_back(std::move(read[unit[0]]));
+    } else {
+      parts.push_back(join_pair(in_paths[unit[0]], std::move(read[unit[0]]), info[unit[0]],
+                                in_paths[unit[1]], std::move(read[unit[1]])));
+    }
+    paths.push_back(in_paths[unit[0]]);
+    files.push_back(parts.back().grid.sources);
+  }
+
   const ForecastGrid& first = parts.front().grid;
   for (std::size_t i = 1; i < parts.size(); ++i) {
     const ForecastGrid& g = parts[i].grid;
     const char* what = nullptr;
-    if (!same(g.lon_deg, first.lon_deg, 1e-6))
+    if (!same_values(g.lon_deg, first.lon_deg, 1e-6))
       what = "longitude";
-    else if (!same(g.lat_deg, first.lat_deg, 1e-6))
+    else if (!same_values(g.lat_deg, first.lat_deg, 1e-6))
       what = "latitude";
-    else if (!same(g.depth_m, first.depth_m, 1e-3))
+    else if (!same_values(g.depth_m, first.depth_m, 1e-3))
       what = "depth";
     else if (g.u_err_mps.empty() != first.u_err_mps.empty())
       what = "error variables";
@@ -2141,7 +2452,6 @@ ForecastGrid read_forecast_series(const std::vector<std::string>& paths,
     std::size_t part;
     std::size_t index;
   };
-  constexpr double kSameTimeS = 1.0;
   std::vector<Slice> slices;
   for (std::size_t p : order) {
     const ForecastGrid& g = parts[p].grid;
@@ -2179,7 +2489,7 @@ ForecastGrid read_forecast_series(const std::vector<std::string>& paths,
   }
   for (std::size_t p : order)
     if (used[p]) {
-      out.sources.push_back(paths[p]);
+      out.sources.insert(out.sources.end(), files[p].begin(), files[p].end());
       if (parts[p].run_time_s && !(*parts[p].run_time_s <= out.run_time_s))
         out.run_time_s = *parts[p].run_time_s;
     }
@@ -2199,14 +2509,12 @@ std::pair<double, double> forecast_series_time_span(const std::vector<std::strin
       last = std::max(last, span.second);
       continue;
     }
-    const VarMeta u = find_component(f, options.u_var, kEast);
-    const VarLayout lu = analyse_variable(f, u);
-    std::vector<double> t{0.0};
-    if (const DimRole* r = lu.role(Axis::t))
-      t = time_values(f, *r->coord, read_coordinate_values(f, *r->coord));
-    else if (auto c = scalar_coordinate(f, u, Axis::t))
-      t = time_values(f, *c, read_coordinate_values(f, *c));
-    for (double x : t) {
+    // Either component's time axis: a file of a split forecast holds only one of them.
+    std::pair<std::string, std::string> absent;
+    auto c = find_component_if_any(f, options.u_var, kEast, &absent);
+    if (!c) c = find_component_if_any(f, options.v_var, kNorth);
+    if (!c) f.fail(absent.first, absent.second);
+    for (double x : file_times(f, analyse_variable(f, *c))) {
       first = std::min(first, x);
       last = std::max(last, x);
     }

@@ -92,16 +92,40 @@ ForecastGrid read_forecast(const std::string& path, const ForecastReadOptions& o
 /// Joining: a newer run replaces every older slice whose time lies within the newer file's first
 /// and last time; older slices outside that span are kept. `sources` lists the files that
 /// contribute a slice, oldest run first.
+/// Split files: a file holding only the eastward velocity (found as read_forecast finds it) is
+/// paired with the file holding only the northward velocity for the same times (1 s) and run
+/// (when both say), and the pair is read as one forecast (`sources` lists both, u-file first);
+/// its u_err_var is read from the u-file, v_err_var from the v-file. A pair joins in time as one
+/// file does, at the list position of its later file.
 /// Throws ForecastError when the grids differ in longitude, latitude, depth or error variables
-/// (naming both files), and std::invalid_argument for an empty list.
+/// (naming both files), when a file holding one component has no partner (naming it and the
+/// missing component; and the other component's file that does not fit, and why), when two
+/// files fit one partner, and when the files of a pair differ in their grid (naming both);
+/// std::invalid_argument for an empty list.
 ForecastGrid read_forecast_series(const std::vector<std::string>& paths,
                                   const ForecastReadOptions& options = {});
+
+/// How read_forecast_series would group `paths`, from their headers and time axes only (no
+/// velocity is read; the box and time window of `options` are not used, the variable names are).
+struct ForecastSeriesGroups {
+  /// One file holding both components, or a u-file and then its v-file; in list order of each
+  /// group's last file.
+  std::vector<std::vector<std::string>> groups;
+  /// Files holding one component whose partner is not among `paths`, in list order.
+  std::vector<std::string> unpaired;
+};
+/// Throws ForecastError for a file that cannot be read and for two files fitting one partner
+/// (as read_forecast_series); a file without partner is listed in `unpaired`, not an error.
+/// For the daemon, which keeps a u-file until its v-file arrives.
+ForecastSeriesGroups group_forecast_series(const std::vector<std::string>& paths,
+                                           const ForecastReadOptions& options = {});
 
 /// The first and last time (seconds since 1970-01-01T00:00:00Z) the series of `paths` covers
 /// as a whole, whatever options.time_min_s/time_max_s say: the earliest first time and the
 /// latest last time over the files (joining never removes a file's ends). Reads only the
 /// velocity variables' time coordinates (found with options.u_var/v_var as read_forecast_series
-/// does); a file without a time axis counts as time 0. For messages that must name a file's true
+/// does: the eastward velocity's, else, in a file holding only the northward velocity, its);
+/// a file without a time axis counts as time 0. For messages that must name a file's true
 /// coverage when a time window kept only part of it. Throws ForecastError as read_forecast.
 std::pair<double, double> forecast_series_time_span(const std::vector<std::string>& paths,
                                                     const ForecastReadOptions& options = {});

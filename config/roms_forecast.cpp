@@ -585,21 +585,32 @@ ForecastGrid read_roms_forecast(int ncid, const std::string& path, const Forecas
   if (!(hc >= 0.0)) f.fail("hc", "is " + fmt(hc) + "; must be >= 0");
 
   // Positions, and the rho-point block the box needs.
-  const std::vector<double> lon = read_all(f, lay.lon), lat = read_all(f, lay.lat);
+  std::vector<double> lon = read_all(f, lay.lon);
+  const std::vector<double> lat = read_all(f, lay.lat);
   double fmin = std::numeric_limits<double>::infinity(), fmax = -fmin, gmin = fmin, gmax = -fmin;
   for (std::size_t p = 0; p < M * L; ++p) {
     const std::size_t j = p / L, i = p % L;
-    for (const auto* c : {&lon, &lat})
+    for (const std::vector<double>* c : std::initializer_list<const std::vector<double>*>{&lon, &lat})
       if (!std::isfinite((*c)[p]))
         f.fail(c == &lon ? "lon_rho" : "lat_rho", "value at (eta_rho " + std::to_string(j) + ", xi_rho " + std::to_string(i) + ") is missing or not finite");
     if (!(lat[p] >= -90.0 && lat[p] <= 90.0)) f.fail("lat_rho", "latitude " + fmt(lat[p]) + " outside [-90, 90]");
+    // A grid across the seam of its convention (179.9 next to -179.9) is continuous about its
+    // first rho point: every longitude within half a turn of it.
+    lon[p] += 360.0 * std::round((lon[0] - lon[p]) / 360.0);
     fmin = std::min(fmin, lon[p]);
     fmax = std::max(fmax, lon[p]);
     gmin = std::min(gmin, lat[p]);
     gmax = std::max(gmax, lat[p]);
   }
   if (fmax - fmin > 180.0)
-    f.fail("lon_rho", "longitudes span " + fmt(fmin) + " .. " + fmt(fmax) + " (more than 180 degrees: a grid across the seam of its longitude convention, or global, is not supported)");
+    f.fail("lon_rho", "longitudes span " + fmt(fmin) + " .. " + fmt(fmax) + " about the first rho point (more than 180 degrees: a global or near-global grid is not supported)");
+  // Unwrapped west of -180 (a first point just east of the antimeridian): a turn east, into
+  // [-180, 360).
+  if (fmin < -180.0) {
+    for (double& x : lon) x += 360.0;
+    fmin += 360.0;
+    fmax += 360.0;
+  }
 
   // Mean rho spacing (m), from the grid's own edges: the target spacing.
   auto edge_m = [&](std::size_t p, std::size_t q) {

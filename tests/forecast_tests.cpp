@@ -1095,10 +1095,17 @@ TEST_CASE("A coordinate that is not strictly monotonic is reported by name", "[b
     CHECK_THAT(error_of([&] { read_forecast(path); }),
                Contains(path) && Contains("time: repeated coordinate value"));
   }
-  SECTION("crossing the dateline in a -180..180 file") {
-    s.var("lon").data = {179.0, 179.5, -180.0, -179.5, -179.0};
+  SECTION("crossing the seam twice, or zig-zagging across it") {
+    s.var("lon").data = {179.0, 179.5, -180.0, 179.8, -179.0};
     write_file(path, s);
-    CHECK_THAT(error_of([&] { read_forecast(path); }), Contains("lon") && Contains("dateline"));
+    CHECK_THAT(error_of([&] { read_forecast(path); }),
+               Contains(path) && Contains("lon: longitudes jump by more than 180 degrees twice") &&
+                   Contains("from 179.5 to -180 at index 1") && Contains("from -180 to 179.8 at index 2"));
+    s.var("lon").data = {179.0, 179.5, -180.0, -179.5, -179.8};
+    write_file(path, s);
+    CHECK_THAT(error_of([&] { read_forecast(path); }),
+               Contains(path) && Contains("lon: longitudes cross the seam from 179.5 to -180") &&
+                   Contains("not strictly monotonic once unwrapped"));
   }
 }
 
