@@ -73,7 +73,9 @@ SentRoute sent_route(const PlanOutputContext& ctx) {
     geo.mapping->to_geographic(ctx.problem.goal.x(), ctx.problem.goal.y(), goal_lonlat.x(),
                                goal_lonlat.y());
   }
-  s.goto_points.back().lon_deg = goal_lonlat.x();
+  // The mission's goal in the mission box's convention (180.4 in a box across the
+  // antimeridian, 285.5 in a 0..360 box): sent in [-180, 180], as the route's points are.
+  s.goto_points.back().lon_deg = std::remainder(goal_lonlat.x(), 360.0);
   s.goto_points.back().lat_deg = goal_lonlat.y();
   s.moos_m.back() = ctx.goal_m ? *ctx.goal_m : ctx.problem.goal;
   return s;

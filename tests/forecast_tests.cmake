@@ -9,3 +9,12 @@ if(MEANDER_NCGEN)
   target_compile_definitions(forecast_tests PRIVATE MEANDER_NCGEN="${MEANDER_NCGEN}")
 endif()
 add_test(NAME forecast_tests COMMAND forecast_tests)
+# The seam tests read files that tests/data/write_seam_forecast.py writes with python3-netcdf4
+# and numpy (an independent writer); without them those tests warn and skip.
+execute_process(COMMAND /usr/bin/python3 -c "import netCDF4, numpy" RESULT_VARIABLE meander_seam_rc
+                OUTPUT_QUIET ERROR_QUIET)
+if(meander_seam_rc EQUAL 0)
+  target_compile_definitions(forecast_tests PRIVATE MEANDER_TEST_PYTHON="/usr/bin/python3")
+endif()
+target_compile_definitions(forecast_tests PRIVATE
+                           MEANDER_SEAM_WRITER="${CMAKE_CURRENT_LIST_DIR}/data/write_seam_forecast.py")

@@ -1384,6 +1384,285 @@ TEST_CASE("A box across the seam of a global 0..360 file is read in two parts", 
 }
 
 // ---------------------------------------------------------------------------------------------
+// u and v in separate files (issue 11): a series pairs a u-file with the v-file of its times
+// ---------------------------------------------------------------------------------------------
+
+/// `s` without the variable `drop`: a file holding one velocity component.
+FileSpec without(FileSpec s, const std::string& drop) {
+  s.remove_var(drop);
+  return s;
+}
+
+/// Same axes, and every value the same float (or NaN in both).
+void check_identical(const ForecastGrid& a, const ForecastGrid& b) {
+  CHECK(a.lon_deg == b.lon_deg);
+  CHECK(a.lat_deg == b.lat_deg);
+  CHECK(a.depth_m == b.depth_m);
+  CHECK(a.time_s == b.time_s);
+  auto same = [](const std::vector<float>& x, const std::vector<float>& y) {
+    if (x.size() != y.size()) return false;
+    for (std::size_t i = 0; i < x.size(); ++i)
+      if (!(x[i] == y[i] || (std::isnan(x[i]) && std::isnan(y[i])))) return false;
+    return true;
+  };
+  CHECK(same(a.u_mps, b.u_mps));
+  CHECK(same(a.v_mps, b.v_mps));
+  CHECK(same(a.u_err_mps, b.u_err_mps));
+  CHECK(same(a.v_err_mps, b.v_err_mps));
+}
+
+/// plain_file() as run `run` ("" = no run time) with times `times` (hours since 2000-01-01)
+/// and velocities offset by `du`.
+FileSpec run_file(const std::vector<double>& times, double du, const std::string& run) {
+  FileSpec s = plain_file();
+  s.var("time").data = times;
+  for (const char* c : {"u", "v"})
+    for (double& x : s.var(c).data) x += du;
+  if (!run.empty()) s.global_text["bulletin_date"] = run;
+  return s;
+}
+
+/// Writes `s` whole (name.nc) and split (name_u.nc, name_v.nc); returns the three paths.
+std::tuple<std::string, std::string, std::string> write_split(const TempDir& dir,
+                                                              const std::string& name,
+                                                              const FileSpec& s) {
+  const std::string whole = dir.file(name + ".nc"), u = dir.file(name + "_u.nc"),
+                    v = dir.file(name + "_v.nc");
+  write_file(whole, s);
+  write_file(u, without(s, "v"));
+  write_file(v, without(s, "u"));
+  return {whole, u, v};
+}
+
+TEST_CASE("u and v in separate files read as one forecast, in either order", "[split]") {
+  TempDir dir;
+  FileSpec s = plain_file();
+  s.var("u").data[7] = kNaN;  // missing in the u-file only: land for both components
+  const auto [whole, u, v] = write_split(dir, "a", s);
+  const ForecastGrid ref = read_forecast(whole);
+  REQUIRE(std::isnan(ref.v_mps[7]));
+  for (const auto& files : {std::vector<std::string>{u, v}, std::vector<std::string>{v, u}}) {
+    const ForecastGrid g = read_forecast_series(files);
+    check_identical(ref, g);
+    CHECK(g.sources == std::vector<std::string>{u, v});  // the u-file first
+  }
+  SECTION("a box, a depth limit and a time window read the same region of both files") {
+    ForecastReadOptions o;
+    o.lon_min_deg = 290.4;  // the other convention
+    o.lon_max_deg = 291.1;
+    o.lat_min_deg = 40.6;
+    o.lat_max_deg = 40.9;
+    o.depth_max_m = 5.0;
+    o.time_min_s = o.time_max_s = kUnix2000;
+    const ForecastGrid g = read_forecast_series({u, v}, o);
+    check_identical(read_forecast(whole, o), g);
+    CHECK(g.nx() == 4);
+  }
+  SECTION("names given with u_var and v_var, and error variables, each from its own file") {
+    FileSpec e = s;
+    for (const char* name : {"u_std", "v_std"}) {
+      VarSpec x = e.var("u");
+      x.name = name;
+      for (double& y : x.data) y = std::isnan(y) ? 0.01 : std::abs(y) * 0.5;
+      e.vars.push_back(x);
+    }
+    e.var("u").name = "zonal";
+    e.var("v").name = "merid";
+    write_file(whole, e);
+    write_file(u, without(without(e, "merid"), "v_std"));
+    write_file(v, without(without(e, "zonal"), "u_std"));
+    ForecastReadOptions o;
+    o.u_var = "zonal";
+    o.v_var = "merid";
+    o.u_err_var = "u_std";
+    o.v_err_var = "v_std";
+    const ForecastGrid g = read_forecast_series({v, u}, o);
+    check_identical(read_forecast(whole, o), g);
+    REQUIRE(!g.v_err_mps.empty());
+    // A file of one component lacks the other's override: that is how it is told apart.
+    CHECK_THAT(error_of([&] { read_forecast(u, o); }),
+               Contains(u) && Contains("merid: variable not found (requested as the northward"));
+  }
+  SECTION("a file holding one component is no forecast on its own") {
+    CHECK_THAT(error_of([&] { read_forecast(u); }),
+               Contains(u) && Contains("northward velocity: no variable found"));
+  }
+  SECTION("forecast_series_time_span reads either component's times") {
+    const auto span = meander::forecast_series_time_span({v});
+    CHECK(span.first == kUnix2000);
+    CHECK(span.second == kUnix2000 + 6 * 3600.0);
+    CHECK(meander::forecast_series_time_span({u, v}) == span);
+  }
+}
+
+TEST_CASE("Split pairs join in time as whole files do: a newer run replaces the overlap",
+          "[split][series]") {
+  TempDir dir;
+  SECTION("judged by their run times, whatever the list order") {
+    const auto [a, a_u, a_v] = write_split(dir, "a", run_file({0.0, 6.0}, 0.0, "2000-01-01 00:00:00"));
+    const auto [b, b_u, b_v] = write_split(dir, "b", run_file({6.0, 12.0}, 0.25, "2000-01-01 06:00:00"));
+    const ForecastGrid ref = read_forecast_series({a, b});
+    REQUIRE(ref.nt() == 3);
+    CHECK(ref.u_mps[ref.index(1, 0, 0, 0)] == as_float(known_u(0, 0, 0, 0) + 0.25));  // from b
+    const ForecastGrid g = read_forecast_series({b_v, a_u, b_u, a_v});
+    check_identical(ref, g);
+    CHECK(g.sources == std::vector<std::string>{a_u, a_v, b_u, b_v});
+    CHECK(g.run_time_s == ref.run_time_s);
+    check_identical(ref, read_forecast_series({b_u, a, b_v}));  // a whole file and a pair
+  }
+  SECTION("judged by list order (of each pair's later file) without run times") {
+    const auto [a, a_u, a_v] = write_split(dir, "a", run_file({0.0, 6.0}, 0.0, ""));
+    const auto [b, b_u, b_v] = write_split(dir, "b", run_file({6.0, 12.0}, 0.25, ""));
+    check_identical(read_forecast_series({a, b}), read_forecast_series({a_u, a_v, b_u, b_v}));
+    check_identical(read_forecast_series({b, a}), read_forecast_series({b_u, b_v, a_v, a_u}));
+    check_identical(read_forecast_series({a, b}), read_forecast_series({a_u, b_v, a_v, b_u}));
+  }
+}
+
+TEST_CASE("A split forecast whose files do not pair is a ForecastError naming them and why",
+          "[split][bad]") {
+  TempDir dir;
+  const auto [a, a_u, a_v] = write_split(dir, "a", run_file({0.0, 6.0}, 0.0, "2000-01-01 00:00:00"));
+  const auto [b, b_u, b_v] = write_split(dir, "b", run_file({6.0, 12.0}, 0.25, "2000-01-01 06:00:00"));
+  SECTION("a u-file without any v-file") {
+    const std::string msg = error_of([&] { read_forecast_series({a_u}); });
+    CHECK_THAT(msg, Contains(a_u + ": northward velocity: no variable found") &&
+                        Contains("this file holds only the eastward velocity ('u')") &&
+                        Contains("no other file of the series holds the northward velocity") &&
+                        Contains("2 times 2000-01-01T00:00:00Z .. 2000-01-01T06:00:00Z"));
+  }
+  SECTION("a v-file among whole files") {
+    CHECK_THAT(error_of([&] { read_forecast_series({b, a_v}); }),
+               Contains(a_v + ": eastward velocity: no variable found") &&
+                   Contains("holds only the northward velocity ('v')"));
+  }
+  SECTION("a u-file and a v-file of other times") {
+    CHECK_THAT(error_of([&] { read_forecast_series({a_u, b_v}); }),
+               Contains(a_u + ": northward velocity: not in this file") && Contains(b_v) &&
+                   Contains("cannot be its partner: their times differ (2 times "
+                            "2000-01-01T00:00:00Z .. 2000-01-01T06:00:00Z against 2 times "
+                            "2000-01-01T06:00:00Z .. 2000-01-01T12:00:00Z)"));
+  }
+  SECTION("a u-file and a v-file of the same times but another run") {
+    const std::string other = dir.file("other_run_v.nc");
+    write_file(other, without(run_file({0.0, 6.0}, 0.0, "2000-01-01 06:00:00"), "u"));
+    CHECK_THAT(error_of([&] { read_forecast_series({a_u, other}); }),
+               Contains(a_u) && Contains(other) &&
+                   Contains("their runs differ (run 2000-01-01T00:00:00Z against run "
+                            "2000-01-01T06:00:00Z)"));
+  }
+  SECTION("a pair on different grids") {
+    FileSpec moved = without(run_file({0.0, 6.0}, 0.0, "2000-01-01 00:00:00"), "u");
+    for (double& y : moved.var("lat").data) y += 0.1;
+    const std::string moved_v = dir.file("moved_v.nc");
+    write_file(moved_v, moved);
+    CHECK_THAT(error_of([&] { read_forecast_series({a_u, moved_v}); }),
+               Contains(moved_v + ": latitude: grid differs from its eastward partner " + a_u) &&
+                   Contains("must share one grid"));
+  }
+  SECTION("two u-files for the same times cannot be told apart") {
+    const std::string twin = dir.file("a_u_again.nc");
+    fs::copy_file(a_u, twin);
+    CHECK_THAT(error_of([&] { read_forecast_series({a_u, twin, a_v}); }),
+               Contains(a_v + ": v: holds only the northward velocity ('v'), and " + a_u + " and " +
+                        twin + " both hold only the eastward velocity for its times") &&
+                   Contains("cannot tell which one is its partner"));
+    const std::string twin_v = dir.file("a_v_again.nc");
+    fs::copy_file(a_v, twin_v);
+    CHECK_THAT(error_of([&] { read_forecast_series({a_u, a_v, twin_v}); }),
+               Contains(a_u + ": u: holds only the eastward velocity ('u'), and " + a_v + " and " +
+                        twin_v + " both hold only the northward velocity"));
+  }
+  SECTION("a pair without a point where both components are valid") {
+    FileSpec s = run_file({0.0, 6.0}, 0.0, "");
+    for (std::size_t n = 0; n < s.var("u").data.size(); ++n)
+      (n % 5 < 3 ? s.var("u") : s.var("v")).data[n] = kNaN;
+    const auto [w, w_u, w_v] = write_split(dir, "disjoint", s);
+    CHECK_THAT(error_of([&] { read_forecast_series({w_u, w_v}); }),
+               Contains(w_u + ": u: has no valid value where " + w_v + " has a northward velocity"));
+  }
+}
+
+TEST_CASE("group_forecast_series pairs files from their headers, listing lone ones", "[split]") {
+  TempDir dir;
+  const auto [a, a_u, a_v] = write_split(dir, "a", run_file({0.0, 6.0}, 0.0, ""));
+  const auto [b, b_u, b_v] = write_split(dir, "b", run_file({6.0, 12.0}, 0.0, ""));
+  const meander::ForecastSeriesGroups g = meander::group_forecast_series({a_u, b, a_v, b_v});
+  CHECK(g.groups == std::vector<std::vector<std::string>>{{b}, {a_u, a_v}});
+  CHECK(g.unpaired == std::vector<std::string>{b_v});
+  const std::string twin = dir.file("twin.nc");
+  fs::copy_file(a_u, twin);
+  CHECK_THAT(error_of([&] { meander::group_forecast_series({a_u, twin, a_v}); }),
+             Contains("cannot tell which one is its partner"));
+  CHECK_THAT(error_of([&] { meander::group_forecast_series({dir.file("missing.nc")}); }),
+             Contains("cannot open as netCDF"));
+}
+
+// ---------------------------------------------------------------------------------------------
+// Regional longitude axes across the seam of their own convention (issue 11), written by
+// python3-netcdf4 (tests/data/write_seam_forecast.py)
+// ---------------------------------------------------------------------------------------------
+
+#ifdef MEANDER_TEST_PYTHON
+const char* const kSeamPython = MEANDER_TEST_PYTHON;
+#else
+const char* const kSeamPython = "";
+#endif
+
+/// Writes the seam file and its seamless twin of `kind`; false when python is missing.
+bool write_seam_files(const std::string& kind, const std::string& seam, const std::string& plain) {
+  if (std::string(kSeamPython).empty()) return false;
+  const std::string cmd = std::string(kSeamPython) + " " + MEANDER_SEAM_WRITER + " " + kind + " " +
+                          seam + " " + plain + " > /dev/null";
+  REQUIRE(std::system(cmd.c_str()) == 0);
+  return true;
+}
+
+TEST_CASE("A longitude axis across its own seam reads as the same data written without it",
+          "[seam]") {
+  TempDir dir;
+  struct Case {
+    const char* kind;
+    double first, last;                                 // the read axis
+    std::vector<std::pair<double, double>> boxes;       // lon_min, lon_max
+  };
+  const std::vector<Case> cases{
+      {"greenwich", -10.0, 10.0, {{-2.0, 2.0}, {358.0, 2.0}, {355.0, 365.0}, {1.0, 3.0}, {352.0, 354.0}, {-8.0, -6.0}}},
+      {"greenwich-descending", -10.0, 10.0, {{-2.0, 2.0}, {358.0, 2.0}, {1.0, 3.0}}},
+      {"antimeridian", 170.0, 190.0, {{178.0, 182.0}, {178.0, -178.0}, {-179.0, -175.0}, {171.0, 175.0}}}};
+  for (const Case& c : cases) {
+    CAPTURE(c.kind);
+    const std::string seam = dir.file(std::string(c.kind) + "_seam.nc");
+    const std::string plain = dir.file(std::string(c.kind) + "_plain.nc");
+    if (!write_seam_files(c.kind, seam, plain)) {
+      WARN("/usr/bin/python3 with netCDF4 and numpy not found: seam file tests skipped");
+      return;
+    }
+    const ForecastGrid g = read_forecast(seam);
+    REQUIRE(g.nx() == 81);
+    CHECK(g.lon_deg.front() == c.first);
+    CHECK(g.lon_deg.back() == c.last);
+    check_identical(read_forecast(plain), g);
+    std::size_t land = 0;
+    for (float x : g.u_mps) land += std::isnan(x);
+    CHECK(land == 72 * 3 * 3 * 5);  // the island: 3 latitudes x 5 longitudes
+    for (const auto& [west, east] : c.boxes) {
+      CAPTURE(west, east);
+      ForecastReadOptions o;
+      o.lon_min_deg = west;
+      o.lon_max_deg = east;
+      o.lat_min_deg = 50.0;
+      o.lat_max_deg = 51.0;
+      const ForecastGrid s = read_forecast(seam, o);
+      check_identical(read_forecast(plain, o), s);
+      double w = east - west;
+      w -= 360.0 * std::floor(w / 360.0);
+      CHECK(s.nx() == static_cast<std::size_t>(std::lround(w / 0.25)) + 3);
+    }
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
 // Synthetic files
 // ---------------------------------------------------------------------------------------------
 
