@@ -408,6 +408,63 @@ TEST_CASE("a ROMS column is NaN below its floor and read only down to the depth 
   CHECK(g360.nx() == g.nx());
 }
 
+TEST_CASE("a ROMS grid across the antimeridian reads as the same grid away from it", "[roms][seam]") {
+  const std::string good = roms_file(2);
+  if (good.empty()) return;
+  ForecastReadOptions o = mission_box();
+  o.time_min_s = o.time_max_s = kT0 + 6 * 3600.0;
+  o.depth_max_m = 20.0;
+  const ForecastGrid ref = read_forecast(good, o);
+  // Moved east by `delta` and written in -180..180, so that lon_rho jumps from about 180 to
+  // about -180 inside the grid: its first rho point west of the antimeridian (179.8), or east
+  // of it (-179.9, the grid then unwrapped a turn east).
+  for (const double delta : {253.6, 253.9}) {
+    CAPTURE(delta);
+    const std::string path = (temp_dir() / ("roms_antimeridian_" + std::to_string(static_cast<int>(delta * 10)) + ".nc")).string();
+    std::filesystem::copy_file(good, path, std::filesystem::copy_options::overwrite_existing);
+    int nc = -1;
+    REQUIRE(nc_open(path.c_str(), NC_WRITE, &nc) == NC_NOERR);
+    std::vector<double> lon(static_cast<std::size_t>(kL * kM));
+    const int lon_id = varid(nc, "lon_rho");
+    REQUIRE(nc_get_var_double(nc, lon_id, lon.data()) == NC_NOERR);
+    std::size_t east = 0, west = 0;
+    for (double& x : lon) {
+      x = std::remainder(x + delta, 360.0);
+      (x > 0 ? east : west) += 1;
+    }
+    REQUIRE(east > 0);
+    REQUIRE(west > 0);
+    REQUIRE(nc_put_var_double(nc, lon_id, lon.data()) == NC_NOERR);
+    REQUIRE(nc_close(nc) == NC_NOERR);
+    ForecastReadOptions od = o;
+    od.lon_min_deg = std::remainder(*o.lon_min_deg + delta, 360.0);  // 179.6 or 179.9
+    od.lon_max_deg = std::remainder(*o.lon_max_deg + delta, 360.0);  // -179.6 or -179.3
+    const ForecastGrid g = read_forecast(path, od);
+    REQUIRE(g.nx() == ref.nx());
+    REQUIRE(g.ny() == ref.ny());
+    CHECK(g.lon_deg.front() > 179.0);  // continuous across 180, within [-180, 360)
+    CHECK(g.lon_deg.back() > 180.0);
+    for (std::size_t i = 0; i < g.nx(); ++i) CHECK(g.lon_deg[i] == Approx(ref.lon_deg[i] + delta).margin(1e-9));
+    // (The target spacing comes from the grid's edges in degrees: equal to rounding.)
+    for (std::size_t j = 0; j < g.ny(); ++j) CHECK(g.lat_deg[j] == Approx(ref.lat_deg[j]).margin(1e-9));
+    CHECK(g.depth_m == ref.depth_m);
+    std::size_t nan_mismatch = 0, valid = 0;
+    double worst = 0.0;
+    for (std::size_t n = 0; n < g.u_mps.size(); ++n) {
+      if (std::isnan(g.u_mps[n]) != std::isnan(ref.u_mps[n])) {
+        ++nan_mismatch;
+        continue;
+      }
+      if (std::isnan(g.u_mps[n])) continue;
+      ++valid;
+      worst = std::max({worst, std::abs(double(g.u_mps[n]) - ref.u_mps[n]), std::abs(double(g.v_mps[n]) - ref.v_mps[n])});
+    }
+    CHECK(nan_mismatch == 0);
+    CHECK(valid > 1000);
+    CHECK(worst < 1e-5);
+  }
+}
+
 TEST_CASE("a malformed ROMS file is a ForecastError naming the file and the variable", "[roms]") {
   if (roms_file(2).empty()) return;
   auto expect = [](const std::string& path, const std::string& what, const ForecastReadOptions& o = {}) {
