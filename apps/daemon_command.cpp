@@ -9,6 +9,7 @@
 #include "apps/report.hpp"
 #include "config/daemon_config.hpp"
 #include "config/mission_config.hpp"
+#include "config/netcdf_forecast.hpp"
 #include "config/problem_builder.hpp"
 #include "domain/utc_time.hpp"
 
@@ -21,6 +22,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -205,8 +207,17 @@ class Daemon : private SessionListener {
   /// parse, netCDF on a planar mission). True when the runtime got it.
   bool submit_forecast(const std::string& path, const char* why);
   /// Hands netCDF files to the runtime as one forecast (a series joined in time), labelled by
-  /// the last (newest) file's name; `alone` marks the retry of a file without its series.
-  void submit_files(std::vector<std::string> files, const std::string& why, bool alone = false);
+  /// the last (newest) file's name; `alone` marks the retry of a file without its series;
+  /// `unit`: how many of the last files are the new file's own forecast (2: a u-file and its
+  /// v-file), retried together when the series is rejected.
+  void submit_files(std::vector<std::string> files, const std::string& why, bool alone = false,
+                    std::size_t unit = 1);
+  /// The files a new netCDF file `path` is read with: the current series' files still there
+  /// (whole files and u/v pairs, the newest series_max_files - 1 of them) and the new file's
+  /// own forecast (the file, or it and its partner from unpaired_), `path` last; `unit` says
+  /// how many of the last files that is. False when `path` holds one velocity component whose
+  /// partner has not arrived: it is kept in unpaired_ and not submitted.
+  bool series_with(const std::string& path, std::vector<std::string>& files, std::size_t& unit);
   /// At start: the next of start_candidates_ (newest first), until the runtime has one.
   void submit_next_start_candidate();
   void handle_line(const std::string& line);
@@ -246,6 +257,7 @@ class Daemon : private SessionListener {
   struct Pending {
     std::vector<std::string> files;  ///< what the runtime reads (a netCDF series; or the one file)
     bool alone = false;              ///< the newest file retried without its series
+    std::size_t unit = 1;            ///< the last files that are the new forecast (2: a u/v pair)
   };
   std::map<std::string, Pending> submitted_;  ///< label (newest file name) -> what was sent
   std::map<std::string, daemon::FileStamp> submitted_stamps_;
@@ -253,12 +265,16 @@ class Daemon : private SessionListener {
   /// The netCDF files of the last forecast loaded, oldest run first: a new file is joined with
   /// them (DaemonConfig::series_max_files). Empty before one, or after an analytic forecast.
   std::vector<std::string> series_;
+  /// netCDF files holding one velocity component (a u-file, or a v-file) whose partner of the
+  /// same times has not arrived, oldest first: read with it when it does (series_with).
+  std::vector<std::string> unpaired_;
   /// At start, the forecast files newer than the resumed one (all of them on a first start),
   /// newest first and not yet tried: while the one being tried (start_trying_, a label) is
   /// rejected, the next is, so a corrupt file that arrived while the daemon was down does not
   /// hide the good one before it. Cleared when one loads, a new file arrives or on SIGHUP.
   std::vector<std::string> start_candidates_;
   std::string start_trying_;
+  std::string start_waited_;  ///< the start candidate just kept waiting for its u/v partner
   bool tried_any_start_candidate_ = false;
   bool stop_requested_ = false;
   std::string stop_reason_;
@@ -321,12 +337,9 @@ bool Daemon::submit_forecast(const std::string& path, const char* why) {
   } else {
     // Joined in time with the current forecast's files that are still there (newest kept).
     std::vector<std::string> files;
-    for (const auto& f : series_)
-      if (f != path && fs::exists(f)) files.push_back(f);
-    const auto keep = static_cast<std::size_t>(std::max(config_.series_max_files, 1) - 1);
-    if (files.size() > keep) files.erase(files.begin(), files.end() - static_cast<std::ptrdiff_t>(keep));
-    files.push_back(path);
-    submit_files(std::move(files), why);
+    std::size_t unit = 1;
+    if (!series_with(path, files, unit)) return false;
+    submit_files(std::move(files), why, false, unit);
     return true;
   }
   log_.info("forecast_submitted", name + " (" + why + ")");
@@ -336,7 +349,66 @@ bool Daemon::submit_forecast(const std::string& path, const char* why) {
   return true;
 }
 
-void Daemon::submit_files(std::vector<std::string> files, const std::string& why, bool alone) {
+bool Daemon::series_with(const std::string& path, std::vector<std::string>& files, std::size_t& unit) {
+  const auto keep = static_cast<std::size_t>(std::max(config_.series_max_files, 1) - 1);
+  std::vector<std::string> earlier, waiting;
+  for (const auto& f : series_)
+    if (f != path && fs::exists(f)) earlier.push_back(f);
+  auto in = [](const std::vector<std::string>& v, const std::string& f) {
+    return std::find(v.begin(), v.end(), f) != v.end();
+  };
+  for (const auto& f : unpaired_)
+    if (f != path && fs::exists(f) && !in(earlier, f)) waiting.push_back(f);
+  // Which files pair (a u-file with the v-file of its times) is read from their headers.
+  std::vector<std::string> candidates = earlier;
+  candidates.insert(candidates.end(), waiting.begin(), waiting.end());
+  candidates.push_back(path);
+  ForecastReadOptions o;
+  o.u_var = mission_.field.forecast.u_var;
+  o.v_var = mission_.field.forecast.v_var;
+  ForecastSeriesGroups groups;
+  try {
+    groups = group_forecast_series(candidates, o);
+  } catch (const std::exception&) {
+    // A file that cannot be read (or two candidates for one partner): the series as it
+    // is, one file a forecast, and the runtime's reader says what is wrong.
+    if (earlier.size() > keep) earlier.erase(earlier.begin(), earlier.end() - static_cast<std::ptrdiff_t>(keep));
+    files = std::move(earlier);
+    files.push_back(path);
+    unit = 1;
+    return true;
+  }
+  if (in(groups.unpaired, path)) {
+    unpaired_.erase(std::remove(unpaired_.begin(), unpaired_.end(), path), unpaired_.end());
+    unpaired_.push_back(path);
+    constexpr std::size_t kMaxUnpaired = 16;
+    if (unpaired_.size() > kMaxUnpaired) unpaired_.erase(unpaired_.begin());
+    log_.info("forecast_waiting", fs::path(path).filename().string() +
+                                      ": holds one velocity component only (u or v): waiting for the file "
+                                      "with the other one for the same times; they will be read together");
+    dirty_ = true;
+    return false;
+  }
+  std::vector<std::vector<std::string>> before;  // the current series' whole files and pairs
+  std::vector<std::string> own{path};
+  for (const auto& g : groups.groups) {
+    if (in(g, path)) {
+      own = g;  // the new file, or a u-file and its v-file: the new file last (the label)
+      std::stable_partition(own.begin(), own.end(), [&](const std::string& f) { return f != path; });
+    } else if (std::all_of(g.begin(), g.end(), [&](const std::string& f) { return in(earlier, f); })) {
+      before.push_back(g);
+    }
+  }
+  if (before.size() > keep) before.erase(before.begin(), before.end() - static_cast<std::ptrdiff_t>(keep));
+  files.clear();
+  for (const auto& g : before) files.insert(files.end(), g.begin(), g.end());
+  files.insert(files.end(), own.begin(), own.end());
+  unit = own.size();
+  return true;
+}
+
+void Daemon::submit_files(std::vector<std::string> files, const std::string& why, bool alone,
+                          std::size_t unit) {
   if (files.empty()) return;
   const std::string name = fs::path(files.back()).filename().string();
   std::string with;
@@ -349,7 +421,7 @@ void Daemon::submit_files(std::vector<std::string> files, const std::string& why
   ForecastSource source;
   source.label = name;
   source.files = files;
-  submitted_[name] = Pending{std::move(files), alone};
+  submitted_[name] = Pending{std::move(files), alone, unit};
   runtime().load_forecast(std::move(source));
   dirty_ = true;
 }
@@ -359,12 +431,17 @@ void Daemon::submit_next_start_candidate() {
   while (!start_candidates_.empty()) {
     const std::string path = start_candidates_.front();
     start_candidates_.erase(start_candidates_.begin());
-    if (submit_forecast(path, tried_any_start_candidate_ ? "the next newest at start: the newer one was rejected"
-                                                         : "newest in the forecast folder at start")) {
+    // The newer one may also be waiting for its u/v partner (unpaired_), rather than rejected.
+    const char* why = !tried_any_start_candidate_ ? "newest in the forecast folder at start"
+                      : !start_waited_.empty() ? "the next newest at start: the newer one waits for its u/v partner"
+                                               : "the next newest at start: the newer one was rejected";
+    start_waited_.clear();
+    if (submit_forecast(path, why)) {
       start_trying_ = fs::path(path).filename().string();
       tried_any_start_candidate_ = true;
       return;
     }
+    if (!unpaired_.empty() && unpaired_.back() == path) start_waited_ = path;
     tried_any_start_candidate_ = true;
   }
 }
@@ -448,6 +525,8 @@ void Daemon::forecast_loaded(const RuntimeEvent& e) {
     last_good_path_ = it->second.files.back();
     // A netCDF forecast's files are the series the next file joins; an analytic one has none.
     series_ = is_analytic_forecast_name(e.forecast.label) ? std::vector<std::string>{} : it->second.files;
+    for (const auto& file : series_)  // a partner that waited is in the forecast now
+      unpaired_.erase(std::remove(unpaired_.begin(), unpaired_.end(), file), unpaired_.end());
     submitted_.erase(it);
   }
   status_.last_forecast = f;
@@ -482,10 +561,13 @@ void Daemon::forecast_rejected(const RuntimeEvent& e) {
   note_error("forecast_rejected", e.forecast.label + ": " + e.message + "; the last good plan stays in place");
   // Joined with earlier files, the new one may still be good alone (another product's grid, an
   // earlier file damaged since): it is tried once by itself before it counts as bad.
-  if (pending.files.size() > 1 && !pending.alone) {
-    log_.info("forecast_series", e.forecast.label + " with " + std::to_string(pending.files.size() - 1) +
+  if (pending.files.size() > pending.unit && !pending.alone) {
+    log_.info("forecast_series", e.forecast.label + " with " + std::to_string(pending.files.size() - pending.unit) +
                                      " earlier file(s) was rejected: trying it alone");
-    submit_files({pending.files.back()}, "alone, after the series was rejected", true);
+    // Alone: the new file, or the new file with its u/v partner.
+    submit_files(std::vector<std::string>(pending.files.end() - static_cast<std::ptrdiff_t>(pending.unit),
+                                          pending.files.end()),
+                 "alone, after the series was rejected", true, pending.unit);
     return;
   }
   if (!start_trying_.empty() && e.forecast.label == start_trying_) {

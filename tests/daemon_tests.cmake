@@ -10,7 +10,7 @@ if(TARGET meander)
   find_program(MEANDER_BASH bash)
   if(MEANDER_BASH)
     # Each script: <name>.sh <meander binary> <work folder> <source tree>; exit 0 = pass.
-    foreach(script planar geographic check_config fatal disk series)
+    foreach(script planar geographic check_config fatal disk series split)
       add_test(NAME daemon_${script}
                COMMAND ${MEANDER_BASH} ${CMAKE_CURRENT_LIST_DIR}/daemon/${script}.sh
                        $<TARGET_FILE:meander> ${CMAKE_CURRENT_BINARY_DIR}/daemon_${script}
@@ -28,9 +28,10 @@ if(TARGET meander)
       set_tests_properties(daemon_soak_short PROPERTIES TIMEOUT 300 LABELS "daemon;soak")
     endif()
     # The geographic test plans through the example forecast the build writes.
-    set_tests_properties(daemon_geographic daemon_series PROPERTIES REQUIRED_FILES
+    set_tests_properties(daemon_geographic daemon_series daemon_split PROPERTIES REQUIRED_FILES
                          ${PROJECT_SOURCE_DIR}/config/examples/forecasts/nj_shelf_hycom.nc)
-    # The series test cuts the example forecast with python3-netcdf4; without it, skipped.
-    set_tests_properties(daemon_series PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
+    # The series and split tests cut the example forecast with python3-netcdf4; without it,
+    # skipped.
+    set_tests_properties(daemon_series daemon_split PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
   endif()
 endif()
