@@ -1618,6 +1618,34 @@ bool write_seam_files(const std::string& kind, const std::string& seam, const st
   return true;
 }
 
+TEST_CASE("A global axis written from its middle (180 .. 359, 0 .. 179) reads as a global grid",
+          "[seam]") {
+  TempDir dir;
+  const std::string plain = dir.file("global.nc"), rotated = dir.file("rotated.nc");
+  FileSpec s = grid_file(0.0, 360, 3);
+  write_file(plain, s);
+  const std::vector<std::string> dims{"time", "depth", "lat", "lon"};
+  for (double& x : s.var("lon").data) x = std::fmod(x + 180.0, 360.0);
+  for (int c = 0; c < 2; ++c)
+    s.var(c == 0 ? "u" : "v").data = generate(s, dims, [c](const Index& x) {
+      const double i = static_cast<double>((x.at("lon") + 180) % 360);  // grid_file's value there
+      return (c == 0 ? 1.0 : -1.0) * (0.001 * i + 0.01 * static_cast<double>(x.at("lat")) +
+                                      0.1 * static_cast<double>(x.at("depth")) +
+                                      0.2 * static_cast<double>(x.at("time")));
+    });
+  write_file(rotated, s);
+  const ForecastGrid g = read_forecast(rotated);
+  CHECK(g.lon_deg == range(-180.0, 1.0, 360));
+  check_same_values(read_forecast(plain), g);
+  for (const auto& [west, east] : {std::pair{-2.0, 2.0}, std::pair{178.0, 182.0}, std::pair{10.0, 20.0}}) {
+    CAPTURE(west, east);
+    ForecastReadOptions o;
+    o.lon_min_deg = west;
+    o.lon_max_deg = east;
+    check_identical(read_forecast(plain, o), read_forecast(rotated, o));
+  }
+}
+
 TEST_CASE("A longitude axis across its own seam reads as the same data written without it",
           "[seam]") {
   TempDir dir;
