@@ -34,6 +34,7 @@ target_link_libraries(meander_daemon PUBLIC meander_config meander_report meande
 add_library(meander_session STATIC
   plan_session.cpp
   closed_loop.cpp
+  evaluate_study.cpp
 )
 target_include_directories(meander_session PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(meander_session PUBLIC meander_actors meander_config meander_daemon meander_report

@@ -1,6 +1,7 @@
 // `meander evaluate STUDY.yaml`: many missions flown closed-loop under forecast error, each
 // strategy on the same truths, judged against its own promise and the hindsight optimum
-// (docs/evaluation.md).
+// (docs/evaluation.md). The study and its runs are apps/evaluate_study.*; this file runs them
+// on worker threads and writes the outputs.
 //
 // Determinism: every run is a pure function of the study (its truth from a seed derived from
 // the study's seed and the run's indices; the closed-loop runner's plans depend only on its
@@ -8,30 +9,19 @@
 // runs.csv, summary.csv, report.md and the plots are byte-identical for any --workers.
 // Wall-clock figures go to timing.csv only.
 
-#include "apps/closed_loop.hpp"
 #include "apps/commands.hpp"
 #include "apps/evaluate_report.hpp"
-#include "apps/report.hpp"
+#include "apps/evaluate_study.hpp"
+#include "config/mission_config.hpp"
 #include "config/netcdf_forecast.hpp"
-#include "config/problem_builder.hpp"
-#include "config/study_config.hpp"
-#include "domain/error_field.hpp"
-#include "domain/geo_mapping.hpp"
-#include "domain/glider_sim.hpp"
-#include "domain/planner.hpp"
-
-#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <atomic>
 #include <chrono>
-#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <mutex>
-#include <sstream>
-#include <streambuf>
 #include <thread>
 
 namespace meander::app {
@@ -39,32 +29,6 @@ namespace meander::app {
 namespace {
 
 namespace fs = std::filesystem;
-using Fields = std::vector<std::shared_ptr<const CurrentField>>;
-
-/// Swallows the closed-loop runner's event log (the study keeps only its results).
-class NullBuffer : public std::streambuf {
- protected:
-  int overflow(int c) override { return c == EOF ? 0 : c; }
-  std::streamsize xsputn(const char*, std::streamsize n) override { return n; }
-};
-
-struct Level {
-  std::string label;       ///< "0.05 m/s", "10 %", "hindcast.nc"
-  double rms = 0.0;        ///< velocity units (error_field)
-  double given = 0.0;      ///< as the study wrote it
-  bool files = false;
-};
-
-struct Job {
-  std::size_t mission = 0, level = 0, realisation = 0;
-  Strategy strategy = Strategy::hindsight;
-};
-
-struct JobResult {
-  RunOutcome run;
-  double wall_s = 0.0;
-  std::string error;  ///< a run that could not be made (reported, exit 1)
-};
 
 std::string fixed(double v, int digits) {
   char buf[64];
@@ -72,249 +36,13 @@ std::string fixed(double v, int digits) {
   return buf;
 }
 
-/// The study's missions: listed, or drawn in the sample boxes where the forecast has water at
-/// the departure and outside the graph.forbidden rectangles.
-std::vector<StudyMission> draw_missions(const StudyConfig& s, const PlanningProblem& base, const Fields& forecast) {
-  if (!s.sample) return s.missions;
-  const StudySample& sm = *s.sample;
-  StudyRng rng(sm.seed);
-  auto water = [&](const Vec2& p) {
-    if (!s.mission.domain.contains(p)) return false;
-    for (const Rect& r : s.mission.forbidden)
-      if (r.contains(p)) return false;
-    for (const auto& f : forecast) {
-      Vec2 c;
-      if (f->velocity(p.x(), p.y(), base.depart_time, c) != FieldStatus::ok) return false;
-    }
-    return true;
-  };
-  std::vector<StudyMission> out;
-  const long long max_draws = 1000LL * sm.count;
-  for (long long d = 0; d < max_draws && static_cast<int>(out.size()) < sm.count; ++d) {
-    StudyMission m;
-    m.start = {rng.uniform(sm.start_box.x_min, sm.start_box.x_max), rng.uniform(sm.start_box.y_min, sm.start_box.y_max)};
-    m.goal = {rng.uniform(sm.goal_box.x_min, sm.goal_box.x_max), rng.uniform(sm.goal_box.y_min, sm.goal_box.y_max)};
-    if ((m.goal - m.start).norm() < sm.min_distance || !water(m.start) || !water(m.goal)) continue;
-    m.name = "m" + std::to_string(out.size());
-    out.push_back(m);
-  }
-  if (static_cast<int>(out.size()) < sm.count)
-    throw ConfigError(s.source, "sample", "only " + std::to_string(out.size()) + " of " + std::to_string(sm.count) +
-                                              " start/goal pairs found in water, inside the domain and at least "
-                                              "min_distance apart after " + std::to_string(max_draws) + " draws");
-  return out;
-}
-
-class Study {
- public:
-  Study(const StudyConfig& s, std::vector<StudyMission> missions, PlanningProblem base, Fields forecast,
-        std::vector<Level> levels, Fields file_truth, double idle_timeout_s)
-      : s_(s),
-        missions_(std::move(missions)),
-        base_(std::move(base)),
-        forecast_(std::move(forecast)),
-        levels_(std::move(levels)),
-        file_truth_(std::move(file_truth)),
-        idle_timeout_s_(idle_timeout_s) {
-    for (std::size_t i = 0; i < missions_.size(); ++i)
-      scenarios_.push_back(study_scenario(s_, missions_[i], Strategy::nominal_replan, i));
-  }
-
-  const std::vector<StudyMission>& missions() const { return missions_; }
-  const std::vector<Level>& levels() const { return levels_; }
-  int realisations() const { return levels_.size() == 1 && levels_[0].files ? 1 : s_.truth.realisations; }
-
-  /// The truth of (mission, level, realisation): the same for every strategy, and for every
-  /// level the same error pattern scaled (common random numbers across levels and strategies).
-  Fields truth(std::size_t mission, std::size_t level, std::size_t realisation) const {
-    const Level& l = levels_[level];
-    if (l.files) return file_truth_;
-    if (l.rms == 0.0) return forecast_;
-    ErrorFieldSpec spec;
-    spec.component_rms = l.rms;
-    spec.length_scale = s_.truth.length_scale;
-    spec.time_scale = s_.truth.time_scale;
-    spec.seed = derive_seed(s_.truth.seed, mission, realisation);
-    spec.divergence_free = s_.truth.divergence_free;
-    Fields out;
-    for (const auto& f : forecast_) out.push_back(std::make_shared<RandomErrorField>(f, spec));
-    return out;
-  }
-
-  JobResult run(const Job& j) const {
-    const auto t0 = std::chrono::steady_clock::now();
-    JobResult out;
-    try {
-      const Fields truth = this->truth(j.mission, j.level, j.realisation);
-      switch (j.strategy) {
-        case Strategy::straight: out.run = fly_direct(j, truth); break;
-        case Strategy::hindsight: out.run = fly_hindsight(j, truth); break;
-        default: out.run = fly_closed_loop(j, truth); break;
-      }
-    } catch (const std::exception& e) {
-      out.error = e.what();
-    }
-    out.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    return out;
-  }
-
- private:
-  const ScenarioConfig& scenario(std::size_t mission) const { return scenarios_[mission]; }
-  double probe_time() const { return base_.depart_time + s_.position_after; }
-
-  GliderSimSettings sim_settings(const ScenarioConfig& sc) const {
-    GliderSimSettings gs;
-    gs.speed = sc.mission.vehicle_speed;
-    gs.max_step = sc.simulation.step;
-    gs.arrival_tolerance = sc.simulation.arrival_tolerance;
-    return gs;
-  }
-
-  /// Energy and the reserve: used, and whether the reserve was kept, over [depart, t_end].
-  void account_energy(const ScenarioConfig& sc, double t_end, RunOutcome& r) const {
-    if (!sc.mission.energy.enabled || !sc.simulation.battery_wh) return;
-    const BatteryDrain d = drain_battery(sc.mission.energy.model, *sc.simulation.battery_wh, r.depart, t_end);
-    r.energy_used_wh = *sc.simulation.battery_wh - d.remaining_wh;
-    if (d.remaining_wh < sc.mission.energy.model.reserve_wh) r.success = false;
-  }
-
-  /// Flies `track` through the truth from the mission's start, recording the probe.
-  void fly_track(const ScenarioConfig& sc, const Fields& truth, GliderTrack track, RunOutcome& r) const {
-    GliderSimulator sim(truth, sim_settings(sc), r.depart, sc.mission.start);
-    sim.follow(std::move(track));
-    const double end = sc.simulation.end_time;
-    SimResult res;
-    if (probe_time() <= end) {
-      res = sim.advance(std::max(probe_time(), r.depart));
-      if (res.status != SimStatus::field_unavailable) r.probe_position = sim.position();
-    }
-    if (res.status != SimStatus::goal_reached && res.status != SimStatus::field_unavailable) res = sim.advance(end);
-    r.outcome = res.status == SimStatus::goal_reached ? "goal"
-                : res.status == SimStatus::field_unavailable ? "left_field"
-                                                             : "end_time";
-    if (res.status == SimStatus::goal_reached) {
-      r.arrived = true;
-      for (const SimEvent& e : res.events)
-        if (e.kind == SimEvent::Kind::goal_reached) r.arrival = e.time;
-      if (!r.arrival) r.arrival = sim.time();
-    }
-    r.success = r.arrived;
-    account_energy(sc, r.arrival.value_or(sim.time()), r);
-  }
-
-  RunOutcome fly_direct(const Job& j, const Fields& truth) const {
-    const ScenarioConfig& sc = scenario(j.mission);
-    RunOutcome r;
-    r.depart = sc.start_time();
-    GliderTrack track;
-    track.waypoints.push_back(sc.mission.goal);
-    fly_track(sc, truth, track, r);
-    return r;
-  }
-
-  RunOutcome fly_hindsight(const Job& j, const Fields& truth) const {
-    const ScenarioConfig& sc = scenario(j.mission);
-    PlanningProblem p = base_;
-    p.start = sc.mission.start;
-    p.goal = sc.mission.goal;
-    p.search.algorithm = nominal_counterpart(base_.search.algorithm);
-    if (p.dive_profiles.empty()) {
-      p.field = truth.front();
-    } else {
-      p.dive_profiles = truth;
-      p.field = truth.front();
-    }
-    const SearchResult plan = solve(p);
-    RunOutcome r;
-    r.depart = p.depart_time;
-    if (plan.status != SearchStatus::found) {
-      r.outcome = "no_route";
-      return r;
-    }
-    r.promised = plan.arrival;
-    r.predicted_box = predicted_position_box(plan.path, probe_time(), s_.position_margin);
-    fly_track(sc, truth, track_from_plan(plan, p.goal, sc.simulation.arrival_tolerance), r);
-    return r;
-  }
-
-  RunOutcome fly_closed_loop(const Job& j, const Fields& truth) const {
-    const ScenarioConfig sc = study_scenario(s_, missions_[j.mission], j.strategy, j.mission);
-    NullBuffer nb;
-    std::ostream log(&nb);
-    ClosedLoopOptions o;
-    o.idle_timeout_s = idle_timeout_s_;
-    o.probe_times = {probe_time()};
-    o.keep_track_on_no_route = true;
-    const ClosedLoopResult res = run_closed_loop(sc, truth, log, o);
-    RunOutcome r;
-    r.depart = sc.start_time();
-    r.outcome = res.summary["outcome"].get<std::string>();
-    r.arrived = r.outcome == "goal";
-    if (r.arrived) r.arrival = res.summary["arrival_time"].get<double>();
-    r.success = r.arrived;
-    r.replans = res.summary["replans"].get<std::uint64_t>();
-    if (res.first_plan && res.first_plan->status == SearchStatus::found) {
-      r.promised = res.first_plan->arrival;
-      r.predicted_box = predicted_position_box(res.first_plan->path, probe_time(), s_.position_margin);
-    }
-    if (!res.probes.empty()) r.probe_position = res.probes.front();
-    if (sc.mission.energy.enabled && sc.simulation.battery_wh && !res.summary["energy_left_wh"].is_null()) {
-      const double left = res.summary["energy_left_wh"].get<double>();
-      r.energy_used_wh = *sc.simulation.battery_wh - left;
-      if (left < sc.mission.energy.model.reserve_wh) r.success = false;
-    }
-    return r;
-  }
-
-  const StudyConfig& s_;
-  std::vector<StudyMission> missions_;
-  PlanningProblem base_;
-  Fields forecast_;
-  std::vector<Level> levels_;
-  Fields file_truth_;
-  double idle_timeout_s_;
-  std::vector<ScenarioConfig> scenarios_;  // per mission, nominal replan (settings, start, goal)
-};
-
-Fields profile_fields_of(const PlanningProblem& p) {
-  return p.dive_profiles.empty() ? Fields{p.field} : p.dive_profiles;
-}
-
 }  // namespace
 
 int run_evaluate(const EvaluateOptions& o) {
   const auto wall0 = std::chrono::steady_clock::now();
-  StudyConfig s;
-  std::vector<StudyMission> missions;
-  PlanningProblem base;
-  Fields forecast, file_truth;
-  std::vector<Level> levels;
+  std::unique_ptr<EvaluationStudy> study;
   try {
-    s = load_study_config(o.study_path);
-    base = make_problem(s.mission);
-    forecast = profile_fields_of(base);
-    missions = draw_missions(s, base, forecast);
-    if (s.truth.kind == StudyTruth::Kind::files) {
-      MissionConfig m = s.mission;
-      m.field.forecast.files = s.truth.files;
-      const PlanningProblem tp = make_problem(m);
-      file_truth = profile_fields_of(tp);
-      if (file_truth.size() != forecast.size())
-        throw ConfigError(s.source, "truth.files", "the truth has " + std::to_string(file_truth.size()) +
-                                                      " dive profiles, the forecast " + std::to_string(forecast.size()));
-      levels.push_back({s.truth.files_label, 0.0, 0.0, true});
-    } else {
-      double vmax = 0.0;
-      for (const auto& f : forecast) vmax = std::max(vmax, f->max_speed());
-      for (double v : s.truth.rms) {
-        Level l;
-        l.given = v;
-        l.rms = s.truth.rms_relative ? v * vmax : v;
-        l.label = s.truth.rms_relative ? fixed(100.0 * v, v * 100.0 == std::floor(v * 100.0) ? 0 : 1) + " %"
-                                       : fixed(v, 2) + (s.mission.geo.enabled ? " m/s" : "");
-        levels.push_back(l);
-      }
-    }
+    study = std::make_unique<EvaluationStudy>(o.study_path, o.idle_timeout_s);
   } catch (const ConfigError& e) {
     std::cerr << "meander: " << e.what() << "\n";
     return kExitBadInput;
@@ -325,23 +53,7 @@ int run_evaluate(const EvaluateOptions& o) {
     std::cerr << "meander: " << o.study_path << ": " << e.what() << "\n";
     return kExitBadInput;
   }
-
-  std::unique_ptr<Study> study;
-  try {
-    study = std::make_unique<Study>(s, missions, base, forecast, levels, file_truth, o.idle_timeout_s);
-  } catch (const ConfigError& e) {
-    std::cerr << "meander: " << e.what() << "\n";
-    return kExitBadInput;
-  }
-  // Jobs: mission-major, then level, realisation, strategy (the order of every output).
-  std::vector<Job> jobs;
-  for (std::size_t m = 0; m < study->missions().size(); ++m)
-    for (std::size_t l = 0; l < levels.size(); ++l)
-      for (int k = 0; k < study->realisations(); ++k) {
-        std::vector<Strategy> st = s.strategies;
-        if (std::find(st.begin(), st.end(), Strategy::hindsight) == st.end()) st.push_back(Strategy::hindsight);
-        for (Strategy x : st) jobs.push_back({m, l, static_cast<std::size_t>(k), x});
-      }
+  const std::size_t n = study->jobs().size();
 
   std::error_code ec;
   fs::create_directories(o.out_dir, ec);
@@ -352,84 +64,31 @@ int run_evaluate(const EvaluateOptions& o) {
   const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
   const int workers = o.workers > 0 ? o.workers : static_cast<int>(hw);
   if (!o.quiet)
-    std::cout << "meander evaluate: " << o.study_path << " (" << s.name << "): " << study->missions().size()
-              << " missions x " << levels.size() << " error levels x " << study->realisations()
-              << " truths x " << (jobs.size() / std::max<std::size_t>(1, study->missions().size() * levels.size() *
-                                                                           static_cast<std::size_t>(study->realisations())))
-              << " strategies = " << jobs.size() << " runs on " << workers << " workers\n";
+    std::cout << "meander evaluate: " << o.study_path << " (" << study->name() << "): " << study->describe() << " on "
+              << workers << " workers\n";
 
-  std::vector<JobResult> results(jobs.size());
+  std::vector<EvaluationJobResult> results(n);
   std::atomic<std::size_t> next{0}, done{0};
   std::mutex print;
   auto worker = [&] {
     for (;;) {
       const std::size_t i = next.fetch_add(1);
-      if (i >= jobs.size()) return;
-      results[i] = study->run(jobs[i]);
-      const std::size_t n = done.fetch_add(1) + 1;
-      if (!o.quiet && (n % 10 == 0 || n == jobs.size())) {
+      if (i >= n) return;
+      results[i] = study->run(i);
+      const std::size_t k = done.fetch_add(1) + 1;
+      if (!o.quiet && (k % 10 == 0 || k == n)) {
         std::lock_guard<std::mutex> lock(print);
-        std::cerr << "meander: evaluate: " << n << " of " << jobs.size() << " runs done\n";
+        std::cerr << "meander: evaluate: " << k << " of " << n << " runs done\n";
       }
     }
   };
   std::vector<std::thread> pool;
-  for (int w = 0; w < std::min<int>(workers, static_cast<int>(jobs.size())); ++w) pool.emplace_back(worker);
+  for (int w = 0; w < std::min<int>(workers, static_cast<int>(n)); ++w) pool.emplace_back(worker);
   for (auto& t : pool) t.join();
 
-  // Measures: each run against the hindsight run of its mission, level and truth.
-  EvaluationData data;
-  data.study = s.name;
-  data.source = s.source;
-  data.geographic = s.mission.geo.enabled;
-  data.time_unit_s = s.mission.geo.enabled ? 3600.0 : 1.0;
-  for (const Level& l : levels) data.levels.push_back(l.label);
-  for (const StudyMission& m : study->missions()) {
-    data.missions.push_back(m.name);
-    std::string note;
-    if (s.mission.geo.enabled) {
-      double lon0 = 0, lat0 = 0, lon1 = 0, lat1 = 0;
-      s.mission.geo.mapping->to_geographic(m.start.x(), m.start.y(), lon0, lat0);
-      s.mission.geo.mapping->to_geographic(m.goal.x(), m.goal.y(), lon1, lat1);
-      note = "(lon " + fixed(lon0, 4) + ", lat " + fixed(lat0, 4) + ") -> (lon " + fixed(lon1, 4) + ", lat " +
-             fixed(lat1, 4) + "), " + fixed((m.goal - m.start).norm() / 1000.0, 1) + " km";
-    } else {
-      note = "(" + fixed(m.start.x(), 3) + ", " + fixed(m.start.y(), 3) + ") -> (" + fixed(m.goal.x(), 3) + ", " +
-             fixed(m.goal.y(), 3) + "), " + fixed((m.goal - m.start).norm(), 3);
-    }
-    data.mission_notes.push_back(note);
-  }
-  data.strategies = s.strategies;
   int failures = 0;
-  for (std::size_t i = 0; i < jobs.size(); ++i) {
-    const Job& j = jobs[i];
-    std::optional<double> optimum;
-    for (std::size_t h = 0; h < jobs.size(); ++h)
-      if (jobs[h].strategy == Strategy::hindsight && jobs[h].mission == j.mission && jobs[h].level == j.level &&
-          jobs[h].realisation == j.realisation)
-        optimum = results[h].run.arrival;
-    if (!results[i].error.empty()) {
-      ++failures;
-      std::cerr << "meander: evaluate: run " << i << " (" << study->missions()[j.mission].name << ", "
-                << levels[j.level].label << ", truth " << j.realisation << ", " << to_string(j.strategy)
-                << ") failed: " << results[i].error << "\n";
-    }
-    if (std::find(s.strategies.begin(), s.strategies.end(), j.strategy) == s.strategies.end()) continue;
-    EvaluationRun r;
-    r.mission = j.mission;
-    r.level = j.level;
-    r.realisation = j.realisation;
-    r.strategy = j.strategy;
-    r.outcome = results[i].run;
-    r.measures = measure(results[i].run, optimum);
-    r.optimum = optimum;
-    r.wall_s = results[i].wall_s;
-    r.error = results[i].error;
-    data.runs.push_back(std::move(r));
-  }
-  data.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-  data.workers = workers;
-
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  const EvaluationData data = study->assemble(results, wall, workers, failures);
   try {
     write_evaluation(data, o.out_dir);
   } catch (const std::exception& e) {
