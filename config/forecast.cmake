@@ -61,7 +61,8 @@ endif()
 add_library(meander_forecast STATIC
   ${CMAKE_CURRENT_SOURCE_DIR}/netcdf_forecast.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/roms_forecast.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/forecast_snapshot.cpp)
+  ${CMAKE_CURRENT_SOURCE_DIR}/forecast_snapshot.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/forecast_provider.cpp)
 target_include_directories(meander_forecast PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(meander_forecast PUBLIC meander_domain PRIVATE meander_netcdf_c meander_options ${CMAKE_DL_LIBS})
 add_library(meander_netcdf ALIAS meander_forecast)

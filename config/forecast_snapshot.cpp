@@ -208,6 +208,9 @@ ForecastSnapshot read_forecast_snapshot(const MissionConfig& m, const std::vecto
   out.id.label = files;
   out.id.files = grid.sources;
   out.id.run_unix_s = grid.run_time_s;
+  out.id.provider = grid.provider;
+  out.id.provider_attributes = grid.provider_attributes;
+  out.id.warnings = grid.warnings;
   out.id.coverage_begin_unix_s = grid.time_s.front();
   out.id.coverage_end_unix_s = grid.time_s.back();
   return out;

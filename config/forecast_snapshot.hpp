@@ -46,7 +46,8 @@ struct ForecastUse {
 /// The forecast mission `m`'s fields from the netCDF `files` (read with m.field.forecast's
 /// variables, dive profiles, hold_last_slice and table_spacing_m; time origin the departure) and
 /// its grid with the forecast's land (a cell is land when it is land in every dive profile) and
-/// graph.forbidden masked. `id` gets label (the file names), files, run time and coverage.
+/// graph.forbidden masked. `id` gets label (the file names), files, run time, coverage,
+/// provider (with its attributes) and the reader's warnings.
 /// Requires a geographic mission (m.geo.mapping set) and non-empty `files`. Throws ForecastError
 /// for a file it cannot use, ConfigError for a forecast that does not cover the mission (see
 /// ForecastUse for which file and keys the messages name).

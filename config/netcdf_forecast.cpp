@@ -1,5 +1,6 @@
 #include "config/netcdf_forecast.hpp"
 #include "config/roms_forecast.hpp"
+#include "config/forecast_provider.hpp"
 
 #include <dlfcn.h>
 #include <netcdf.h>
@@ -1950,6 +1951,89 @@ std::optional<double> find_run_time(const NcFile& f) {
   return std::nullopt;
 }
 
+/// The provider from the global attributes (forecast_provider.hpp). Metadata only: an
+/// attribute that is absent, numeric, unreadable or longer than kProviderAttributeReadLimit
+/// is left out (the last noted as not read), never an error.
+ForecastProvider find_provider(const NcFile& f) {
+  std::vector<std::pair<std::string, std::string>> raw;
+  for (const char* name : provider_attribute_names()) {
+    nc_type type = NC_NAT;
+    std::size_t len = 0;
+    if (nc_inq_att(f.id(), NC_GLOBAL, name, &type, &len) != NC_NOERR) continue;
+    if (type != NC_CHAR && type != NC_STRING) continue;
+    if (type == NC_CHAR && len > kProviderAttributeReadLimit) {
+      raw.emplace_back(name, "(not read: " + std::to_string(len) + " bytes)");
+      continue;
+    }
+    try {
+      if (auto text = text_att(f, NC_GLOBAL, name)) raw.emplace_back(name, std::move(*text));
+    } catch (const ForecastError&) {
+      // unreadable metadata does not make the forecast unreadable
+    }
+  }
+  return describe_provider(raw);
+}
+
+const char* storage_type_name(nc_type t) {
+  switch (t) {
+    case NC_BYTE: return "byte";
+    case NC_UBYTE: return "ubyte";
+    case NC_SHORT: return "short";
+    case NC_USHORT: return "ushort";
+    case NC_INT: return "int";
+    case NC_UINT: return "uint";
+    case NC_INT64: return "int64";
+    case NC_UINT64: return "uint64";
+    case NC_FLOAT: return "float";
+    case NC_DOUBLE: return "double";
+    default: return "other";
+  }
+}
+
+/// How `v` is stored (chunks, deflate) and, with `sel` and `lay`, what of it the read kept.
+/// Metadata only: an inquiry that fails reads as contiguous, uncompressed.
+VariableStorage velocity_storage(const NcFile& f, const VarMeta& v, const VarLayout* lay,
+                                 const Selections* sel) {
+  VariableStorage s;
+  s.name = v.name;
+  s.type = storage_type_name(v.type);
+  std::vector<std::size_t> chunks(v.dims.size(), 0);
+  int storage = NC_CONTIGUOUS;
+  if (!v.dims.empty() && nc_inq_var_chunking(f.id(), v.id, &storage, chunks.data()) != NC_NOERR)
+    storage = NC_CONTIGUOUS;
+  s.chunked = storage == NC_CHUNKED;
+  int shuffle = 0, deflate = 0, level = 0;
+  if (nc_inq_var_deflate(f.id(), v.id, &shuffle, &deflate, &level) == NC_NOERR) {
+    s.shuffle = shuffle != 0;
+    s.deflate_level = deflate ? level : 0;
+  }
+  for (std::size_t k = 0; k < v.dims.size(); ++k) {
+    VariableStorage::Dimension d;
+    d.name = dim_name(f, v.dims[k]);
+    d.length = dim_len(f, v.dims[k]);
+    d.chunk = s.chunked ? chunks[k] : 0;
+    const Axis axis = lay && k < lay->dims.size() ? lay->dims[k].axis : Axis::none;
+    if (axis != Axis::none) d.axis = axis_label(axis);
+    const AxisSelection* a = !sel                ? nullptr
+                             : axis == Axis::x   ? &sel->x
+                             : axis == Axis::y   ? &sel->y
+                             : axis == Axis::z   ? &sel->z
+                             : axis == Axis::t   ? &sel->t
+                                                 : nullptr;
+    if (a) {
+      for (const Run& r : a->runs) {
+        d.kept += r.count;
+        if (d.chunk > 0) d.chunks_touched += (r.start + r.count - 1) / d.chunk - r.start / d.chunk + 1;
+      }
+    } else if (sel && lay) {
+      d.kept = 1;  // a length-1 dimension without meaning, read at index 0
+      d.chunks_touched = d.chunk > 0 ? 1 : 0;
+    }
+    s.dims.push_back(std::move(d));
+  }
+  return s;
+}
+
 struct ReadResult {
   ForecastGrid grid;
   std::optional<double> run_time_s;
@@ -1962,6 +2046,11 @@ ReadResult read_one(const std::string& path, const ForecastReadOptions& o, bool 
   if (roms::is_roms_layout(f.id())) {  // ROMS (curvilinear, staggered, s-levels): roms_forecast.cpp
     ReadResult r{roms::read_roms_forecast(f.id(), path, o), std::nullopt};
     if (want_run_time) r.run_time_s = find_run_time(f);
+    ForecastProvider provider = find_provider(f);
+    r.grid.provider = std::move(provider.line);
+    r.grid.provider_attributes = std::move(provider.attributes);
+    for (const std::string& name : {o.u_var.empty() ? std::string("u") : o.u_var, o.v_var.empty() ? std::string("v") : o.v_var})
+      if (const auto var = find_var(f, name)) r.grid.velocity_storage.push_back(velocity_storage(f, *var, nullptr, nullptr));
     return r;
   }
 
@@ -2013,6 +2102,10 @@ ReadResult read_one(const std::string& path, const ForecastReadOptions& o, bool 
   }
   g.sources = {path};
   if (want_run_time) r.run_time_s = find_run_time(f);
+  ForecastProvider provider = find_provider(f);
+  g.provider = std::move(provider.line);
+  g.provider_attributes = std::move(provider.attributes);
+  g.velocity_storage = {velocity_storage(f, u, &lu, &sel), velocity_storage(f, v, &lv, &sel)};
   return r;
 }
 
@@ -2182,7 +2275,26 @@ ForecastGrid read_forecast_series(const std::vector<std::string>& paths,
       out.sources.push_back(paths[p]);
       if (parts[p].run_time_s && !(*parts[p].run_time_s <= out.run_time_s))
         out.run_time_s = *parts[p].run_time_s;
+      // Oldest run first: the last contributing file is the newest run.
+      out.provider = parts[p].grid.provider;
+      out.provider_attributes = parts[p].grid.provider_attributes;
+      out.velocity_storage = parts[p].grid.velocity_storage;
     }
+  // Files of one series from different providers: planned on anyway, but worth a warning.
+  std::vector<std::size_t> differing;
+  for (std::size_t p : order)
+    if (!parts[p].grid.provider.empty() &&
+        std::none_of(differing.begin(), differing.end(),
+                     [&](std::size_t q) { return parts[q].grid.provider == parts[p].grid.provider; }))
+      differing.push_back(p);
+  if (differing.size() > 1) {
+    std::string w = "the files of this series name " + std::to_string(differing.size()) + " different providers:";
+    for (std::size_t k = 0; k < differing.size() && k < 4; ++k)
+      w += std::string(k ? ";" : "") + " " + paths[differing[k]] + " '" + parts[differing[k]].grid.provider + "'";
+    if (differing.size() > 4) w += "; ...";
+    w += out.provider.empty() ? std::string() : "; reporting the newest run's, '" + out.provider + "'";
+    out.warnings.push_back(clean_metadata_text(w, 1024));
+  }
   return out;
 }
 
@@ -2315,6 +2427,7 @@ void write_synthetic_forecast(const std::string& path, const SyntheticForecastSp
     if (!spec.run_time.empty()) w.text(NC_GLOBAL, "bulletin_date", spec.run_time);
   }
   w.text(NC_GLOBAL, "title", "meander synthetic forecast");
+  for (const auto& [name, value] : spec.global_attributes) w.text(NC_GLOBAL, name.c_str(), value);
   w.check(nc_enddef(id), "", "cannot leave define mode");
 
   const std::size_t nt = time.size();

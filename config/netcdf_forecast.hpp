@@ -92,6 +92,9 @@ ForecastGrid read_forecast(const std::string& path, const ForecastReadOptions& o
 /// Joining: a newer run replaces every older slice whose time lies within the newer file's first
 /// and last time; older slices outside that span are kept. `sources` lists the files that
 /// contribute a slice, oldest run first.
+/// Provider: `provider` and `provider_attributes` are the newest contributing file's
+/// (config/forecast_provider.hpp; read_forecast fills them too); files that name different
+/// providers add a line to `warnings` (not an error).
 /// Throws ForecastError when the grids differ in longitude, latitude, depth or error variables
 /// (naming both files), and std::invalid_argument for an empty list.
 ForecastGrid read_forecast_series(const std::vector<std::string>& paths,
@@ -151,6 +154,10 @@ struct SyntheticForecastSpec {
   /// Run time for `bulletin_date` (copernicus) or the `tau:time_origin` attribute (hycom),
   /// "YYYY-MM-DD hh:mm:ss"; empty = none written.
   std::string run_time;
+  /// More global text attributes (name, value), written after the layout's own (which include
+  /// `title` "meander synthetic forecast"; a `title` here replaces it), e.g. a provider's
+  /// `institution`, `source` and `experiment`.
+  std::vector<std::pair<std::string, std::string>> global_attributes;
 };
 
 /// Writes `spec` to `path` (overwriting it) with netCDF-C. Values outside the packed range of

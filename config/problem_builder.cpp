@@ -92,10 +92,12 @@ PlanningProblem make_problem(const MissionConfig& m, const ForecastSnapshot& s) 
   return p;
 }
 
-PlanningProblem make_problem(const MissionConfig& m) {
+ForecastSnapshot mission_snapshot(const MissionConfig& m) {
   const FieldSource* source = find_field_source(m.field.kind);
   if (source == nullptr) make_field(m.field);  // throws: unknown field kind
-  return make_problem(m, source->mission_snapshot(m, m.field));
+  return source->mission_snapshot(m, m.field);
 }
+
+PlanningProblem make_problem(const MissionConfig& m) { return make_problem(m, mission_snapshot(m)); }
 
 }  // namespace meander

@@ -29,6 +29,12 @@ std::shared_ptr<const CurrentField> make_field(const FieldConfig& f);
 /// departure outside its times, a dive profile outside its depths).
 PlanningProblem make_problem(const MissionConfig& m);
 
+/// Mission `m`'s own snapshot, what make_problem(m) plans on: make_problem(m) is
+/// make_problem(m, mission_snapshot(m)). Its `id` names a forecast mission's files, run time,
+/// coverage and provider (version 0); an analytic field's id is left empty. Throws
+/// as make_problem.
+ForecastSnapshot mission_snapshot(const MissionConfig& m);
+
 /// Everything of make_problem but the field, the dive profiles and the graph (all null): the
 /// mission's uncertainty, speed, settings, start, goal, departure and keep-out zones. Reads no
 /// file.

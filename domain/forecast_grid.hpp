@@ -5,9 +5,29 @@
 #include <cstddef>
 #include <limits>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace meander {
+
+/// How a file stores one velocity variable: what `meander bench forecast FILE` reports to tell
+/// a well chunked download from a badly chunked one. Pure data (no netCDF types).
+struct VariableStorage {
+  struct Dimension {
+    std::string name;
+    std::string axis;        ///< "longitude", "latitude", "depth", "time", or "" (unknown)
+    std::size_t length = 0;  ///< points in the file
+    std::size_t chunk = 0;   ///< chunk length along it; 0: not chunked (contiguous storage)
+    std::size_t kept = 0;    ///< points the read kept; 0: not recorded
+    std::size_t chunks_touched = 0;  ///< chunks the kept points lie in; 0: not recorded
+  };
+  std::string name;                ///< the variable's name in the file
+  std::string type;                ///< its stored type: "short", "float", ...
+  std::vector<Dimension> dims;     ///< in the variable's dimension order
+  bool chunked = false;            ///< false: contiguous (always so in netCDF classic files)
+  int deflate_level = 0;           ///< 0: not compressed
+  bool shuffle = false;
+};
 
 /// Velocities on a regular longitude/latitude grid, at depth levels and forecast times.
 ///
@@ -34,6 +54,17 @@ struct ForecastGrid {
   /// The newest contributing file's forecast run (issue) time, seconds since
   /// 1970-01-01T00:00:00Z; NaN when no file says (read_forecast_series sets it).
   double run_time_s = std::numeric_limits<double>::quiet_NaN();
+  /// Who made the forecast, from the newest contributing file's global attributes
+  /// (config/forecast_provider.hpp: one cleaned line of at most 160 bytes, empty when the file
+  /// names nobody) and the cleaned attributes it was made from (name, value).
+  std::string provider;
+  std::vector<std::pair<std::string, std::string>> provider_attributes;
+  /// What the reader noticed that deserves a warning but is no error (files of one series
+  /// naming different providers); one cleaned line each.
+  std::vector<std::string> warnings;
+  /// How the file stores the velocity variables (eastward, northward) and what the read kept
+  /// of them; of the newest contributing file for a series.
+  std::vector<VariableStorage> velocity_storage;
 
   std::size_t nx() const noexcept { return lon_deg.size(); }
   std::size_t ny() const noexcept { return lat_deg.size(); }

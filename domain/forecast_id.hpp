@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <limits>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace meander {
@@ -27,6 +28,15 @@ struct ForecastId {
   /// analytic field (defined at every time).
   double coverage_begin_unix_s = std::numeric_limits<double>::quiet_NaN();
   double coverage_end_unix_s = std::numeric_limits<double>::quiet_NaN();
+  /// Who made it: the newest contributing run's provider line from its global attributes
+  /// ("Naval Oceanographic Office, HYCOM archive file (expt_93.0)"), cleaned and at most 160
+  /// bytes (config/forecast_provider.hpp); empty when the files name nobody or for an analytic
+  /// field. `provider_attributes`: the attributes it was made from (name, cleaned value).
+  std::string provider;
+  std::vector<std::pair<std::string, std::string>> provider_attributes;
+  /// Warnings from reading it that did not stop it (files of one series naming different
+  /// providers), one line each; every output that logs the forecast's loading repeats them.
+  std::vector<std::string> warnings;
 };
 
 }  // namespace meander
