@@ -443,6 +443,8 @@ void Daemon::forecast_loaded(const RuntimeEvent& e) {
   f.run_unix_s = e.forecast.run_unix_s;
   f.coverage_begin_unix_s = e.forecast.coverage_begin_unix_s;
   f.coverage_end_unix_s = e.forecast.coverage_end_unix_s;
+  f.provider = e.forecast.provider;
+  f.warnings = e.forecast.warnings;
   if (const auto it = submitted_.find(e.forecast.label); it != submitted_.end()) {
     f.files = it->second.files;
     last_good_path_ = it->second.files.back();
@@ -452,8 +454,15 @@ void Daemon::forecast_loaded(const RuntimeEvent& e) {
   }
   status_.last_forecast = f;
   status_.stale_forecast_h = config_.stale_forecast_h;
+  std::string run;
+  if (std::isfinite(f.run_unix_s)) {
+    char age[64];
+    std::snprintf(age, sizeof age, " (%.1f h old)", (f.loaded_unix_s - f.run_unix_s) / 3600.0);
+    run = ", run " + iso8601_utc(f.run_unix_s) + age;
+  }
   log_.info("forecast_loaded", e.forecast.label + " as version " + std::to_string(e.forecast.version) +
-                                   (std::isfinite(f.run_unix_s) ? ", run " + iso8601_utc(f.run_unix_s) : std::string()));
+                                   (f.provider.empty() ? std::string() : ", from " + f.provider) + run);
+  for (const std::string& w : f.warnings) log_.warn("forecast_warning", e.forecast.label + ": " + w);
   if (std::isfinite(f.run_unix_s) && config_.stale_forecast_h > 0.0) {
     const double age_h = (f.loaded_unix_s - f.run_unix_s) / 3600.0;
     if (age_h > config_.stale_forecast_h) {
@@ -524,6 +533,7 @@ DaemonStatus::Plan Daemon::plan_status(const PublishedPlan& pp) const {
   p.message = e.plan.message;
   p.forecast_version = e.forecast.version;
   p.forecast_label = e.forecast.label;
+  p.forecast_run_unix_s = e.forecast.run_unix_s;
   p.depart_time = e.plan.depart_time;
   p.arrival_min_time = e.plan.arrival.lo;
   p.arrival_max_time = e.plan.arrival.hi;

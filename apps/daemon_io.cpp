@@ -95,6 +95,9 @@ Json plan_json(const DaemonStatus::Plan& p, const GeoFrame& f,
   if (!p.message.empty()) j["message"] = p.message;
   j["forecast_version"] = p.forecast_version;
   j["forecast_label"] = p.forecast_label;
+  // The forecast's run and its age when this plan was made (published).
+  j["forecast_run_utc"] = utc_or_null(p.forecast_run_unix_s);
+  j["forecast_age_h"] = number((p.published_unix_s - p.forecast_run_unix_s) / 3600.0);
   j["departure_time"] = number(p.depart_time);
   if (f.mapping) j["departure_utc"] = utc(f, p.depart_time);
   Json a;
@@ -265,6 +268,7 @@ std::string status_json(const DaemonStatus& s, double now, const GeoFrame& f) {
     fc["files"] = s.last_forecast->files;
     fc["version"] = s.last_forecast->version;
     fc["loaded_utc"] = iso8601_utc(s.last_forecast->loaded_unix_s);
+    fc["provider"] = s.last_forecast->provider.empty() ? Json(nullptr) : Json(s.last_forecast->provider);
     fc["run_utc"] = utc_or_null(s.last_forecast->run_unix_s);
     // Age of the run now (not at loading): a forecast goes stale while the daemon waits.
     const double run = s.last_forecast->run_unix_s;
@@ -276,6 +280,7 @@ std::string status_json(const DaemonStatus& s, double now, const GeoFrame& f) {
                                         iso8601_utc(s.last_forecast->coverage_end_unix_s)});
     else
       fc["coverage_utc"] = nullptr;
+    fc["warnings"] = s.last_forecast->warnings;
     j["last_forecast"] = fc;
   } else {
     j["last_forecast"] = nullptr;

@@ -87,6 +87,9 @@ struct DaemonStatus {
     double run_unix_s = std::numeric_limits<double>::quiet_NaN();
     double coverage_begin_unix_s = std::numeric_limits<double>::quiet_NaN();
     double coverage_end_unix_s = std::numeric_limits<double>::quiet_NaN();
+    /// Who made it (ForecastId::provider: cleaned, bounded); empty when the files name nobody.
+    std::string provider;
+    std::vector<std::string> warnings;  ///< the reader's warnings (ForecastId::warnings)
   };
   std::optional<Forecast> last_forecast;  ///< the last forecast loaded (not rejected)
   /// A forecast whose run (issue) time is older than this, in hours, is stale: status.json's
@@ -104,6 +107,9 @@ struct DaemonStatus {
     std::string message;
     std::uint64_t forecast_version = 0;
     std::string forecast_label;    ///< the forecast's label (file name), "" when unknown
+    /// The forecast's run (issue) time, unix seconds; NaN when unknown. With published_unix_s,
+    /// the forecast's age when the plan was made.
+    double forecast_run_unix_s = std::numeric_limits<double>::quiet_NaN();
     double depart_time = 0.0;
     double arrival_min_time = 0.0, arrival_max_time = 0.0;  ///< infinite unless found
     std::size_t waypoints = 0;

@@ -56,6 +56,10 @@ struct PlanOutputContext {
   /// The daemon's block at the end of route.json (plan number, forecast version and label...);
   /// unset for `meander plan`.
   std::optional<PublicationStamp> publication;
+  /// `meander plan` on forecast files: the forecast the mission's own plan ran on, route.json's
+  /// top-level "forecast" object; unset for analytic fields and for the daemon (its
+  /// publication names the forecast).
+  std::optional<ForecastId> forecast;
 
   /// The frame when it can place points on the Earth, else null.
   const GeoFrame* geographic() const noexcept { return geo && geo->mapping ? geo : nullptr; }

@@ -85,9 +85,11 @@ std::string interval_text(const Interval& i) {
 
 /// make_problem re-checks the domain's invariants; a violation the config reader let through is
 /// still bad input, reported against the file.
-bool build_problem(const MissionConfig& m, PlanningProblem& out) {
+bool build_problem(const MissionConfig& m, PlanningProblem& out, ForecastId* forecast = nullptr) {
   try {
-    out = make_problem(m);
+    const ForecastSnapshot s = mission_snapshot(m);
+    out = make_problem(m, s);
+    if (forecast) *forecast = s.id;
     return true;
   } catch (const ConfigError& e) {
     std::cerr << "meander: " << e.what() << "\n";
@@ -101,6 +103,30 @@ bool build_problem(const MissionConfig& m, PlanningProblem& out) {
 
 Progress::Level progress_level(bool quiet, bool verbose) {
   return quiet ? Progress::Level::quiet : verbose ? Progress::Level::verbose : Progress::Level::normal;
+}
+
+/// An age: "6.0 h", from two days on "3.4 d".
+std::string age_text(double seconds) {
+  char buf[48];
+  const double h = std::abs(seconds) / 3600.0;
+  if (h >= 48.0)
+    std::snprintf(buf, sizeof buf, "%.1f d", h / 24.0);
+  else
+    std::snprintf(buf, sizeof buf, "%.1f h", h);
+  return buf;
+}
+
+/// The summary's forecast line: who made it, its run (issue) time in UTC and its age at the
+/// departure and now (when the plan is made); empty for an analytic field.
+std::string forecast_text(const ForecastId& f, double depart_unix_s, double now_s) {
+  if (f.files.empty()) return {};
+  std::string s = f.provider.empty() ? std::string("provider not named in the files") : f.provider;
+  if (!std::isfinite(f.run_unix_s)) return s + "; run time not given in the files";
+  auto rel = [&](double at, const char* what) {
+    return age_text(at - f.run_unix_s) + (at >= f.run_unix_s ? " before " : " after ") + what;
+  };
+  return s + "; run " + iso8601_utc(f.run_unix_s) + ", " + rel(depart_unix_s, "the departure") + ", " +
+         rel(now_s, "now");
 }
 
 /// "65.76 h" and, from two days on, "(2.74 d)".
@@ -211,12 +237,14 @@ int run_plan(const PlanOptions& o) {
   progress.begin("reading the mission");
   if (!load_mission(o.config_path, o.algorithm, o.start, o.depart, m)) return kExitBadInput;
   PlanningProblem problem;
+  ForecastId forecast;
   progress.begin(m.geo.enabled ? "reading the forecast" : "building the problem");
-  if (!build_problem(m, problem)) {
+  if (!build_problem(m, problem, &forecast)) {
     if (!o.depart.empty()) std::cerr << "meander: (the departure " << o.depart << " came from --depart)\n";
     return kExitBadInput;
   }
   progress.end();
+  for (const std::string& w : forecast.warnings) std::cerr << "meander: warning: " << forecast.label << ": " << w << "\n";
 
   const auto t0 = std::chrono::steady_clock::now();
   progress.begin(std::string("searching (") + name(m.search.algorithm) + ")");
@@ -244,6 +272,7 @@ int run_plan(const PlanOptions& o) {
   const GeoFrame* geo_ptr = geo.mapping ? &geo : nullptr;
   PlanOutputContext outputs = plan_output_context(m, problem, r, geo_ptr);
   outputs.wall_time_s = wall_s;
+  if (!forecast.files.empty()) outputs.forecast = forecast;
   WrittenOutputs files;
   progress.begin("writing the outputs");
   try {
@@ -264,6 +293,8 @@ int run_plan(const PlanOptions& o) {
   const MessageFormat fmt{geo_ptr};
   std::printf("meander plan: %s\n", m.source.c_str());
   std::printf("  field        %s\n", field_text(problem).c_str());
+  if (const std::string f = forecast_text(forecast, m.geo.depart_unix_s, now_unix_s()); !f.empty())
+    std::printf("  forecast     %s\n", f.c_str());
   if (const std::string bands = bands_text(problem); !bands.empty())
     std::printf("  dive bands   %s (each leg flies the fastest)\n", bands.c_str());
   std::printf("  uncertainty  %s\n", traits(r.algorithm).robust

@@ -72,6 +72,25 @@ Json interval_json(double lo, double hi) {
   return j;
 }
 
+/// route.json's forecast object (the daemon's `daemon.forecast`, `meander plan`'s `forecast`).
+Json forecast_json(const ForecastId& f) {
+  auto utc = [](double t) { return std::isfinite(t) ? Json(iso8601_utc(t)) : Json(nullptr); };
+  Json fc;
+  fc["version"] = f.version;
+  fc["label"] = f.label;
+  fc["files"] = f.files;
+  fc["run_utc"] = utc(f.run_unix_s);
+  fc["coverage_utc"] = std::isfinite(f.coverage_begin_unix_s)
+                           ? Json::array({iso8601_utc(f.coverage_begin_unix_s), iso8601_utc(f.coverage_end_unix_s)})
+                           : Json(nullptr);
+  fc["provider"] = f.provider.empty() ? Json(nullptr) : Json(f.provider);
+  Json attributes = Json::object();
+  for (const auto& [name, value] : f.provider_attributes) attributes[name] = value;
+  fc["provider_attributes"] = std::move(attributes);
+  fc["warnings"] = f.warnings;
+  return fc;
+}
+
 Json band_json(const DepthBand& b) {
   Json j;
   j["top_m"] = number(b.top_m);
@@ -150,7 +169,7 @@ Json problem_json(const PlanningProblem& problem, const GeoFrame* geo) {
 
 std::string route_json(const PlanningProblem& problem, const SearchResult& result,
                        double wall_time_s, const GeoFrame* geo_in,
-                       const PublicationStamp* publication) {
+                       const PublicationStamp* publication, const ForecastId* forecast) {
   const GeoFrame* geo = usable(geo_in);
   // The profile index means something only when there was a choice of depth bands.
   const bool several_profiles = problem.dive_profiles.size() > 1;
@@ -213,6 +232,7 @@ std::string route_json(const PlanningProblem& problem, const SearchResult& resul
     cov["warning"] = c->leans_on_held_slice() ? Json(c->warning()) : Json(nullptr);
     j["coverage"] = std::move(cov);
   }
+  if (forecast && !publication) j["forecast"] = forecast_json(*forecast);
   if (publication) {
     Json d;
     d["plan_number"] = publication->plan_number;
@@ -220,16 +240,7 @@ std::string route_json(const PlanningProblem& problem, const SearchResult& resul
     const ForecastId& f = publication->forecast;
     d["forecast_version"] = f.version;
     d["forecast_label"] = f.label;
-    auto utc = [](double t) { return std::isfinite(t) ? Json(iso8601_utc(t)) : Json(nullptr); };
-    Json fc;
-    fc["version"] = f.version;
-    fc["label"] = f.label;
-    fc["files"] = f.files;
-    fc["run_utc"] = utc(f.run_unix_s);
-    fc["coverage_utc"] = std::isfinite(f.coverage_begin_unix_s)
-                             ? Json::array({iso8601_utc(f.coverage_begin_unix_s), iso8601_utc(f.coverage_end_unix_s)})
-                             : Json(nullptr);
-    d["forecast"] = std::move(fc);
+    d["forecast"] = forecast_json(f);
     d["to_fallback"] = publication->to_fallback;
     d["pid"] = publication->pid;
     j["daemon"] = std::move(d);

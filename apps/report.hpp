@@ -35,10 +35,15 @@ struct PublicationStamp {
 /// the search could fly, with their dive_profile index.
 ///
 /// With `publication` (the daemon), route.json ends with a "daemon" object: plan_number,
-/// published_utc (ISO 8601), forecast_version, forecast_label, to_fallback, pid.
+/// published_utc (ISO 8601), forecast_version, forecast_label, the `forecast` object,
+/// to_fallback, pid. Without it, `forecast` (`meander plan` on forecast files) is written as a
+/// top-level "forecast" object. The forecast object: version, label, files, run_utc,
+/// coverage_utc [first, last], provider (null when the files name none), provider_attributes
+/// {name: value}, warnings [...].
 std::string route_json(const PlanningProblem& problem, const SearchResult& result,
                        double wall_time_s, const GeoFrame* geo = nullptr,
-                       const PublicationStamp* publication = nullptr);
+                       const PublicationStamp* publication = nullptr,
+                       const ForecastId* forecast = nullptr);
 
 /// route.csv of a planar mission: header "index,x,y,t_min,t_max" then one line per waypoint.
 std::string route_csv(const SearchResult& result);

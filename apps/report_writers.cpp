@@ -11,7 +11,7 @@ class RouteJsonWriter final : public OutputWriter {
   bool applies(const PlanOutputContext&) const override { return true; }
   std::string render(const PlanOutputContext& ctx) const override {
     return route_json(ctx.problem, ctx.result, ctx.wall_time_s, ctx.geographic(),
-                      ctx.publication ? &*ctx.publication : nullptr);
+                      ctx.publication ? &*ctx.publication : nullptr, ctx.forecast ? &*ctx.forecast : nullptr);
   }
 };
 

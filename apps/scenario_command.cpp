@@ -32,6 +32,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <optional>
 #include <sstream>
 #include <stdexcept>
@@ -220,8 +221,27 @@ void Runner::forecast_loaded(const RuntimeEvent& e) {
   json j = record(t, "forecast_loaded");
   j["forecast_version"] = e.forecast.version;
   j["label"] = e.forecast.label;
+  const ForecastId& f = e.forecast;
+  // netCDF forecasts: who made it, its run and its age at the simulated time.
+  std::string about;
+  if (!f.files.empty()) {
+    j["provider"] = f.provider.empty() ? json(nullptr) : json(f.provider);
+    j["run_utc"] = std::isfinite(f.run_unix_s) ? json(iso8601_utc(f.run_unix_s)) : json(nullptr);
+    const double age_h = geo_ && std::isfinite(f.run_unix_s) ? (m_.geo.depart_unix_s + t - f.run_unix_s) / 3600.0
+                                                             : std::numeric_limits<double>::quiet_NaN();
+    j["run_age_h"] = std::isfinite(age_h) ? json(age_h) : json(nullptr);
+    if (!f.warnings.empty()) j["warnings"] = f.warnings;
+    if (!f.provider.empty()) about += f.provider;
+    if (std::isfinite(f.run_unix_s)) {
+      char age[48] = "";
+      if (std::isfinite(age_h)) std::snprintf(age, sizeof age, ", %.1f h old", age_h);
+      about += (about.empty() ? "run " : "; run ") + iso8601_utc(f.run_unix_s) + age;
+    }
+  }
   write(j);
-  say(t, "forecast v" + std::to_string(e.forecast.version) + " loaded: " + e.forecast.label);
+  say(t, "forecast v" + std::to_string(e.forecast.version) + " loaded: " + e.forecast.label +
+             (about.empty() ? std::string() : " (" + about + ")"));
+  for (const std::string& w : f.warnings) say(t, "warning: " + w);
   mark(t, sim_->position(), "forecast", "forecast v" + std::to_string(e.forecast.version) + " loaded");
 }
 
