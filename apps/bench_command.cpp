@@ -8,6 +8,7 @@
 #include "domain/paper_problem.hpp"
 #include "domain/planner.hpp"
 #include "domain/search.hpp"
+#include "domain/utc_time.hpp"
 
 #include <sys/resource.h>
 #include <unistd.h>
@@ -15,11 +16,16 @@
 #include <filesystem>
 
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
+#include <limits>
+#include <optional>
 #include <random>
+#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -454,6 +460,206 @@ int bench_forecast(bool quick) {
   return kExitOk;
 }
 
+// ---------------------------------------------------------------------------------------------
+// bench forecast FILE: one read of an existing file, as `meander plan` reads it
+
+/// A finite number from all of `text`, or nullopt.
+std::optional<double> finite_number(const std::string& text) {
+  if (text.empty()) return std::nullopt;
+  char* end = nullptr;
+  errno = 0;
+  const double v = std::strtod(text.c_str(), &end);
+  if (errno != 0 || end == text.c_str() || *end != '\0' || !std::isfinite(v)) return std::nullopt;
+  return v;
+}
+
+std::string join_text(const std::vector<std::string>& parts, const char* sep) {
+  std::string out;
+  for (const auto& p : parts) out += (out.empty() ? "" : sep) + p;
+  return out;
+}
+
+int bad_bench_argument(const std::string& what) {
+  std::fprintf(stderr, "meander: bench forecast: %s\n", what.c_str());
+  return kExitBadInput;
+}
+
+std::size_t stored_type_bytes(const std::string& type) {
+  if (type == "byte" || type == "ubyte") return 1;
+  if (type == "short" || type == "ushort") return 2;
+  if (type == "int" || type == "uint" || type == "float") return 4;
+  return 8;
+}
+
+/// Values in the chunks the read touched per value kept (1: every decompressed value is kept);
+/// NaN when not chunked or not recorded.
+double chunk_read_factor(const VariableStorage& v) {
+  if (!v.chunked) return std::numeric_limits<double>::quiet_NaN();
+  double touched = 1.0, kept = 1.0;
+  for (const auto& d : v.dims) {
+    if (d.kept == 0 || d.chunks_touched == 0) return std::numeric_limits<double>::quiet_NaN();
+    touched *= static_cast<double>(d.chunks_touched) * static_cast<double>(d.chunk);
+    kept *= static_cast<double>(d.kept);
+  }
+  return touched / kept;
+}
+
+/// Bytes of one row of time chunks over the chunks the read touched (what the reader holds
+/// packed per block); 0 when not chunked or not recorded.
+double chunk_row_bytes(const VariableStorage& v) {
+  if (!v.chunked) return 0.0;
+  double bytes = static_cast<double>(stored_type_bytes(v.type));
+  for (const auto& d : v.dims) {
+    if (d.chunks_touched == 0) return 0.0;
+    bytes *= d.axis == "time" ? static_cast<double>(d.chunk)
+                              : static_cast<double>(d.chunks_touched) * static_cast<double>(d.chunk);
+  }
+  return bytes;
+}
+
+double peak_rss_mib() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return static_cast<double>(u.ru_maxrss) / 1024.0;  // KiB on Linux
+}
+
+int bench_forecast_file(const BenchOptions& o) {
+  namespace fs = std::filesystem;
+  ForecastReadOptions read;
+  std::vector<std::string> subset;
+  if (!o.box.empty()) {
+    std::vector<double> v;
+    std::stringstream in(o.box);
+    for (std::string part; std::getline(in, part, ',');) {
+      const auto x = finite_number(part);
+      if (!x) return bad_bench_argument("--box: '" + part + "' in '" + o.box + "' is not a finite number (expected LON0,LAT0,LON1,LAT1 in degrees)");
+      v.push_back(*x);
+    }
+    if (v.size() != 4 || o.box.back() == ',')
+      return bad_bench_argument("--box: '" + o.box + "' has " + std::to_string(v.size()) +
+                                " numbers; expected four, LON0,LAT0,LON1,LAT1 in degrees");
+    if (v[1] < -90.0 || v[1] > 90.0 || v[3] < -90.0 || v[3] > 90.0)
+      return bad_bench_argument("--box: latitudes must lie in [-90, 90] (got " + o.box + ")");
+    if (v[1] > v[3]) return bad_bench_argument("--box: LAT0 > LAT1 (got " + o.box + "; the box is LON0,LAT0,LON1,LAT1, south-west corner first)");
+    if (std::abs(v[0]) > 360.0 || std::abs(v[2]) > 360.0)
+      return bad_bench_argument("--box: longitudes must lie in [-360, 360] (got " + o.box + ")");
+    read.lon_min_deg = v[0];
+    read.lat_min_deg = v[1];
+    read.lon_max_deg = v[2];
+    read.lat_max_deg = v[3];
+    subset.push_back("box " + o.box);
+  }
+  if (!o.depth_max.empty()) {
+    const auto d = finite_number(o.depth_max);
+    if (!d || *d < 0.0)
+      return bad_bench_argument("--depth-max: '" + o.depth_max + "' is not a depth (a finite number of metres >= 0)");
+    read.depth_max_m = *d;
+    subset.push_back("depths <= " + o.depth_max + " m");
+  }
+  std::optional<double> hours;
+  if (!o.hours.empty()) {
+    hours = finite_number(o.hours);
+    if (!hours || *hours <= 0.0)
+      return bad_bench_argument("--hours: '" + o.hours + "' is not a duration (a finite number of hours > 0)");
+    subset.push_back("the first " + o.hours + " h");
+  }
+  std::error_code ec;
+  if (!fs::is_regular_file(o.file, ec))
+    return bad_bench_argument(o.file + ": " + (fs::exists(o.file, ec) ? "not a regular file" : "no such file"));
+  const double file_mib = static_cast<double>(fs::file_size(o.file, ec)) / 1048576.0;
+
+  ForecastGrid g;
+  double read_s = 0.0, rss_before = 0.0;
+  try {
+    if (hours) {  // from the file's first time (a cheap read of its time axis, not timed)
+      const auto span = forecast_series_time_span({o.file}, read);
+      read.time_min_s = span.first;
+      read.time_max_s = span.first + *hours * 3600.0;
+    }
+    rss_before = peak_rss_mib();
+    const auto t0 = BenchClock::now();
+    g = read_forecast_series({o.file}, read);  // as meander plan reads (read_forecast_snapshot)
+    read_s = seconds_since(t0);
+  } catch (const ForecastError& e) {
+    std::fprintf(stderr, "meander: bench forecast: %s\n", e.what());
+    return kExitBadInput;
+  } catch (const std::invalid_argument& e) {
+    return bad_bench_argument(e.what());
+  }
+  const double rss_peak = peak_rss_mib();
+  std::printf("# meander bench forecast %s\n# machine: %s\n", o.file.c_str(), machine_description().c_str());
+  const std::size_t values = g.u_mps.size() + g.v_mps.size();
+  const double kept_bytes =
+      static_cast<double>((values + g.u_err_mps.size() + g.v_err_mps.size()) * sizeof(float) +
+                          (g.nx() + g.ny() + g.nz() + g.nt()) * sizeof(double));
+  std::printf("# %s; one read with read_forecast_series, as `meander plan` reads its files\n\n",
+              subset.empty() ? "the whole file" : join_text(subset, ", ").c_str());
+  std::printf("file         %s (%.1f MiB)\n", o.file.c_str(), file_mib);
+  std::printf("provider     %s\n", g.provider.empty() ? "(not named in the file)" : g.provider.c_str());
+  std::printf("run          %s\n", std::isfinite(g.run_time_s) ? iso8601_utc(g.run_time_s).c_str() : "(not given in the file)");
+  std::printf("kept         %zu times x %zu depths x %zu latitudes x %zu longitudes per component%s\n", g.nt(),
+              g.nz(), g.ny(), g.nx(), g.u_err_mps.empty() ? "" : ", with error variables");
+  std::printf("             times %s .. %s, depths %g .. %g m\n", iso8601_utc(g.time_s.front()).c_str(),
+              iso8601_utc(g.time_s.back()).c_str(), g.depth_m.front(), g.depth_m.back());
+  std::printf("read         %.3f s\n", read_s);
+  std::printf("bytes kept   %.1f MiB (float velocities and coordinates)\n", kept_bytes / 1048576.0);
+  std::printf("values/s     %.3g (u and v values kept per second of reading)\n",
+              read_s > 0.0 ? static_cast<double>(values) / read_s : 0.0);
+  std::printf("peak RSS     %.0f MiB (getrusage; %.0f MiB before the read)\n\n", rss_peak, rss_before);
+
+  std::printf("| variable | type | dimensions (file order) | chunks | compression | decompressed per value kept | "
+              "decompressed in all | one time-chunk row |\n");
+  std::printf("|---|---|---|---|---|---:|---:|---:|\n");
+  double worst = 0.0, worst_mib = 0.0;
+  const VariableStorage* worst_var = nullptr;
+  for (const VariableStorage& v : g.velocity_storage) {
+    std::string dims, chunks;
+    std::size_t kept = 1;
+    for (const auto& d : v.dims) {
+      dims += (dims.empty() ? "" : ", ") + d.name + " " + std::to_string(d.length);
+      chunks += (chunks.empty() ? "" : " x ") + std::to_string(d.chunk);
+      kept *= std::max<std::size_t>(d.kept, 1);
+    }
+    std::string compression = v.deflate_level > 0 ? "deflate " + std::to_string(v.deflate_level) : "none";
+    if (v.shuffle) compression += ", shuffle";
+    const double factor = chunk_read_factor(v);
+    const double row = chunk_row_bytes(v);
+    const double mib = std::isfinite(factor) ? factor * static_cast<double>(kept * stored_type_bytes(v.type)) / 1048576.0 : 0.0;
+    char f[32] = "-", r[32] = "-", t[32] = "-";
+    if (std::isfinite(factor)) {
+      std::snprintf(f, sizeof f, "%.2f", factor);
+      std::snprintf(t, sizeof t, "%.1f MiB", mib);
+    }
+    if (row > 0.0) std::snprintf(r, sizeof r, "%.1f MiB", row / 1048576.0);
+    std::printf("| %s | %s | %s | %s | %s | %s | %s | %s |\n", v.name.c_str(), v.type.c_str(), dims.c_str(),
+                v.chunked ? chunks.c_str() : "contiguous", compression.c_str(), f, t, r);
+    if (std::isfinite(factor) && factor > worst) {
+      worst = factor;
+      worst_mib = mib;
+      worst_var = &v;
+    }
+  }
+  if (g.velocity_storage.empty()) std::printf("| (storage not recorded for this layout) | | | | | | | |\n");
+  std::printf("\n");
+  // Bad: several values decompressed per value kept, and enough of them to matter.
+  if (worst_var && worst > 4.0 && worst_mib > 256.0) {
+    std::printf("verdict      badly chunked for this subset: %s decompresses %.1f values for every value kept\n"
+                "             (%.0f MiB in all); ask the server for the mission's box and times only, or rechunk\n"
+                "             the file (nccopy -c) so that a chunk spans few times and no more than the box\n",
+                worst_var->name.c_str(), worst, worst_mib);
+  } else if (worst_var && worst > 4.0) {
+    std::printf("verdict      chunks larger than this subset (%s decompresses %.1f values per value kept), but only\n"
+                "             %.1f MiB in all: harmless at this size\n",
+                worst_var->name.c_str(), worst, worst_mib);
+  } else if (worst_var) {
+    std::printf("verdict      well chunked for this subset (at most %.1f values decompressed per value kept)\n",
+                std::max(worst, 1.0));
+  } else {
+    std::printf("verdict      not chunked: the reader reads the kept values directly\n");
+  }
+  return kExitOk;
+}
+
 }  // namespace
 
 std::string machine_description() {
@@ -475,10 +681,26 @@ std::string machine_description() {
 }
 
 int run_bench(const BenchOptions& o) {
+  const bool file_options = !o.box.empty() || !o.depth_max.empty() || !o.hours.empty();
+  if (!o.file.empty() && o.which != "forecast") {
+    std::fprintf(stderr, "meander: bench %s: takes no FILE (got '%s'; only `bench forecast FILE` reads a file)\n",
+                 o.which.c_str(), o.file.c_str());
+    return kExitBadInput;
+  }
+  if (file_options && o.file.empty()) {
+    std::fprintf(stderr, "meander: bench %s: --box, --depth-max and --hours need a forecast FILE "
+                         "(meander bench forecast FILE [--box LON0,LAT0,LON1,LAT1] [--depth-max M] [--hours H])\n",
+                 o.which.c_str());
+    return kExitBadInput;
+  }
+  if (!o.file.empty() && o.quick) {
+    std::fprintf(stderr, "meander: bench forecast: --quick is for the synthetic benchmark; FILE is read once anyway\n");
+    return kExitBadInput;
+  }
   if (o.which == "paper") return bench_paper(o.quick);
   if (o.which == "throughput") return bench_throughput(o.quick);
   if (o.which == "accuracy") return bench_accuracy(o.quick);
-  if (o.which == "forecast") return bench_forecast(o.quick);
+  if (o.which == "forecast") return o.file.empty() ? bench_forecast(o.quick) : bench_forecast_file(o);
   if (o.which == "actors") return bench_actors(o.quick);
   std::fprintf(stderr, "meander: bench: unknown benchmark '%s'\n", o.which.c_str());
   return kExitBadInput;

@@ -38,8 +38,12 @@ struct ScanOptions {
 int run_scan(const ScanOptions& o);
 
 struct BenchOptions {
-  std::string which;  ///< paper | throughput | accuracy
+  std::string which;  ///< paper | throughput | accuracy | forecast | actors
   bool quick = false; ///< fewer repetitions (for smoke tests)
+  /// `bench forecast FILE`: time one read of an existing forecast file (empty: the synthetic
+  /// benchmark), optionally of a box "LON0,LAT0,LON1,LAT1", depths down to `depth_max` metres
+  /// and the file's first `hours` hours (kept as text: bench_command.cpp checks them).
+  std::string file, box, depth_max, hours;
 };
 int run_bench(const BenchOptions& o);
 

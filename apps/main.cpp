@@ -98,7 +98,13 @@ int main(int argc, char** argv) {
   b->add_option("which", bench.which, "paper | throughput | accuracy | forecast | actors")
       ->required()
       ->check(CLI::IsMember({"paper", "throughput", "accuracy", "forecast", "actors"}));
+  b->add_option("file", bench.file,
+                "forecast only: time one read of this existing forecast file (as meander plan reads it), "
+                "its peak memory and the chunking of its velocity variables");
   b->add_flag("--quick", bench.quick, "fewer repetitions (smoke test; figures less stable)");
+  b->add_option("--box", bench.box, "forecast FILE: read only the box LON0,LAT0,LON1,LAT1 (degrees)");
+  b->add_option("--depth-max", bench.depth_max, "forecast FILE: read depths down to M metres (and one level below)");
+  b->add_option("--hours", bench.hours, "forecast FILE: read the file's first H hours");
 
   std::string help_topic;
   auto* h = app.add_subcommand("help", "print this help, or a command's: meander help plan");

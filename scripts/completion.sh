@@ -40,10 +40,10 @@ for c in $commands; do
   else
     opts=$(printf '%s\n' "$h" | options)
     # a positional file (scenario FILE): complete file names too
-    if printf '%s\n' "$h" | grep -q '^Positionals:' && printf '%s\n' "$h" | grep -q '^  file '; then
+    if [ "$c" = bench ]; then  # the benchmark's name, then (bench forecast FILE) a file
+      printf "    %s) COMPREPLY=(\$(compgen -W '%s paper throughput accuracy forecast actors' -- \"\$cur\") \$(compgen -f -- \"\$cur\")) ;;\n" "$c" "$opts"
+    elif printf '%s\n' "$h" | grep -q '^Positionals:' && printf '%s\n' "$h" | grep -q '^  file '; then
       printf "    %s) COMPREPLY=(\$(compgen -W '%s' -- \"\$cur\") \$(compgen -f -- \"\$cur\")) ;;\n" "$c" "$opts"
-    elif [ "$c" = bench ]; then
-      printf "    %s) COMPREPLY=(\$(compgen -W '%s paper throughput accuracy forecast actors' -- \"\$cur\")) ;;\n" "$c" "$opts"
     else
       printf "    %s) COMPREPLY=(\$(compgen -W '%s' -- \"\$cur\")) ;;\n" "$c" "$opts"
     fi
