@@ -299,6 +299,10 @@ TEST_CASE("a ROMS file becomes a regular grid matching the analytic current", "[
     o.time_min_s = kT0 + 6 * 3600.0;
     o.time_max_s = kT0 + 12 * 3600.0;
     const ForecastGrid g = read_forecast(path, o);
+    // The provider from the ROMS global attribute `type` (no institution or title written).
+    CHECK(g.provider == "ROMS/TOMS history file (synthetic, Meander tests)");
+    REQUIRE(g.velocity_storage.size() == 2);
+    CHECK(g.velocity_storage[0].name == "u");
     // Times: 6..12 h plus one slice each side, every 3 h.
     REQUIRE(g.nt() == 5);
     CHECK(g.time_s.front() == kT0 + 3 * 3600.0);
