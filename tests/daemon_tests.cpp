@@ -373,6 +373,24 @@ DaemonStatus sample_status() {
 
 }  // namespace
 
+TEST_CASE("status.json names the forecast's provider and the run's age when the plan was made",
+          "[daemon][status]") {
+  const GeoFrame geo = geographic_frame();
+  DaemonStatus s = sample_status();
+  s.last_forecast->run_unix_s = 1717200000.0;  // 2024-06-01T00:00:00Z
+  s.last_forecast->provider = "Naval Oceanographic Office, HYCOM GOFS 3.1 (expt_93.0)";
+  s.last_forecast->warnings = {"the files of this series name 2 different providers"};
+  s.last_plan->forecast_run_unix_s = 1717200000.0;
+  s.last_plan->published_unix_s = 1717200000.0 + 7.5 * 3600.0;
+  const auto j = nlohmann::json::parse(status_json(s, 1717200000.0 + 9.0 * 3600.0, geo));
+  CHECK(j["last_forecast"]["provider"] == "Naval Oceanographic Office, HYCOM GOFS 3.1 (expt_93.0)");
+  CHECK(j["last_forecast"]["run_utc"] == "2024-06-01T00:00:00Z");
+  CHECK(j["last_forecast"]["age_h"].get<double>() == Approx(9.0));  // now
+  CHECK(j["last_forecast"]["warnings"][0] == "the files of this series name 2 different providers");
+  CHECK(j["last_plan"]["forecast_run_utc"] == "2024-06-01T00:00:00Z");
+  CHECK(j["last_plan"]["forecast_age_h"].get<double>() == Approx(7.5));  // when the plan was made
+}
+
 TEST_CASE("status.json reports forecast, plan, age, battery margin and counters", "[daemon][status]") {
   const GeoFrame geo = geographic_frame();
   DaemonStatus s = sample_status();
@@ -392,6 +410,10 @@ TEST_CASE("status.json reports forecast, plan, age, battery margin and counters"
   CHECK(with_run["last_forecast"]["run_utc"] == "2024-06-01T00:00:00Z");
   CHECK(with_run["last_forecast"]["coverage_utc"][0] == "2024-06-01T00:00:00Z");
   CHECK(with_run["last_forecast"]["coverage_utc"][1] == "2024-06-02T00:00:00Z");
+  CHECK(j["last_forecast"]["provider"].is_null());  // the sample's files name nobody
+  CHECK(j["last_forecast"]["warnings"].empty());
+  CHECK(j["last_plan"]["forecast_run_utc"].is_null());
+  CHECK(j["last_plan"]["forecast_age_h"].is_null());
   CHECK(j["last_plan"]["status"] == "found");
   CHECK(j["last_plan"]["forecast_version"] == 3);
   CHECK(j["last_plan"]["forecast_label"] == "hycom.nc");

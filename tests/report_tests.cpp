@@ -889,6 +889,8 @@ TEST_CASE("route.json with a publication stamp ends with the daemon's block", "[
   stamp.forecast.run_unix_s = kEpoch_unix_s;
   stamp.forecast.coverage_begin_unix_s = kEpoch_unix_s;
   stamp.forecast.coverage_end_unix_s = kEpoch_unix_s + 3600.0;
+  stamp.forecast.provider = "Naval Oceanographic Office, HYCOM GOFS 3.1 (expt_93.0)";
+  stamp.forecast.provider_attributes = {{"institution", "Naval Oceanographic Office"}, {"experiment", "93.0"}};
   stamp.to_fallback = true;
   stamp.pid = 4242;
   ctx.publication = stamp;
@@ -905,11 +907,37 @@ TEST_CASE("route.json with a publication stamp ends with the daemon's block", "[
   fc["files"] = {"/data/hycom.nc"};
   fc["run_utc"] = "2024-06-01T12:00:00Z";
   fc["coverage_utc"] = {"2024-06-01T12:00:00Z", "2024-06-01T13:00:00Z"};
+  fc["provider"] = "Naval Oceanographic Office, HYCOM GOFS 3.1 (expt_93.0)";
+  fc["provider_attributes"] = {{"institution", "Naval Oceanographic Office"}, {"experiment", "93.0"}};
+  fc["warnings"] = nlohmann::ordered_json::array();
   d["forecast"] = fc;
   d["to_fallback"] = true;
   d["pid"] = 4242L;
   j["daemon"] = d;
   CHECK(writer(ctx, "route.json").render(ctx) == j.dump(2) + "\n");
+}
+
+TEST_CASE("route.json of meander plan names its forecast: provider, run, warnings", "[report][writers]") {
+  const auto problem = geo_problem();
+  const auto frame = test_frame();
+  const auto found = geo_result();
+  meander::PlanOutputContext ctx(problem, found);
+  ctx.geo = &frame;
+  CHECK_FALSE(nlohmann::json::parse(writer(ctx, "route.json").render(ctx)).contains("forecast"));
+  meander::ForecastId f;
+  f.label = "a.nc, b.nc";
+  f.files = {"a.nc", "b.nc"};
+  f.run_unix_s = kEpoch_unix_s;
+  f.warnings = {"the files of this series name 2 different providers"};
+  ctx.forecast = f;
+  const auto j = nlohmann::json::parse(writer(ctx, "route.json").render(ctx));
+  REQUIRE(j.contains("forecast"));
+  CHECK(j["forecast"]["files"] == nlohmann::json({"a.nc", "b.nc"}));
+  CHECK(j["forecast"]["run_utc"] == "2024-06-01T12:00:00Z");
+  CHECK(j["forecast"]["provider"].is_null());  // the files name nobody
+  CHECK(j["forecast"]["provider_attributes"].empty());
+  CHECK(j["forecast"]["warnings"][0] == "the files of this series name 2 different providers");
+  CHECK_FALSE(j.contains("daemon"));
 }
 
 TEST_CASE("write_plan_outputs writes what applies and removes what does not", "[report][writers]") {

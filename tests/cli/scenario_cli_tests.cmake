@@ -167,7 +167,9 @@ if(EXISTS ${MEANDER_SCENARIOS}/nj_shelf_hycom.yaml)
     SCENARIO ${MEANDER_SCENARIOS}/nj_shelf_hycom.yaml
     EXIT 0
     SUMMARY "outcome=^goal$" "arrival_utc=^2024-06-0[34]T"
-    LOG "\"event\":\"forecast_loaded\",\"forecast_version\":2" "\"utc\":\"2024-06-01T06:00:00Z\"")
+    LOG "\"event\":\"forecast_loaded\",\"forecast_version\":2" "\"utc\":\"2024-06-01T06:00:00Z\""
+        # who made each forecast, its run and its age at the simulated time (issue 11)
+        "\"forecast_version\":2,\"label\":\"copernicus run\",\"provider\":\"meander synthetic forecast\",\"run_utc\":\"2024-06-01T00:00:00Z\",\"run_age_h\":30\.0")
 endif()
 
 # --- no route, and a forecast file the runtime rejects -------------------------------------------

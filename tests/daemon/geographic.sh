@@ -51,6 +51,16 @@ grep -A12 '"forecast": {' "$ROUTE" | grep -A2 '"coverage_utc": \[' | grep -q '"2
   fail "route.json's forecast block does not give the times the forecast covers"
 grep -A14 '"last_forecast"' "$STATUS" | grep -A2 '"coverage_utc": \[' | grep -q '"2024-0' ||
   fail "status.json's last_forecast does not give the times the forecast covers"
+# Who made the forecast and how old its run was, in the log, status.json and route.json.
+log_has 'INFO forecast_loaded: hycom_2024060100.nc as version 1, from meander synthetic forecast, run 2024-06-01T00:00:00Z ([0-9.]* h old)' ||
+  fail "the log does not name the forecast's provider, run and age"
+grep -A20 '"last_forecast"' "$STATUS" | grep -q '"provider": "meander synthetic forecast"' ||
+  fail "status.json's last_forecast does not name the provider"
+grep -A12 '"last_good_plan"' "$STATUS" | grep -q '"forecast_run_utc": "2024-06-01T00:00:00Z"' &&
+  grep -A12 '"last_good_plan"' "$STATUS" | grep -q '"forecast_age_h": [0-9]' ||
+  fail "status.json's last_good_plan does not give its forecast's run and age"
+grep -A20 '"forecast": {' "$ROUTE" | grep -q '"provider": "meander synthetic forecast"' ||
+  fail "route.json's forecast block does not name the provider"
 pass "forecast -> plan: route.json, plot.svg, route.geojson, goto_l10.ma, moos_points.txt; arrival $(grep -A3 '"arrival"' "$STATUS" | grep -m1 min_utc | tr -d ' ,')"
 
 # A fix three hours later, offshore of the start, over TCP (bash's /dev/tcp).
