@@ -88,8 +88,8 @@ struct DaemonStatus {
     double coverage_begin_unix_s = std::numeric_limits<double>::quiet_NaN();
     double coverage_end_unix_s = std::numeric_limits<double>::quiet_NaN();
     /// Who made it (ForecastId::provider: cleaned, bounded); empty when the files name nobody.
-    std::string provider;
-    std::vector<std::string> warnings;  ///< the reader's warnings (ForecastId::warnings)
+    std::string provider = {};
+    std::vector<std::string> warnings = {};  ///< the reader's warnings (ForecastId::warnings)
   };
   std::optional<Forecast> last_forecast;  ///< the last forecast loaded (not rejected)
   /// A forecast whose run (issue) time is older than this, in hours, is stale: status.json's
