@@ -3,6 +3,9 @@
 
   bench_forecast_read.py write DIR         writes the benchmark files into DIR (netCDF4-python,
                                            an independent writer; the big one is ~1.2 GB)
+  bench_forecast_read.py write-copernicus DIR
+                                           writes only cop_good.nc and cop_bad.nc (for
+                                           scripts/bench_plan_chunking.sh)
   bench_forecast_read.py read TOOL FILE [LON_MIN LON_MAX LAT_MIN LAT_MAX [DEPTH_MAX [T0 T1]]]
                                            reads and unpacks u and v over the same subset the
                                            Meander reader keeps (the box plus one point each
@@ -113,7 +116,7 @@ def _hycom(path, nlon=400, nlat=400, ndepth=40, ntime=48):
                 v[t] = block
 
 
-def write(directory):
+def write(directory, big=True):
     lon = -72.0 + np.arange(73) / 12.0
     lat = 37.5 + np.arange(55) / 12.0
     depth = np.array([0.494, 1.54, 2.65, 3.82, 5.08, 6.44, 7.93, 9.57, 11.4, 13.5, 15.8, 18.5])
@@ -121,7 +124,8 @@ def write(directory):
     land = (lon[None, :] + 0.8 * (lat[:, None] - 37.5)) < -69.5  # crosses the box
     _copernicus(f"{directory}/cop_good.nc", (1, 12, 55, 73), lon, lat, depth, hours, land)
     _copernicus(f"{directory}/cop_bad.nc", (240, 12, 28, 37), lon, lat, depth, hours, land)
-    _hycom(f"{directory}/hycom_big.nc")
+    if big:
+        _hycom(f"{directory}/hycom_big.nc")
 
 
 def _names(variables):
@@ -175,6 +179,8 @@ def read(tool, path, args):
 if __name__ == "__main__":
     if len(sys.argv) >= 3 and sys.argv[1] == "write":
         write(sys.argv[2])
+    elif len(sys.argv) >= 3 and sys.argv[1] == "write-copernicus":
+        write(sys.argv[2], big=False)
     elif len(sys.argv) >= 4 and sys.argv[1] == "read":
         read(sys.argv[2], sys.argv[3], sys.argv[4:])
     else:
