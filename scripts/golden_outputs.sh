@@ -28,11 +28,13 @@ for f in "$top"/config/scenarios/*.yaml; do
   run "scenario_$(basename "$f" .yaml)" scenario "$f"
 done
 # Wall-clock fields: route.json's wall_time_s, the "wall" objects of scenario logs, the
-# "... in N s" of summaries and plots, and the absolute output folder.
+# "... in N s" of summaries and plots, the forecast's age "now" in plan summaries, and the
+# absolute output folder.
 find "$out" -type f | while read -r f; do
   sed -i -E -e 's/"wall_time_s": [^,}]*/"wall_time_s": WALL/g' \
             -e 's/,"wall":\{[^}]*\}//g' \
             -e 's/ in [0-9.]+ s/ in WALL s/g' \
+            -e 's/, [0-9.]+ [hd] (before|after) now$/, WALL now/' \
             -e "s/, [0-9.]+ s$/, WALL s/" -e "s/\"(elapsed_s|searches_abandoned|plans_superseded)\": [0-9.e+-]+/\"\1\": WALL/" -e "s#$out#OUT#g" "$f"
 done
 echo "wrote $(find "$out" -type f | wc -l) files into $out"
