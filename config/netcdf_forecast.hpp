@@ -97,6 +97,9 @@ ForecastGrid read_forecast(const std::string& path, const ForecastReadOptions& o
 /// (when both say), and the pair is read as one forecast (`sources` lists both, u-file first);
 /// its u_err_var is read from the u-file, v_err_var from the v-file. A pair joins in time as one
 /// file does, at the list position of its later file.
+/// Provider: `provider` and `provider_attributes` are the newest contributing file's
+/// (config/forecast_provider.hpp; read_forecast fills them too); files that name different
+/// providers add a line to `warnings` (not an error).
 /// Throws ForecastError when the grids differ in longitude, latitude, depth or error variables
 /// (naming both files), when a file holding one component has no partner (naming it and the
 /// missing component; and the other component's file that does not fit, and why), when two
@@ -175,6 +178,10 @@ struct SyntheticForecastSpec {
   /// Run time for `bulletin_date` (copernicus) or the `tau:time_origin` attribute (hycom),
   /// "YYYY-MM-DD hh:mm:ss"; empty = none written.
   std::string run_time;
+  /// More global text attributes (name, value), written after the layout's own (which include
+  /// `title` "meander synthetic forecast"; a `title` here replaces it), e.g. a provider's
+  /// `institution`, `source` and `experiment`.
+  std::vector<std::pair<std::string, std::string>> global_attributes;
 };
 
 /// Writes `spec` to `path` (overwriting it) with netCDF-C. Values outside the packed range of

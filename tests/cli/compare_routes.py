@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """Checks that two `meander plan` output folders hold the same route: route.json equal but for
-wall_time_s (the search's own clock), and route.csv, goto_l10.ma and moos_points.txt byte for
+wall_time_s (the search's own clock) and the files and label of its forecast block, and route.csv, goto_l10.ma and moos_points.txt byte for
 byte (none of them names the forecast files). Used by tests/cli/split_cli_tests.cmake to show
 that a forecast split in u and v files (or written across its longitude seam) plans exactly as
 the joined (seamless) file does.
@@ -20,6 +20,12 @@ def main():
         ra, rb = json.load(fa), json.load(fb)
     for r in (ra, rb):
         r.pop("wall_time_s", None)
+        # The forecast block names the files (and so differs between a split pair and its
+        # joined file); everything else in it must agree.
+        f = r.get("forecast")
+        if isinstance(f, dict):
+            f.pop("files", None)
+            f.pop("label", None)
     if ra != rb:
         diff = [k for k in sorted(set(ra) | set(rb)) if ra.get(k) != rb.get(k)]
         sys.exit("route.json differs in %s: %s vs %s" % (", ".join(diff), a, b))
