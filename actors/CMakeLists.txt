@@ -13,6 +13,15 @@ if(MEANDER_UBSAN_IGNORELIST_MD5)
   target_compile_definitions(meander_caf INTERFACE MEANDER_UBSAN_IGNORELIST_MD5=${MEANDER_UBSAN_IGNORELIST_MD5})
 endif()
 
+# The io middleman (libcaf_io), for `meander evaluate --serve/--nodes` only
+# (apps/evaluate_distributed.cpp, the one translation unit that includes caf/io).
+find_library(MEANDER_CAF_IO_LIBRARY caf_io)
+if(NOT MEANDER_CAF_IO_LIBRARY)
+  message(FATAL_ERROR "CAF 0.17 io middleman not found (libcaf_io): apt-get install libcaf-dev")
+endif()
+add_library(meander_caf_io INTERFACE IMPORTED GLOBAL)
+target_link_libraries(meander_caf_io INTERFACE ${MEANDER_CAF_IO_LIBRARY} meander_caf)
+
 # Only these translation units include CAF headers (they compile slowly).
 add_library(meander_actors STATIC
   protocol.cpp

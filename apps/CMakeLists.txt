@@ -48,9 +48,10 @@ add_executable(meander
   bench_actors.cpp
   scenario_command.cpp
   evaluate_command.cpp
+  evaluate_distributed.cpp
   daemon_command.cpp
 )
-target_link_libraries(meander PRIVATE meander_session meander_daemon meander_actors meander_config meander_netcdf meander_geodesy meander_report
+target_link_libraries(meander PRIVATE meander_caf_io meander_session meander_daemon meander_actors meander_config meander_netcdf meander_geodesy meander_report
                       meander_domain CLI11::CLI11
                       nlohmann_json::nlohmann_json meander_options)
 

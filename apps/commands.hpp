@@ -82,6 +82,12 @@ struct EvaluateOptions {
   int workers = 0;                 ///< parallel runs; 0: one per core
   bool quiet = false;
   double idle_timeout_s = 120.0;   ///< hang guard per runtime input (wall seconds)
+  bool workers_given = false;      ///< --workers was given (with --nodes: also run locally)
+  // Across machines (apps/evaluate_distributed.*, docs/evaluation.md "Across machines"):
+  int serve_port = -1;             ///< --serve PORT: be a worker node (0: any free port); -1: not
+  std::string bind = "127.0.0.1";  ///< --serve: the address to listen on
+  std::string nodes;               ///< --nodes HOST:PORT,...: coordinate these worker nodes
+  double node_timeout_s = 30.0;    ///< a node (or coordinator) silent this long is lost
 };
 int run_evaluate(const EvaluateOptions& o);
 

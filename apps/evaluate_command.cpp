@@ -8,8 +8,13 @@
 // inputs), results are stored by run index and written in that order, so results.json,
 // runs.csv, summary.csv, report.md and the plots are byte-identical for any --workers.
 // Wall-clock figures go to timing.csv only.
+//
+// With --serve the process is a worker node, with --nodes a coordinator of such nodes
+// (apps/evaluate_distributed.*): the results come from elsewhere, the outputs are written here
+// alike.
 
 #include "apps/commands.hpp"
+#include "apps/evaluate_distributed.hpp"
 #include "apps/evaluate_report.hpp"
 #include "apps/evaluate_study.hpp"
 #include "config/mission_config.hpp"
@@ -36,6 +41,9 @@ std::string fixed(double v, int digits) {
   return buf;
 }
 
+int write_outputs(const EvaluateOptions& o, const EvaluationStudy& study, const std::vector<EvaluationJobResult>& results,
+                  std::chrono::steady_clock::time_point wall0, int workers);
+
 }  // namespace
 
 int run_evaluate(const EvaluateOptions& o) {
@@ -54,6 +62,15 @@ int run_evaluate(const EvaluateOptions& o) {
     return kExitBadInput;
   }
   const std::size_t n = study->jobs().size();
+  if (o.serve_port >= 0) {
+    ServeOptions so;
+    so.port = o.serve_port;
+    so.bind = o.bind;
+    so.workers = o.workers;
+    so.node_timeout_s = o.node_timeout_s;
+    so.quiet = o.quiet;
+    return serve_evaluation(*study, o.study_path, so);
+  }
 
   std::error_code ec;
   fs::create_directories(o.out_dir, ec);
@@ -62,12 +79,27 @@ int run_evaluate(const EvaluateOptions& o) {
     return kExitIo;
   }
   const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
-  const int workers = o.workers > 0 ? o.workers : static_cast<int>(hw);
+  int workers = o.workers > 0 ? o.workers : static_cast<int>(hw);
+  std::vector<EvaluationJobResult> results(n);
+  if (!o.nodes.empty()) {
+    if (!o.quiet)
+      std::cout << "meander evaluate: " << o.study_path << " (" << study->name() << "): " << study->describe()
+                << " on the nodes " << o.nodes << (o.workers_given ? " and " + std::to_string(workers) + " workers here" : "")
+                << "\n";
+    CoordinateOptions co;
+    co.nodes = o.nodes;
+    co.local_workers = o.workers_given ? workers : 0;
+    co.fallback_workers = workers;
+    co.node_timeout_s = o.node_timeout_s;
+    co.quiet = o.quiet;
+    CoordinateStats stats;
+    if (const int rc = coordinate_evaluation(*study, co, results, stats); rc != kExitOk) return rc;
+    return write_outputs(o, *study, results, wall0, stats.workers);
+  }
   if (!o.quiet)
     std::cout << "meander evaluate: " << o.study_path << " (" << study->name() << "): " << study->describe() << " on "
               << workers << " workers\n";
 
-  std::vector<EvaluationJobResult> results(n);
   std::atomic<std::size_t> next{0}, done{0};
   std::mutex print;
   auto worker = [&] {
@@ -85,10 +117,16 @@ int run_evaluate(const EvaluateOptions& o) {
   std::vector<std::thread> pool;
   for (int w = 0; w < std::min<int>(workers, static_cast<int>(n)); ++w) pool.emplace_back(worker);
   for (auto& t : pool) t.join();
+  return write_outputs(o, *study, results, wall0, workers);
+}
 
+namespace {
+
+int write_outputs(const EvaluateOptions& o, const EvaluationStudy& study, const std::vector<EvaluationJobResult>& results,
+                  std::chrono::steady_clock::time_point wall0, int workers) {
   int failures = 0;
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-  const EvaluationData data = study->assemble(results, wall, workers, failures);
+  const EvaluationData data = study.assemble(results, wall, workers, failures);
   try {
     write_evaluation(data, o.out_dir);
   } catch (const std::exception& e) {
@@ -102,5 +140,7 @@ int run_evaluate(const EvaluateOptions& o) {
   }
   return failures == 0 ? kExitOk : kExitIo;
 }
+
+}  // namespace
 
 }  // namespace meander::app

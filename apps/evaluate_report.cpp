@@ -333,10 +333,10 @@ void write_evaluation(const EvaluationData& d, const std::string& dir) {
   // timing.csv: wall clock (not reproducible)
   std::ostringstream t;
   t << "# wall clock: " << num(d.wall_s, 3) << " s on " << d.workers << " workers\n";
-  t << "mission,level,truth,strategy,wall_s\n";
+  t << "mission,level,truth,strategy,wall_s,node\n";
   for (const EvaluationRun& r : d.runs)
     t << d.missions[r.mission] << "," << d.levels[r.level] << "," << r.realisation << "," << to_string(r.strategy) << ","
-      << num(r.wall_s, 4) << "\n";
+      << num(r.wall_s, 4) << "," << (r.node.empty() ? "local" : r.node) << "\n";
   put(dir, "timing.csv", t.str());
 }
 

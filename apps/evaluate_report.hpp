@@ -19,6 +19,7 @@ struct EvaluationRun {
   RunMeasures measures;
   std::optional<double> optimum;  ///< the hindsight arrival of the same mission and truth
   double wall_s = 0.0;            ///< timing.csv only
+  std::string node;               ///< timing.csv only: the worker node that ran it; empty: this process
   std::string error;              ///< a run that could not be made
 };
 

@@ -405,6 +405,7 @@ EvaluationData EvaluationStudy::assemble(const std::vector<EvaluationJobResult>&
     r.measures = measure(results[i].run, optimum);
     r.optimum = optimum;
     r.wall_s = results[i].wall_s;
+    r.node = results[i].node;
     r.error = results[i].error;
     data.runs.push_back(std::move(r));
   }

@@ -24,6 +24,7 @@ struct EvaluationJobResult {
   RunOutcome run;
   double wall_s = 0.0;  ///< wall seconds (timing.csv only)
   std::string error;    ///< the run could not be made (e.g. the runtime hung); empty when it ran
+  std::string node;     ///< where it ran, "host:port" of a worker node; empty: this process (timing.csv only)
 };
 
 class EvaluationStudy {

@@ -101,6 +101,21 @@ int main(int argc, char** argv) {
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
   ev->add_flag("-q,--quiet", evaluate.quiet, "print nothing but errors");
+  auto* ev_serve = ev->add_option("--serve", evaluate.serve_port,
+                                  "be a worker node: serve the study's runs on this TCP port (0: any free port, "
+                                  "printed) until SIGTERM; the coordinator needs the same study")
+                       ->check(CLI::Range(0, 65535));
+  ev->add_option("--bind", evaluate.bind, "--serve: the address to listen on; not 127.0.0.1 exposes the node "
+                                          "to the network, without authentication")
+      ->capture_default_str()
+      ->needs(ev_serve);
+  ev->add_option("--nodes", evaluate.nodes, "coordinate: run the study on these worker nodes, HOST:PORT,HOST:PORT "
+                                            "(with --workers N, also N runs here)")
+      ->excludes(ev_serve);
+  ev->add_option("--node-timeout", evaluate.node_timeout_s,
+                 "seconds before an unanswered connection or a silent node (or coordinator) is lost")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
 
   DaemonOptions daemon;
   auto* dm = app.add_subcommand("daemon", "run onboard: watch forecasts, read telemetry, write plans and status.json");
@@ -144,7 +159,10 @@ int main(int argc, char** argv) {
     if (s->parsed()) return run_scan(scan);
     if (b->parsed()) return run_bench(bench);
     if (sc->parsed()) return run_scenario(scenario);
-    if (ev->parsed()) return run_evaluate(evaluate);
+    if (ev->parsed()) {
+      evaluate.workers_given = ev->count("--workers") > 0;
+      return run_evaluate(evaluate);
+    }
     if (dm->parsed()) return run_daemon(daemon);
     if (fs->parsed()) return run_forecast_synth(synth);
   } catch (const std::exception& e) {

@@ -99,3 +99,10 @@ add_test(NAME evaluate_cli
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/evaluate_cli.sh $<TARGET_FILE:meander> ${PROJECT_SOURCE_DIR}
                  ${CMAKE_CURRENT_BINARY_DIR}/evaluate_cli)
 set_tests_properties(evaluate_cli PROPERTIES LABELS "cli;evaluate" TIMEOUT 300)
+# `meander evaluate --serve/--nodes` (docs/evaluation.md "Across machines"): two worker nodes on
+# loopback, one killed mid-study; a silent node; another study; bad options
+# (tests/cli/evaluate_distributed.sh).
+add_test(NAME evaluate_distributed
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/evaluate_distributed.sh $<TARGET_FILE:meander> ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/evaluate_distributed)
+set_tests_properties(evaluate_distributed PROPERTIES LABELS "cli;evaluate" TIMEOUT 300)
