@@ -21,6 +21,16 @@ if(NOT MEANDER_CAF_IO_LIBRARY)
 endif()
 add_library(meander_caf_io INTERFACE IMPORTED GLOBAL)
 target_link_libraries(meander_caf_io INTERFACE ${MEANDER_CAF_IO_LIBRARY} meander_caf)
+# TLS for the middleman (libcaf_openssl): optional. Without it `--tls` says so and exits 2.
+find_library(MEANDER_CAF_OPENSSL_LIBRARY caf_openssl)
+find_path(MEANDER_CAF_OPENSSL_INCLUDE_DIR caf/openssl/all.hpp)
+if(MEANDER_CAF_OPENSSL_LIBRARY AND MEANDER_CAF_OPENSSL_INCLUDE_DIR)
+  target_link_libraries(meander_caf_io INTERFACE ${MEANDER_CAF_OPENSSL_LIBRARY})
+  set(MEANDER_HAVE_CAF_OPENSSL ON CACHE INTERNAL "libcaf_openssl found")
+else()
+  set(MEANDER_HAVE_CAF_OPENSSL OFF CACHE INTERNAL "libcaf_openssl found")
+  message(STATUS "libcaf_openssl not found: meander evaluate --tls is disabled")
+endif()
 
 # Only these translation units include CAF headers (they compile slowly).
 add_library(meander_actors STATIC

@@ -51,6 +51,10 @@ add_executable(meander
   evaluate_distributed.cpp
   daemon_command.cpp
 )
+if(MEANDER_HAVE_CAF_OPENSSL)
+  # Only this translation unit uses caf/openssl (the definition stays off the others).
+  set_source_files_properties(evaluate_distributed.cpp PROPERTIES COMPILE_DEFINITIONS MEANDER_HAVE_CAF_OPENSSL=1)
+endif()
 target_link_libraries(meander PRIVATE meander_caf_io meander_session meander_daemon meander_actors meander_config meander_netcdf meander_geodesy meander_report
                       meander_domain CLI11::CLI11
                       nlohmann_json::nlohmann_json meander_options)

@@ -88,6 +88,7 @@ struct EvaluateOptions {
   std::string bind = "127.0.0.1";  ///< --serve: the address to listen on
   std::string nodes;               ///< --nodes HOST:PORT,...: coordinate these worker nodes
   double node_timeout_s = 30.0;    ///< a node (or coordinator) silent this long is lost
+  std::string tls_dir;             ///< --tls DIR: cert.pem, key.pem, ca.pem (mutual TLS); empty: plain TCP
 };
 int run_evaluate(const EvaluateOptions& o);
 

@@ -62,12 +62,17 @@ int run_evaluate(const EvaluateOptions& o) {
     return kExitBadInput;
   }
   const std::size_t n = study->jobs().size();
+  if (!o.tls_dir.empty() && o.serve_port < 0 && o.nodes.empty()) {
+    std::cerr << "meander: evaluate: --tls is for --serve or --nodes (a local run has no connection)\n";
+    return kExitBadInput;
+  }
   if (o.serve_port >= 0) {
     ServeOptions so;
     so.port = o.serve_port;
     so.bind = o.bind;
     so.workers = o.workers;
     so.node_timeout_s = o.node_timeout_s;
+    so.tls_dir = o.tls_dir;
     so.quiet = o.quiet;
     return serve_evaluation(*study, o.study_path, so);
   }
@@ -91,6 +96,7 @@ int run_evaluate(const EvaluateOptions& o) {
     co.local_workers = o.workers_given ? workers : 0;
     co.fallback_workers = workers;
     co.node_timeout_s = o.node_timeout_s;
+    co.tls_dir = o.tls_dir;
     co.quiet = o.quiet;
     CoordinateStats stats;
     if (const int rc = coordinate_evaluation(*study, co, results, stats); rc != kExitOk) return rc;

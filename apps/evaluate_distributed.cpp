@@ -19,6 +19,9 @@
 
 #include <caf/all.hpp>
 #include <caf/io/all.hpp>
+#ifdef MEANDER_HAVE_CAF_OPENSSL
+#include <caf/openssl/all.hpp>
+#endif
 
 #include <arpa/inet.h>
 #include <signal.h>
@@ -29,6 +32,8 @@
 #include <cstdio>
 #include <cstdlib>
 #include <deque>
+#include <filesystem>
+#include <fstream>
 #include <functional>
 #include <iostream>
 #include <map>
@@ -134,6 +139,16 @@ class RunPool {
   std::vector<std::thread> threads_;
 };
 
+/// Publishes on plain TCP, or with TLS (the OpenSSL module is loaded only with --tls).
+caf::expected<std::uint16_t> publish(const caf::actor& whom, std::uint16_t port, const char* in, bool tls) {
+#ifdef MEANDER_HAVE_CAF_OPENSSL
+  if (tls) return caf::openssl::publish(whom, port, in, false);
+#else
+  (void)tls;
+#endif
+  return caf::io::publish(whom, port, in, false);
+}
+
 /// Why a peer went down, for people.
 std::string down_reason(caf::actor_system& sys, const caf::error& e) {
   if (!e) return "it disconnected";
@@ -147,14 +162,33 @@ int cores() { return static_cast<int>(std::max(1u, std::thread::hardware_concurr
 /// Both sides: the middleman, a small scheduler (the actors only route messages), BASP
 /// heartbeats so that a silent peer is dropped after `timeout_s`, and an application
 /// identifier so that other CAF programs fail the handshake.
-void configure(caf::actor_system_config& cfg, double timeout_s) {
+/// With `tls_dir`, the OpenSSL module too, with this side's certificate and key and the CA
+/// that must have signed the peer's (CAF then requires a certificate from every peer). Returns
+/// why TLS cannot be set up, or an empty string.
+std::string configure(caf::actor_system_config& cfg, double timeout_s, const std::string& tls_dir) {
   cfg.load<caf::io::middleman>();
+  if (!tls_dir.empty()) {
+#ifdef MEANDER_HAVE_CAF_OPENSSL
+    namespace fs = std::filesystem;
+    for (const char* f : {"cert.pem", "key.pem", "ca.pem"})
+      if (!std::ifstream(fs::path(tls_dir) / f))
+        return "--tls: cannot read " + (fs::path(tls_dir) / f).string() +
+               " (the directory needs cert.pem, key.pem and ca.pem: docs/evaluation.md)";
+    cfg.load<caf::openssl::manager>();
+    cfg.openssl_certificate = (fs::path(tls_dir) / "cert.pem").string();
+    cfg.openssl_key = (fs::path(tls_dir) / "key.pem").string();
+    cfg.openssl_cafile = (fs::path(tls_dir) / "ca.pem").string();
+#else
+    return "--tls: this meander was built without libcaf_openssl (install libcaf-dev's libcaf_openssl and rebuild)";
+#endif
+  }
   cfg.set("scheduler.max-threads", static_cast<caf::config_value::integer>(2));
   const auto timeout = std::chrono::duration_cast<caf::timespan>(std::chrono::duration<double>(timeout_s));
   const auto beat = std::min<caf::timespan>(std::chrono::seconds(1), timeout / 4);
   cfg.set("middleman.heartbeat-interval", beat);
   cfg.set("middleman.connection-timeout", timeout);
   cfg.set("middleman.app-identifiers", std::vector<std::string>{kAppIdentifier});
+  return {};
 }
 
 // ----------------------------------------------------------------------------------------
@@ -264,7 +298,10 @@ int serve_evaluation(const EvaluationStudy& study, const std::string& study_path
 
   const int workers = o.workers > 0 ? o.workers : cores();
   caf::actor_system_config cfg;
-  configure(cfg, o.node_timeout_s);
+  if (const std::string why = configure(cfg, o.node_timeout_s, o.tls_dir); !why.empty()) {
+    std::cerr << "meander: evaluate: " << why << "\n";
+    return kExitBadInput;
+  }
   auto sys = std::make_unique<caf::actor_system>(cfg);
   auto st = std::make_shared<ServerState>();
   st->fingerprint = study.fingerprint();
@@ -281,7 +318,7 @@ int serve_evaluation(const EvaluationStudy& study, const std::string& study_path
   st->pool = &pool;
   srv = sys->spawn(server, st);
   st.reset();
-  auto port = caf::io::publish(srv, static_cast<std::uint16_t>(o.port), o.bind.c_str(), false);
+  auto port = publish(srv, static_cast<std::uint16_t>(o.port), o.bind.c_str(), !o.tls_dir.empty());
   if (!port) {
     std::cerr << "meander: evaluate: --serve " << o.port << ": cannot listen on " << o.bind << " port " << o.port
               << ": " << sys->render(port.error())
@@ -294,10 +331,13 @@ int serve_evaluation(const EvaluationStudy& study, const std::string& study_path
   const bool v6 = o.bind.find(':') != std::string::npos;
   std::cout << "meander evaluate: serving " << study_path << " (" << study.name() << "): " << study.describe()
             << ", fingerprint " << hex(study.fingerprint()) << ", on " << (v6 ? "[" : "") << o.bind << (v6 ? "]" : "")
-            << ":" << *port << " with " << workers << " workers" << std::endl;
+            << ":" << *port << " with " << workers << " workers" << (o.tls_dir.empty() ? "" : ", TLS") << std::endl;
   if (o.bind != "127.0.0.1" && o.bind != "::1")
     std::cerr << "meander: evaluate --serve: listening on " << o.bind
-              << ": anyone who can reach this port can run jobs and read results (no authentication)\n";
+              << (o.tls_dir.empty() ? ": anyone who can reach this port can run jobs and read results (no "
+                                      "authentication; --tls requires a certificate)"
+                                    : ": TLS, only peers with a certificate signed by the --tls CA")
+              << "\n";
 
   int sig = 0;
   sigwait(&set, &sig);
@@ -323,6 +363,14 @@ int serve_evaluation(const EvaluationStudy& study, const std::string& study_path
 
 // ----------------------------------------------------------------------------------------
 // The coordinator.
+
+bool tls_available() {
+#ifdef MEANDER_HAVE_CAF_OPENSSL
+  return true;
+#else
+  return false;
+#endif
+}
 
 std::string NodeAddress::label() const {
   const bool v6 = host.find(':') != std::string::npos;
@@ -383,9 +431,16 @@ int coordinate_evaluation(const EvaluationStudy& study, const CoordinateOptions&
   const auto timeout = std::chrono::duration_cast<caf::timespan>(std::chrono::duration<double>(o.node_timeout_s));
 
   caf::actor_system_config cfg;
-  configure(cfg, o.node_timeout_s);
+  if (const std::string why = configure(cfg, o.node_timeout_s, o.tls_dir); !why.empty()) {
+    std::cerr << "meander: evaluate: " << why << "\n";
+    return kExitBadInput;
+  }
   caf::actor_system sys{cfg};
   caf::scoped_actor self{sys};
+  caf::io::middleman_actor connector = sys.middleman().actor_handle();
+#ifdef MEANDER_HAVE_CAF_OPENSSL
+  if (!o.tls_dir.empty()) connector = sys.openssl_manager().actor_handle();
+#endif
 
   struct Node {
     NodeAddress address;
@@ -402,14 +457,16 @@ int coordinate_evaluation(const EvaluationStudy& study, const CoordinateOptions&
     nd.address = a;
     nd.label = a.label();
     caf::error err;
-    self->request(sys.middleman().actor_handle(), timeout, caf::connect_atom::value, a.host, a.port)
+    self->request(connector, timeout, caf::connect_atom::value, a.host, a.port)
         .receive([&](const caf::node_id&, caf::strong_actor_ptr& p,
                      const std::set<std::string>&) { nd.handle = caf::actor_cast<caf::actor>(std::move(p)); },
                  [&](caf::error& e) { err = std::move(e); });
     if (!nd.handle) {
       std::cerr << "meander: evaluate: --nodes: cannot reach the node " << nd.label << ": "
                 << (err ? sys.render(err) : std::string("no actor published there"))
-                << " (is `meander evaluate --serve " << a.port << " STUDY.yaml` running there?)\n";
+                << " (is `meander evaluate --serve " << a.port << " STUDY.yaml` running there"
+                << (o.tls_dir.empty() ? ", without --tls?)" : ", with --tls and a certificate from the same CA?)")
+                << "\n";
       return kExitBadInput;
     }
     std::uint64_t their_fp = 0, workers = 0;

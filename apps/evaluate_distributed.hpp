@@ -18,6 +18,7 @@ struct ServeOptions {
   std::string bind = "127.0.0.1";    ///< the address to listen on (an IP address; 0.0.0.0 or :: for all)
   int workers = 0;                   ///< runs in parallel on this node; 0: one per core
   double node_timeout_s = 30.0;      ///< a coordinator silent this long is dropped (heartbeats)
+  std::string tls_dir;               ///< TLS with mutual certificates (cert.pem, key.pem, ca.pem); empty: plain TCP
   bool quiet = false;
 };
 
@@ -30,6 +31,7 @@ struct CoordinateOptions {
   int local_workers = 0;             ///< local run threads besides the nodes (0: none)
   int fallback_workers = 1;          ///< local run threads when every node is lost
   double node_timeout_s = 30.0;      ///< connect/hello timeout, and a node silent this long is lost
+  std::string tls_dir;               ///< as ServeOptions::tls_dir; the nodes must use TLS too
   bool quiet = false;
 };
 
@@ -54,5 +56,8 @@ struct NodeAddress {
   std::string label() const;  ///< "host:port" ([host]:port for IPv6)
 };
 std::vector<NodeAddress> parse_nodes(const std::string& text);
+
+/// Whether this binary can do --tls (built with libcaf_openssl).
+bool tls_available();
 
 }  // namespace meander::app

@@ -112,6 +112,8 @@ int main(int argc, char** argv) {
   ev->add_option("--nodes", evaluate.nodes, "coordinate: run the study on these worker nodes, HOST:PORT,HOST:PORT "
                                             "(with --workers N, also N runs here)")
       ->excludes(ev_serve);
+  ev->add_option("--tls", evaluate.tls_dir, "--serve, --nodes: TLS, each side proving itself with DIR/cert.pem and "
+                                          "DIR/key.pem, signed by DIR/ca.pem (needs libcaf_openssl)");
   ev->add_option("--node-timeout", evaluate.node_timeout_s,
                  "seconds before an unanswered connection or a silent node (or coordinator) is lost")
       ->capture_default_str()

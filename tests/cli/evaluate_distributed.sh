@@ -8,7 +8,8 @@
 # 2. a node that falls silent (SIGSTOP) is dropped after --node-timeout, and with every node
 #    lost the coordinator finishes the study itself; a node and a local worker together;
 # 3. a node with another study, a node that is not listening, bad options: exit 2 and a clear
-#    message; a node stops on SIGTERM with exit 0.
+#    message; TLS with a private CA (when built with libcaf_openssl), refusing peers without a
+#    certificate from it; a node stops on SIGTERM with exit 0.
 # Every wait is bounded. The machine may have 2 cores: nodes have 1 worker each.
 set -uo pipefail
 MEANDER=$1
@@ -158,6 +159,38 @@ bad no_port "--nodes: '127.0.0.1' has no port" --nodes 127.0.0.1
 bad zero_port "--nodes: '127.0.0.1:0': the port must be a number from 1 to 65535" --nodes 127.0.0.1:0
 bad twice "--nodes: '127.0.0.1:9' is listed twice" --nodes 127.0.0.1:9,127.0.0.1:9
 bad empty_entry "--nodes: an empty entry" --nodes "127.0.0.1:9,"
+
+# TLS (--tls DIR, when built with libcaf_openssl and the openssl tool is here): a private CA, one
+# certificate signed by it and a rogue self-signed one. The TLS node serves a TLS coordinator
+# with the same results; a plain coordinator, a rogue certificate, and TLS towards a plain node
+# are refused at the handshake (exit 2).
+"$MEANDER" evaluate "$STUDY" --serve 0 --tls "$WORK/no_tls_dir" >/dev/null 2>"$WORK/tls_probe.err"
+if grep -q "built without libcaf_openssl" "$WORK/tls_probe.err"; then
+  echo "evaluate distributed: --tls not built (no libcaf_openssl): TLS checks skipped"
+elif ! command -v openssl >/dev/null; then
+  echo "evaluate distributed: no openssl tool: TLS checks skipped"
+else
+  grep -q -- "--tls: cannot read $WORK/no_tls_dir/cert.pem" "$WORK/tls_probe.err" || fail "--tls without files: $(cat "$WORK/tls_probe.err")"
+  K="$WORK/tls"
+  mkdir -p "$K/good" "$K/rogue"
+  ( cd "$K" &&
+    openssl req -x509 -newkey rsa:2048 -nodes -keyout ca.key -out good/ca.pem -days 2 -subj "/CN=meander test CA" &&
+    openssl req -newkey rsa:2048 -nodes -keyout good/key.pem -out node.csr -subj "/CN=meander node" &&
+    openssl x509 -req -in node.csr -CA good/ca.pem -CAkey ca.key -CAcreateserial -out good/cert.pem -days 2 &&
+    openssl req -x509 -newkey rsa:2048 -nodes -keyout rogue/key.pem -out rogue/cert.pem -days 2 -subj "/CN=rogue" &&
+    cp good/ca.pem rogue/ca.pem ) >"$WORK/openssl.log" 2>&1 || fail "openssl could not make the test certificates"
+  start_node t "$STUDY" --tls "$K/good"
+  T_PID=$NODE_PID T_PORT=$NODE_PORT
+  $T "$MEANDER" evaluate "$STUDY" --nodes "127.0.0.1:$T_PORT" --tls "$K/good" --out "$WORK/tls_run" \
+    >/dev/null 2>"$WORK/tls_run.err" || fail "TLS coordinator exited $?"
+  same_as_local "$WORK/tls_run"
+  bad tls_plain "cannot reach the node 127.0.0.1:$T_PORT" --nodes "127.0.0.1:$T_PORT" --node-timeout 10
+  bad tls_rogue "cannot reach the node 127.0.0.1:$T_PORT" --nodes "127.0.0.1:$T_PORT" --node-timeout 10 --tls "$K/rogue"
+  bad tls_to_plain "cannot reach the node 127.0.0.1:$A_PORT" --nodes "127.0.0.1:$A_PORT" --node-timeout 10 --tls "$K/good"
+  kill -TERM "$T_PID"
+  wait "$T_PID" || fail "the TLS node exited $? on SIGTERM"
+fi
+bad tls_local "--tls is for --serve or --nodes" --tls "$WORK"
 
 # A node stops on SIGTERM with exit 0.
 kill -TERM "$A_PID" "$O_PID"
