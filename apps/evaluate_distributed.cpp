@@ -154,6 +154,7 @@ std::string down_reason(caf::actor_system& sys, const caf::error& e) {
   if (!e) return "it disconnected";
   if (e == caf::exit_reason::remote_link_unreachable)
     return "its connection closed, or it sent nothing within the node timeout";
+  if (e == caf::exit_reason::user_shutdown) return "it was stopped: SIGTERM or SIGINT";
   return sys.render(e);
 }
 
