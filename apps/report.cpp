@@ -40,6 +40,38 @@ using Json = nlohmann::ordered_json;
 // JSON has no inf or nan: an unreachable arrival is null, never a string or a huge number.
 Json number(double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); }
 
+/// route.json's problem.uncertainty.derived: where data-derived bounds came from (issue 13,
+/// docs/uncertainty.md).
+Json derivation_json(const BoundsDerivation& d) {
+  Json j;
+  j["kind"] = d.kind;
+  j["statistic"] = d.statistic;
+  j["level"] = number(d.level);
+  j[d.kind == "ensemble" ? "members" : "pairs"] = d.sources;
+  j["samples"] = d.samples;
+  if (d.kind == "ensemble") {
+    j["median_half_width_u_mps"] = number(d.u_mps);
+    j["median_half_width_v_mps"] = number(d.v_mps);
+    j["max_half_width_u_mps"] = number(d.u_max_mps);
+    j["max_half_width_v_mps"] = number(d.v_max_mps);
+    j["land_points"] = d.land_points;
+  } else {
+    j["current_u_mps"] = number(d.u_mps);
+    j["current_v_mps"] = number(d.v_mps);
+    j["coverage_target"] = number(d.level);
+    j["coverage_u"] = number(d.coverage_u);
+    j["coverage_v"] = number(d.coverage_v);
+    j["coverage_both"] = number(d.coverage_both);
+    j["holdout_pairs"] = d.holdout_pairs;
+    j["holdout_samples"] = d.holdout_samples;
+    j["holdout_coverage_u"] = number(d.holdout_coverage_u);
+    j["holdout_coverage_v"] = number(d.holdout_coverage_v);
+    j["holdout_coverage_both"] = number(d.holdout_coverage_both);
+  }
+  j["text"] = d.text;
+  return j;
+}
+
 // ---------------------------------------------------------------------------------------------
 // Geographic missions
 
@@ -128,6 +160,7 @@ Json problem_json(const PlanningProblem& problem, const GeoFrame* geo) {
   unc["speed"] = number(b.speed);
   unc["speed_mode"] = to_string(b.speed_mode);
   unc["parameter_sets"] = u.sets().size();
+  if (!u.derivation().kind.empty()) unc["derived"] = derivation_json(u.derivation());
   p["uncertainty"] = std::move(unc);
   p["dphi_max_deg"] = number(problem.search.dphi_max_rad * 180.0 / kPi);
   // The depth bands the search could fly, by profile index (the waypoints' dive_profile).

@@ -18,4 +18,6 @@ target_link_libraries(meander_config PUBLIC meander_domain meander_geodesy meand
                       PRIVATE yaml-cpp nlohmann_json::nlohmann_json meander_options)
 
 include(${CMAKE_CURRENT_SOURCE_DIR}/forecast.cmake)
+# Uncertainty from data (issue 13): part of the forecast module, whose snapshots call it.
+target_sources(meander_forecast PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/uncertainty_calibration.cpp)
 include(${CMAKE_CURRENT_SOURCE_DIR}/geodesy.cmake)

@@ -5,6 +5,7 @@
 #include "config/number_text.hpp"
 #include "config/mission_config.hpp"
 #include "config/netcdf_forecast.hpp"
+#include "config/uncertainty_calibration.hpp"
 #include "domain/gridded_field.hpp"
 #include "domain/utc_time.hpp"
 
@@ -68,7 +69,9 @@ ForecastSnapshot read_forecast_snapshot(const MissionConfig& m, const std::vecto
   const double from_unix_s = use.snapshot ? g.depart_unix_s + use.coverage_time_s
                                           : g.depart_unix_s + std::min(0.0, m.scan.window_begin);
   o.time_min_s = from_unix_s;
-  const ForecastGrid grid = read_forecast_series(in_files, o);
+  ForecastGrid grid = read_forecast_series(in_files, o);
+  // uncertainty.current_mode ensemble: the members' spread becomes the grid's error.
+  const BoundsDerivation derived = apply_data_uncertainty(m, o, in_files, grid);
 
   const std::string files = files_text(in_files);
   // Errors about the mission's own plan name the mission file; a snapshot's name its files.
@@ -162,6 +165,7 @@ ForecastSnapshot read_forecast_snapshot(const MissionConfig& m, const std::vecto
   }
   ForecastSnapshot out;
   out.field = first;
+  out.derived_uncertainty = derived;
   if (profiles.size() > 1) out.dive_profiles = profiles;
 
   // Water is water in any dive profile (a shallow band may fit where a deep one does not).

@@ -9,6 +9,7 @@
 #include "domain/current_field.hpp"
 #include "domain/forecast_id.hpp"
 #include "domain/grid_graph.hpp"
+#include "domain/uncertainty.hpp"
 
 #include <memory>
 #include <string>
@@ -31,6 +32,9 @@ struct ForecastSnapshot {
   /// Which forecast this is. make_forecast_snapshot fills everything but `version` (0), which
   /// the runtime's ingestion sets when it accepts the snapshot.
   ForecastId id;
+  /// uncertainty.current_mode ensemble: the members' half-width this snapshot's error holds
+  /// (config/uncertainty_calibration.hpp); kind empty otherwise.
+  BoundsDerivation derived_uncertainty;
 };
 
 /// What a forecast snapshot is built for: the mission's own first plan (`snapshot` false:

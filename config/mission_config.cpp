@@ -113,6 +113,114 @@ void read_vehicle(const Reader& r, const YAML::Node& root, MissionConfig& m) {
   }
 }
 
+// ---------------------------------------------------------------------------------------------
+// uncertainty.current_mode ensemble / calibrated (config/uncertainty_calibration.hpp,
+// docs/uncertainty.md): the keys only; the files are read by finish_data_uncertainty (the
+// parser's last step, calibrated) and by the forecast snapshot (ensemble).
+
+/// One file or a series of files, resolved against the mission's folder.
+std::vector<std::string> read_files(const Reader& r, const YAML::Node& n, const std::string& key) {
+  std::vector<std::string> out;
+  for (const auto& [item, item_key] : r.one_or_more(n, key, "a file name", "file names"))
+    out.push_back(r.resolve_path(r.text(item, item_key)));
+  return out;
+}
+
+/// `pairs` / `holdout`: a list of {forecast: FILES, analysis: FILES}.
+std::vector<ForecastPairConfig> read_pairs(const Reader& r, const YAML::Node& list, const std::string& key,
+                                           bool required) {
+  if (!list.IsSequence() || (required && list.size() == 0))
+    r.fail(key, "must be a" + std::string(required ? " non-empty" : "") +
+                    " list of {forecast: FILE, analysis: FILE} pairs (got " + describe(list) + ")",
+           &list);
+  std::vector<ForecastPairConfig> out;
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const std::string item_key = index_key(key, i);
+    const YAML::Node item = list[i];
+    r.check_keys(item, item_key, {"forecast", "analysis"}, "unknown key (a pair is {forecast, analysis})");
+    const Section ps(r, item, item_key);
+    ForecastPairConfig p;
+    p.key = item_key;
+    p.forecast = read_files(r, ps.require("forecast", "the forecast file(s) of the pair"), ps.key("forecast"));
+    p.analysis = read_files(r, ps.require("analysis", "the analysis file(s): the truth at the forecast's times"),
+                            ps.key("analysis"));
+    out.push_back(std::move(p));
+  }
+  return out;
+}
+
+/// The data-derived current modes: true (and m.data_uncertainty filled) when current_mode is
+/// ensemble or calibrated.
+bool read_data_uncertainty(const Reader& r, const Section& s, MissionConfig& m) {
+  using Source = DataUncertaintyConfig::Source;
+  DataUncertaintyConfig& d = m.data_uncertainty;
+  d = DataUncertaintyConfig{};
+  const std::string mode = s.has("current_mode") ? r.text(s.find("current_mode"), s.key("current_mode")) : "";
+  if (mode == "ensemble") d.source = Source::ensemble;
+  if (mode == "calibrated") d.source = Source::calibrated;
+  for (const auto& [k, src] : {std::pair{"ensemble", Source::ensemble}, std::pair{"calibration", Source::calibrated}})
+    s.check(!s.has(k) || d.source == src, k,
+            std::string("only means something with current_mode: ") +
+                (src == Source::ensemble ? "ensemble" : "calibrated"));
+  if (d.source == Source::none) return false;
+  const std::string what = d.source == Source::ensemble ? "the ensemble" : "the forecast/analysis pairs";
+  s.check(m.field.kind == FieldConfig::Kind::forecast, "current_mode",
+          mode + " needs a forecast mission (field.kind forecast): the bounds come from forecast files");
+  for (const char* k : {"current", "current_u", "current_v"})
+    s.check(!s.has(k), k,
+            std::string("is derived from ") + what + " with current_mode " + mode + "; remove it");
+  if (d.source == Source::ensemble) {
+    s.check(m.field.forecast.u_err_var.empty(), "current_mode",
+            "ensemble puts the members' spread where the file's error variables would go: drop "
+            "field.u_err_var and field.v_err_var (or plan on them with current_mode forecast)");
+    const YAML::Node n = s.require("ensemble", "{members: [FILE, ...], statistic: envelope | quantile}");
+    const std::string key = s.key("ensemble");
+    r.check_keys(n, key, {"members", "statistic", "quantile"});
+    const Section es(r, n, key);
+    EnsembleConfig& e = d.ensemble;
+    const YAML::Node members = es.require("members", "the ensemble members' files, one entry per member");
+    if (!members.IsSequence() || members.size() == 0)
+      r.fail(es.key("members"),
+             "must be a non-empty list of member files, one entry (a file or a list of files) per member (got " +
+                 describe(members) + ")",
+             &members);
+    for (std::size_t i = 0; i < members.size(); ++i)
+      e.members.push_back(read_files(r, members[i], index_key(es.key("members"), i)));
+    if (es.has("statistic")) {
+      const YAML::Node sn = es.find("statistic");
+      const std::string v = r.text(sn, es.key("statistic"));
+      if (v == "envelope")
+        e.statistic = EnsembleConfig::Statistic::envelope;
+      else if (v == "quantile")
+        e.statistic = EnsembleConfig::Statistic::quantile;
+      else
+        r.fail(es.key("statistic"), "must be envelope or quantile (got '" + v + "')", &sn);
+    }
+    es.check(!es.has("quantile") || e.statistic == EnsembleConfig::Statistic::quantile, "quantile",
+             "only means something with statistic: quantile");
+    e.quantile = es.number("quantile", e.quantile);
+    es.check(e.quantile > 0.0 && e.quantile <= 1.0, "quantile",
+             "must lie in (0, 1] (a fraction: 0.9 is the 90 % quantile)" + got(e.quantile) +
+                 (e.quantile > 1.0 && e.quantile <= 100.0 ? "; " + format_number(e.quantile / 100.0) + "?"
+                                                         : std::string()));
+  } else {
+    const YAML::Node n = s.require("calibration", "{pairs: [{forecast: FILE, analysis: FILE}, ...], coverage: 0.95}");
+    const std::string key = s.key("calibration");
+    r.check_keys(n, key, {"pairs", "coverage", "holdout"});
+    const Section cs(r, n, key);
+    CalibrationConfig& c = d.calibration;
+    c.pairs = read_pairs(r, cs.require("pairs", "the forecast/analysis pairs to calibrate on"), cs.key("pairs"), true);
+    if (cs.has("holdout")) c.holdout = read_pairs(r, cs.find("holdout"), cs.key("holdout"), false);
+    c.coverage = cs.number("coverage", c.coverage);
+    cs.check(c.coverage > 0.0 && c.coverage < 1.0, "coverage",
+             "must lie in (0, 1) (the fraction of errors the bound covers: 0.95)" + got(c.coverage) +
+                 (c.coverage > 1.0 && c.coverage < 100.0 ? "; " + format_number(c.coverage / 100.0) + " for " +
+                                                               format_number(c.coverage) + " %?"
+                                                         : std::string()));
+  }
+  return true;
+}
+
 ErrorMode read_mode(const Reader& r, const Section& s, const std::string& k) {
   if (!s.has(k)) return ErrorMode::relative;
   const YAML::Node n = s.find(k);
@@ -121,7 +229,8 @@ ErrorMode read_mode(const Reader& r, const Section& s, const std::string& k) {
   if (const auto mode = from_string<ErrorMode>(v); mode && (*mode != ErrorMode::forecast || k == "current_mode"))
     return *mode;
   r.fail(s.key(k),
-         std::string("must be relative") + (k == "current_mode" ? ", absolute or forecast" : " or absolute") +
+         std::string("must be relative") +
+             (k == "current_mode" ? ", absolute, forecast, ensemble or calibrated" : " or absolute") +
              " (got '" + v + "')",
          &n);
 }
@@ -129,7 +238,8 @@ ErrorMode read_mode(const Reader& r, const Section& s, const std::string& k) {
 void read_uncertainty(const Reader& r, const YAML::Node& root, MissionConfig& m) {
   const Section s = section(r, root, "uncertainty",
                             {"current", "current_u", "current_v", "speed", "current_mode",
-                             "speed_mode", "interior_points", "allow_unusual"},
+                             "speed_mode", "interior_points", "allow_unusual", "ensemble",
+                             "calibration"},
                             false);
   ErrorBounds& e = m.errors;
   e = ErrorBounds{};
@@ -142,9 +252,17 @@ void read_uncertainty(const Reader& r, const YAML::Node& root, MissionConfig& m)
   e.current_u = bound("current_u", current);
   e.current_v = bound("current_v", current);
   e.speed = bound("speed", 0.0);
-  e.current_mode = read_mode(r, s, "current_mode");
+  // current_mode ensemble / calibrated: bounds from data (read_data_uncertainty, below).
+  if (read_data_uncertainty(r, s, m)) {
+    const bool ensemble = m.data_uncertainty.source == DataUncertaintyConfig::Source::ensemble;
+    // ensemble: the half-width is the grid's error, taken once (sigma 1); calibrated: the
+    // bounds come from finish_data_uncertainty.
+    e.current_mode = ensemble ? ErrorMode::forecast : ErrorMode::absolute;
+    e.current_u = e.current_v = ensemble ? 1.0 : 0.0;
+  } else
+    e.current_mode = read_mode(r, s, "current_mode");
   e.speed_mode = read_mode(r, s, "speed_mode");
-  if (e.current_mode == ErrorMode::forecast)
+  if (e.current_mode == ErrorMode::forecast && m.data_uncertainty.source == DataUncertaintyConfig::Source::none)
     s.check(m.field.kind == FieldConfig::Kind::forecast && !m.field.forecast.u_err_var.empty(),
             "current_mode",
             "forecast needs a forecast field with error variables (field.u_err_var, field.v_err_var)");
@@ -714,6 +832,7 @@ MissionConfig parse_mission_node(const YAML::Node& root, const std::string& sour
   read_outputs(r, root, m);
   read_runtime(r, root, m);
   read_energy(r, root, m);
+  finish_data_uncertainty(m);  // current_mode calibrated: reads the pairs (needs box and depths)
   return m;
 }
 

@@ -5,6 +5,7 @@
 /// docs/config.md documents every key; `meander plan --example-config` prints a commented example.
 
 #include "config/geodesy.hpp"
+#include "config/uncertainty_calibration.hpp"
 #include "domain/departure_scan.hpp"
 #include "domain/energy_model.hpp"
 #include "domain/fields.hpp"
@@ -158,6 +159,10 @@ struct MissionConfig {
   FieldConfig field;
   double vehicle_speed = 0.5;        ///< vehicle.speed
   ErrorBounds errors;                ///< uncertainty.*
+  /// uncertainty.current_mode ensemble / calibrated: the members or pairs, and (calibrated) what
+  /// the parser derived from them; `errors` then holds the box as planned (forecast at sigma 1,
+  /// or absolute m/s). config/uncertainty_calibration.hpp.
+  DataUncertaintyConfig data_uncertainty;
   std::vector<ParameterPoint> interior_points;  ///< uncertainty.interior_points
   Rect domain;                       ///< domain.x, domain.y
   double spacing = 0.1;              ///< graph.spacing

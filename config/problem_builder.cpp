@@ -70,6 +70,7 @@ ForecastSnapshot make_forecast_snapshot(const MissionConfig& m, const FieldConfi
 PlanningProblem mission_settings(const MissionConfig& m) {
   PlanningProblem p;
   p.uncertainty = UncertaintyModel(m.errors, m.interior_points);
+  p.uncertainty.set_derivation(m.data_uncertainty.derived);  // calibrated: what the pairs gave
   p.vehicle_speed = m.vehicle_speed;
   p.cost = m.cost;
   p.robust = m.robust;
@@ -89,6 +90,7 @@ PlanningProblem make_problem(const MissionConfig& m, const ForecastSnapshot& s) 
   p.field = s.field;
   p.dive_profiles = s.dive_profiles;
   p.graph = s.graph;
+  if (!s.derived_uncertainty.kind.empty()) p.uncertainty.set_derivation(s.derived_uncertainty);  // ensemble
   return p;
 }
 

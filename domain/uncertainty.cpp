@@ -118,7 +118,8 @@ double UncertaintyModel::max_current(double current_bound, double error_bound) c
 }
 
 std::string UncertaintyModel::describe() const {
-  if (is_nominal()) return "nominal (no uncertainty)";
+  if (is_nominal())
+    return derivation_.text.empty() ? "nominal (no uncertainty)" : "nominal (no uncertainty); " + derivation_.text;
   std::ostringstream o;
   auto mode = [](ErrorMode m) {
     return m == ErrorMode::relative ? "relative" : m == ErrorMode::absolute ? "absolute" : "x forecast error";
@@ -126,6 +127,7 @@ std::string UncertaintyModel::describe() const {
   o << "current u +-" << bounds_.current_u << ", v +-" << bounds_.current_v << " ("
     << mode(bounds_.current_mode) << "), speed +-" << bounds_.speed << " ("
     << mode(bounds_.speed_mode) << "); " << sets_.size() << " parameter sets";
+  if (!derivation_.text.empty()) o << "; " << derivation_.text;
   return o.str();
 }
 

@@ -5,7 +5,10 @@
 #include "enum_names.hpp"
 #include "geometry.hpp"
 
+#include <cstddef>
+#include <limits>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace meander {
@@ -31,6 +34,33 @@ struct ErrorBounds {
   ErrorMode current_mode = ErrorMode::relative;
   double speed = 0.0;      ///< bound on vehicle speed through water (fraction or velocity units)
   ErrorMode speed_mode = ErrorMode::relative;
+};
+
+/// Where bounds derived from data came from (`uncertainty.current_mode` ensemble or calibrated,
+/// docs/uncertainty.md). For summaries and route.json only: the search never reads it. `kind`
+/// empty: the mission gave its bounds itself.
+struct BoundsDerivation {
+  static constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+  std::string kind;         ///< "ensemble" or "calibrated"; empty: none
+  std::string statistic;    ///< "envelope" or "quantile"
+  /// The quantile across the members (ensemble quantile), or the coverage target (calibrated);
+  /// 1 for the envelope.
+  double level = 0.0;
+  std::size_t sources = 0;  ///< ensemble members, or calibration pairs
+  /// Calibrated: error samples per component (sea points x common times over the pairs).
+  /// Ensemble: the (point, time) samples that got a half-width.
+  std::size_t samples = 0;
+  /// Calibrated: the bounds current_u, current_v (m/s). Ensemble: the median half-width.
+  double u_mps = kNaN, v_mps = kNaN;
+  double u_max_mps = kNaN, v_max_mps = kNaN;  ///< ensemble: the largest half-width
+  /// Calibrated: the fraction of the calibration samples inside the bound, per component and
+  /// both at once (in-sample: the target to within 1/samples).
+  double coverage_u = kNaN, coverage_v = kNaN, coverage_both = kNaN;
+  std::size_t holdout_pairs = 0, holdout_samples = 0;  ///< calibrated: held-out pairs given
+  /// Calibrated with held-out pairs: the same fractions on their errors (out of sample).
+  double holdout_coverage_u = kNaN, holdout_coverage_v = kNaN, holdout_coverage_both = kNaN;
+  std::size_t land_points = 0;  ///< ensemble: sea points of the forecast missing in a member (made land)
+  std::string text;         ///< one line for summaries ("calibrated from 3 pairs ...")
 };
 
 /// A point of Q in normalised coordinates: each component in [-1, 1], -1/+1 being the lower/upper
@@ -92,9 +122,14 @@ class UncertaintyModel {
 
   std::string describe() const;
 
+  /// Where the bounds came from when derived from data (describe() appends its text).
+  const BoundsDerivation& derivation() const noexcept { return derivation_; }
+  void set_derivation(BoundsDerivation d) { derivation_ = std::move(d); }
+
  private:
   ErrorBounds bounds_;
   std::vector<Perturbation> sets_;
+  BoundsDerivation derivation_;
 };
 
 }  // namespace meander

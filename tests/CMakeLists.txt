@@ -64,6 +64,8 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/scenario_tests.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/runtime_tests.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/daemon_tests.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/session_tests.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/uncertainty_calibration_tests.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/cli/uncertainty_cli_tests.cmake)
 
 # The systemd unit (config/systemd/meander-daemon@.service): `systemd-analyze verify` must be
 # clean; skipped where systemd-analyze is not installed (tests/systemd/verify_unit.sh).

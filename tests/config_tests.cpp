@@ -623,7 +623,7 @@ TEST_CASE("values out of range are rejected with the range and the value") {
   require_error(mission_yaml({{"uncertainty", "{ speed: 0.5, speed_mode: absolute }"}}),
                 "uncertainty.speed", "less than vehicle.speed (0.5)");
   require_error(mission_yaml({{"uncertainty", "{ current_mode: percent }"}}), "uncertainty.current_mode",
-                "must be relative, absolute or forecast (got 'percent')");
+                "must be relative, absolute, forecast, ensemble or calibrated (got 'percent')");
   require_error(mission_yaml({{"uncertainty", "{ current_mode: forecast }"}}), "uncertainty.current_mode",
                 "forecast needs a forecast field with error variables");
   require_error(mission_yaml({{"uncertainty", "{ speed_mode: 1 }"}}), "uncertainty.speed_mode",
