@@ -166,9 +166,12 @@ bool read_data_uncertainty(const Reader& r, const Section& s, MissionConfig& m) 
   const std::string what = d.source == Source::ensemble ? "the ensemble" : "the forecast/analysis pairs";
   s.check(m.field.kind == FieldConfig::Kind::forecast, "current_mode",
           mode + " needs a forecast mission (field.kind forecast): the bounds come from forecast files");
-  for (const char* k : {"current", "current_u", "current_v"})
-    s.check(!s.has(k), k,
-            std::string("is derived from ") + what + " with current_mode " + mode + "; remove it");
+  // ensemble: current, current_u, current_v multiply the half-width (default 1), as sigmas do
+  // in current_mode forecast; calibrated bounds are what they are.
+  if (d.source == Source::calibrated)
+    for (const char* k : {"current", "current_u", "current_v"})
+      s.check(!s.has(k), k,
+              std::string("is derived from ") + what + " with current_mode " + mode + "; remove it");
   if (d.source == Source::ensemble) {
     s.check(m.field.forecast.u_err_var.empty(), "current_mode",
             "ensemble puts the members' spread where the file's error variables would go: drop "
@@ -258,7 +261,9 @@ void read_uncertainty(const Reader& r, const YAML::Node& root, MissionConfig& m)
     // ensemble: the half-width is the grid's error, taken once (sigma 1); calibrated: the
     // bounds come from finish_data_uncertainty.
     e.current_mode = ensemble ? ErrorMode::forecast : ErrorMode::absolute;
-    e.current_u = e.current_v = ensemble ? 1.0 : 0.0;
+    const double scale = ensemble ? s.number("current", 1.0) : 0.0;  // ensemble: a multiplier, 1
+    e.current_u = ensemble ? s.number("current_u", scale) : 0.0;
+    e.current_v = ensemble ? s.number("current_v", scale) : 0.0;
   } else
     e.current_mode = read_mode(r, s, "current_mode");
   e.speed_mode = read_mode(r, s, "speed_mode");
@@ -954,6 +959,8 @@ runtime:                  # optional: the actor runtime (meander scenario, meand
 #   files: [forecasts/hycom_run1.nc, forecasts/hycom_run2.nc]  # relative to this file
 #   # u_var: water_u, v_var: water_v       # overrides; default: discovered
 #   # u_err_var: u_std, v_err_var: v_std   # error std-dev variables (current_mode: forecast)
+#   # uncertainty.current_mode ensemble | calibrated: the box from member files or from past
+#   # forecast/analysis pairs (uncertainty.ensemble / uncertainty.calibration, docs/uncertainty.md)
 #   hold_last_slice: false                 # outside the forecast's times: refuse (default)
 #   # hold_limit_h: 24                     # with hold_last_slice: at most this far outside (h)
 #   dive_profiles: [[0, 50], [0, 100]]     # depth bands (m); each leg flies the fastest

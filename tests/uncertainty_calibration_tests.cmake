@@ -14,5 +14,6 @@ target_link_libraries(uncertainty_calibration_tests PRIVATE meander_config meand
                       nlohmann_json::nlohmann_json meander_options)
 target_compile_definitions(uncertainty_calibration_tests PRIVATE
                            MEANDER_TEST_PYTHON="${meander_uncertainty_python}"
+                           MEANDER_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                            MEANDER_UNCERTAINTY_WRITER="${CMAKE_CURRENT_LIST_DIR}/data/write_uncertainty_data.py")
 add_test(NAME uncertainty_calibration_tests COMMAND uncertainty_calibration_tests)

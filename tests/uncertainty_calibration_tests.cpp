@@ -20,6 +20,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <limits>
 #include <string>
 #include <vector>
@@ -468,6 +469,12 @@ TEST_CASE("a mission on current_mode ensemble plans with the members' envelope a
   REQUIRE(p.field->velocity_and_error(0.0, 0.0, 0.0, vel, err) == FieldStatus::ok);
   CHECK(err.norm() > 0.0);
   CHECK(err.norm() < 0.5);
+  // current multiplies the half-width (an inflation for a small ensemble), current_v overrides it.
+  const MissionConfig scaled = parse(mission_yaml(
+      "{ current_mode: ensemble, current: 1.5, current_v: 2, ensemble: { members: [member01.nc, member02.nc] } }"));
+  CHECK(scaled.errors.current_u == 1.5);
+  CHECK(scaled.errors.current_v == 2.0);
+  CHECK(make_problem(scaled).uncertainty.describe().rfind("current u +-1.5, v +-2 (x forecast error)", 0) == 0);
   // Without the members the same mission has no error at all.
   const MissionConfig plain = parse(mission_yaml("{ current: 0.1, current_mode: absolute }"));
   REQUIRE(make_problem(plain).field->velocity_and_error(0.0, 0.0, 0.0, vel, err) == FieldStatus::ok);
@@ -516,8 +523,11 @@ TEST_CASE("the data-derived uncertainty keys are checked strictly", "[uncertaint
         "uncertainty.ensemble.quantile", "must lie in (0, 1]");
   error("{ current_mode: ensemble, ensemble: { members: [member01.nc], colour: red } }",
         "uncertainty.ensemble.colour", "unknown key");
-  error("{ current_mode: ensemble, current: 0.1, ensemble: { members: [member01.nc] } }", "uncertainty.current",
-        "is derived from the ensemble with current_mode ensemble; remove it");
+  error("{ current_mode: calibrated, current_u: 0.1, calibration: { pairs: [{forecast: pair1_forecast.nc, "
+        "analysis: pair1_analysis.nc}] } }",
+        "uncertainty.current_u", "is derived from the forecast/analysis pairs with current_mode calibrated; remove it");
+  error("{ current_mode: ensemble, current: 20, ensemble: { members: [member01.nc] } }", "uncertainty.current",
+        "20 standard deviations of the forecast's error is no box");
   error("{ current_mode: ensemble, ensemble: { members: [member01.nc] } }", "uncertainty.current_mode",
         "drop field.u_err_var and field.v_err_var", "  u_err_var: ue\n  v_err_var: ve\n");
   error("{ current_mode: absolute, current: 0.1, ensemble: { members: [member01.nc] } }", "uncertainty.ensemble",
@@ -562,4 +572,17 @@ TEST_CASE("current_mode ensemble or calibrated needs a forecast mission", "[unce
   const ConfigError x = config_error([&] { parse_mission_config(yaml, "planar.yaml"); });
   CHECK(x.key() == "uncertainty.current_mode");
   CHECK_THAT(x.what(), Catch::Contains("ensemble needs a forecast mission (field.kind forecast)"));
+}
+
+TEST_CASE("docs/config.md documents the data-derived uncertainty keys", "[uncertainty][docs]") {
+  std::ifstream in(fs::path(MEANDER_SOURCE_DIR) / "docs" / "config.md");
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  for (const char* key : {"uncertainty.ensemble", "uncertainty.ensemble.members", "uncertainty.ensemble.statistic",
+                          "uncertainty.ensemble.quantile", "uncertainty.calibration",
+                          "uncertainty.calibration.pairs", "uncertainty.calibration.coverage",
+                          "uncertainty.calibration.holdout"}) {
+    INFO(key);
+    CHECK(text.find(std::string("`") + key + "`") != std::string::npos);
+  }
+  CHECK(fs::exists(fs::path(MEANDER_SOURCE_DIR) / "docs" / "uncertainty.md"));
 }

@@ -58,3 +58,37 @@ set_tests_properties(cli_route_json_ensemble_uncertainty PROPERTIES DEPENDS cli_
                      FIXTURES_REQUIRED uncertainty_data LABELS cli)
 set_tests_properties(cli_route_json_calibrated_uncertainty PROPERTIES DEPENDS cli_plan_calibrated_uncertainty
                      FIXTURES_REQUIRED uncertainty_data LABELS cli)
+
+# meander-calibrate: the bounds and the coverage they reach, calibration and ensemble.
+if(TARGET meander-calibrate)
+  function(meander_calibrate_expect name exit regex stream)
+    list(JOIN ARGN "|" joined)
+    add_test(NAME ${name}
+             COMMAND ${CMAKE_COMMAND} "-DEXE=$<TARGET_FILE:meander-calibrate>" "-DARGS=${joined}"
+                     "-DEXPECT_EXIT=${exit}" "-D${stream}_REGEX=${regex}" -P ${MEANDER_CLI_EXPECT})
+    set_tests_properties(${name} PROPERTIES TIMEOUT 120 LABELS cli FIXTURES_REQUIRED uncertainty_data)
+  endfunction()
+  set(d ${unc_dir})
+  meander_calibrate_expect(cli_calibrate_pairs_with_holdout 0
+    "3 pairs, 35910 samples per component, coverage target  95\\.0 %.*current_u +0\\.19[0-9]+ m/s +95\\.0 % +9[45]\\.[0-9] %.*current_v +0\\.19[0-9]+ m/s +95\\.0 % +9[45]\\.[0-9] %"
+    STDOUT
+    --pairs ${d}/pair1_forecast.nc:${d}/pair1_analysis.nc,${d}/pair2_forecast.nc:${d}/pair2_analysis.nc,${d}/pair3_forecast.nc:${d}/pair3_analysis.nc
+    --holdout ${d}/holdout1_forecast.nc:${d}/holdout1_analysis.nc,${d}/holdout2_forecast.nc:${d}/holdout2_analysis.nc
+    --coverage 0.95)
+  meander_calibrate_expect(cli_calibrate_pairs_over_a_mission_box 0 "3 pairs, 24795 samples per component" STDOUT
+    --pairs ${d}/pair1_forecast.nc:${d}/pair1_analysis.nc,${d}/pair2_forecast.nc:${d}/pair2_analysis.nc,${d}/pair3_forecast.nc:${d}/pair3_analysis.nc
+    --config ${d}/ensemble.yaml)
+  # 8 exchangeable members cover a ninth draw 8/9 = 88.9 % of the time.
+  meander_calibrate_expect(cli_calibrate_ensemble_against_a_truth 0
+    "ensemble of 8 members \\(envelope.*truth .*truth01\\.nc: 30625 samples, coverage u +8[89]\\.[0-9] %, v +8[89]\\.[0-9] %"
+    STDOUT
+    --forecast ${d}/forecast.nc
+    --members ${d}/member01.nc,${d}/member02.nc,${d}/member03.nc,${d}/member04.nc,${d}/member05.nc,${d}/member06.nc,${d}/member07.nc,${d}/member08.nc
+    --truths ${d}/truth01.nc)
+  meander_calibrate_expect(cli_calibrate_pair_without_common_time 2
+    "meander-calibrate: --pairs\\[0\\]: the forecast .*pair1_forecast\\.nc and the analysis .*analysis_no_common\\.nc share no time"
+    STDERR --pairs ${d}/pair1_forecast.nc:${d}/analysis_no_common.nc)
+  meander_calibrate_expect(cli_calibrate_coverage_outside_0_1 2
+    "meander-calibrate: uncertainty\\.calibration\\.coverage: must lie in \\(0, 1\\) \\(got 95\\)"
+    STDERR --pairs ${d}/pair1_forecast.nc:${d}/pair1_analysis.nc --coverage 95)
+endif()
