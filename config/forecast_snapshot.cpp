@@ -36,34 +36,12 @@ ForecastSnapshot read_forecast_snapshot(const MissionConfig& m, const std::vecto
                                         const ForecastUse& use) {
   const ForecastFieldConfig& fc = m.field.forecast;
   const GeoMissionConfig& g = m.geo;
-  ForecastReadOptions o;
-  o.u_var = fc.u_var;
-  o.v_var = fc.v_var;
+  // Only the mission's box (the planar rectangle's geographic outline, plus the reader's one
+  // cell of margin) and the depths the dive profiles need, down to the deepest bottom plus the
+  // altimeter margin (mission_box_options, config/uncertainty_calibration.hpp).
+  ForecastReadOptions o = mission_box_options(m);
   o.u_err_var = fc.u_err_var;
   o.v_err_var = fc.v_err_var;
-  // Only the mission's box (the planar rectangle's geographic outline, plus the reader's one
-  // cell of margin), the depths the dive profiles need and the times from the departure on.
-  double lon_lo = g.lon_min_deg, lon_hi = g.lon_max_deg, lat_lo = g.lat_min_deg, lat_hi = g.lat_max_deg;
-  for (double x : {m.domain.x_min, m.domain.x_max})
-    for (double y : {m.domain.y_min, m.domain.y_max}) {
-      double lon, lat;
-      g.mapping->to_geographic(x, y, lon, lat);
-      lon = lon_near(lon, 0.5 * (g.lon_min_deg + g.lon_max_deg));
-      lon_lo = std::min(lon_lo, lon);
-      lon_hi = std::max(lon_hi, lon);
-      lat_lo = std::min(lat_lo, lat);
-      lat_hi = std::max(lat_hi, lat);
-    }
-  o.lon_min_deg = lon_lo;
-  o.lon_max_deg = lon_hi;
-  o.lat_min_deg = lat_lo;
-  o.lat_max_deg = lat_hi;
-  double depth_max = 0.0;
-  for (const auto& b : fc.dive_profiles) depth_max = std::max(depth_max, b.bottom_m);
-  // Down to the deepest bottom plus the altimeter margin (and the reader's one level below): a
-  // column valid that deep is deep enough for every profile, whatever lies below; a shallower
-  // read could not tell a floor within the margin of a bottom from deep water.
-  o.depth_max_m = depth_max + fc.altimeter_margin_m;
   // The mission's own plan: from the earliest departure a scan may ask for (scan.window is
   // relative to the departure). A snapshot: from the vehicle's latest time on.
   const double from_unix_s = use.snapshot ? g.depart_unix_s + use.coverage_time_s

@@ -314,7 +314,10 @@ ForecastReadOptions mission_box_options(const MissionConfig& m) {
   ForecastReadOptions o;
   o.u_var = fc.u_var;
   o.v_var = fc.v_var;
-  // As read_forecast_snapshot: the lon/lat box and the planning rectangle's corners.
+  // The lon/lat box and the planning rectangle's corners (read_forecast_snapshot reads with
+  // these options too). Down to the deepest bottom plus the altimeter margin (and the reader's
+  // one level below): a column valid that deep is deep enough for every profile, whatever lies
+  // below; a shallower read could not tell a floor within the margin of a bottom from deep water.
   const auto lon_near = [](double lon, double ref) { return lon + 360.0 * std::round((ref - lon) / 360.0); };
   double lon_lo = g.lon_min_deg, lon_hi = g.lon_max_deg, lat_lo = g.lat_min_deg, lat_hi = g.lat_max_deg;
   for (double x : {m.domain.x_min, m.domain.x_max})
