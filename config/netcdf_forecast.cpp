@@ -3,8 +3,13 @@
 
 #include <dlfcn.h>
 #include <netcdf.h>
+#if defined(__linux__)
+#include <sys/mman.h>
+#include <unistd.h>
+#endif
 
 #include <algorithm>
+#include <atomic>
 #include <cctype>
 #include <cmath>
 #include <cstdint>
@@ -16,6 +21,9 @@
 #include <mutex>
 #include <numeric>
 #include <sstream>
+#include <system_error>
+#include <thread>
+#include <type_traits>
 #include <utility>
 
 namespace meander {
@@ -538,6 +546,9 @@ std::optional<std::uint64_t> classic_required_size(const std::string& path) {
   return required;
 }
 
+/// netCDF-C's read buffer for classic-format files (the `chunksize` of nc__open).
+constexpr std::size_t kClassicIoBlockBytes = std::size_t{64} << 10;
+
 /// An open netCDF file; every failure becomes a ForecastError naming the file.
 class NcFile {
  public:
@@ -545,7 +556,12 @@ class NcFile {
     quiet_hdf5_diagnostics_on_this_thread();
     if (const auto defect = classic_header_defect(path_))
       throw ForecastError(path_, "", "not a valid netCDF file (corrupt or truncated): its header's " + *defect);
-    const int status = nc_open(path_.c_str(), NC_NOWRITE, &id_);
+    // Classic-format data is read through netCDF-C's own buffer, a read() and an lseek() per
+    // buffer: the default (8 KiB) costs 150 000 system calls per GB, 64 KiB an eighth of that
+    // (a whole-variable read twice as fast) and over-reads little for a small box. netCDF-4
+    // files ignore the hint.
+    std::size_t io_block = kClassicIoBlockBytes;
+    const int status = nc__open(path_.c_str(), NC_NOWRITE, &io_block, &id_);
     if (status != NC_NOERR) {
       id_ = -1;
       std::string reason = "cannot open as netCDF: " + nc_message(status);
@@ -1621,8 +1637,42 @@ void unpack_values(const T* __restrict in, std::ptrdiff_t stride, std::size_t n,
   }
 }
 
+/// Whether a row holds the implausible-value marker (+inf): its bits compared as integers, an
+/// or-reduction that vectorises (std::find, which stops at the first, does not).
+inline bool has_marker(const float* out, std::size_t n) {
+  constexpr std::uint32_t kInfBits = 0x7f800000u;
+  std::uint32_t any = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    std::uint32_t bits;
+    std::memcpy(&bits, out + i, sizeof bits);
+    any |= static_cast<std::uint32_t>(bits == kInfBits);
+  }
+  return any != 0;
+}
+
+/// Every value of a packed type of at most 16 bits, unpacked once (by unpack_row itself, so bit
+/// for bit what unpacking each value gives): a large read then costs one look-up per value
+/// instead of the double-precision rules (at SSE2, 2 values per vector, about 4 ns a value).
+struct UnpackTable {
+  std::vector<float> values;  ///< indexed by the packed value's bits (as the unsigned type)
+  bool has_marker = false;    ///< some value is implausible (+inf in `values`)
+};
+
 template <class T>
-bool unpack_row(const T* in, std::ptrdiff_t stride, std::size_t n, float* out, const Unpacker& k) {
+constexpr bool kTableType = std::is_integral_v<T> && sizeof(T) <= 2;
+
+template <class T>
+bool unpack_row(const T* in, std::ptrdiff_t stride, std::size_t n, float* out, const Unpacker& k,
+                const UnpackTable* table = nullptr) {
+  if constexpr (kTableType<T>) {
+    if (table) {
+      using U = std::make_unsigned_t<T>;
+      const float* t = table->values.data();
+      for (std::size_t i = 0; i < n; ++i)
+        out[i] = t[static_cast<U>(in[static_cast<std::ptrdiff_t>(i) * stride])];
+      return table->has_marker && has_marker(out, n);
+    }
+  }
   unpack_values(in, stride, n, out, k);
   if (!k.more_missing.empty()) {  // more than four missing values: rare, so not vectorised
     for (std::size_t i = 0; i < n; ++i) {
@@ -1631,7 +1681,7 @@ bool unpack_row(const T* in, std::ptrdiff_t stride, std::size_t n, float* out, c
         out[i] = kNaNf;
     }
   }
-  return std::find(out, out + n, std::numeric_limits<float>::infinity()) != out + n;
+  return has_marker(out, n);
 }
 
 // The first implausible kept value of a row whose unpack_row returned true, in row order (the
@@ -1655,6 +1705,26 @@ std::size_t first_implausible(const T* in, std::ptrdiff_t stride, std::size_t n,
     }
   }
   return static_cast<std::size_t>(-1);
+}
+
+/// The table of `T` when the read is large enough to pay for it (four reads of every value).
+template <class T>
+std::optional<UnpackTable> unpack_table(const Unpacker& k, std::size_t values_read) {
+  if constexpr (kTableType<T>) {
+    using U = std::make_unsigned_t<T>;
+    constexpr std::size_t kSize = std::size_t{1} << (8 * sizeof(T));
+    if (values_read < 4 * kSize) return std::nullopt;
+    std::vector<T> all(kSize);
+    for (std::size_t i = 0; i < kSize; ++i) all[i] = static_cast<T>(static_cast<U>(i));
+    UnpackTable t;
+    t.values.resize(kSize);
+    t.has_marker = unpack_row(all.data(), 1, kSize, t.values.data(), k);
+    return t;
+  } else {
+    (void)k;
+    (void)values_read;
+    return std::nullopt;
+  }
 }
 
 std::size_t next_prime(std::size_t n) {
@@ -1724,6 +1794,66 @@ Slab slab_for(const VarLayout& lay, const Run& xrun, const Run& yrun, const Run&
   }
   return s;
 }
+
+/// An empty `out` with room for `n` floats, which read_typed appends: the grid is written once,
+/// not filled with NaN first. A large grid's first touch (a page fault per 4 KiB page) is most
+/// of the cost of a whole-file read, so, as numpy does for large arrays, it asks for transparent
+/// huge pages (a hint: refused or unsupported, nothing changes but the speed).
+void reserve_grid(std::vector<float>& out, std::size_t n) {
+  std::vector<float>().swap(out);
+  out.reserve(n);
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+  constexpr std::uintptr_t kHuge = std::uintptr_t{2} << 20;
+  const auto begin = reinterpret_cast<std::uintptr_t>(out.data());
+  const std::uintptr_t b = (begin + kHuge - 1) & ~(kHuge - 1);
+  const std::uintptr_t e = (begin + n * sizeof(float)) & ~(kHuge - 1);
+  if (e > b) (void)madvise(reinterpret_cast<void*>(b), e - b, MADV_HUGEPAGE);
+#endif
+}
+
+/// Faults in a large reserved grid from its end backwards on a second thread while the reading
+/// thread writes it from the start, so the kernel's page clearing (on a VM, seconds for a grid
+/// of gigabytes) overlaps the reading and is shared by two cores. The thread only asks the
+/// kernel to populate pages (MADV_POPULATE_WRITE, Linux 5.14; elsewhere nothing happens), never
+/// touches the values nor calls netCDF; it stops at the next 32 MiB when the read ends or fails.
+class GridPrefault {
+ public:
+  explicit GridPrefault(const std::vector<float>& out) {
+#if defined(__linux__) && defined(MADV_POPULATE_WRITE)
+    constexpr std::size_t kMinBytes = std::size_t{16} << 20;
+    const std::size_t bytes = out.capacity() * sizeof(float);
+    if (bytes < kMinBytes) return;
+    const auto page = static_cast<std::uintptr_t>(sysconf(_SC_PAGESIZE));
+    const auto begin = reinterpret_cast<std::uintptr_t>(out.data());
+    const std::uintptr_t b = (begin + page - 1) & ~(page - 1);
+    const std::uintptr_t e = (begin + bytes) & ~(page - 1);
+    try {
+      thread_ = std::thread([this, b, e] {
+        constexpr std::uintptr_t kStep = std::uintptr_t{32} << 20;
+        for (std::uintptr_t hi = e; hi > b && !stop_.load(std::memory_order_relaxed);) {
+          const std::uintptr_t lo = hi - b > kStep ? hi - kStep : b;
+          if (madvise(reinterpret_cast<void*>(lo), hi - lo, MADV_POPULATE_WRITE) != 0) return;
+          hi = lo;
+        }
+      });
+    } catch (const std::system_error&) {
+      // No thread: the reading thread faults the pages in itself.
+    }
+#else
+    (void)out;
+#endif
+  }
+  GridPrefault(const GridPrefault&) = delete;
+  GridPrefault& operator=(const GridPrefault&) = delete;
+  ~GridPrefault() {
+    stop_.store(true, std::memory_order_relaxed);
+    if (thread_.joinable()) thread_.join();
+  }
+
+ private:
+  std::atomic<bool> stop_{false};
+  std::thread thread_;
+};
 
 /// Reads `lay` in the storage type T (the file's type, or its unsigned twin for `_Unsigned`).
 template <class T>
@@ -1806,6 +1936,24 @@ void read_typed(const NcFile& f, const VarLayout& lay, const Selections& sel, co
   }
   if (trun.reversed) std::reverse(blocks.begin(), blocks.end());
 
+  // Rows are appended in output order (time, depth, latitude, then the x runs by output
+  // offset, which tile the row), so every value of the grid is written once.
+  std::vector<std::size_t> run_order(sel.x.runs.size());
+  std::iota(run_order.begin(), run_order.end(), std::size_t{0});
+  std::sort(run_order.begin(), run_order.end(), [&](std::size_t a, std::size_t b) {
+    return sel.x.runs[a].out_offset < sel.x.runs[b].out_offset;
+  });
+  std::size_t tiled = 0;
+  for (std::size_t r : run_order) {
+    if (sel.x.runs[r].out_offset != tiled) break;
+    tiled += sel.x.runs[r].count;
+  }
+  if (tiled != nx)
+    f.fail(lay.var.name, "internal error: the longitude runs do not tile the selected row");
+  const std::size_t slice_values = nx * ny * nz;
+  const std::optional<UnpackTable> table = unpack_table<T>(k, slice_values * sel.t.values.size());
+  const UnpackTable* tab = table ? &*table : nullptr;
+
   std::vector<std::vector<T>> buffers(sel.x.runs.size());
   std::vector<Slab> slabs(sel.x.runs.size());
   for (const auto& [b0, b1] : blocks) {
@@ -1821,21 +1969,44 @@ void read_typed(const NcFile& f, const VarLayout& lay, const Selections& sel, co
     for (std::size_t i = 0; i < b1 - b0; ++i) {
       const std::size_t ft = trun.reversed ? b1 - 1 - i : b0 + i;
       const std::size_t ot = trun.reversed ? f1 - 1 - ft : ft - f0;
+      if (out.size() != ot * slice_values)
+        f.fail(lay.var.name, "internal error: time slices out of order");
+      // A row, and where each run's values start in the slab buffer.
+      auto row_in = [&](std::size_t r, std::size_t oz, std::size_t oy, std::ptrdiff_t& stride) {
+        const Run& xrun = sel.x.runs[r];
+        const Slab& sl = slabs[r];
+        const std::size_t bz = zrun.reversed ? nz - 1 - oz : oz;
+        const std::size_t by = yrun.reversed ? ny - 1 - oy : oy;
+        const T* in = buffers[r].data() + (ft - b0) * sl.st + bz * sl.sz + by * sl.sy;
+        stride = static_cast<std::ptrdiff_t>(sl.sx);
+        if (xrun.reversed) {
+          in += (xrun.count - 1) * sl.sx;
+          stride = -stride;
+        }
+        return in;
+      };
+      bool implausible = false;
+      for (std::size_t oz = 0; oz < nz; ++oz) {
+        for (std::size_t oy = 0; oy < ny; ++oy) {
+          const std::size_t at = out.size();
+          out.resize(at + nx);  // within the reserved capacity; the row is still in cache
+          for (std::size_t r : run_order) {
+            std::ptrdiff_t stride = 0;
+            const T* in = row_in(r, oz, oy, stride);
+            const Run& xrun = sel.x.runs[r];
+            implausible |= unpack_row(in, stride, xrun.count, &out[at + xrun.out_offset], k, tab);
+          }
+        }
+      }
+      if (!implausible) continue;
+      // The first implausible value in the order the slice-by-slice reader met it (run, depth,
+      // latitude, longitude).
       for (std::size_t r = 0; r < sel.x.runs.size(); ++r) {
         const Run& xrun = sel.x.runs[r];
-        const Slab& s = slabs[r];
         for (std::size_t oz = 0; oz < nz; ++oz) {
-          const std::size_t bz = zrun.reversed ? nz - 1 - oz : oz;
           for (std::size_t oy = 0; oy < ny; ++oy) {
-            const std::size_t by = yrun.reversed ? ny - 1 - oy : oy;
-            const T* in = buffers[r].data() + (ft - b0) * s.st + bz * s.sz + by * s.sy;
-            auto stride = static_cast<std::ptrdiff_t>(s.sx);
-            if (xrun.reversed) {
-              in += (xrun.count - 1) * s.sx;
-              stride = -stride;
-            }
-            float* row = &out[((ot * nz + oz) * ny + oy) * nx + xrun.out_offset];
-            if (!unpack_row(in, stride, xrun.count, row, k)) continue;
+            std::ptrdiff_t stride = 0;
+            const T* in = row_in(r, oz, oy, stride);
             double value = 0.0;
             const std::size_t ox = first_implausible(in, stride, xrun.count, k, value);
             if (ox == static_cast<std::size_t>(-1)) continue;
@@ -1851,6 +2022,8 @@ void read_typed(const NcFile& f, const VarLayout& lay, const Selections& sel, co
       }
     }
   }
+  if (out.size() != slice_values * sel.t.values.size())
+    f.fail(lay.var.name, "internal error: the read left part of the grid unwritten");
 }
 
 void read_variable(const NcFile& f, const VarLayout& lay, const Selections& sel, bool is_error,
@@ -1860,7 +2033,8 @@ void read_variable(const NcFile& f, const VarLayout& lay, const Selections& sel,
   const std::size_t ny = sel.y.values.size();
   const std::size_t nz = sel.z.values.size();
   const std::size_t nt = sel.t.values.size();
-  out.assign(nt * nz * ny * nx, kNaNf);
+  reserve_grid(out, nt * nz * ny * nx);
+  const GridPrefault prefault(out);
   const Unpacker k(p, is_error);
   const bool u = p.is_unsigned;
   const std::size_t bb = block_bytes > 0 ? block_bytes : kBlockBudgetBytes;
