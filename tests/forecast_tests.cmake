@@ -8,4 +8,15 @@ find_program(MEANDER_NCGEN ncgen)
 if(MEANDER_NCGEN)
   target_compile_definitions(forecast_tests PRIVATE MEANDER_NCGEN="${MEANDER_NCGEN}")
 endif()
+# The bit-identity test against netCDF4-python (tests/data/write_packed_reference.py) needs
+# /usr/bin/python3 with netCDF4 and numpy; without them it warns and is skipped.
+set(meander_forecast_python "")
+execute_process(COMMAND /usr/bin/python3 -c "import netCDF4, numpy"
+                RESULT_VARIABLE meander_forecast_python_rc OUTPUT_QUIET ERROR_QUIET)
+if(meander_forecast_python_rc EQUAL 0)
+  set(meander_forecast_python /usr/bin/python3)
+endif()
+target_compile_definitions(forecast_tests PRIVATE
+  MEANDER_TEST_PYTHON="${meander_forecast_python}"
+  MEANDER_PACKED_REFERENCE="${CMAKE_CURRENT_LIST_DIR}/data/write_packed_reference.py")
 add_test(NAME forecast_tests COMMAND forecast_tests)

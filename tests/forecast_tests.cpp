@@ -1786,3 +1786,153 @@ TEST_CASE("A time axis in the julian calendar is read as Julian dates", "[time]"
   CHECK(g.time_s[0] == kUnix2000 + 13.0 * 86400.0);
   CHECK(g.time_s[1] == kUnix2000 + 13.0 * 86400.0 + 6.0 * 3600.0);
 }
+
+// ---------------------------------------------------------------------------------------------
+// Bit identity against netCDF4-python (tests/data/write_packed_reference.py)
+// ---------------------------------------------------------------------------------------------
+
+namespace {
+
+/// A grid as netCDF4-python reads and unpacks it (write_packed_reference.py's NAME.expected).
+struct ReferenceGrid {
+  std::size_t nt = 0, nz = 0, ny = 0, nx = 0;
+  std::vector<double> lon, lat, depth, time;
+  std::vector<float> u, v;
+};
+
+ReferenceGrid read_reference(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  REQUIRE(in.good());
+  ReferenceGrid r;
+  std::uint64_t shape[4] = {};
+  in.read(reinterpret_cast<char*>(shape), sizeof shape);
+  r.nt = shape[0];
+  r.nz = shape[1];
+  r.ny = shape[2];
+  r.nx = shape[3];
+  auto take = [&](auto& v, std::size_t n) {
+    v.resize(n);
+    in.read(reinterpret_cast<char*>(v.data()),
+            static_cast<std::streamsize>(n * sizeof(v[0])));
+  };
+  take(r.lon, r.nx);
+  take(r.lat, r.ny);
+  take(r.depth, r.nz);
+  take(r.time, r.nt);
+  take(r.u, r.nt * r.nz * r.ny * r.nx);
+  take(r.v, r.nt * r.nz * r.ny * r.nx);
+  REQUIRE(in.good());
+  return r;
+}
+
+/// The python-written files and their references, written once per run; empty when
+/// /usr/bin/python3 with netCDF4 and numpy is missing (the test is then skipped).
+std::string packed_reference_dir() {
+  static TempDir dir;
+  static const std::string ready = [] {
+    const std::string python = MEANDER_TEST_PYTHON;
+    const std::string cmd = python + " " + MEANDER_PACKED_REFERENCE + " " + dir.file("") +
+                            " > /dev/null";
+    if (python.empty() || std::system(cmd.c_str()) != 0) return std::string();
+    return dir.file("");
+  }();
+  return ready;
+}
+
+/// Index of `x` in `axis` (longitudes compared modulo 360), or fails the test.
+std::size_t index_in(const std::vector<double>& axis, double x, bool periodic) {
+  for (std::size_t i = 0; i < axis.size(); ++i) {
+    double d = x - axis[i];
+    if (periodic) d = std::remainder(d, 360.0);
+    if (std::abs(d) < 1e-9) return i;
+  }
+  FAIL("coordinate " << x << " is not in the reference grid");
+  return 0;
+}
+
+/// The reference's values at the grid points of `g` (a box of the reference grid).
+std::pair<std::vector<float>, std::vector<float>> reference_at(const ReferenceGrid& r,
+                                                               const ForecastGrid& g) {
+  std::vector<std::size_t> it, iz, iy, ix;
+  for (double t : g.time_s) it.push_back(index_in(r.time, t, false));
+  for (double z : g.depth_m) iz.push_back(index_in(r.depth, z, false));
+  for (double y : g.lat_deg) iy.push_back(index_in(r.lat, y, false));
+  for (double x : g.lon_deg) ix.push_back(index_in(r.lon, x, true));
+  std::vector<float> u, v;
+  for (std::size_t l : it)
+    for (std::size_t k : iz)
+      for (std::size_t j : iy)
+        for (std::size_t i : ix) {
+          const std::size_t q = ((l * r.nz + k) * r.ny + j) * r.nx + i;
+          u.push_back(r.u[q]);
+          v.push_back(r.v[q]);
+        }
+  return {u, v};
+}
+
+}  // namespace
+
+TEST_CASE("Packed, unsigned, filled and NaN data read bit for bit as netCDF4-python unpacks them",
+          "[python][chunks][units]") {
+  const std::string dir = packed_reference_dir();
+  if (dir.empty()) {
+    WARN("skipped: no /usr/bin/python3 with netCDF4 and numpy");
+    return;
+  }
+  struct Box {
+    double lon0, lon1, lat0, lat1, depth_max, t0, t1;
+  };
+  const double t0 = 1717200000.0;  // 2024-06-01T00Z, the files' time origin
+  const std::vector<std::pair<std::string, Box>> cases{
+      // Across longitude 0 of a 0..360 global grid: two runs of file columns.
+      {"classic", {-12.0, 12.0, 33.0, 40.0, 60.0, t0 + 6.0 * 3600.0, t0 + 27.0 * 3600.0}},
+      {"unsigned", {-63.0, -61.0, 41.0, 42.0, 20.0, t0 + 2.0 * 3600.0, t0 + 9.0 * 3600.0}},
+      {"floats", {-69.5, -68.8, 38.4, 39.0, 10.0, t0 + 3.0 * 3600.0, t0 + 18.0 * 3600.0}},
+  };
+  for (const auto& [name, box] : cases) {
+    SECTION(name) {
+      const ReferenceGrid r = read_reference(dir + "/" + name + ".expected");
+      std::size_t valid = 0;
+      for (float x : r.u) valid += std::isnan(x) ? 0 : 1;
+      CHECK(valid > r.u.size() / 2);  // masked values of every kind, but mostly data
+      CHECK(valid < r.u.size() * 9 / 10);
+      // The default blocks, blocks smaller than one slice, and blocks of a few slices.
+      for (std::size_t block_bytes : {std::size_t{0}, std::size_t{1}, std::size_t{60000}}) {
+        ForecastReadOptions o;
+        o.read_block_bytes = block_bytes;
+        const std::string path = dir + "/" + name + ".nc";
+        const ForecastGrid g = read_forecast(path, o);
+        REQUIRE(g.nt() == r.nt);
+        REQUIRE(g.nz() == r.nz);
+        REQUIRE(g.ny() == r.ny);
+        REQUIRE(g.nx() == r.nx);
+        CHECK(g.lon_deg == r.lon);
+        CHECK(g.lat_deg == r.lat);
+        CHECK(g.depth_m == r.depth);
+        CHECK(g.time_s == r.time);
+        CHECK(same_bits(g.u_mps, r.u));
+        CHECK(same_bits(g.v_mps, r.v));
+
+        o.lon_min_deg = box.lon0;
+        o.lon_max_deg = box.lon1;
+        o.lat_min_deg = box.lat0;
+        o.lat_max_deg = box.lat1;
+        o.depth_max_m = box.depth_max;
+        o.time_min_s = box.t0;
+        o.time_max_s = box.t1;
+        const ForecastGrid s = read_forecast(path, o);
+        CHECK(s.nx() < r.nx);
+        CHECK(s.ny() < r.ny);
+        CHECK(s.nz() < r.nz);
+        CHECK(s.nt() < r.nt);
+        if (name == "classic") {
+          CHECK(s.lon_deg.front() < 0.0);  // the box crosses the file's seam
+          CHECK(s.lon_deg.back() > 0.0);
+        }
+        const auto [su, sv] = reference_at(r, s);
+        CHECK(same_bits(s.u_mps, su));
+        CHECK(same_bits(s.v_mps, sv));
+      }
+    }
+  }
+}
