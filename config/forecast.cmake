@@ -63,7 +63,7 @@ add_library(meander_forecast STATIC
   ${CMAKE_CURRENT_SOURCE_DIR}/roms_forecast.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/forecast_snapshot.cpp)
 target_include_directories(meander_forecast PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(meander_forecast PUBLIC meander_domain PRIVATE meander_netcdf_c meander_options Threads::Threads ${CMAKE_DL_LIBS})
+target_link_libraries(meander_forecast PUBLIC meander_domain PRIVATE meander_netcdf_c meander_options ${CMAKE_DL_LIBS})
 add_library(meander_netcdf ALIAS meander_forecast)
 
 # The reader's unpacking must round exactly as `p * scale + offset`, then `* unit`, in double

@@ -5,11 +5,9 @@
 #include <netcdf.h>
 #if defined(__linux__)
 #include <sys/mman.h>
-#include <unistd.h>
 #endif
 
 #include <algorithm>
-#include <atomic>
 #include <cctype>
 #include <cmath>
 #include <cstdint>
@@ -21,8 +19,6 @@
 #include <mutex>
 #include <numeric>
 #include <sstream>
-#include <system_error>
-#include <thread>
 #include <type_traits>
 #include <utility>
 
@@ -1811,50 +1807,6 @@ void reserve_grid(std::vector<float>& out, std::size_t n) {
 #endif
 }
 
-/// Faults in a large reserved grid from its end backwards on a second thread while the reading
-/// thread writes it from the start, so the kernel's page clearing (on a VM, seconds for a grid
-/// of gigabytes) overlaps the reading and is shared by two cores. The thread only asks the
-/// kernel to populate pages (MADV_POPULATE_WRITE, Linux 5.14; elsewhere nothing happens), never
-/// touches the values nor calls netCDF; it stops at the next 32 MiB when the read ends or fails.
-class GridPrefault {
- public:
-  explicit GridPrefault(const std::vector<float>& out) {
-#if defined(__linux__) && defined(MADV_POPULATE_WRITE)
-    constexpr std::size_t kMinBytes = std::size_t{16} << 20;
-    const std::size_t bytes = out.capacity() * sizeof(float);
-    if (bytes < kMinBytes) return;
-    const auto page = static_cast<std::uintptr_t>(sysconf(_SC_PAGESIZE));
-    const auto begin = reinterpret_cast<std::uintptr_t>(out.data());
-    const std::uintptr_t b = (begin + page - 1) & ~(page - 1);
-    const std::uintptr_t e = (begin + bytes) & ~(page - 1);
-    try {
-      thread_ = std::thread([this, b, e] {
-        constexpr std::uintptr_t kStep = std::uintptr_t{32} << 20;
-        for (std::uintptr_t hi = e; hi > b && !stop_.load(std::memory_order_relaxed);) {
-          const std::uintptr_t lo = hi - b > kStep ? hi - kStep : b;
-          if (madvise(reinterpret_cast<void*>(lo), hi - lo, MADV_POPULATE_WRITE) != 0) return;
-          hi = lo;
-        }
-      });
-    } catch (const std::system_error&) {
-      // No thread: the reading thread faults the pages in itself.
-    }
-#else
-    (void)out;
-#endif
-  }
-  GridPrefault(const GridPrefault&) = delete;
-  GridPrefault& operator=(const GridPrefault&) = delete;
-  ~GridPrefault() {
-    stop_.store(true, std::memory_order_relaxed);
-    if (thread_.joinable()) thread_.join();
-  }
-
- private:
-  std::atomic<bool> stop_{false};
-  std::thread thread_;
-};
-
 /// Reads `lay` in the storage type T (the file's type, or its unsigned twin for `_Unsigned`).
 template <class T>
 void read_typed(const NcFile& f, const VarLayout& lay, const Selections& sel, const Unpacker& k,
@@ -2034,7 +1986,6 @@ void read_variable(const NcFile& f, const VarLayout& lay, const Selections& sel,
   const std::size_t nz = sel.z.values.size();
   const std::size_t nt = sel.t.values.size();
   reserve_grid(out, nt * nz * ny * nx);
-  const GridPrefault prefault(out);
   const Unpacker k(p, is_error);
   const bool u = p.is_unsigned;
   const std::size_t bb = block_bytes > 0 ? block_bytes : kBlockBudgetBytes;
