@@ -16,6 +16,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <memory>
 #include <mutex>
 #include <numeric>
 #include <sstream>
@@ -1791,21 +1792,51 @@ Slab slab_for(const VarLayout& lay, const Run& xrun, const Run& yrun, const Run&
   return s;
 }
 
+/// The first touch of fresh memory (a page fault per 4 KiB page) is most of the cost of a
+/// whole-file read, so, as numpy does for large arrays, the grid and the blocks of packed values
+/// ask for transparent huge pages before they are first written (a hint: refused or
+/// unsupported, nothing changes but the speed).
+void advise_huge_pages(const void* p, std::size_t bytes) {
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+  constexpr std::uintptr_t kHuge = std::uintptr_t{2} << 20;
+  const auto begin = reinterpret_cast<std::uintptr_t>(p);
+  const std::uintptr_t b = (begin + kHuge - 1) & ~(kHuge - 1);
+  const std::uintptr_t e = (begin + bytes) & ~(kHuge - 1);
+  if (e > b) (void)madvise(reinterpret_cast<void*>(b), e - b, MADV_HUGEPAGE);
+#else
+  (void)p;
+  (void)bytes;
+#endif
+}
+
 /// An empty `out` with room for `n` floats, which read_typed appends: the grid is written once,
-/// not filled with NaN first. A large grid's first touch (a page fault per 4 KiB page) is most
-/// of the cost of a whole-file read, so, as numpy does for large arrays, it asks for transparent
-/// huge pages (a hint: refused or unsupported, nothing changes but the speed).
+/// not filled with NaN first.
 void reserve_grid(std::vector<float>& out, std::size_t n) {
   std::vector<float>().swap(out);
   out.reserve(n);
-#if defined(__linux__) && defined(MADV_HUGEPAGE)
-  constexpr std::uintptr_t kHuge = std::uintptr_t{2} << 20;
-  const auto begin = reinterpret_cast<std::uintptr_t>(out.data());
-  const std::uintptr_t b = (begin + kHuge - 1) & ~(kHuge - 1);
-  const std::uintptr_t e = (begin + n * sizeof(float)) & ~(kHuge - 1);
-  if (e > b) (void)madvise(reinterpret_cast<void*>(b), e - b, MADV_HUGEPAGE);
-#endif
+  advise_huge_pages(out.data(), n * sizeof(float));
 }
+
+/// A block of packed values for nc_get_vara to fill: not zeroed first (netCDF-C writes every
+/// value it returns), and on huge pages when large.
+template <class T>
+class PackedBlock {
+ public:
+  T* data(std::size_t n) {
+    if (n > capacity_) {
+      values_.reset();
+      values_.reset(new T[n]);
+      capacity_ = n;
+      advise_huge_pages(values_.get(), n * sizeof(T));
+    }
+    return values_.get();
+  }
+  const T* data() const { return values_.get(); }
+
+ private:
+  std::unique_ptr<T[]> values_;
+  std::size_t capacity_ = 0;
+};
 
 /// Reads `lay` in the storage type T (the file's type, or its unsigned twin for `_Unsigned`).
 template <class T>
@@ -1906,14 +1937,13 @@ void read_typed(const NcFile& f, const VarLayout& lay, const Selections& sel, co
   const std::optional<UnpackTable> table = unpack_table<T>(k, slice_values * sel.t.values.size());
   const UnpackTable* tab = table ? &*table : nullptr;
 
-  std::vector<std::vector<T>> buffers(sel.x.runs.size());
+  std::vector<PackedBlock<T>> buffers(sel.x.runs.size());
   std::vector<Slab> slabs(sel.x.runs.size());
   for (const auto& [b0, b1] : blocks) {
     for (std::size_t r = 0; r < sel.x.runs.size(); ++r) {
       slabs[r] = slab_for(lay, sel.x.runs[r], yrun, zrun, b0, b1 - b0);
-      buffers[r].resize(slabs[r].elems);
       f.check(nc_get_vara(f.id(), lay.var.id, slabs[r].start.data(), slabs[r].count.data(),
-                          buffers[r].data()),
+                          buffers[r].data(slabs[r].elems)),
               lay.var.name,
               "cannot read data (time indices " + std::to_string(b0) + ".." +
                   std::to_string(b1 - 1) + ")");
