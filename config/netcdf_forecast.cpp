@@ -2006,7 +2006,8 @@ void read_typed(const NcFile& f, const VarLayout& lay, const Selections& sel, co
 
   std::vector<PackedBlock<T>> buffers(sel.x.runs.size());
   std::vector<Slab> slabs(sel.x.runs.size());
-  for (const auto& [b0, b1] : blocks) {
+  for (const auto& block : blocks) {
+    const std::size_t b0 = block.first, b1 = block.second;  // (not a structured binding: lambdas below use them, which C++17 forbids)
     for (std::size_t r = 0; r < sel.x.runs.size(); ++r) {
       slabs[r] = slab_for(lay, sel.x.runs[r], yrun, zrun, b0, b1 - b0);
       f.check(nc_get_vara(f.id(), lay.var.id, slabs[r].start.data(), slabs[r].count.data(),
