@@ -1438,7 +1438,8 @@ TEST_CASE("u and v in separate files read as one forecast, in either order", "[s
   TempDir dir;
   FileSpec s = plain_file();
   s.var("u").data[7] = kNaN;  // missing in the u-file only: land for both components
-  const auto [whole, u, v] = write_split(dir, "a", s);
+  std::string whole, u, v;  // not a structured binding: lambdas capture them
+  std::tie(whole, u, v) = write_split(dir, "a", s);
   const ForecastGrid ref = read_forecast(whole);
   REQUIRE(std::isnan(ref.v_mps[7]));
   for (const auto& files : {std::vector<std::string>{u, v}, std::vector<std::string>{v, u}}) {
@@ -1499,8 +1500,10 @@ TEST_CASE("Split pairs join in time as whole files do: a newer run replaces the 
           "[split][series]") {
   TempDir dir;
   SECTION("judged by their run times, whatever the list order") {
-    const auto [a, a_u, a_v] = write_split(dir, "a", run_file({0.0, 6.0}, 0.0, "2000-01-01 00:00:00"));
-    const auto [b, b_u, b_v] = write_split(dir, "b", run_file({6.0, 12.0}, 0.25, "2000-01-01 06:00:00"));
+    std::string a, a_u, a_v;  // not a structured binding: lambdas capture them
+    std::tie(a, a_u, a_v) = write_split(dir, "a", run_file({0.0, 6.0}, 0.0, "2000-01-01 00:00:00"));
+    std::string b, b_u, b_v;  // not a structured binding: lambdas capture them
+    std::tie(b, b_u, b_v) = write_split(dir, "b", run_file({6.0, 12.0}, 0.25, "2000-01-01 06:00:00"));
     const ForecastGrid ref = read_forecast_series({a, b});
     REQUIRE(ref.nt() == 3);
     CHECK(ref.u_mps[ref.index(1, 0, 0, 0)] == as_float(known_u(0, 0, 0, 0) + 0.25));  // from b
@@ -1511,8 +1514,10 @@ TEST_CASE("Split pairs join in time as whole files do: a newer run replaces the 
     check_identical(ref, read_forecast_series({b_u, a, b_v}));  // a whole file and a pair
   }
   SECTION("judged by list order (of each pair's later file) without run times") {
-    const auto [a, a_u, a_v] = write_split(dir, "a", run_file({0.0, 6.0}, 0.0, ""));
-    const auto [b, b_u, b_v] = write_split(dir, "b", run_file({6.0, 12.0}, 0.25, ""));
+    std::string a, a_u, a_v;  // not a structured binding: lambdas capture them
+    std::tie(a, a_u, a_v) = write_split(dir, "a", run_file({0.0, 6.0}, 0.0, ""));
+    std::string b, b_u, b_v;  // not a structured binding: lambdas capture them
+    std::tie(b, b_u, b_v) = write_split(dir, "b", run_file({6.0, 12.0}, 0.25, ""));
     check_identical(read_forecast_series({a, b}), read_forecast_series({a_u, a_v, b_u, b_v}));
     check_identical(read_forecast_series({b, a}), read_forecast_series({b_u, b_v, a_v, a_u}));
     check_identical(read_forecast_series({a, b}), read_forecast_series({a_u, b_v, a_v, b_u}));
@@ -1522,8 +1527,10 @@ TEST_CASE("Split pairs join in time as whole files do: a newer run replaces the 
 TEST_CASE("A split forecast whose files do not pair is a ForecastError naming them and why",
           "[split][bad]") {
   TempDir dir;
-  const auto [a, a_u, a_v] = write_split(dir, "a", run_file({0.0, 6.0}, 0.0, "2000-01-01 00:00:00"));
-  const auto [b, b_u, b_v] = write_split(dir, "b", run_file({6.0, 12.0}, 0.25, "2000-01-01 06:00:00"));
+  std::string a, a_u, a_v;  // not a structured binding: lambdas capture them
+  std::tie(a, a_u, a_v) = write_split(dir, "a", run_file({0.0, 6.0}, 0.0, "2000-01-01 00:00:00"));
+  std::string b, b_u, b_v;  // not a structured binding: lambdas capture them
+  std::tie(b, b_u, b_v) = write_split(dir, "b", run_file({6.0, 12.0}, 0.25, "2000-01-01 06:00:00"));
   SECTION("a u-file without any v-file") {
     const std::string msg = error_of([&] { read_forecast_series({a_u}); });
     CHECK_THAT(msg, Contains(a_u + ": northward velocity: no variable found") &&
@@ -1577,7 +1584,8 @@ TEST_CASE("A split forecast whose files do not pair is a ForecastError naming th
     FileSpec s = run_file({0.0, 6.0}, 0.0, "");
     for (std::size_t n = 0; n < s.var("u").data.size(); ++n)
       (n % 5 < 3 ? s.var("u") : s.var("v")).data[n] = kNaN;
-    const auto [w, w_u, w_v] = write_split(dir, "disjoint", s);
+    std::string w, w_u, w_v;  // not a structured binding: lambdas capture them
+    std::tie(w, w_u, w_v) = write_split(dir, "disjoint", s);
     CHECK_THAT(error_of([&] { read_forecast_series({w_u, w_v}); }),
                Contains(w_u + ": u: has no valid value where " + w_v + " has a northward velocity"));
   }
@@ -1585,8 +1593,10 @@ TEST_CASE("A split forecast whose files do not pair is a ForecastError naming th
 
 TEST_CASE("group_forecast_series pairs files from their headers, listing lone ones", "[split]") {
   TempDir dir;
-  const auto [a, a_u, a_v] = write_split(dir, "a", run_file({0.0, 6.0}, 0.0, ""));
-  const auto [b, b_u, b_v] = write_split(dir, "b", run_file({6.0, 12.0}, 0.0, ""));
+  std::string a, a_u, a_v;  // not a structured binding: lambdas capture them
+  std::tie(a, a_u, a_v) = write_split(dir, "a", run_file({0.0, 6.0}, 0.0, ""));
+  std::string b, b_u, b_v;  // not a structured binding: lambdas capture them
+  std::tie(b, b_u, b_v) = write_split(dir, "b", run_file({6.0, 12.0}, 0.0, ""));
   const meander::ForecastSeriesGroups g = meander::group_forecast_series({a_u, b, a_v, b_v});
   CHECK(g.groups == std::vector<std::vector<std::string>>{{b}, {a_u, a_v}});
   CHECK(g.unpaired == std::vector<std::string>{b_v});
