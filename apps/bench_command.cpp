@@ -6,6 +6,7 @@
 #include "domain/fields.hpp"
 #include "domain/gridded_field.hpp"
 #include "domain/paper_problem.hpp"
+#include "domain/route_refine.hpp"
 #include "domain/planner.hpp"
 #include "domain/search.hpp"
 #include "domain/utc_time.hpp"
@@ -76,6 +77,50 @@ double path_distance(const SearchResult& a, const SearchResult& b) {
     return worst;
   };
   return std::max(one_way(a, b), one_way(b, a));
+}
+
+/// Graph against refined routes (issue 14): the nominal ZA*TVE and the robust RZA*TVE (5 %)
+/// from every start, search and refinement timed side by side in one run.
+void bench_refinement(int reps) {
+  std::printf("\n## Continuous refinement: graph route against refined route\n\n");
+  std::printf("Travel times (arrival - departure); gain = 1 - refined / graph; the refinement's "
+              "budget is the search's own current-model calls.\n\n");
+  std::printf("| method | start | graph | refined | gain | waypoints graph -> refined | legs costed "
+              "| CMC search | CMC refine | search s | refine s | refine / search | status |\n");
+  std::printf("|---|---|---:|---:|---:|---|---:|---:|---:|---:|---:|---:|---|\n");
+  for (const Algorithm a : {Algorithm::zastar_tve, Algorithm::rzastar_tve}) {
+    const double variance = traits(a).robust ? 0.05 : 0.0;
+    for (const auto& sp : kStarts) {
+      const PlanningProblem p = paper_problem(a, sp.position, variance);
+      const Timed t = timed_search(p, reps);
+      SearchResult refined;
+      const double refine_s = best_of(reps, [&] { refined = refine_route(p, t.r); });
+      if (t.r.status != SearchStatus::found || !refined.refinement) {
+        std::printf("| %s | %s | %s | - | - | - | - | - | - | - | - | - | - |\n", name(a), sp.name,
+                    to_string(t.r.status));
+        continue;
+      }
+      const RefinementReport& rep = *refined.refinement;
+      const double g = t.r.arrival.hi - t.r.depart_time;
+      const double f = refined.arrival.hi - refined.depart_time;
+      char graph[64], ref[64];
+      if (traits(a).robust) {
+        std::snprintf(graph, sizeof graph, "[%.4f, %.4f]", t.r.arrival.lo - t.r.depart_time, g);
+        std::snprintf(ref, sizeof ref, "[%.4f, %.4f]", refined.arrival.lo - refined.depart_time, f);
+      } else {
+        std::snprintf(graph, sizeof graph, "%.4f", g);
+        std::snprintf(ref, sizeof ref, "%.4f", f);
+      }
+      std::printf("| %s | %s | %s | %s | %.2f %% | %zu -> %zu | %llu | %llu | %llu | %.4f | %.4f | "
+                  "%.2f | %s |\n",
+                  name(a), sp.name, graph, ref, 100.0 * (1.0 - f / g), rep.graph_waypoints,
+                  rep.refined_waypoints, static_cast<unsigned long long>(rep.work.rcfc),
+                  static_cast<unsigned long long>(t.r.counters.cmc),
+                  static_cast<unsigned long long>(rep.work.cmc), t.best_s, refine_s,
+                  refine_s / t.best_s, rep.status);
+      std::fflush(stdout);
+    }
+  }
 }
 
 int bench_paper(bool quick) {
@@ -157,6 +202,7 @@ int bench_paper(bool quick) {
       std::printf(" %.3f |\n", seconds_since(t0));
       std::fflush(stdout);
     }
+  bench_refinement(reps);
   return kExitOk;
 }
 

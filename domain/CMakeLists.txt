@@ -8,6 +8,7 @@ add_library(meander_domain STATIC
   grid_graph.cpp
   search.cpp
   planner.cpp
+  route_refine.cpp
   paper_problem.cpp
   departure_scan.cpp
   gridded_field.cpp

@@ -1,5 +1,7 @@
 #include "planner.hpp"
 
+#include "route_refine.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <optional>
@@ -117,7 +119,13 @@ std::optional<CostSettings> automatic_holds(const PlanningProblem& problem) {
   return c;
 }
 
-SearchResult solve(const PlanningProblem& problem, const CancelChecker& cancel) {
+namespace {
+
+// solve() without refinement; `used` is set to the problem variant that found the route (the
+// wide cone or the holds), which the refinement must cost its legs with.
+SearchResult solve_graph(const PlanningProblem& problem, const CancelChecker& cancel,
+                         PlanningProblem& used) {
+  used = problem;
   const MessageFormat f{&problem.geo};
   auto run = [&](const PlanningProblem& p) {
     return planner_info(p.search.algorithm).solve(p, cancel);
@@ -138,6 +146,7 @@ SearchResult solve(const PlanningProblem& problem, const CancelChecker& cancel) 
         << " pruned every way; every edge kept instead): " << r.message;
       w.message = o.str();
       w.counters += r.counters;
+      used = wide;
       return w;
     }
     if (w.status == SearchStatus::no_route) {
@@ -167,6 +176,7 @@ SearchResult solve(const PlanningProblem& problem, const CancelChecker& cancel) 
           << f.duration(holds->hold_step) << " were tried because cost.max_hold is 0";
         h.message = o.str();
         h.counters += r.counters;
+        used = held;
         return h;
       }
       std::ostringstream o;
@@ -180,6 +190,16 @@ SearchResult solve(const PlanningProblem& problem, const CancelChecker& cancel) 
   r.message += note;
   explain_no_route(problem, r, cancel);
   return r;
+}
+
+}  // namespace
+
+SearchResult solve(const PlanningProblem& problem, const CancelChecker& cancel) {
+  PlanningProblem used;
+  SearchResult r = solve_graph(problem, cancel, used);
+  if (r.status != SearchStatus::found || !problem.refine.enabled) return r;
+  if (cancel && cancel()) return r;
+  return refine_route(used, std::move(r), cancel);
 }
 
 // The names search.hpp has always offered, read from the registry.

@@ -72,6 +72,19 @@ struct SearchSettings {
   std::optional<bool> stop_at_goal;
 };
 
+/// Continuous refinement of the route a search found (domain/route_refine.hpp): run by solve(),
+/// scan_departures() and the actor runtime after the search, never by Search itself.
+struct RefineSettings {
+  bool enabled = true;  ///< `search.refine`
+  /// Work budget in current-model calls, as a multiple of the search's own (> 0); the
+  /// refinement stops with status `budget` when it is spent.
+  double work_fraction = 1.0;
+  /// A refinement level gaining less than this fraction of the trip time ends it (> 0).
+  double tolerance = 2e-4;
+  /// Legs are split down to this length, in grid spacings (> 0).
+  double finest_leg_spacings = 2.0;
+};
+
 /// Everything a search needs. Positions are in the planning frame, times in field time units.
 struct PlanningProblem {
   /// The current field; with dive profiles, the first profile's (used for plots and summaries).
@@ -88,6 +101,7 @@ struct PlanningProblem {
   CostSettings cost;
   RobustSettings robust;
   SearchSettings search;
+  RefineSettings refine;
   Vec2 start{0.0, 0.0};
   Vec2 goal{0.0, 0.0};
   double depart_time = 0.0;
@@ -108,6 +122,24 @@ struct Waypoint {
   double hold = 0.0;
 };
 
+/// What a continuous refinement did to a route (route.json's `refinement`).
+struct RefinementReport {
+  /// "converged", "budget", "cancelled" or "skipped" (to_string(RefineStatus)).
+  const char* status = "skipped";
+  bool improved = false;          ///< the refined route replaced the graph route
+  Interval graph_arrival;         ///< at the goal, as the search found it
+  Interval refined_arrival;       ///< at the goal after refinement (== graph_arrival if kept)
+  std::size_t graph_waypoints = 0;
+  std::size_t refined_waypoints = 0;
+  CostCounters work;              ///< the refinement's own (rcfc: legs costed)
+  std::uint64_t budget_cmc = 0;   ///< its budget of current-model calls (0: none)
+  int sweeps = 0;                 ///< coordinate-descent sweeps
+  int levels = 0;                 ///< subdivision levels
+  /// Seconds of wall time, filled by the caller that measured it (domain code has no clock);
+  /// negative when not measured.
+  double wall_s = -1.0;
+};
+
 struct SearchResult {
   SearchStatus status = SearchStatus::running;
   Algorithm algorithm = Algorithm::tve;
@@ -123,6 +155,9 @@ struct SearchResult {
   /// "outside_field", "unreachable", "start_walled_in", "zermelo_cone" (set by solve(): the
   /// cone pruned the way), or (set by solve() after a nominal re-check) "uncertainty"; else empty.
   std::string no_route_kind;
+  /// Set when a refinement ran (or was skipped) on this result; the arrival, path and
+  /// counters above are then the refined route's (counters stay the search's own).
+  std::optional<RefinementReport> refinement;
 };
 
 /// The fields a search over `p` costs edges in: its dive profiles when there are any, else
