@@ -1,6 +1,7 @@
 #include "route_refine.hpp"
 
 #include <algorithm>
+#include <cstdio>
 #include <cmath>
 #include <stdexcept>
 #include <utility>
@@ -37,6 +38,23 @@ bool earlier(const Interval& a, const Interval& b) noexcept {
 
 }  // namespace
 
+void Refinement::Chain::erase(std::size_t k) {
+  const auto at = [k](auto& v) { v.erase(v.begin() + static_cast<std::ptrdiff_t>(k)); };
+  at(p);
+  at(t);
+  at(profile);
+  at(hold);
+  at(step);
+  at(tstep);
+}
+
+void Refinement::Chain::reset_steps() {
+  step.assign(p.size(), 0.0);
+  tstep.assign(p.size(), 0.0);
+  for (std::size_t i = 1; i + 1 < p.size(); ++i)
+    step[i] = tstep[i] = 0.25 * (p[i + 1] - p[i - 1]).norm();
+}
+
 Refinement::Refinement(const PlanningProblem& problem, SearchResult graph)
     : problem_(problem), graph_(std::move(graph)) {
   const RefineSettings& rs = problem_.refine;
@@ -60,26 +78,53 @@ Refinement::Refinement(const PlanningProblem& problem, SearchResult graph)
                                            problem_.robust, problem_.keep_out);
   scratch_.edges.resize(1);
 
-  for (const Waypoint& w : graph_.path) cur_.p.push_back(w.position);
-  if (!evaluate(cur_)) {  // cannot happen for a route the search found; keep it as it is
+  Chain c;
+  for (const Waypoint& w : graph_.path) c.p.push_back(w.position);
+  if (!evaluate(c)) {  // cannot happen for a route the search found; keep it as it is
     status_ = RefineStatus::skipped;
     return;
   }
-  graph_arrival_ = cur_.t.back();
-  best_ = cur_;
+  graph_arrival_ = c.t.back();
+  best_ = c;
   have_best_ = true;
-  step_.assign(cur_.p.size(), 0.0);
   const double trip = graph_arrival_.hi - problem_.depart_time;
   tolerance_ = rs.tolerance * std::max(trip, 1e-12);
   min_step_ = 1e-3 * h;
   finest_leg_ = rs.finest_leg_spacings * h;
   budget_cmc_ = std::max<std::uint64_t>(
       kMinBudgetCmc, static_cast<std::uint64_t>(rs.work_fraction * double(graph_.counters.cmc)));
-  level_start_hi_ = sweep_start_hi_ = graph_arrival_.hi;
-  sweeps_ = 0;  // sweep 0 only drops waypoints
+  // Level 0 begins with a sweep that only drops waypoints (sweeps_ == 0).
+  start_level(std::move(c));
+  levels_ = 0;
+}
+
+void Refinement::start_level(Chain c) {
+  c.reset_steps();
+  cur_ = std::move(c);
+  sweep_start_ = cur_;
+  undo_.clear();
+  k_ = 1;
+  ++levels_;
+  level_sweeps_ = 0;
+  stalled_sweeps_ = 0;
+  level_start_hi_ = sweep_start_hi_ = best_.t.back().hi;
 }
 
 EdgeCost Refinement::leg(const Vec2& a, const Vec2& b, const Interval& depart) {
+  // The leg a move checked last is often the next visit's first: a one-entry memo.
+  if (memo_valid_ && memo_a_ == a && memo_b_ == b && memo_depart_.lo == depart.lo &&
+      memo_depart_.hi == depart.hi)
+    return memo_;
+  EdgeCost e = cost_leg(a, b, depart);
+  memo_valid_ = true;
+  memo_a_ = a;
+  memo_b_ = b;
+  memo_depart_ = depart;
+  memo_ = e;
+  return e;
+}
+
+EdgeCost Refinement::cost_leg(const Vec2& a, const Vec2& b, const Interval& depart) {
   ++work_.rcfc;  // counted here even when clearance stops it before any wfunc call
   if (!depart.finite() || !problem_.graph->segment_clear(a, b)) return {};
   scratch_.from_position = a;
@@ -92,11 +137,18 @@ EdgeCost Refinement::leg(const Vec2& a, const Vec2& b, const Interval& depart) {
   return e;
 }
 
+bool Refinement::next_leg_ok(std::size_t j, const Interval& tj) {
+  if (j + 1 >= cur_.p.size()) return true;
+  return leg(cur_.p[j], cur_.p[j + 1], tj).arrival.finite();
+}
+
 bool Refinement::evaluate(Chain& c) {
   const std::size_t n = c.p.size();
   c.t.assign(n, Interval{});
   c.profile.assign(n, -1);
   c.hold.assign(n, 0.0);
+  c.step.resize(n, 0.0);
+  c.tstep.resize(n, 0.0);
   c.t[0] = {problem_.depart_time, problem_.depart_time};
   for (std::size_t i = 0; i + 1 < n; ++i) {
     const EdgeCost e = leg(c.p[i], c.p[i + 1], c.t[i]);
@@ -142,11 +194,10 @@ bool Refinement::try_drop(std::size_t k) {
   // strictly earlier (else they would undo the splits of the level before).
   if (!e.arrival.finite() || earlier(c.t[k + 1], e.arrival)) return false;
   if (sweeps_ > 0 && !earlier(e.arrival, c.t[k + 1])) return false;
-  c.p.erase(c.p.begin() + long(k));
-  c.t.erase(c.t.begin() + long(k));
-  c.profile.erase(c.profile.begin() + long(k));
-  c.hold.erase(c.hold.begin() + long(k));
-  step_.erase(step_.begin() + long(k));
+  // The earlier arrival must leave the leg after it feasible (feasibility changes in time).
+  if (!next_leg_ok(k + 1, e.arrival)) return false;
+  undo_.emplace_back(k, c);
+  c.erase(k);
   c.t[k] = e.arrival;
   c.profile[k] = e.profile;
   c.hold[k - 1] = e.hold;
@@ -174,7 +225,7 @@ bool Refinement::try_move(std::size_t k, const Vec2& dir, double& step) {
     return t;
   };
   const double s = step;
-  Try plus = eval(s), minus = eval(-s);
+  const Try plus = eval(s), minus = eval(-s);
   Try best;
   best.f = f0;
   for (const Try* t : {&plus, &minus})
@@ -185,15 +236,17 @@ bool Refinement::try_move(std::size_t k, const Vec2& dir, double& step) {
       double x = 0.5 * s * (minus.f - plus.f) / denom;
       x = std::clamp(x, -2.0 * s, 2.0 * s);
       if (std::abs(std::abs(x) - s) > 0.05 * s && std::abs(x) > min_step_) {
-        Try v = eval(x);
+        const Try v = eval(x);
         if (v.f < best.f) best = v;
       }
     }
   }
-  if (!(best.f < f0 - 1e-12 * std::abs(f0))) {
+  if (!(best.f < f0 - 1e-12 * std::abs(f0)) || !next_leg_ok(k + 1, best.out.arrival)) {
     step = 0.5 * s;
     return false;
   }
+  const double grown = std::max(2.0 * std::abs(best.x), min_step_);
+  undo_.emplace_back(k, c);
   c.p[k] = p0 + best.x * dir;
   c.t[k] = best.in.arrival;
   c.profile[k] = best.in.profile;
@@ -201,7 +254,7 @@ bool Refinement::try_move(std::size_t k, const Vec2& dir, double& step) {
   c.t[k + 1] = best.out.arrival;
   c.profile[k + 1] = best.out.profile;
   c.hold[k] = best.out.hold;
-  step = std::max(2.0 * std::abs(best.x), min_step_);
+  step = grown;
   return true;
 }
 
@@ -210,28 +263,46 @@ void Refinement::visit(std::size_t k) {
   // The arrival at k may have changed with the visit before: re-derive the leg out of k.
   const EdgeCost base = leg(c.p[k], c.p[k + 1], c.t[k]);
   if (!base.arrival.finite()) {
-    // The earlier arrival at k made the next leg infeasible (feasibility that changes in
-    // time): go back to the last complete chain and on with the next sweep.
-    cur_ = best_;
-    step_.assign(cur_.p.size(), 0.0);
-    for (std::size_t i = 1; i + 1 < cur_.p.size(); ++i)
-      step_[i] = 0.25 * (cur_.p[i + 1] - cur_.p[i - 1]).norm();
-    k_ = cur_.p.size();  // ends the sweep
+    // An earlier change of this sweep made this leg infeasible at its new departure
+    // (feasibility that changes in time): back up to before the latest change, halve that
+    // waypoint's steps and go on after it. The sweep's start chain is feasible throughout.
+    if (undo_.empty()) {  // cannot happen; end the sweep on its start chain
+      cur_ = sweep_start_;
+      k_ = cur_.p.size();
+      return;
+    }
+    const std::size_t j = undo_.back().first;
+    cur_ = std::move(undo_.back().second);
+    undo_.pop_back();
+    cur_.step[j] *= 0.5;
+    cur_.tstep[j] *= 0.5;
+    k_ = j + 1;
     return;
   }
   c.t[k + 1] = base.arrival;
   c.profile[k + 1] = base.profile;
   c.hold[k] = base.hold;
-  if (try_drop(k)) {
-    moved_in_sweep_ = true;
-    return;  // k is now the next waypoint
-  }
+  if (try_drop(k)) return;  // k is now the next waypoint
   if (sweeps_ > 0) {
     const Vec2 chord = c.p[k + 1] - c.p[k - 1];
     const double len = chord.norm();
-    if (len > 0.0 && step_[k] >= min_step_) {
-      const Vec2 normal{-chord.y() / len, chord.x() / len};
-      if (try_move(k, normal, step_[k])) moved_in_sweep_ = true;
+    if (len > 0.0) {
+      if (c.step[k] >= min_step_) {
+        const Vec2 normal{-chord.y() / len, chord.x() / len};
+        double s = c.step[k];
+        const bool moved = try_move(k, normal, s);
+        cur_.step[k] = s;
+        (void)moved;
+      }
+      // Along the chord only on the first level: after a split the points are where the
+      // coarse route bends, and sliding them along it changes little.
+      if (levels_ == 1 && c.tstep[k] >= min_step_) {
+        const Vec2 along = c.p[k + 1] - c.p[k - 1];
+        const double alen = along.norm();
+        double s = c.tstep[k];
+        if (alen > 0.0) try_move(k, along / alen, s);
+        cur_.tstep[k] = s;
+      }
     }
   }
   ++k_;
@@ -239,65 +310,55 @@ void Refinement::visit(std::size_t k) {
 
 void Refinement::end_sweep() {
   // After a full sweep every arrival of cur_ is exact (each visit re-derived the next one).
+#ifdef RR_DEBUG
+  std::fprintf(stderr, "sweep %d level %d n %zu cur %.6f best %.6f\n", sweeps_, levels_,
+               cur_.p.size(), cur_.t.back().hi, best_.t.back().hi);
+#endif
   if (earlier(cur_.t.back(), best_.t.back())) best_ = cur_;
   const double hi = best_.t.back().hi;
   const double gain = sweep_start_hi_ - hi;
   ++level_sweeps_;
   const bool first = sweeps_ == 0;
   ++sweeps_;
+  if (first) cur_.reset_steps();  // after the drop sweep the moves start at a quarter chord
   bool steps_left = false;
-  for (std::size_t i = 1; i + 1 < cur_.p.size(); ++i) steps_left |= step_[i] >= min_step_;
-  if (first) {
-    // After the drop sweep: the moves start at a quarter of each waypoint's chord.
-    for (std::size_t i = 1; i + 1 < cur_.p.size(); ++i)
-      step_[i] = 0.25 * (cur_.p[i + 1] - cur_.p[i - 1]).norm();
-    steps_left = cur_.p.size() > 2;
-  }
+  for (std::size_t i = 1; i + 1 < cur_.p.size(); ++i)
+    steps_left |= cur_.step[i] >= min_step_ || (levels_ == 1 && cur_.tstep[i] >= min_step_);
   stalled_sweeps_ = gain < 0.25 * tolerance_ ? stalled_sweeps_ + 1 : 0;
   const bool level_done = !first && (!steps_left || stalled_sweeps_ >= kStallSweeps ||
                                      level_sweeps_ >= kMaxLevelSweeps);
   sweep_start_hi_ = hi;
-  moved_in_sweep_ = false;
+  sweep_start_ = cur_;
+  undo_.clear();
   k_ = 1;
   if (!level_done) return;
   // The level has converged: stop when it gained too little, else split the long legs.
   const double level_gain = level_start_hi_ - hi;
-  if ((levels_ > 0 && level_gain < tolerance_) || levels_ >= kMaxLevels) {
+  if ((levels_ > 1 && level_gain < tolerance_) || levels_ >= kMaxLevels) {
     finish(RefineStatus::converged);
     return;
   }
   Chain next;
-  std::vector<double> steps;
   const Chain& b = best_;
   for (std::size_t i = 0; i < b.p.size(); ++i) {
     next.p.push_back(b.p[i]);
     if (i + 1 == b.p.size()) break;
-    const double len = (b.p[i + 1] - b.p[i]).norm();
-    if (len > finest_leg_) next.p.push_back(0.5 * (b.p[i] + b.p[i + 1]));
+    if ((b.p[i + 1] - b.p[i]).norm() > finest_leg_) next.p.push_back(0.5 * (b.p[i] + b.p[i + 1]));
   }
-  if (next.p.size() == b.p.size()) {  // every leg is as short as it may be
-    finish(RefineStatus::converged);
-    return;
-  }
-  if (!evaluate(next)) {  // a split leg infeasible where the whole one was not: keep best
+  if (next.p.size() == b.p.size() || !evaluate(next)) {
+    // Every leg is as short as it may be, or a split leg is infeasible where the whole one
+    // was not (its midpoint reached at another time): keep the best.
     finish(RefineStatus::converged);
     return;
   }
   if (earlier(next.t.back(), best_.t.back())) best_ = next;
-  cur_ = std::move(next);
-  step_.assign(cur_.p.size(), 0.0);
-  for (std::size_t i = 1; i + 1 < cur_.p.size(); ++i)
-    step_[i] = 0.25 * (cur_.p[i + 1] - cur_.p[i - 1]).norm();
-  ++levels_;
-  level_sweeps_ = 0;
-  stalled_sweeps_ = 0;
-  level_start_hi_ = sweep_start_hi_ = best_.t.back().hi;
+  start_level(std::move(next));
 }
 
 SearchResult Refinement::result() const {
   SearchResult r = graph_;
   RefinementReport rep;
-  rep.status = to_string(status_ == RefineStatus::running ? RefineStatus::running : status_);
+  rep.status = to_string(status_);
   rep.graph_arrival = graph_.arrival;
   rep.refined_arrival = graph_.arrival;
   rep.graph_waypoints = graph_.path.size();

@@ -31,6 +31,8 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <memory>
+#include <utility>
 #include <vector>
 
 namespace meander {
@@ -73,19 +75,29 @@ class Refinement {
   const CostCounters& work() const noexcept { return work_; }
 
  private:
+  /// A route being refined: its points, the exact arrivals at each (as far as the sweep has
+  /// re-derived them) and, per interior point, its line-search steps.
   struct Chain {
     std::vector<Vec2> p;
     std::vector<Interval> t;      // arrival at p[i]; t[0] = {depart, depart}
     std::vector<int> profile;     // dive profile of the leg into p[i] (-1 at the start)
     std::vector<double> hold;     // hold at p[i] before the leg to p[i + 1]
+    std::vector<double> step;     // across p[i]'s chord (length units)
+    std::vector<double> tstep;    // along it
+    void erase(std::size_t k);
+    void reset_steps();
   };
   EdgeCost leg(const Vec2& a, const Vec2& b, const Interval& depart);
+  EdgeCost cost_leg(const Vec2& a, const Vec2& b, const Interval& depart);
+  /// Whether the leg out of cur_.p[j] is feasible when p[j] is reached at `tj`.
+  bool next_leg_ok(std::size_t j, const Interval& tj);
   /// Re-derives the whole chain from its points; false when a leg is infeasible.
   bool evaluate(Chain& c);
   void visit(std::size_t k);
   bool try_drop(std::size_t k);
   bool try_move(std::size_t k, const Vec2& dir, double& step);
   void end_sweep();
+  void start_level(Chain c);
   void finish(RefineStatus s);
 
   PlanningProblem problem_;
@@ -94,13 +106,16 @@ class Refinement {
   std::unique_ptr<EdgeCostModel> model_;
   RefineStatus status_ = RefineStatus::running;
   CostCounters work_;
-  std::uint64_t budget_cmc_ = 0;  // 0: none
-  double tolerance_ = 0.0;        // time units: a sweep gaining less has converged
+  std::uint64_t budget_cmc_ = 0;
+  double tolerance_ = 0.0;        // time units: a level gaining less ends the refinement
   double min_step_ = 0.0;         // length units: steps below this are not tried
   double finest_leg_ = 0.0;       // length units: legs are not split below this
 
   Chain cur_;                     // being refined
-  std::vector<double> step_;      // per waypoint of cur_
+  Chain sweep_start_;             // cur_ when the sweep began (every arrival exact)
+  /// The chain before each change of this sweep, with the waypoint changed: when a change
+  /// makes a later leg infeasible (feasibility changes in time), the sweep backs up to it.
+  std::vector<std::pair<std::size_t, Chain>> undo_;
   Interval graph_arrival_;        // the graph route in the refinement's own model
   Chain best_;                    // best complete chain so far (exact arrivals)
   bool have_best_ = false;
@@ -111,8 +126,11 @@ class Refinement {
   int stalled_sweeps_ = 0;
   double sweep_start_hi_ = 0.0;
   double level_start_hi_ = 0.0;
-  bool moved_in_sweep_ = false;
   Expansion scratch_;
+  bool memo_valid_ = false;       // the last leg costed
+  Vec2 memo_a_{0.0, 0.0}, memo_b_{0.0, 0.0};
+  Interval memo_depart_;
+  EdgeCost memo_;
 };
 
 /// Refines `graph` (found on `problem`) to a final status in one slice when
