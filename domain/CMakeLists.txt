@@ -9,6 +9,7 @@ add_library(meander_domain STATIC
   search.cpp
   planner.cpp
   route_refine.cpp
+  zermelo.cpp
   paper_problem.cpp
   departure_scan.cpp
   gridded_field.cpp

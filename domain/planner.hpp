@@ -53,6 +53,9 @@ const PlannerInfo* find_planner(std::string_view text) noexcept;
 /// field that changes in time, it searches again with automatic_holds() and, if that finds a
 /// route, returns it with a message saying it was found only by holding (and where). A
 /// remaining no_route of a robust algorithm is then explained by explain_no_route().
+/// A found route is then refined continuously (route_refine.hpp) when problem.refine.enabled,
+/// with the problem variant that found it (the wide cone or the holds): `refinement` reports
+/// it, and the arrival and path are the refined route's when that is earlier.
 SearchResult solve(const PlanningProblem& problem, const CancelChecker& cancel = {});
 
 /// The holds solve() tries when a problem without holding finds no route: steps of a quarter of

@@ -1,7 +1,8 @@
 #include "route_refine.hpp"
 
+#include "zermelo.hpp"
+
 #include <algorithm>
-#include <cstdio>
 #include <cmath>
 #include <stdexcept>
 #include <utility>
@@ -296,7 +297,7 @@ void Refinement::visit(std::size_t k) {
       }
       // Along the chord only on the first level: after a split the points are where the
       // coarse route bends, and sliding them along it changes little.
-      if (levels_ == 1 && c.tstep[k] >= min_step_) {
+      if (levels_ == 0 && c.tstep[k] >= min_step_) {
         const Vec2 along = c.p[k + 1] - c.p[k - 1];
         const double alen = along.norm();
         double s = c.tstep[k];
@@ -310,20 +311,26 @@ void Refinement::visit(std::size_t k) {
 
 void Refinement::end_sweep() {
   // After a full sweep every arrival of cur_ is exact (each visit re-derived the next one).
-#ifdef RR_DEBUG
-  std::fprintf(stderr, "sweep %d level %d n %zu cur %.6f best %.6f\n", sweeps_, levels_,
-               cur_.p.size(), cur_.t.back().hi, best_.t.back().hi);
-#endif
   if (earlier(cur_.t.back(), best_.t.back())) best_ = cur_;
   const double hi = best_.t.back().hi;
   const double gain = sweep_start_hi_ - hi;
   ++level_sweeps_;
   const bool first = sweeps_ == 0;
   ++sweeps_;
-  if (first) cur_.reset_steps();  // after the drop sweep the moves start at a quarter chord
+  if (first) {
+    // After the drop sweep: seed with the Zermelo extremal near the route, once, and polish
+    // that; else the moves start at a quarter chord.
+    seeded_ = true;
+    if (try_zermelo_seed()) {
+      start_level(best_);
+      sweeps_ = std::max(sweeps_, 1);
+      return;
+    }
+    cur_.reset_steps();
+  }
   bool steps_left = false;
   for (std::size_t i = 1; i + 1 < cur_.p.size(); ++i)
-    steps_left |= cur_.step[i] >= min_step_ || (levels_ == 1 && cur_.tstep[i] >= min_step_);
+    steps_left |= cur_.step[i] >= min_step_ || (levels_ == 0 && cur_.tstep[i] >= min_step_);
   stalled_sweeps_ = gain < 0.25 * tolerance_ ? stalled_sweeps_ + 1 : 0;
   const bool level_done = !first && (!steps_left || stalled_sweeps_ >= kStallSweeps ||
                                      level_sweeps_ >= kMaxLevelSweeps);
@@ -334,7 +341,7 @@ void Refinement::end_sweep() {
   if (!level_done) return;
   // The level has converged: stop when it gained too little, else split the long legs.
   const double level_gain = level_start_hi_ - hi;
-  if ((levels_ > 1 && level_gain < tolerance_) || levels_ >= kMaxLevels) {
+  if ((levels_ > 0 && level_gain < tolerance_) || levels_ >= kMaxLevels) {
     finish(RefineStatus::converged);
     return;
   }
@@ -353,6 +360,142 @@ void Refinement::end_sweep() {
   }
   if (earlier(next.t.back(), best_.t.back())) best_ = next;
   start_level(std::move(next));
+}
+
+namespace {
+
+/// The current of one parameter set q (uncertainty.hpp): c' = q.current(c), its gradient
+/// scaled as the search's Zermelo prediction scales it. Sets that use the forecast's error
+/// are not wrapped (their error has no gradient).
+class PerturbedField final : public CurrentField {
+ public:
+  PerturbedField(const CurrentField& f, const Perturbation& q) : f_(f), q_(q) {}
+  FieldStatus velocity(double x, double y, double t, Vec2& out) const noexcept override {
+    Vec2 c;
+    const FieldStatus s = f_.velocity(x, y, t, c);
+    if (s == FieldStatus::ok) out = q_.current(c);
+    return s;
+  }
+  FieldStatus velocity_gradient(double x, double y, double t, Vec2& vel, FlowGradient& g,
+                                unsigned long long& evaluations) const noexcept override {
+    Vec2 c;
+    const FieldStatus s = f_.velocity_gradient(x, y, t, c, g, evaluations);
+    if (s != FieldStatus::ok) return s;
+    const double fu = 1.0 + q_.a_u * (c.x() >= 0.0 ? 1.0 : -1.0);
+    const double fv = 1.0 + q_.a_v * (c.y() >= 0.0 ? 1.0 : -1.0);
+    g = FlowGradient{g.u_x * fu, g.u_y * fu, g.v_x * fv, g.v_y * fv};
+    vel = q_.current(c);
+    return s;
+  }
+  double max_speed() const noexcept override {
+    return (1.0 + std::max(std::abs(q_.a_u), std::abs(q_.a_v))) * f_.max_speed() +
+           std::hypot(q_.b_u, q_.b_v);
+  }
+  double time_scale() const noexcept override { return f_.time_scale(); }
+  std::string describe() const override { return f_.describe(); }
+
+ private:
+  const CurrentField& f_;
+  Perturbation q_;
+};
+
+}  // namespace
+
+bool Refinement::try_zermelo_seed() {
+  const Chain b = best_;
+  if (b.p.size() < 2) return false;
+  for (const double h : b.hold)
+    if (h > 0.0) return false;  // a route that holds is no Zermelo extremal
+  const std::vector<const CurrentField*> fields = profile_fields(problem_);
+  const int prof = b.profile.size() > 1 && b.profile[1] >= 0 ? b.profile[1] : 0;
+  const CurrentField& f = *fields[static_cast<std::size_t>(prof)];
+  // The extremals tried: the nominal one, and for a robust problem first those of the sets
+  // with the slowest vehicle (the worst case is mostly theirs), at most four of them.
+  std::vector<Perturbation> sets;
+  if (!uncertainty_.is_nominal()) {
+    double slowest = kInfinity;
+    for (const Perturbation& q : uncertainty_.sets())
+      slowest = std::min(slowest, q.speed(problem_.vehicle_speed));
+    for (const Perturbation& q : uncertainty_.sets())
+      if (!q.uses_forecast_error() && q.speed(problem_.vehicle_speed) == slowest && sets.size() < 4)
+        sets.push_back(q);
+  }
+  sets.push_back(Perturbation{});
+  const double h = problem_.graph->spacing();
+  const double trip = b.t.back().hi - problem_.depart_time;
+  const Vec2 e = (b.p[1] - b.p[0]).normalized();
+  bool improved = false;
+  for (const Perturbation& q : sets) {
+    if (work_.cmc >= budget_cmc_) break;
+    const PerturbedField pf(f, q);
+    const double V = q.speed(problem_.vehicle_speed);
+    Vec2 c0;
+    std::uint64_t cmc = 1;
+    if (pf.velocity(b.p[0].x(), b.p[0].y(), problem_.depart_time, c0) != FieldStatus::ok) {
+      work_.cmc += cmc;
+      continue;
+    }
+    const auto seed = track_keeping_heading(e, c0, V);
+    if (!seed) {
+      work_.cmc += cmc;
+      continue;
+    }
+    double dt = std::min(h / (V + pf.max_speed()), trip / 100.0);
+    if (std::isfinite(f.time_scale())) dt = std::min(dt, 0.05 * f.time_scale());
+    const auto shot = zermelo_extremal(pf, V, b.p[0], problem_.depart_time, b.p.back(), *seed,
+                                       dt, problem_.depart_time + 1.5 * trip, 1e-3 * h, 60, cmc);
+    work_.cmc += cmc;
+    if (!shot) continue;
+    Chain z;
+    if (!chain_along(*shot, z)) continue;
+    if (earlier(z.t.back(), best_.t.back())) {
+      best_ = std::move(z);
+      improved = true;
+    }
+  }
+  return improved;
+}
+
+bool Refinement::chain_along(const ZermeloShot& shot, Chain& z) {
+  const Vec2 start = best_.p.front(), goal = best_.p.back();
+  // The shot's samples as waypoints, legs of about a finest leg, ending exactly at the goal; a
+  // leg that cannot be flown straight (the track curves too much for a chord) is shortened to
+  // fewer samples, down to one integration step.
+  std::vector<Vec2> track;
+  for (std::size_t i = 0; i <= shot.closest_step && i < shot.track.size(); ++i)
+    track.push_back(shot.track[i].p);
+  if (track.size() > 1 && (track.back() - goal).norm() < 0.5 * finest_leg_) track.pop_back();
+  track.front() = start;
+  track.push_back(goal);
+  z = Chain{};
+  z.p.push_back(track[0]);
+  z.t.push_back({problem_.depart_time, problem_.depart_time});
+  z.profile.push_back(-1);
+  std::size_t at = 0;
+  while (at + 1 < track.size()) {
+    std::size_t next = at + 1;
+    double run = 0.0;
+    while (next + 1 < track.size() && run + (track[next + 1] - track[next]).norm() <= finest_leg_) {
+      run += (track[next + 1] - track[next]).norm();
+      ++next;
+    }
+    EdgeCost e;
+    for (;;) {
+      e = leg(track[at], track[next], z.t.back());
+      if (e.arrival.finite() || next == at + 1) break;
+      next = at + (next - at) / 2;
+    }
+    if (!e.arrival.finite()) return false;
+    z.hold.push_back(e.hold);
+    z.p.push_back(track[next]);
+    z.t.push_back(e.arrival);
+    z.profile.push_back(e.profile);
+    at = next;
+  }
+  z.hold.push_back(0.0);
+  z.step.assign(z.p.size(), 0.0);
+  z.tstep.assign(z.p.size(), 0.0);
+  return true;
 }
 
 SearchResult Refinement::result() const {

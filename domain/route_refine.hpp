@@ -28,6 +28,7 @@
 /// immutably.
 
 #include "search.hpp"
+#include "zermelo.hpp"
 
 #include <cstddef>
 #include <cstdint>
@@ -98,6 +99,11 @@ class Refinement {
   bool try_move(std::size_t k, const Vec2& dir, double& step);
   void end_sweep();
   void start_level(Chain c);
+  /// Replaces best_ by the nominal Zermelo extremal nearest it when that is earlier.
+  bool try_zermelo_seed();
+  /// The chain of waypoints along a Zermelo shot's track up to the goal; false when a leg of
+  /// it cannot be flown.
+  bool chain_along(const ZermeloShot& shot, Chain& z);
   void finish(RefineStatus s);
 
   PlanningProblem problem_;
@@ -119,6 +125,7 @@ class Refinement {
   Interval graph_arrival_;        // the graph route in the refinement's own model
   Chain best_;                    // best complete chain so far (exact arrivals)
   bool have_best_ = false;
+  bool seeded_ = false;
   std::size_t k_ = 1;             // next waypoint to visit in the sweep
   int sweeps_ = 0;
   int levels_ = 0;
