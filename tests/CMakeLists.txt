@@ -11,8 +11,12 @@ add_executable(domain_tests
   domain_enum_tests.cpp
   domain_route_property_tests.cpp
   domain_evaluation_tests.cpp
+  domain_refine_tests.cpp
 )
-target_link_libraries(domain_tests PRIVATE meander_domain Catch2::Catch2WithMain meander_options)
+# nlohmann_json only to read tests/data/zermelo_reference.json (the domain library has no JSON).
+target_link_libraries(domain_tests PRIVATE meander_domain Catch2::Catch2WithMain
+                      nlohmann_json::nlohmann_json meander_options)
+target_compile_definitions(domain_tests PRIVATE MEANDER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_test(NAME domain_tests COMMAND domain_tests)
 
 add_executable(config_tests config_tests.cpp forecast_mission_tests.cpp keep_out_config_tests.cpp)

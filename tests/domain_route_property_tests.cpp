@@ -8,7 +8,9 @@
 //   arrivals lose routes (the mechanism of "more options, fewer routes").
 #include "domain/fields.hpp"
 #include "domain/grid_graph.hpp"
+#include "domain/keep_out.hpp"
 #include "domain/planner.hpp"
+#include "domain/route_refine.hpp"
 #include "domain/search.hpp"
 
 #include <catch2/catch.hpp>
@@ -165,6 +167,68 @@ TEST_CASE("a route begins at the mission's start and ends at its goal, every leg
   std::cout << "connectors: " << found << " of " << tried << " routes found (" << walled
             << " start or goal walled off), " << legs << " legs clear\n";
   CHECK(found >= 80);
+}
+
+TEST_CASE("a refined route is never later than the graph route and never crosses land or a "
+          "keep-out zone", "[refine][property]") {
+  std::mt19937 rng(20261222);
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  const Rect box{0.0, 8.0, 0.0, 5.0};
+  int found = 0, improved = 0, legs = 0;
+  for (int trial = 0; trial < 150; ++trial) {
+    const double spacing = std::array<double, 3>{0.5, 0.37, 0.29}[trial % 3];
+    const int conn = std::array<int, 3>{8, 16, 32}[(trial / 3) % 3];
+    const Algorithm alg = trial % 2 ? Algorithm::rzastar_tve : Algorithm::astar_tve;
+    const Vec2 start(0.2 + 1.5 * u01(rng), 0.2 + 4.6 * u01(rng));
+    const Vec2 goal(6.3 + 1.5 * u01(rng), 0.2 + 4.6 * u01(rng));
+    auto graph = std::make_shared<GridGraph>(box, spacing, conn);
+    random_land(rng, *graph, start, goal);
+    PlanningProblem p = base_problem(random_eddies(rng, box, 0.5), graph, 1.0, alg);
+    p.uncertainty = UncertaintyModel(
+        ErrorBounds{0.1, 0.1, ErrorMode::relative, 0.05, ErrorMode::relative}, {});
+    p.start = start;
+    p.goal = goal;
+    // A keep-out triangle in the middle, with a buffer, clear of the start and the goal.
+    const Vec2 c(2.5 + 3.0 * u01(rng), 0.5 + 4.0 * u01(rng));
+    const double rad = 0.3 + 0.6 * u01(rng);
+    KeepOutZone zone;
+    zone.name = "triangle";
+    zone.buffer = 0.1 * u01(rng);
+    zone.polygons.push_back(
+        {{c + Vec2(rad, 0.0), c + Vec2(-0.5 * rad, 0.87 * rad), c + Vec2(-0.5 * rad, -0.87 * rad)},
+         {}});
+    auto zones = std::make_shared<KeepOutSet>(std::vector<KeepOutZone>{zone});
+    if (zones->segment_open(start, start, 0.0, 0.0) && zones->segment_open(goal, goal, 0.0, 0.0))
+      p.keep_out = zones;
+    const SearchResult g = run_search(p);
+    if (g.status != SearchStatus::found) continue;
+    ++found;
+    const SearchResult r = refine_route(p, g);
+    INFO("trial " << trial << " spacing " << spacing << " conn " << conn);
+    REQUIRE(r.refinement);
+    // Never later: worst case, and no later best case when the worst case ties.
+    CHECK(r.arrival.hi <= g.arrival.hi);
+    if (r.arrival.hi == g.arrival.hi) CHECK(r.arrival.lo <= g.arrival.lo);
+    CHECK(r.refinement->improved == (r.arrival.hi < g.arrival.hi));
+    improved += r.refinement->improved ? 1 : 0;
+    CHECK(r.path.front().position == start);
+    CHECK(r.path.back().position == goal);
+    CHECK(r.path.back().arrival.hi == r.arrival.hi);
+    for (std::size_t k = 1; k < r.path.size(); ++k) {
+      INFO("leg " << k);
+      const Waypoint& a = r.path[k - 1];
+      const Waypoint& b = r.path[k];
+      REQUIRE(sampled_clear(*graph, a.position, b.position));
+      if (p.keep_out) CHECK(p.keep_out->segment_open(a.position, b.position, a.arrival.lo, b.arrival.hi));
+      CHECK(b.arrival.lo <= b.arrival.hi);
+      CHECK(b.arrival.hi >= a.arrival.hi);
+      ++legs;
+    }
+  }
+  std::cout << "refinement: " << improved << " of " << found << " routes improved, " << legs
+            << " refined legs clear of land and keep-out\n";
+  CHECK(found >= 80);
+  CHECK(improved >= found / 2);
 }
 
 TEST_CASE("GridGraph::segment_clear answers for grid edges exactly what neighbour() does",
