@@ -409,26 +409,40 @@ bool Refinement::try_zermelo_seed() {
   const std::vector<const CurrentField*> fields = profile_fields(problem_);
   const int prof = b.profile.size() > 1 && b.profile[1] >= 0 ? b.profile[1] : 0;
   const CurrentField& f = *fields[static_cast<std::size_t>(prof)];
-  // The extremals tried: the nominal one, and for a robust problem first those of the sets
-  // with the slowest vehicle (the worst case is mostly theirs), at most four of them.
-  std::vector<Perturbation> sets;
+  // The extremals tried. For a robust problem first those of the parameter set with the
+  // slowest vehicle and the strongest current (the worst case is mostly its), flown at that
+  // speed and at 6, 12 and 18 % less: an extremal rides the edge of what its own speed can
+  // cross, and a later start in the departure interval meets a current a little different,
+  // so the robust route needs a margin the nominal extremal lacks. Then the nominal one.
+  struct Seed {
+    Perturbation q;
+    double speed_factor;
+  };
+  std::vector<Seed> seeds;
   if (!uncertainty_.is_nominal()) {
-    double slowest = kInfinity;
-    for (const Perturbation& q : uncertainty_.sets())
-      slowest = std::min(slowest, q.speed(problem_.vehicle_speed));
-    for (const Perturbation& q : uncertainty_.sets())
-      if (!q.uses_forecast_error() && q.speed(problem_.vehicle_speed) == slowest && sets.size() < 4)
-        sets.push_back(q);
+    const double V0 = problem_.vehicle_speed;
+    const Perturbation* worst = nullptr;
+    for (const Perturbation& q : uncertainty_.sets()) {
+      if (q.uses_forecast_error()) continue;
+      if (!worst || q.speed(V0) < worst->speed(V0) ||
+          (q.speed(V0) == worst->speed(V0) && q.a_u + q.a_v + std::abs(q.b_u) + std::abs(q.b_v) >
+                                                  worst->a_u + worst->a_v + std::abs(worst->b_u) +
+                                                      std::abs(worst->b_v)))
+        worst = &q;
+    }
+    if (worst)
+      for (const double m : {1.0, 0.94, 0.88, 0.82}) seeds.push_back({*worst, m});
   }
-  sets.push_back(Perturbation{});
+  seeds.push_back({Perturbation{}, 1.0});
   const double h = problem_.graph->spacing();
   const double trip = b.t.back().hi - problem_.depart_time;
   const Vec2 e = (b.p[1] - b.p[0]).normalized();
   bool improved = false;
-  for (const Perturbation& q : sets) {
+  for (const Seed& sd : seeds) {
     if (work_.cmc >= budget_cmc_) break;
+    const Perturbation& q = sd.q;
     const PerturbedField pf(f, q);
-    const double V = q.speed(problem_.vehicle_speed);
+    const double V = sd.speed_factor * q.speed(problem_.vehicle_speed);
     Vec2 c0;
     std::uint64_t cmc = 1;
     if (pf.velocity(b.p[0].x(), b.p[0].y(), problem_.depart_time, c0) != FieldStatus::ok) {
