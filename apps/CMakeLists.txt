@@ -51,6 +51,10 @@ add_executable(meander
   evaluate_distributed.cpp
   daemon_command.cpp
 )
+# `bench paper` compares refined routes with the continuous optimum of the source tree's
+# reference file (scripts/zermelo_reference.py) when it is there.
+set_property(SOURCE bench_command.cpp APPEND PROPERTY COMPILE_DEFINITIONS
+             MEANDER_ZERMELO_REFERENCE="${PROJECT_SOURCE_DIR}/tests/data/zermelo_reference.json")
 if(MEANDER_HAVE_CAF_OPENSSL)
   # Only this translation unit uses caf/openssl (the definition stays off the others).
   set_source_files_properties(evaluate_distributed.cpp PROPERTIES COMPILE_DEFINITIONS MEANDER_HAVE_CAF_OPENSSL=1)

@@ -6,10 +6,12 @@
 #include "domain/fields.hpp"
 #include "domain/gridded_field.hpp"
 #include "domain/paper_problem.hpp"
-#include "domain/route_refine.hpp"
 #include "domain/planner.hpp"
+#include "domain/route_refine.hpp"
 #include "domain/search.hpp"
 #include "domain/utc_time.hpp"
+
+#include <nlohmann/json.hpp>
 
 #include <sys/resource.h>
 #include <unistd.h>
@@ -24,6 +26,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <limits>
+#include <map>
 #include <optional>
 #include <random>
 #include <sstream>
@@ -79,47 +82,88 @@ double path_distance(const SearchResult& a, const SearchResult& b) {
   return std::max(one_way(a, b), one_way(b, a));
 }
 
+/// The benchmark's continuous optimum per start, from tests/data/zermelo_reference.json
+/// (scripts/zermelo_reference.py, independent of this code) when the source tree is at hand;
+/// empty when it is not.
+std::map<std::string, double> continuous_optima() {
+  std::map<std::string, double> out;
+#ifdef MEANDER_ZERMELO_REFERENCE
+  std::ifstream in(MEANDER_ZERMELO_REFERENCE);
+  if (!in) return out;
+  try {
+    const nlohmann::json j = nlohmann::json::parse(in);
+    for (const auto& s : j.at("starts"))
+      out[s.at("name").get<std::string>()] = s.at("optimal_time").get<double>();
+  } catch (const std::exception&) {
+    out.clear();
+  }
+#endif
+  return out;
+}
+
 /// Graph against refined routes (issue 14): the nominal ZA*TVE and the robust RZA*TVE (5 %)
 /// from every start, search and refinement timed side by side in one run.
 void bench_refinement(int reps) {
+  const std::map<std::string, double> optimum = continuous_optima();
   std::printf("\n## Continuous refinement: graph route against refined route\n\n");
-  std::printf("Travel times (arrival - departure); gain = 1 - refined / graph; the refinement's "
-              "budget is the search's own current-model calls.\n\n");
-  std::printf("| method | start | graph | refined | gain | waypoints graph -> refined | legs costed "
-              "| CMC search | CMC refine | search s | refine s | refine / search | status |\n");
-  std::printf("|---|---|---:|---:|---:|---|---:|---:|---:|---:|---:|---:|---|\n");
+  std::printf("Travel times (arrival - departure; robust: [d-, d+]); gain = 1 - refined / graph "
+              "(worst case); optimum = the continuous time-optimal route (tests/data/"
+              "zermelo_reference.json, %s); the refinement's budget is the search's own "
+              "current-model calls (CMC).\n\n",
+              optimum.empty() ? "not found" : "read");
+  std::printf("| method | start | graph | refined | gain | graph / optimum | refined / optimum "
+              "| waypoints | legs costed | CMC search | CMC refine | search s | refine s "
+              "| refine / search | status |\n");
+  std::printf("|---|---|---:|---:|---:|---:|---:|---|---:|---:|---:|---:|---:|---:|---|\n");
+  std::map<std::string, double> gain_nominal, gain_robust;
   for (const Algorithm a : {Algorithm::zastar_tve, Algorithm::rzastar_tve}) {
-    const double variance = traits(a).robust ? 0.05 : 0.0;
+    const bool robust = traits(a).robust;
     for (const auto& sp : kStarts) {
-      const PlanningProblem p = paper_problem(a, sp.position, variance);
+      const PlanningProblem p = paper_problem(a, sp.position, robust ? 0.05 : 0.0);
       const Timed t = timed_search(p, reps);
       SearchResult refined;
       const double refine_s = best_of(reps, [&] { refined = refine_route(p, t.r); });
       if (t.r.status != SearchStatus::found || !refined.refinement) {
-        std::printf("| %s | %s | %s | - | - | - | - | - | - | - | - | - | - |\n", name(a), sp.name,
-                    to_string(t.r.status));
+        std::printf("| %s | %s | %s | - | - | - | - | - | - | - | - | - | - | - | - |\n", name(a),
+                    sp.name, to_string(t.r.status));
         continue;
       }
       const RefinementReport& rep = *refined.refinement;
       const double g = t.r.arrival.hi - t.r.depart_time;
       const double f = refined.arrival.hi - refined.depart_time;
-      char graph[64], ref[64];
-      if (traits(a).robust) {
+      const double gain = 1.0 - f / g;
+      (robust ? gain_robust : gain_nominal)[sp.name] = gain;
+      char graph[64], ref[64], vs_graph[32] = "-", vs_ref[32] = "-";
+      if (robust) {
         std::snprintf(graph, sizeof graph, "[%.4f, %.4f]", t.r.arrival.lo - t.r.depart_time, g);
         std::snprintf(ref, sizeof ref, "[%.4f, %.4f]", refined.arrival.lo - refined.depart_time, f);
       } else {
         std::snprintf(graph, sizeof graph, "%.4f", g);
         std::snprintf(ref, sizeof ref, "%.4f", f);
+        const auto o = optimum.find(sp.name);
+        if (o != optimum.end()) {
+          std::snprintf(vs_graph, sizeof vs_graph, "%.4f", g / o->second);
+          std::snprintf(vs_ref, sizeof vs_ref, "%.4f", f / o->second);
+        }
       }
-      std::printf("| %s | %s | %s | %s | %.2f %% | %zu -> %zu | %llu | %llu | %llu | %.4f | %.4f | "
-                  "%.2f | %s |\n",
-                  name(a), sp.name, graph, ref, 100.0 * (1.0 - f / g), rep.graph_waypoints,
-                  rep.refined_waypoints, static_cast<unsigned long long>(rep.work.rcfc),
+      std::printf("| %s | %s | %s | %s | %.2f %% | %s | %s | %zu -> %zu | %llu | %llu | %llu | "
+                  "%.4f | %.4f | %.2f | %s |\n",
+                  name(a), sp.name, graph, ref, 100.0 * gain, vs_graph, vs_ref,
+                  rep.graph_waypoints, rep.refined_waypoints,
+                  static_cast<unsigned long long>(rep.work.rcfc),
                   static_cast<unsigned long long>(t.r.counters.cmc),
                   static_cast<unsigned long long>(rep.work.cmc), t.best_s, refine_s,
                   refine_s / t.best_s, rep.status);
       std::fflush(stdout);
     }
+  }
+  std::printf("\n| start | nominal gain | robust d+ gain | robust gain >= nominal gain |\n");
+  std::printf("|---|---:|---:|---|\n");
+  for (const auto& sp : kStarts) {
+    const auto n = gain_nominal.find(sp.name), r = gain_robust.find(sp.name);
+    if (n == gain_nominal.end() || r == gain_robust.end()) continue;
+    std::printf("| %s | %.2f %% | %.2f %% | %s |\n", sp.name, 100.0 * n->second,
+                100.0 * r->second, r->second >= n->second ? "yes" : "no");
   }
 }
 
