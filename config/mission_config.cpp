@@ -209,17 +209,87 @@ bool read_data_uncertainty(const Reader& r, const Section& s, MissionConfig& m) 
   } else {
     const YAML::Node n = s.require("calibration", "{pairs: [{forecast: FILE, analysis: FILE}, ...], coverage: 0.95}");
     const std::string key = s.key("calibration");
-    r.check_keys(n, key, {"pairs", "coverage", "holdout"});
+    r.check_keys(n, key, {"pairs", "coverage", "holdout", "window", "method", "error_model"});
     const Section cs(r, n, key);
     CalibrationConfig& c = d.calibration;
-    c.pairs = read_pairs(r, cs.require("pairs", "the forecast/analysis pairs to calibrate on"), cs.key("pairs"), true);
-    if (cs.has("holdout")) c.holdout = read_pairs(r, cs.find("holdout"), cs.key("holdout"), false);
+    if (cs.has("pairs") == cs.has("error_model"))
+      r.fail(key,
+             cs.has("pairs") ? "give pairs (forecast/analysis files) or error_model (a random error model), not both"
+                             : "needs pairs: [{forecast: FILE, analysis: FILE}, ...] (or error_model: {rms, "
+                               "length_scale_km, time_scale_h})",
+             &n);
+    if (cs.has("pairs")) {
+      c.pairs = read_pairs(r, cs.find("pairs"), cs.key("pairs"), true);
+      if (cs.has("holdout")) c.holdout = read_pairs(r, cs.find("holdout"), cs.key("holdout"), false);
+    } else {
+      cs.check(!cs.has("holdout"), "holdout",
+               "only means something with pairs (an error_model holds out fields with error_model.holdout)");
+      const YAML::Node en = cs.find("error_model");
+      const std::string ek = cs.key("error_model");
+      r.check_keys(en, ek, {"rms", "length_scale_km", "time_scale_h", "realisations", "holdout", "seed",
+                            "divergence_free"});
+      const Section es(r, en, ek);
+      ErrorModelConfig e;
+      e.rms = es.required_number("rms", "the error's RMS per component, m/s, > 0");
+      es.check(e.rms > 0.0 && e.rms <= kAbsCurrentErrorMax, "rms",
+               "must lie in (0, " + format_number(kAbsCurrentErrorMax) + "] m/s" + got(e.rms) +
+                   (e.rms > kAbsCurrentErrorMax ? "; " + format_number(e.rms / 100.0) + " m/s, given in cm/s?"
+                                                : std::string()));
+      const double L = es.required_number("length_scale_km", "the error's decorrelation length, km, > 0");
+      es.check(L > 0.0 && std::isfinite(L), "length_scale_km", "must be > 0" + got(L));
+      const double T = es.required_number("time_scale_h", "the error's decorrelation time, h, > 0");
+      es.check(T > 0.0 && std::isfinite(T), "time_scale_h", "must be > 0" + got(T));
+      e.length_scale_m = 1000.0 * L;
+      e.time_scale_s = 3600.0 * T;
+      const auto count = [&](const char* k, double fallback, double lo) {
+        const double v = es.number(k, fallback);
+        es.check(v >= lo && v <= 1000.0 && v == std::floor(v), k,
+                 "must be a whole number in [" + format_number(lo) + ", 1000]" + got(v));
+        return static_cast<int>(v);
+      };
+      e.realisations = count("realisations", e.realisations, 1.0);
+      e.holdout = count("holdout", e.holdout, 0.0);
+      const double seed = es.number("seed", 1.0);
+      es.check(seed >= 0.0 && seed <= 2147483647.0 && seed == std::floor(seed), "seed",
+               "must be a whole number in [0, 2147483647]" + got(seed));
+      e.seed = static_cast<std::uint64_t>(seed);
+      if (es.has("divergence_free")) e.divergence_free = r.boolean(es.find("divergence_free"), es.key("divergence_free"));
+      c.error_model = e;
+    }
     c.coverage = cs.number("coverage", c.coverage);
     cs.check(c.coverage > 0.0 && c.coverage < 1.0, "coverage",
              "must lie in (0, 1) (the fraction of errors the bound covers: 0.95)" + got(c.coverage) +
                  (c.coverage > 1.0 && c.coverage < 100.0 ? "; " + format_number(c.coverage / 100.0) + " for " +
                                                                format_number(c.coverage) + " %?"
                                                          : std::string()));
+    if (cs.has("method")) {
+      const YAML::Node mn = cs.find("method");
+      const std::string v = r.text(mn, cs.key("method"));
+      if (v == "linear")
+        c.method = QuantileMethod::linear;
+      else if (v == "conformal")
+        c.method = QuantileMethod::conformal;
+      else
+        r.fail(cs.key("method"),
+               "must be linear (numpy's default quantile) or conformal (the ceil((n + 1) q)-th smallest error) (got '" +
+                   v + "')",
+               &mn);
+    }
+    if (cs.has("window")) {
+      const YAML::Node wn = cs.find("window");
+      const std::string wk = cs.key("window");
+      if (!wn.IsMap())
+        r.fail(wk, "must be {length_km: L, time_h: T}: the track the error is averaged along (got " + describe(wn) + ")",
+               &wn);
+      r.check_keys(wn, wk, {"length_km", "time_h"});
+      const Section ws(r, wn, wk);
+      const double L = ws.required_number("length_km", "the track's length, km, >= 0 (about the route's)");
+      ws.check(L >= 0.0 && std::isfinite(L), "length_km", "must be >= 0" + got(L));
+      const double T = ws.required_number("time_h", "the time the track is flown in, h, >= 0 (about the trip's)");
+      ws.check(T >= 0.0 && std::isfinite(T), "time_h", "must be >= 0" + got(T));
+      c.window.length_m = 1000.0 * L;
+      c.window.time_s = 3600.0 * T;
+    }
   }
   return true;
 }

@@ -21,12 +21,15 @@
 #include "domain/uncertainty.hpp"
 
 #include <cstddef>
+#include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
 namespace meander {
 
 struct ForecastReadOptions;  // config/netcdf_forecast.hpp
+class GeoMapping;            // domain/geo_mapping.hpp
 struct MissionConfig;        // config/mission_config.hpp
 
 /// `uncertainty.ensemble`.
@@ -45,11 +48,45 @@ struct ForecastPairConfig {
   std::string key;  ///< where it was given: "uncertainty.calibration.pairs[1]"
 };
 
+/// `uncertainty.calibration.window`: calibrate on the error averaged along a track of
+/// `length_m` flown in `time_s` (the error a route meets), not on the error at a point. Zero
+/// length and time: per point, as without a window.
+struct CalibrationWindow {
+  double length_m = 0.0;  ///< `length_km` x 1000, >= 0
+  double time_s = 0.0;    ///< `time_h` x 3600, >= 0
+  bool enabled() const noexcept { return length_m > 0.0 || time_s > 0.0; }
+};
+
+/// `uncertainty.calibration.method`: which quantile of the n errors is the bound.
+enum class QuantileMethod {
+  linear,     ///< type 7 (numpy's default): in sample, the target to within 1/n
+  conformal,  ///< split conformal: the ceil((n + 1) q)-th smallest; >= q of a new exchangeable error
+};
+const char* to_string(QuantileMethod m) noexcept;
+
+/// `uncertainty.calibration.error_model`: calibrate on errors drawn from a stated random error
+/// model (domain/error_field.hpp, the truth model of `meander evaluate`) on the forecast's own
+/// grid instead of on pair files: `realisations` fields e_k = RandomErrorField(sigma, L, T,
+/// seed derived from `seed` and k), sampled at the forecast's sea points (top level) and times,
+/// stand in for forecast - analysis.
+struct ErrorModelConfig {
+  double rms = 0.0;               ///< sigma per component, m/s, > 0
+  double length_scale_m = 0.0;    ///< `length_scale_km` x 1000, > 0
+  double time_scale_s = 0.0;      ///< `time_scale_h` x 3600, > 0
+  int realisations = 10;          ///< calibration fields, 1-1000
+  int holdout = 0;                ///< further fields checked against (not calibrated on), 0-1000
+  std::uint64_t seed = 1;         ///< 0-2147483647
+  bool divergence_free = false;
+};
+
 /// `uncertainty.calibration`.
 struct CalibrationConfig {
-  std::vector<ForecastPairConfig> pairs;    ///< `pairs`, at least one
+  std::vector<ForecastPairConfig> pairs;    ///< `pairs`, at least one (or error_model)
   std::vector<ForecastPairConfig> holdout;  ///< `holdout`: checked against, not calibrated on
   double coverage = 0.95;                   ///< `coverage`, in (0, 1)
+  CalibrationWindow window;                 ///< `window`: none by default (per point)
+  QuantileMethod method = QuantileMethod::linear;  ///< `method`
+  std::optional<ErrorModelConfig> error_model;     ///< `error_model` instead of `pairs`
 };
 
 /// The data-derived modes of a mission (MissionConfig::data_uncertainty).
@@ -75,6 +112,69 @@ double empirical_quantile(std::vector<double> values, double q);
 
 /// The q-quantile (type 7) of |errors|: the bound a fraction q of the errors lies within.
 double error_quantile(const std::vector<double>& errors, double q);
+
+/// Error samples per component (forecast - analysis, or averaged along windows).
+struct PairErrors {
+  std::vector<double> u, v;
+  std::size_t common_times = 0;
+};
+
+/// The split-conformal q-quantile of `values`: the k-th smallest with k = ceil((n + 1) q) (Vovk;
+/// Lei et al. 2018). For n exchangeable values and one more, the new one is at or below it with
+/// probability >= q. Throws std::invalid_argument for an empty list, a NaN, q outside (0, 1), or
+/// k > n (too few values for q: n must be at least ceil(q / (1 - q))).
+double conformal_quantile(std::vector<double> values, double q);
+
+/// The bound of |errors| by `method` (error_quantile, or conformal_quantile of |errors|).
+double error_quantile(const std::vector<double>& errors, double q, QuantileMethod method);
+
+/// Errors on a regular grid (forecast - analysis, or a model's), NaN where missing (land, a gap):
+/// index ((t nz + z) ny + y) nx + x, spacings in metres and seconds.
+struct ErrorGrid {
+  std::size_t nt = 0, nz = 0, ny = 0, nx = 0;
+  double dx_m = 0.0, dy_m = 0.0, dt_s = 0.0;
+  std::vector<double> u, v;
+  std::size_t index(std::size_t t, std::size_t z, std::size_t y, std::size_t x) const noexcept {
+    return ((t * nz + z) * ny + y) * nx + x;
+  }
+};
+
+/// The grid points a window spans: round(L / dx) + 1 eastward, round(L / dy) + 1 northward,
+/// round(T / dt) + 1 in time (1 each without a window; a zero spacing counts as 1 point).
+struct WindowCells {
+  std::size_t east = 1, north = 1, time = 1;
+};
+WindowCells window_cells(const ErrorGrid& g, const CalibrationWindow& w);
+
+/// The errors a route meets: the mean of e along every straight track of the window's length
+/// flown in the window's time, eastward and northward from every grid point and time at every
+/// depth. A track of n space and m time points visits k = max(n, m) points, the j-th at
+/// space offset round(j (n - 1) / (k - 1)) and time offset round(j (m - 1) / (k - 1)) (a line in
+/// space-time). Tracks that leave the grid or touch a missing value are dropped; u and v are
+/// averaged along the same track. No window: the grid's own finite values. The eastward tracks
+/// come first, then the northward. Throws std::invalid_argument when the window spans more
+/// points than the grid has (naming the axis and both sizes).
+PairErrors window_errors(const ErrorGrid& g, const CalibrationWindow& w);
+
+/// forecast - analysis on the forecast's grid at the times the two share (within 1 s): the
+/// grid form of pair_errors. Spacings from the mean longitude / latitude step (spherical Earth,
+/// R = 6371 km, at the grid's middle latitude) and the mean time step. Throws
+/// std::invalid_argument as pair_errors, and, with `regular`, when an axis is not evenly spaced
+/// (a step more than 1 % off the mean) or the common times are not.
+ErrorGrid pair_error_grid(const ForecastGrid& forecast, const ForecastGrid& analysis, bool regular);
+
+/// The errors of a model realisation on a grid: e(x[i], y[i], t) for every plane point i
+/// (x, y planar metres of the grid's (lat, lon) points, row-major ny x nx) and time, one level,
+/// NaN where `sea[t * ny * nx + i]` is false. Spacings as given.
+ErrorGrid model_error_grid(const ErrorModelConfig& c, std::uint64_t seed, const std::vector<double>& x,
+                           const std::vector<double>& y, std::size_t ny, std::size_t nx,
+                           const std::vector<double>& times, const std::vector<char>& sea, double dx_m,
+                           double dy_m, double dt_s);
+
+/// The seed of the error model's k-th field (k < realisations: calibration; then the held-out
+/// ones): derive_seed(seed, k, 0, 0x63616c) (domain/evaluation.hpp), a derivation no truth of
+/// `meander evaluate` uses (those have c = 0), so the two never share a field.
+std::uint64_t error_model_seed(std::uint64_t seed, std::size_t k) noexcept;
 
 /// The fraction of `errors` with |e| <= bound (NaN for an empty list).
 double coverage_fraction(const std::vector<double>& errors, double bound);
@@ -104,16 +204,12 @@ std::string grid_difference(const ForecastGrid& a, const ForecastGrid& b, bool w
 /// Errors e = forecast - analysis (u and v) at every time the two share (within 1 s), depth,
 /// latitude and longitude where all four velocities are finite. The grids must agree in
 /// longitude, latitude and depth (std::invalid_argument with grid_difference otherwise).
-struct PairErrors {
-  std::vector<double> u, v;
-  std::size_t common_times = 0;
-};
 PairErrors pair_errors(const ForecastGrid& forecast, const ForecastGrid& analysis);
 
 /// Bounds from errors: current_u = error_quantile(e_u, coverage), likewise v, with their
 /// in-sample coverage (derivation kind "calibrated"; `sources` and `text` left to the caller).
 BoundsDerivation bounds_from_errors(const std::vector<double>& e_u, const std::vector<double>& e_v,
-                                    double coverage);
+                                    double coverage, QuantileMethod method = QuantileMethod::linear);
 
 // --- the file layer ---------------------------------------------------------------------------
 
@@ -143,8 +239,10 @@ ForecastReadOptions mission_box_options(const MissionConfig& m);
 /// The errors of pairs read with `o` (analyses too: same variables, box and depths), joined.
 /// Throws ConfigError (file `mission_file`, key pair.key + ".forecast"/".analysis", or
 /// pair.key when the grids differ or no time is shared).
+/// With a window (c.window.enabled()), each pair's errors are window_errors of its
+/// pair_error_grid (regular axes required; ConfigError key uncertainty.calibration.window).
 PairErrors read_pair_errors(const std::vector<ForecastPairConfig>& pairs, const ForecastReadOptions& o,
-                            const std::string& mission_file);
+                            const std::string& mission_file, const CalibrationWindow& window = {});
 
 /// uncertainty.current_mode calibrated: the pairs' errors over `o`, bounds at `c.coverage`,
 /// their in-sample coverage and, with c.holdout, their coverage on the held-out pairs.
@@ -153,9 +251,19 @@ PairErrors read_pair_errors(const std::vector<ForecastPairConfig>& pairs, const 
 BoundsDerivation calibrate_from_pairs(const CalibrationConfig& c, const ForecastReadOptions& o,
                                       const std::string& mission_file);
 
+/// uncertainty.calibration.error_model: `realisations` fields of the model sampled on `grid`'s
+/// sea points (top level) and times, at the planar positions `mapping` gives the grid's points,
+/// windowed (c.window) and bounded at c.coverage by c.method; `holdout` more fields give the
+/// held-out coverage. Throws ConfigError (file `mission_file`) for bad values, a window longer
+/// than the grid, or no sample in water.
+BoundsDerivation calibrate_from_error_model(const CalibrationConfig& c, const ForecastGrid& grid,
+                                            const GeoMapping& mapping, const std::string& mission_file);
+
 /// The parser's hook (end of parse_mission_node): a mission on current_mode calibrated gets
-/// calibrate_from_pairs over mission_box_options(m) in m.errors (absolute, m/s) and
-/// m.data_uncertainty.derived; any other mission is left alone.
+/// calibrate_from_pairs (or calibrate_from_error_model on its forecast read over the box) over
+/// mission_box_options(m) in m.errors (absolute, m/s) and m.data_uncertainty.derived; any other
+/// mission is left alone. The result is kept per process, keyed by the calibration keys, the
+/// box and the file names: a mission parsed again (every run of a study) does not recalibrate.
 void finish_data_uncertainty(MissionConfig& m);
 
 }  // namespace meander

@@ -7,6 +7,7 @@
 #include "config/netcdf_forecast.hpp"
 #include "config/problem_builder.hpp"
 #include "config/uncertainty_calibration.hpp"
+#include "domain/evaluation.hpp"
 #include "domain/gridded_field.hpp"
 
 #include <netcdf.h>
@@ -235,6 +236,159 @@ TEST_CASE("pair errors: forecast - analysis at common times and sea points only"
   CHECK_THROWS_AS(bounds_from_errors({1}, {1}, 0.0), std::invalid_argument);
 }
 
+TEST_CASE("the conformal quantile is the ceil((n + 1) q)-th smallest value", "[uncertainty][quantile][window]") {
+  std::vector<double> x;
+  for (int i = 1; i <= 19; ++i) x.push_back(20 - i);  // 19 .. 1
+  CHECK(conformal_quantile(x, 0.95) == 19.0);          // k = ceil(20 x 0.95) = 19: the largest
+  CHECK(conformal_quantile(x, 0.5) == 10.0);           // k = 10
+  x.pop_back();                                        // 18 values: k = ceil(18.05) = 19 > 18
+  CHECK_THROWS_WITH(conformal_quantile(x, 0.95), Catch::Contains("too few for q = 0.95") && Catch::Contains("n >= 19"));
+  std::vector<double> y;
+  for (int i = 1; i <= 39; ++i) y.push_back(i);
+  CHECK(conformal_quantile(y, 0.95) == 38.0);          // k = 40 x 0.95 = 38 exactly, not 39
+  CHECK(conformal_quantile(y, 0.9) == 36.0);           // k = 36
+  CHECK(error_quantile({-3, 1, -2}, 0.5, QuantileMethod::conformal) == 2.0);
+  CHECK(error_quantile({-4, 1, -3, 2}, 0.95, QuantileMethod::linear) == Approx(3.85).epsilon(1e-15));
+  CHECK_THROWS_AS(conformal_quantile({}, 0.5), std::invalid_argument);
+  CHECK_THROWS_AS(conformal_quantile({1, kNaN}, 0.5), std::invalid_argument);
+  CHECK_THROWS_AS(conformal_quantile({1}, 1.0), std::invalid_argument);
+  // Its promise: a new exchangeable value lies at or below it with probability >= q. With 19
+  // calibration values and q = 0.95 that is exactly 19/20; type 7 (the 0.95-quantile between the
+  // 18th and 19th value) gives less, 18.1/20 in expectation. 20000 repetitions: +- 0.6 %.
+  StudyRng rng(7);
+  int conformal_in = 0, linear_in = 0;
+  const int reps = 20000;
+  for (int r = 0; r < reps; ++r) {
+    std::vector<double> cal(19);
+    for (double& v : cal) v = rng.uniform(0.0, 1.0);
+    const double next = rng.uniform(0.0, 1.0);
+    conformal_in += next <= conformal_quantile(cal, 0.95);
+    linear_in += next <= empirical_quantile(cal, 0.95);
+  }
+  CHECK(static_cast<double>(conformal_in) / reps == Approx(0.95).margin(0.006));
+  CHECK(static_cast<double>(linear_in) / reps == Approx(18.1 / 20.0).margin(0.006));
+  const BoundsDerivation d = bounds_from_errors({-1, 2, -3}, {1, 1, 1}, 0.5, QuantileMethod::conformal);
+  CHECK(d.u_mps == 2.0);
+  CHECK(d.statistic == "conformal quantile");
+}
+
+namespace {
+
+/// nt x 1 x ny x nx errors u = x + 10 y + 100 t, v = -u, on a 1 km, 1 h grid.
+ErrorGrid linear_grid(std::size_t nt, std::size_t ny, std::size_t nx) {
+  ErrorGrid g;
+  g.nt = nt;
+  g.nz = 1;
+  g.ny = ny;
+  g.nx = nx;
+  g.dx_m = g.dy_m = 1000.0;
+  g.dt_s = 3600.0;
+  for (std::size_t t = 0; t < nt; ++t)
+    for (std::size_t y = 0; y < ny; ++y)
+      for (std::size_t x = 0; x < nx; ++x) {
+        g.u.push_back(static_cast<double>(x + 10 * y + 100 * t));
+        g.v.push_back(-g.u.back());
+      }
+  return g;
+}
+
+}  // namespace
+
+TEST_CASE("window errors are means along space-time tracks, eastward then northward", "[uncertainty][window]") {
+  ErrorGrid g = linear_grid(3, 3, 4);
+  CalibrationWindow w;
+  w.length_m = 2000.0;  // 3 points
+  w.time_s = 7200.0;    // 3 times
+  const WindowCells c = window_cells(g, w);
+  CHECK(c.east == 3);
+  CHECK(c.north == 3);
+  CHECK(c.time == 3);
+  const PairErrors e = window_errors(g, w);
+  // Eastward tracks start at t 0, y 0..2, x 0..1 (6); northward at t 0, y 0, x 0..3 (4).
+  REQUIRE(e.u.size() == 10);
+  // Eastward from (x, y): points (x + j, y, t j), mean x + 1 + 10 y + 100.
+  CHECK(e.u[0] == Approx(101.0));
+  CHECK(e.u[1] == Approx(102.0));
+  CHECK(e.u[2] == Approx(111.0));
+  // Northward from x: points (x, j, t j), mean x + 10 + 100.
+  CHECK(e.u[6] == Approx(110.0));
+  CHECK(e.u[9] == Approx(113.0));
+  CHECK(e.v[9] == Approx(-113.0));
+  // A missing value drops every track through it and no other: (x 1, y 1, t 1) lies on the
+  // eastward track from (x 0, y 1) and on the northward one from x 1.
+  g.u[g.index(1, 0, 1, 1)] = kNaN;
+  const PairErrors m = window_errors(g, w);
+  CHECK(m.u.size() == 8);
+  // A window longer in time than the times, or wider than the grid: named.
+  w.time_s = 3 * 3600.0;
+  CHECK_THROWS_WITH(window_errors(g, w), Catch::Contains("4 points in time, the grid has 3"));
+  w.time_s = 0.0;
+  w.length_m = 5000.0;
+  CHECK_THROWS_WITH(window_errors(g, w), Catch::Contains("6 points eastward, the grid has 4"));
+  // Space only (time 0): a track of 3 points at one time, means x + 1 + 10 y + 100 t.
+  w.length_m = 2000.0;
+  const PairErrors s = window_errors(linear_grid(2, 3, 4), w);
+  CHECK(s.u.size() == 2 * (3 * 2 + 1 * 4));
+  CHECK(s.u[0] == Approx(1.0));
+  // No window: every finite value, unchanged.
+  const PairErrors none = window_errors(g, CalibrationWindow{});
+  CHECK(none.u.size() == 3 * 3 * 4 - 1);
+  CHECK(none.u[0] == 0.0);
+}
+
+TEST_CASE("window errors of a random error model have the variance of the track mean",
+          "[uncertainty][window][model]") {
+  // A Gaussian error field (sigma 1, L 4 km, T 4 h) on a 1 km, 1 h grid of 40 x 40 points and
+  // 24 h, averaged along tracks of 12 km in 12 h (13 points): the variance of a track mean is
+  // sigma^2 / k^2 sum_ij exp(-d_ij^2 / (2 L^2) - tau_ij^2 / (2 T^2)), 0.45 here, against 1
+  // at a point. 24 fields; the estimate of a variance from correlated windows scatters by a few %.
+  ErrorModelConfig mc;
+  mc.rms = 1.0;
+  mc.length_scale_m = 4000.0;
+  mc.time_scale_s = 4.0 * 3600.0;
+  const std::size_t n = 40, nt = 24;
+  std::vector<double> x, y, times;
+  for (std::size_t j = 0; j < n; ++j)
+    for (std::size_t i = 0; i < n; ++i) {
+      x.push_back(1000.0 * static_cast<double>(i));
+      y.push_back(1000.0 * static_cast<double>(j));
+    }
+  for (std::size_t t = 0; t < nt; ++t) times.push_back(3600.0 * static_cast<double>(t));
+  const std::vector<char> sea(n * n * nt, 1);
+  CalibrationWindow w;
+  w.length_m = 12000.0;
+  w.time_s = 12.0 * 3600.0;
+  double sum2 = 0.0, point2 = 0.0;
+  std::size_t count = 0, points = 0;
+  for (std::size_t k = 0; k < 24; ++k) {
+    const ErrorGrid g = model_error_grid(mc, error_model_seed(5, k), x, y, n, n, times, sea, 1000.0, 1000.0, 3600.0);
+    for (double e : window_errors(g, w).u) {
+      sum2 += e * e;
+      ++count;
+    }
+    for (double e : window_errors(g, CalibrationWindow{}).u) {
+      point2 += e * e;
+      ++points;
+    }
+  }
+  double theory = 0.0;
+  const int k = 13;
+  for (int a = 0; a < k; ++a)
+    for (int b = 0; b < k; ++b) {
+      const double d = 1000.0 * (a - b), tau = 3600.0 * (a - b);
+      theory += std::exp(-d * d / (2 * 4000.0 * 4000.0) - tau * tau / (2 * 14400.0 * 14400.0));
+    }
+  theory /= k * k;
+  INFO("windowed variance " << sum2 / count << ", theory " << theory << ", at a point " << point2 / points);
+  CHECK(point2 / points == Approx(1.0).epsilon(0.1));
+  CHECK(sum2 / count == Approx(theory).epsilon(0.2));
+  CHECK(theory < 0.5);
+  // Calibration and truths never share a field: the derivation differs from derive_seed's
+  // (c = 0) for the same numbers.
+  CHECK(error_model_seed(1, 0) != derive_seed(1, 0, 0));
+  CHECK(error_model_seed(1, 0) != error_model_seed(1, 1));
+}
+
 // --- the ensemble on python-written files -------------------------------------------------------
 
 TEST_CASE("ensemble envelope equals the largest perturbation the python writer made, at every point",
@@ -411,6 +565,50 @@ TEST_CASE("calibrated bounds reach their coverage on held-out pairs", "[uncertai
   }
 }
 
+TEST_CASE("a window calibrates on the pairs' errors averaged along tracks", "[uncertainty][pairs][files][window]") {
+  REQUIRE_DATA();
+  // The python pairs' errors are iid N(0, 0.1) per point and hour. A window of 15 km in 3 h on
+  // their 1/12 degree grid (7.2 km east, 9.3 km north) spans 3 points east, 3 north (rounded) and
+  // 4 hours: 4 distinct points per track, so the track mean is N(0, 0.1 / 2) and the 95 % bound
+  // 1.96 x 0.05 = 0.098 m/s, half the per-point bound.
+  CalibrationConfig c;
+  c.pairs = pairs("pair", 3);
+  c.holdout = pairs("holdout", 2);
+  c.window.length_m = 15000.0;
+  c.window.time_s = 3.0 * 3600.0;
+  c.method = QuantileMethod::conformal;
+  const BoundsDerivation d = calibrate_from_pairs(c, {}, "mission.yaml");
+  INFO(d.text);
+  CHECK(d.u_mps == Approx(0.098).margin(0.006));
+  CHECK(d.v_mps == Approx(0.098).margin(0.006));
+  CHECK(d.statistic == "conformal quantile");
+  CHECK_THAT(d.text, Catch::Contains("averaged along tracks of 15 km in 3 h") && Catch::Contains(" windows)"));
+  // Held out: the target within the binomial tolerance of the (correlated: overlapping tracks
+  // share points, so 4 sigma of the independent count, doubled) windows.
+  const double tol = 8.0 * std::sqrt(0.95 * 0.05 / static_cast<double>(d.holdout_samples));
+  CHECK(std::abs(d.holdout_coverage_u - 0.95) <= tol);
+  CHECK(std::abs(d.holdout_coverage_v - 0.95) <= tol);
+  // A window longer than the pairs' 19 common hours is an error naming the key and the pair.
+  c.window.time_s = 30.0 * 3600.0;
+  const ConfigError x = config_error([&] { calibrate_from_pairs(c, {}, "mission.yaml"); });
+  CHECK(x.key() == "uncertainty.calibration.window");
+  CHECK_THAT(x.what(), Catch::Contains("31 points in time, the grid has 19") &&
+                           Catch::Contains("uncertainty.calibration.pairs[0]"));
+}
+
+TEST_CASE("pair error grids need evenly spaced axes for a window", "[uncertainty][window]") {
+  ForecastGrid f = small_grid({0, 3600, 7200}, {1, 1, 2, 2, 3, 3}, {0, 0, 0, 0, 0, 0});
+  f.lon_deg = {0.0, 1.0};
+  const ErrorGrid g = pair_error_grid(f, f, true);
+  CHECK(g.nt == 3);
+  CHECK(g.dt_s == 3600.0);
+  CHECK(g.dx_m == Approx(111194.9).epsilon(1e-5));  // 1 degree at the equator, R = 6371 km
+  CHECK(g.u[0] == 0.0);
+  const ForecastGrid uneven = small_grid({0, 3600, 9000}, {1, 1, 2, 2, 3, 3}, {0, 0, 0, 0, 0, 0});
+  CHECK_THROWS_WITH(pair_error_grid(uneven, uneven, true), Catch::Contains("evenly spaced common times"));
+  CHECK_NOTHROW(pair_error_grid(uneven, uneven, false));
+}
+
 TEST_CASE("calibration errors name the pair and its files", "[uncertainty][pairs][files][errors]") {
   REQUIRE_DATA();
   CalibrationConfig c;
@@ -561,6 +759,75 @@ TEST_CASE("the data-derived uncertainty keys are checked strictly", "[uncertaint
   CHECK_THAT(x.what(), Catch::Contains("not_a_forecast.nc"));
 }
 
+TEST_CASE("a mission calibrates on an error model with a window", "[uncertainty][mission][files][model]") {
+  REQUIRE_DATA();
+  const std::string model =
+      "{ current_mode: calibrated, calibration: { coverage: 0.95, method: conformal, window: { length_km: 20, "
+      "time_h: 6 }, error_model: { rms: 0.05, length_scale_km: 10, time_scale_h: 6, realisations: 4, holdout: 2, "
+      "seed: 3 } } }";
+  const MissionConfig m = parse(mission_yaml(model));
+  const BoundsDerivation& d = m.data_uncertainty.derived;
+  INFO(d.text);
+  CHECK(m.errors.current_mode == ErrorMode::absolute);
+  CHECK(m.errors.current_u == d.u_mps);
+  CHECK(d.sources == 4);
+  CHECK(d.holdout_pairs == 2);
+  // Averaged along 20 km in 6 h, a 10 km / 6 h error is smaller than at a point (1.96 sigma).
+  CHECK(d.u_mps < 1.96 * 0.05);
+  CHECK(d.u_mps > 0.3 * 0.05);
+  CHECK_THAT(d.text, Catch::Contains("4 error-model fields (sigma 0.050 m/s, L 10 km, T 6 h, seed 3)") &&
+                         Catch::Contains("conformal quantile of the error averaged along tracks of 20 km in 6 h"));
+  // Per point the bound is about 1.96 sigma.
+  const MissionConfig p = parse(mission_yaml(
+      "{ current_mode: calibrated, calibration: { error_model: { rms: 0.05, length_scale_km: 10, time_scale_h: 6, "
+      "realisations: 8 } } }"));
+  CHECK(p.errors.current_u == Approx(1.96 * 0.05).epsilon(0.15));
+  // Parsed again, the same mission gets the same bounds (kept, not recomputed differently).
+  CHECK(parse(mission_yaml(model)).errors.current_u == m.errors.current_u);
+}
+
+TEST_CASE("the calibration window, method and error model keys are checked strictly",
+          "[uncertainty][mission][errors][window]") {
+  REQUIRE_DATA();
+  const std::string pair = "pairs: [{forecast: pair1_forecast.nc, analysis: pair1_analysis.nc}]";
+  const auto error = [&](const std::string& calibration, const std::string& key, const std::string& reason) {
+    const ConfigError x =
+        config_error([&] { parse(mission_yaml("{ current_mode: calibrated, calibration: " + calibration + " }")); });
+    INFO(x.what());
+    CHECK(x.file() == (data_dir() / "mission.yaml").string());
+    CHECK(x.key() == key);
+    CHECK_THAT(x.what(), Catch::Contains(reason));
+  };
+  error("{ " + pair + ", window: { length_km: 10, time_h: 2, depth_m: 5 } }", "uncertainty.calibration.window.depth_m",
+        "unknown key");
+  error("{ " + pair + ", window: { length_km: -1, time_h: 2 } }", "uncertainty.calibration.window.length_km",
+        "must be >= 0");
+  error("{ " + pair + ", window: { length_km: 10 } }", "uncertainty.calibration.window.time_h", "required key is missing");
+  error("{ " + pair + ", window: 10 }", "uncertainty.calibration.window", "must be {length_km: L, time_h: T}");
+  error("{ " + pair + ", method: median }", "uncertainty.calibration.method", "must be linear");
+  error("{ " + pair + ", window: { length_km: 500, time_h: 1 } }", "uncertainty.calibration.window",
+        "points eastward, the grid has");
+  error("{ coverage: 0.95 }", "uncertainty.calibration", "needs pairs");
+  error("{ " + pair + ", error_model: { rms: 0.1, length_scale_km: 10, time_scale_h: 6 } }", "uncertainty.calibration",
+        "not both");
+  error("{ error_model: { rms: 0.1, length_scale_km: 10, time_scale_h: 6 }, holdout: [] }",
+        "uncertainty.calibration.holdout", "only means something with pairs");
+  error("{ error_model: { rms: 10, length_scale_km: 10, time_scale_h: 6 } }", "uncertainty.calibration.error_model.rms",
+        "given in cm/s?");
+  error("{ error_model: { rms: 0.1, time_scale_h: 6 } }", "uncertainty.calibration.error_model.length_scale_km",
+        "required key is missing");
+  error("{ error_model: { rms: 0.1, length_scale_km: 10, time_scale_h: 0 } }",
+        "uncertainty.calibration.error_model.time_scale_h", "must be > 0");
+  error("{ error_model: { rms: 0.1, length_scale_km: 10, time_scale_h: 6, realisations: 2.5 } }",
+        "uncertainty.calibration.error_model.realisations", "whole number");
+  error("{ error_model: { rms: 0.1, length_scale_km: 10, time_scale_h: 6, sigma: 1 } }",
+        "uncertainty.calibration.error_model.sigma", "unknown key");
+  // Too few windows for a conformal 99.9 % bound.
+  error("{ error_model: { rms: 0.1, length_scale_km: 10, time_scale_h: 6, realisations: 1 }, coverage: 0.9999, "
+        "method: conformal, window: { length_km: 20, time_h: 40 } }",
+        "uncertainty.calibration.method", "too few");
+}
+
 TEST_CASE("current_mode ensemble or calibrated needs a forecast mission", "[uncertainty][mission][errors]") {
   const std::string yaml =
       "field: { kind: uniform, u: 0.1, v: 0 }\n"
@@ -580,7 +847,8 @@ TEST_CASE("docs/config.md documents the data-derived uncertainty keys", "[uncert
   for (const char* key : {"uncertainty.ensemble", "uncertainty.ensemble.members", "uncertainty.ensemble.statistic",
                           "uncertainty.ensemble.quantile", "uncertainty.calibration",
                           "uncertainty.calibration.pairs", "uncertainty.calibration.coverage",
-                          "uncertainty.calibration.holdout"}) {
+                          "uncertainty.calibration.holdout", "uncertainty.calibration.window",
+                          "uncertainty.calibration.method", "uncertainty.calibration.error_model"}) {
     INFO(key);
     CHECK(text.find(std::string("`") + key + "`") != std::string::npos);
   }
