@@ -14,6 +14,8 @@
 
 #include "apps/evaluate_distributed.hpp"
 
+#include "apps/evaluate_jobs.hpp"
+
 #include "apps/commands.hpp"
 #include "apps/evaluate_protocol.hpp"
 
@@ -500,10 +502,7 @@ int coordinate_evaluation(const EvaluationStudy& study, const CoordinateOptions&
   }
 
   results.assign(n, EvaluationJobResult{});
-  std::vector<char> done(n, 0);
-  std::deque<std::size_t> queue;
-  for (std::size_t i = 0; i < n; ++i) queue.push_back(i);
-  std::size_t completed = 0;
+  JobBook book(n);  // the queue, what is done, re-runs and duplicates (apps/evaluate_jobs.hpp)
 
   caf::actor me = caf::actor_cast<caf::actor>(self);
   std::unique_ptr<RunPool> local;
@@ -519,14 +518,7 @@ int coordinate_evaluation(const EvaluationStudy& study, const CoordinateOptions&
   stats.workers = static_cast<int>(local_slots);
   for (const Node& nd : nodes) stats.workers += static_cast<int>(nd.slots);
 
-  auto next_job = [&]() -> std::optional<std::size_t> {
-    while (!queue.empty()) {
-      const std::size_t j = queue.front();
-      queue.pop_front();
-      if (!done[j]) return j;
-    }
-    return std::nullopt;
-  };
+  auto next_job = [&]() -> std::optional<std::size_t> { return book.next(); };
   auto dispatch = [&] {
     for (Node& nd : nodes)
       while (nd.alive && nd.out.size() < nd.slots) {
@@ -546,14 +538,9 @@ int coordinate_evaluation(const EvaluationStudy& study, const CoordinateOptions&
     if (!nd.alive) return;
     nd.alive = false;
     ++stats.nodes_lost;
-    std::size_t back = 0;
-    for (auto it = nd.out.rbegin(); it != nd.out.rend(); ++it)
-      if (!done[*it]) {
-        queue.push_front(*it);
-        ++back;
-      }
+    const std::size_t back = book.give_back(nd.out);
     nd.out.clear();
-    stats.rerun += back;
+    stats.rerun = book.reruns();
     std::cerr << "meander: evaluate: lost the node " << nd.label << " (" << why << "): "
               << plural(back, "run goes", "runs go") << " back in the queue\n";
   };
@@ -565,15 +552,14 @@ int coordinate_evaluation(const EvaluationStudy& study, const CoordinateOptions&
       r = EvaluationJobResult{};
       r.error = "the result from " + who + " is unreadable: " + e.what();
     }
-    if (done[j]) {
-      ++stats.duplicates;
+    if (!book.complete(j)) {
+      stats.duplicates = book.duplicates();
       if (!o.quiet) std::cerr << "meander: evaluate: dropped a second result of run " << j << " (from " << who << ")\n";
       return false;
     }
     r.node = who;
     results[j] = std::move(r);
-    done[j] = 1;
-    ++completed;
+    const std::size_t completed = book.completed();
     if (!o.quiet && (completed % 10 == 0 || completed == n))
       std::cerr << "meander: evaluate: " << completed << " of " << n << " runs done\n";
     return true;
@@ -584,10 +570,10 @@ int coordinate_evaluation(const EvaluationStudy& study, const CoordinateOptions&
     return nullptr;
   };
 
-  while (completed < n) {
+  while (!book.finished()) {
     if (!local && std::none_of(nodes.begin(), nodes.end(), [](const Node& nd) { return nd.alive; })) {
       start_local(std::max(1, o.fallback_workers));
-      std::cerr << "meander: evaluate: every node is lost: running the remaining " << (n - completed)
+      std::cerr << "meander: evaluate: every node is lost: running the remaining " << book.remaining()
                 << " runs here on " << plural(local_slots, "worker", "workers") << "\n";
     }
     dispatch();

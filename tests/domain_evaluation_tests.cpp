@@ -1,9 +1,12 @@
 // The measures of `meander evaluate` (domain/evaluation.hpp).
 #include "domain/evaluation.hpp"
 
+#include "apps/evaluate_jobs.hpp"  // header-only, no CAF: the coordinator's bookkeeping
+
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <optional>
 #include <set>
 
 using namespace meander;
@@ -200,4 +203,53 @@ TEST_CASE("Strategies have names and nominal counterparts", "[evaluation]") {
   CHECK(nominal_counterpart(Algorithm::rastar_tve) == Algorithm::astar_tve);
   CHECK(nominal_counterpart(Algorithm::rztve) == Algorithm::ztve);
   CHECK(nominal_counterpart(Algorithm::ztve) == Algorithm::ztve);
+}
+
+// --- the distributed coordinator's bookkeeping (apps/evaluate_jobs.hpp) --------------------------
+
+TEST_CASE("a result arriving twice for one job is counted once", "[evaluation][distributed]") {
+  using meander::app::JobBook;
+  JobBook book(4);
+  // Jobs 0 and 1 go to node A, 2 to node B.
+  REQUIRE(book.next() == std::optional<std::size_t>(0));
+  REQUIRE(book.next() == std::optional<std::size_t>(1));
+  REQUIRE(book.next() == std::optional<std::size_t>(2));
+  CHECK(book.complete(0));
+  // Node A falls silent and is lost with job 1 unanswered: it goes back to the front.
+  CHECK(book.give_back({1}) == 1);
+  CHECK(book.reruns() == 1);
+  CHECK(book.next() == std::optional<std::size_t>(1));  // handed out again, to node B
+  // Both answer job 1: the late one of the lost node A, then B's.
+  CHECK(book.complete(1));
+  CHECK_FALSE(book.complete(1));
+  CHECK(book.duplicates() == 1);
+  CHECK(book.completed() == 2);
+  // The same result a third time, and a result for a job that does not exist: not counted as done.
+  CHECK_FALSE(book.complete(1));
+  CHECK_FALSE(book.complete(9));
+  CHECK(book.duplicates() == 2);
+  CHECK(book.completed() == 2);
+  CHECK_FALSE(book.finished());
+  CHECK(book.complete(2));
+  CHECK(book.next() == std::optional<std::size_t>(3));
+  CHECK(book.complete(3));
+  CHECK(book.finished());
+  CHECK(book.remaining() == 0);
+  CHECK_FALSE(book.next().has_value());
+}
+
+TEST_CASE("a lost node gives back only its jobs that are not done, in order", "[evaluation][distributed]") {
+  using meander::app::JobBook;
+  JobBook book(6);
+  for (int i = 0; i < 4; ++i) (void)book.next();  // 0..3 out
+  CHECK(book.complete(2));                         // 2 answered before the node died
+  CHECK(book.give_back({0, 2, 3}) == 2);           // 0 and 3 back, 2 is done
+  CHECK(book.next() == std::optional<std::size_t>(0));
+  CHECK(book.next() == std::optional<std::size_t>(3));
+  CHECK(book.next() == std::optional<std::size_t>(4));
+  // A job given back whose late result then arrives is skipped when its turn comes.
+  CHECK(book.give_back({5}) == 1);  // (5 was never handed out here; the queue has it twice now)
+  CHECK(book.complete(5));
+  CHECK_FALSE(book.next().has_value());  // both queued 5s are skipped: it is done
+  CHECK(book.duplicates() == 0);
 }
