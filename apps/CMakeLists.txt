@@ -49,6 +49,7 @@ add_executable(meander
   scenario_command.cpp
   evaluate_command.cpp
   evaluate_distributed.cpp
+  calibrate_command.cpp
   daemon_command.cpp
 )
 if(MEANDER_HAVE_CAF_OPENSSL)
@@ -93,9 +94,3 @@ if(MEANDER_BASH_FOR_DOCS)
   install(FILES ${completion} DESTINATION share/bash-completion/completions)
 endif()
 install(TARGETS meander RUNTIME DESTINATION bin)
-
-# meander-calibrate (issue 13, docs/uncertainty.md): data-derived uncertainty bounds and their
-# coverage, without planning; a separate executable so that main.cpp is untouched.
-add_executable(meander-calibrate calibrate_tool.cpp)
-target_link_libraries(meander-calibrate PRIVATE meander_config meander_netcdf meander_domain CLI11::CLI11 meander_options)
-install(TARGETS meander-calibrate RUNTIME DESTINATION bin)

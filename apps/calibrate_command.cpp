@@ -1,18 +1,18 @@
-// meander-calibrate (issue 13, docs/uncertainty.md): the data-derived uncertainty bounds and the
-// coverage they reach, without planning. A separate executable for now (so that apps/main.cpp
-// needs no edit); `meander calibrate` would take the same options.
+// `meander calibrate` (issue 13, docs/uncertainty.md): the data-derived uncertainty bounds and the
+// coverage they reach, without planning.
 //
-//   meander-calibrate --pairs F:A[,F:A...] [--holdout F:A,...] [--coverage 0.95] [--config M]
-//   meander-calibrate --forecast F --members M1,M2,... [--statistic envelope|quantile]
+//   meander calibrate --pairs F:A[,F:A...] [--holdout F:A,...] [--coverage 0.95]
+//                     [--method linear|conformal] [--window-km L --window-h T] [--config M]
+//   meander calibrate --forecast F --members M1,M2,... [--statistic envelope|quantile]
 //                     [--quantile 0.9] [--scale 1] [--truths T1,...] [--config M]
+//   meander calibrate --config M          (a mission on current_mode calibrated: its derivation)
 //
 // With --config the files are read over the mission's box and depths (as `meander plan` would),
 // else whole. Exit 0, or 2 for bad input (the reason on stderr).
+#include "apps/commands.hpp"
 #include "config/mission_config.hpp"
 #include "config/netcdf_forecast.hpp"
 #include "config/uncertainty_calibration.hpp"
-
-#include <CLI/CLI.hpp>
 
 #include <cmath>
 #include <cstdio>
@@ -21,11 +21,11 @@
 #include <string>
 #include <vector>
 
-using namespace meander;
+namespace meander::app {
 
 namespace {
 
-constexpr int kBadInput = 2;
+constexpr const char* kTool = "meander calibrate";
 
 std::vector<std::string> split(const std::string& text, char sep) {
   std::vector<std::string> out;
@@ -42,10 +42,10 @@ std::vector<ForecastPairConfig> parse_pairs(const std::string& text, const std::
     const auto colon = item.rfind(':');
     const std::string key = option + "[" + std::to_string(out.size()) + "]";
     if (colon == std::string::npos || colon == 0 || colon + 1 == item.size())
-      throw ConfigError("meander-calibrate", key, "'" + item + "' is no FORECAST:ANALYSIS pair");
+      throw ConfigError(kTool, key, "'" + item + "' is no FORECAST:ANALYSIS pair");
     out.push_back({{item.substr(0, colon)}, {item.substr(colon + 1)}, key});
   }
-  if (out.empty()) throw ConfigError("meander-calibrate", option, "needs at least one FORECAST:ANALYSIS pair");
+  if (out.empty()) throw ConfigError(kTool, option, "needs at least one FORECAST:ANALYSIS pair");
   return out;
 }
 
@@ -55,15 +55,11 @@ std::string pct(double f) {
   return buf;
 }
 
-int calibrate(const std::vector<ForecastPairConfig>& pairs, const std::vector<ForecastPairConfig>& holdout,
-              double coverage, const ForecastReadOptions& o) {
-  CalibrationConfig c;
-  c.pairs = pairs;
-  c.holdout = holdout;
-  c.coverage = coverage;
-  const BoundsDerivation d = calibrate_from_pairs(c, o, "meander-calibrate");
-  std::printf("meander-calibrate: %zu pair%s, %zu samples per component, coverage target %s\n", d.sources,
-              d.sources == 1 ? "" : "s", d.samples, pct(coverage).c_str());
+int calibrate(const CalibrationConfig& c, const ForecastReadOptions& o) {
+  const BoundsDerivation d = calibrate_from_pairs(c, o, kTool);
+  std::printf("meander calibrate: %zu pair%s, %zu %s per component, coverage target %s\n", d.sources,
+              d.sources == 1 ? "" : "s", d.samples, c.window.enabled() ? "windows" : "samples", pct(c.coverage).c_str());
+  if (c.window.enabled() || c.method == QuantileMethod::conformal) std::printf("  %s\n", d.text.c_str());
   std::printf("               bound      in-sample   held out%s\n",
               d.holdout_pairs ? (" (" + std::to_string(d.holdout_pairs) + " pairs, " +
                                  std::to_string(d.holdout_samples) + " samples)").c_str()
@@ -86,21 +82,21 @@ int ensemble(const std::string& forecast, const std::vector<std::string>& member
   if (statistic == "quantile")
     e.statistic = EnsembleConfig::Statistic::quantile;
   else if (statistic != "envelope")
-    throw ConfigError("meander-calibrate", "--statistic", "must be envelope or quantile (got '" + statistic + "')");
+    throw ConfigError(kTool, "--statistic", "must be envelope or quantile (got '" + statistic + "')");
   if (!(quantile > 0.0 && quantile <= 1.0))
-    throw ConfigError("meander-calibrate", "--quantile", "must lie in (0, 1]");
+    throw ConfigError(kTool, "--quantile", "must lie in (0, 1]");
   e.quantile = quantile;
   if (!(scale > 0.0 && std::isfinite(scale)))
-    throw ConfigError("meander-calibrate", "--scale", "must be a number > 0");
-  if (e.members.empty()) throw ConfigError("meander-calibrate", "--members", "needs at least one member file");
+    throw ConfigError(kTool, "--scale", "must be a number > 0");
+  if (e.members.empty()) throw ConfigError(kTool, "--members", "needs at least one member file");
   ForecastGrid g;
   try {
     g = read_forecast(forecast, o);
   } catch (const ForecastError& ex) {
-    throw ConfigError("meander-calibrate", "--forecast", ex.what());
+    throw ConfigError(kTool, "--forecast", ex.what());
   }
-  const BoundsDerivation d = apply_ensemble(e, o, forecast, "meander-calibrate", g);
-  std::printf("meander-calibrate: %s\n", d.text.c_str());
+  const BoundsDerivation d = apply_ensemble(e, o, forecast, kTool, g);
+  std::printf("meander calibrate: %s\n", d.text.c_str());
   if (scale != 1.0) std::printf("  half-width x %g (uncertainty.current: %g)\n", scale, scale);
   for (std::size_t t = 0; t < truths.size(); ++t) {
     const std::string key = "--truths[" + std::to_string(t) + "]";
@@ -108,10 +104,10 @@ int ensemble(const std::string& forecast, const std::vector<std::string>& member
     try {
       truth = read_forecast(truths[t], o);
     } catch (const ForecastError& ex) {
-      throw ConfigError("meander-calibrate", key, ex.what());
+      throw ConfigError(kTool, key, ex.what());
     }
     if (const std::string why = grid_difference(g, truth, true); !why.empty())
-      throw ConfigError("meander-calibrate", key, truths[t] + " is not on the forecast's grid: " + why);
+      throw ConfigError(kTool, key, truths[t] + " is not on the forecast's grid: " + why);
     std::size_t n = 0, in_u = 0, in_v = 0, in_both = 0;
     for (std::size_t i = 0; i < g.u_mps.size(); ++i) {
       if (!std::isfinite(g.u_err_mps[i]) || !std::isfinite(truth.u_mps[i]) || !std::isfinite(truth.v_mps[i])) continue;
@@ -132,37 +128,51 @@ int ensemble(const std::string& forecast, const std::vector<std::string>& member
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  CLI::App app{"meander-calibrate: current uncertainty bounds from forecast/analysis pairs or an ensemble, and "
-               "the coverage they reach (docs/uncertainty.md)"};
-  std::string pairs, holdout, config, forecast, members, truths, statistic = "envelope";
-  double coverage = 0.95, quantile = 0.9, scale = 1.0;
-  app.add_option("--pairs", pairs, "calibration pairs FORECAST:ANALYSIS[,FORECAST:ANALYSIS...]");
-  app.add_option("--holdout", holdout, "held-out pairs to check the bounds on, same form");
-  app.add_option("--coverage", coverage, "fraction of errors the bound covers, in (0, 1)");
-  app.add_option("--forecast", forecast, "ensemble: the planning forecast the members spread about");
-  app.add_option("--members", members, "ensemble: member files M1,M2,...");
-  app.add_option("--statistic", statistic, "ensemble: envelope | quantile");
-  app.add_option("--quantile", quantile, "ensemble quantile statistic: the quantile, in (0, 1]");
-  app.add_option("--scale", scale, "ensemble: multiply the half-width (uncertainty.current), > 0");
-  app.add_option("--truths", truths, "ensemble: truth files on the forecast's grid to measure coverage on");
-  app.add_option("--config", config, "a forecast mission: read only its box and depths");
-  CLI11_PARSE(app, argc, argv);
+int run_calibrate(const CalibrateOptions& a) {
   try {
     ForecastReadOptions o;
-    if (!config.empty()) o = mission_box_options(load_mission_config(config));
-    if (!pairs.empty() == !forecast.empty())
-      throw ConfigError("meander-calibrate", "", "give --pairs (calibration) or --forecast with --members (ensemble)");
-    if (!pairs.empty())
-      return calibrate(parse_pairs(pairs, "--pairs"), holdout.empty() ? std::vector<ForecastPairConfig>{}
-                                                                      : parse_pairs(holdout, "--holdout"),
-                       coverage, o);
-    return ensemble(forecast, split(members, ','), statistic, quantile, scale, split(truths, ','), o);
-  } catch (const ConfigError& e) {  // names its file: the mission, or meander-calibrate's option
-    std::cerr << (e.file() == "meander-calibrate" ? "" : "meander-calibrate: ") << e.what() << "\n";
-    return kBadInput;
+    MissionConfig mission;
+    if (!a.config.empty()) {
+      mission = load_mission_config(a.config);
+      if (a.pairs.empty() && a.forecast.empty()) {
+        // The mission's own calibration, as `meander plan` derives it.
+        if (mission.data_uncertainty.source != DataUncertaintyConfig::Source::calibrated)
+          throw ConfigError(kTool, "--config",
+                            a.config + " is not on current_mode calibrated: give --pairs or --forecast with --members");
+        std::printf("meander calibrate: %s\n", mission.data_uncertainty.derived.text.c_str());
+        std::printf("  mission      uncertainty: { current_mode: absolute, current_u: %.4f, current_v: %.4f }\n",
+                    mission.data_uncertainty.derived.u_mps, mission.data_uncertainty.derived.v_mps);
+        return kExitOk;
+      }
+      o = mission_box_options(mission);
+    }
+    if (!a.pairs.empty() == !a.forecast.empty())
+      throw ConfigError(kTool, "", "give --pairs (calibration), --forecast with --members (ensemble), or --config "
+                                   "with a mission on current_mode calibrated");
+    if (!a.pairs.empty()) {
+      CalibrationConfig c;
+      c.pairs = parse_pairs(a.pairs, "--pairs");
+      if (!a.holdout.empty()) c.holdout = parse_pairs(a.holdout, "--holdout");
+      c.coverage = a.coverage;
+      if (a.method == "conformal")
+        c.method = QuantileMethod::conformal;
+      else if (a.method != "linear")
+        throw ConfigError(kTool, "--method", "must be linear or conformal (got '" + a.method + "')");
+      if ((a.window_km > 0.0) != (a.window_h > 0.0) || !(a.window_km >= 0.0) || !(a.window_h >= 0.0))
+        throw ConfigError(kTool, a.window_km > 0.0 ? "--window-h" : "--window-km",
+                          "a window needs both --window-km and --window-h, each > 0");
+      c.window.length_m = 1000.0 * a.window_km;
+      c.window.time_s = 3600.0 * a.window_h;
+      return calibrate(c, o);
+    }
+    return ensemble(a.forecast, split(a.members, ','), a.statistic, a.quantile, a.scale, split(a.truths, ','), o);
+  } catch (const ConfigError& e) {  // names its file: the mission, or meander calibrate's option
+    std::cerr << (e.file() == kTool ? "" : "meander calibrate: ") << e.what() << "\n";
+    return kExitBadInput;
   } catch (const std::exception& e) {  // ForecastError, invalid_argument: bad input too
-    std::cerr << "meander-calibrate: " << e.what() << "\n";
-    return kBadInput;
+    std::cerr << "meander calibrate: " << e.what() << "\n";
+    return kExitBadInput;
   }
 }
+
+}  // namespace meander::app

@@ -96,6 +96,19 @@ struct EvaluateOptions {
 };
 int run_evaluate(const EvaluateOptions& o);
 
+/// `meander calibrate` (calibrate_command.cpp, docs/uncertainty.md): data-derived uncertainty
+/// bounds and the coverage they reach, without planning. 0 done, 2 bad input.
+struct CalibrateOptions {
+  std::string pairs, holdout;          ///< F:A[,F:A...]
+  double coverage = 0.95;
+  std::string method = "linear";       ///< linear | conformal
+  double window_km = 0.0, window_h = 0.0;  ///< a window (both > 0) or none
+  std::string forecast, members, truths, statistic = "envelope";
+  double quantile = 0.9, scale = 1.0;
+  std::string config;                  ///< a mission: its box and depths, or its own calibration
+};
+int run_calibrate(const CalibrateOptions& o);
+
 /// "model, cores, compiler, build type" of this machine and binary, for benchmark headers.
 std::string machine_description();
 

@@ -119,6 +119,26 @@ int main(int argc, char** argv) {
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
 
+  CalibrateOptions calibrate;
+  auto* cal = app.add_subcommand("calibrate", "current uncertainty bounds from forecast/analysis pairs or an "
+                                              "ensemble, and the coverage they reach (docs/uncertainty.md)");
+  cal->add_option("--pairs", calibrate.pairs, "calibration pairs FORECAST:ANALYSIS[,FORECAST:ANALYSIS...]");
+  cal->add_option("--holdout", calibrate.holdout, "held-out pairs to check the bounds on, same form");
+  cal->add_option("--coverage", calibrate.coverage, "fraction of errors the bound covers, in (0, 1)")
+      ->capture_default_str();
+  cal->add_option("--method", calibrate.method, "pairs: linear (numpy's quantile) or conformal (ceil((n+1)q)-th)")
+      ->capture_default_str();
+  cal->add_option("--window-km", calibrate.window_km, "pairs: average the error along tracks this long (km) ...");
+  cal->add_option("--window-h", calibrate.window_h, "... flown in this time (h); both or neither");
+  cal->add_option("--forecast", calibrate.forecast, "ensemble: the planning forecast the members spread about");
+  cal->add_option("--members", calibrate.members, "ensemble: member files M1,M2,...");
+  cal->add_option("--statistic", calibrate.statistic, "ensemble: envelope | quantile")->capture_default_str();
+  cal->add_option("--quantile", calibrate.quantile, "ensemble quantile statistic: the quantile, in (0, 1]");
+  cal->add_option("--scale", calibrate.scale, "ensemble: multiply the half-width (uncertainty.current), > 0");
+  cal->add_option("--truths", calibrate.truths, "ensemble: truth files on the forecast's grid to measure coverage on");
+  cal->add_option("--config", calibrate.config,
+                  "a forecast mission: read only its box and depths; alone, a calibrated mission's own derivation");
+
   DaemonOptions daemon;
   auto* dm = app.add_subcommand("daemon", "run onboard: watch forecasts, read telemetry, write plans and status.json");
   dm->add_option("--config", daemon.config_path, "mission YAML with a daemon: section (docs/daemon.md)")->required();
@@ -139,7 +159,7 @@ int main(int argc, char** argv) {
 
   std::string help_topic;
   auto* h = app.add_subcommand("help", "print this help, or a command's: meander help plan");
-  h->add_option("command", help_topic, "plan, scan, forecast, scenario, evaluate, daemon or bench");
+  h->add_option("command", help_topic, "plan, scan, forecast, scenario, evaluate, calibrate, daemon or bench");
 
   try {
     app.parse(argc, argv);
@@ -159,7 +179,7 @@ int main(int argc, char** argv) {
         return kExitOk;
       }
     std::cerr << "meander: help: no command '" << help_topic
-              << "' (commands: plan, scan, forecast, scenario, evaluate, daemon, bench)\n";
+              << "' (commands: plan, scan, forecast, scenario, evaluate, calibrate, daemon, bench)\n";
     return kExitBadInput;
   }
   try {
@@ -172,6 +192,7 @@ int main(int argc, char** argv) {
       return run_evaluate(evaluate);
     }
     if (dm->parsed()) return run_daemon(daemon);
+    if (cal->parsed()) return run_calibrate(calibrate);
     if (fs->parsed()) return run_forecast_synth(synth);
   } catch (const std::exception& e) {
     std::cerr << "meander: " << e.what() << "\n";

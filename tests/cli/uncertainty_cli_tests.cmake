@@ -59,12 +59,12 @@ set_tests_properties(cli_route_json_ensemble_uncertainty PROPERTIES DEPENDS cli_
 set_tests_properties(cli_route_json_calibrated_uncertainty PROPERTIES DEPENDS cli_plan_calibrated_uncertainty
                      FIXTURES_REQUIRED uncertainty_data LABELS cli)
 
-# meander-calibrate: the bounds and the coverage they reach, calibration and ensemble.
-if(TARGET meander-calibrate)
+# meander calibrate: the bounds and the coverage they reach, calibration and ensemble.
+if(TARGET meander)
   function(meander_calibrate_expect name exit regex stream)
     list(JOIN ARGN "|" joined)
     add_test(NAME ${name}
-             COMMAND ${CMAKE_COMMAND} "-DEXE=$<TARGET_FILE:meander-calibrate>" "-DARGS=${joined}"
+             COMMAND ${CMAKE_COMMAND} "-DEXE=$<TARGET_FILE:meander>" "-DARGS=calibrate|${joined}"
                      "-DEXPECT_EXIT=${exit}" "-D${stream}_REGEX=${regex}" -P ${MEANDER_CLI_EXPECT})
     set_tests_properties(${name} PROPERTIES TIMEOUT 120 LABELS cli FIXTURES_REQUIRED uncertainty_data)
   endfunction()
@@ -75,6 +75,19 @@ if(TARGET meander-calibrate)
     --pairs ${d}/pair1_forecast.nc:${d}/pair1_analysis.nc,${d}/pair2_forecast.nc:${d}/pair2_analysis.nc,${d}/pair3_forecast.nc:${d}/pair3_analysis.nc
     --holdout ${d}/holdout1_forecast.nc:${d}/holdout1_analysis.nc,${d}/holdout2_forecast.nc:${d}/holdout2_analysis.nc
     --coverage 0.95)
+  # Averaged along 15 km in 3 h the iid 0.1 m/s errors have half the spread: about 0.098 m/s.
+  meander_calibrate_expect(cli_calibrate_pairs_with_a_window 0
+    "3 pairs, [0-9]+ windows per component, coverage target  95\\.0 %.*conformal quantile of the error averaged along tracks of 15 km in 3 h.*current_u +0\\.(09|10)[0-9]+ m/s"
+    STDOUT
+    --pairs ${d}/pair1_forecast.nc:${d}/pair1_analysis.nc,${d}/pair2_forecast.nc:${d}/pair2_analysis.nc,${d}/pair3_forecast.nc:${d}/pair3_analysis.nc
+    --method conformal --window-km 15 --window-h 3)
+  meander_calibrate_expect(cli_calibrate_window_needs_both 2 "meander calibrate: --window-h: a window needs both" STDERR
+    --pairs ${d}/pair1_forecast.nc:${d}/pair1_analysis.nc --window-km 15)
+  meander_calibrate_expect(cli_calibrate_bad_method 2 "meander calibrate: --method: must be linear or conformal" STDERR
+    --pairs ${d}/pair1_forecast.nc:${d}/pair1_analysis.nc --method median)
+  meander_calibrate_expect(cli_calibrate_a_calibrated_mission 0
+    "meander calibrate: uncertainty calibrated from 3 pairs.*current_mode: absolute, current_u: 0\\.1[89]" STDOUT
+    --config ${d}/calibrated.yaml)
   meander_calibrate_expect(cli_calibrate_pairs_over_a_mission_box 0 "3 pairs, 24795 samples per component" STDOUT
     --pairs ${d}/pair1_forecast.nc:${d}/pair1_analysis.nc,${d}/pair2_forecast.nc:${d}/pair2_analysis.nc,${d}/pair3_forecast.nc:${d}/pair3_analysis.nc
     --config ${d}/ensemble.yaml)
@@ -86,9 +99,9 @@ if(TARGET meander-calibrate)
     --members ${d}/member01.nc,${d}/member02.nc,${d}/member03.nc,${d}/member04.nc,${d}/member05.nc,${d}/member06.nc,${d}/member07.nc,${d}/member08.nc
     --truths ${d}/truth01.nc)
   meander_calibrate_expect(cli_calibrate_pair_without_common_time 2
-    "meander-calibrate: --pairs\\[0\\]: the forecast .*pair1_forecast\\.nc and the analysis .*analysis_no_common\\.nc share no time"
+    "meander calibrate: --pairs\\[0\\]: the forecast .*pair1_forecast\\.nc and the analysis .*analysis_no_common\\.nc share no time"
     STDERR --pairs ${d}/pair1_forecast.nc:${d}/analysis_no_common.nc)
   meander_calibrate_expect(cli_calibrate_coverage_outside_0_1 2
-    "meander-calibrate: uncertainty\\.calibration\\.coverage: must lie in \\(0, 1\\) \\(got 95\\)"
+    "meander calibrate: uncertainty\\.calibration\\.coverage: must lie in \\(0, 1\\) \\(got 95\\)"
     STDERR --pairs ${d}/pair1_forecast.nc:${d}/pair1_analysis.nc --coverage 95)
 endif()
