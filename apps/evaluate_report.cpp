@@ -33,6 +33,7 @@ json jnum(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 
 const char* const kColours[] = {"#1b9e77", "#d95f02", "#7570b3", "#e7298a", "#66a61e", "#444444"};
 const char* colour(Strategy s) { return kColours[static_cast<int>(s) % 6]; }
+bool robust(Strategy s) { return s == Strategy::robust_replan || s == Strategy::robust_static; }
 
 json aggregate_json(const Aggregate& a) {
   json j;
@@ -212,6 +213,8 @@ void write_evaluation(const EvaluationData& d, const std::string& dir) {
   j["source"] = fs::path(d.source).filename().string();
   j["time_unit"] = d.geographic ? "h" : "time units";
   j["levels"] = d.levels;
+  if (!d.uncertainty.empty()) j["uncertainty"] = d.uncertainty;
+  j["interval_coverage_target"] = jopt(d.coverage_target);
   json ms = json::array();
   for (std::size_t i = 0; i < d.missions.size(); ++i) {
     json x;
@@ -282,14 +285,15 @@ void write_evaluation(const EvaluationData& d, const std::string& dir) {
   // summary.csv
   std::ostringstream sc;
   sc << "level,strategy,runs,success_rate,arrival_ratio_median,arrival_ratio_mean,arrival_ratio_p90,interval_coverage,"
-        "interval_width_median,position_coverage,energy_used_mean_wh,replans_mean\n";
+        "interval_width_median,position_coverage,energy_used_mean_wh,replans_mean,interval_coverage_target\n";
   for (std::size_t l = 0; l < d.levels.size(); ++l)
     for (Strategy s : d.strategies) {
       const Aggregate a = aggregate_of(d, s, l);
       sc << d.levels[l] << "," << to_string(s) << "," << a.runs << "," << num(a.success_rate) << ","
          << num(a.arrival_ratio_median) << "," << num(a.arrival_ratio_mean) << "," << num(a.arrival_ratio_p90) << ","
          << num(a.interval_coverage) << "," << num(a.interval_width_median) << "," << num(a.position_coverage) << ","
-         << num(a.energy_used_mean_wh, 2) << "," << num(a.replans_mean, 2) << "\n";
+         << num(a.energy_used_mean_wh, 2) << "," << num(a.replans_mean, 2) << ","
+         << (robust(s) ? opt(d.coverage_target) : std::string()) << "\n";
     }
   put(dir, "summary.csv", sc.str());
 
@@ -309,6 +313,25 @@ void write_evaluation(const EvaluationData& d, const std::string& dir) {
   for (std::size_t i = 0; i < d.missions.size(); ++i)
     m << "- " << d.missions[i] << ": " << (i < d.mission_notes.size() ? d.mission_notes[i] : "") << "\n";
   m << "\n";
+  if (!d.uncertainty.empty()) m << "Uncertainty as planned: " << d.uncertainty << ".\n\n";
+  if (d.coverage_target) {
+    // The promise judged against its target: every robust strategy's first intervals, per level.
+    m << "Interval coverage against the target of " << pct(*d.coverage_target)
+      << " (the bounds were calibrated for it; the truths are held out: none was calibrated on):\n\n";
+    m << "| error | strategy | target | achieved | arrivals inside / judged | interval width / trip (median) | "
+         "width <= 10 % |\n|---|---|---:|---:|---:|---:|---|\n";
+    for (std::size_t l = 0; l < d.levels.size(); ++l)
+      for (Strategy s : d.strategies) {
+        if (!robust(s)) continue;
+        const Aggregate a = aggregate_of(d, s, l);
+        const bool met = a.interval_judged > 0 && a.interval_coverage >= *d.coverage_target;
+        m << "| " << d.levels[l] << " | " << to_string(s) << " | " << pct(*d.coverage_target) << " | "
+          << pct(a.interval_coverage) << (a.interval_judged == 0 ? "" : met ? " (met)" : " (not met)") << " | "
+          << a.interval_covered << "/" << a.interval_judged << " | " << pct(a.interval_width_median) << " | "
+          << (std::isfinite(a.interval_width_median) ? (a.interval_width_median <= 0.1 ? "yes" : "no") : "-") << " |\n";
+      }
+    m << "\n";
+  }
   m << "| error | strategy | runs | success | arrival / optimum (median) | (90th pct) | arrival in interval | "
        "position in box | interval width / trip (median) | replans |\n";
   m << "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|\n";

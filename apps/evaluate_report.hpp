@@ -34,6 +34,11 @@ struct EvaluationData {
   std::vector<EvaluationRun> runs;    ///< mission-major, then level, truth, strategy
   double wall_s = 0.0;
   int workers = 1;
+  /// The mission's uncertainty as planned ("uncertainty calibrated from ..."; empty: not shown).
+  std::string uncertainty;
+  /// The coverage the mission's bounds were calibrated for (current_mode calibrated): the
+  /// report judges every robust strategy's interval coverage against it; empty: no target.
+  std::optional<double> coverage_target;
 };
 
 /// The aggregate of one strategy at one level.

@@ -303,7 +303,8 @@ EvaluationStudy::EvaluationStudy(const std::string& study_path, double idle_time
         l.given = v;
         l.rms = s.truth.rms_relative ? v * vmax : v;
         l.label = s.truth.rms_relative ? fixed(100.0 * v, v * 100.0 == std::floor(v * 100.0) ? 0 : 1) + " %"
-                                       : fixed(v, 2) + (s.mission.geo.enabled ? " m/s" : "");
+                                       : fixed(v, std::abs(v * 100.0 - std::round(v * 100.0)) < 1e-9 ? 2 : 3) +
+                                             (s.mission.geo.enabled ? " m/s" : "");
         levels.push_back(l);
       }
     }
@@ -411,6 +412,11 @@ EvaluationData EvaluationStudy::assemble(const std::vector<EvaluationJobResult>&
   }
   data.wall_s = wall_s;
   data.workers = workers;
+  const DataUncertaintyConfig& du = s.mission.data_uncertainty;
+  if (du.source == DataUncertaintyConfig::Source::calibrated) {
+    data.uncertainty = du.derived.text;
+    data.coverage_target = du.calibration.coverage;
+  }
   return data;
 }
 

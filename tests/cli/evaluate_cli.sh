@@ -62,6 +62,28 @@ if command -v xmllint >/dev/null; then
   for f in "$WORK"/w1/*.svg; do xmllint --noout "$f" || fail "$f is not well-formed XML"; done
 fi
 
+# A calibrated mission (current_mode calibrated on an error model, averaged along a window): the
+# report judges the robust interval coverage against the calibration's target.
+CAL=$SRC/tests/cli/evaluate/tiny_calibrated.yaml
+"$MEANDER" evaluate "$CAL" --out "$WORK/cal" --workers 2 -q || fail "the calibrated study exited $?"
+grep -q "Interval coverage against the target of 95.0 %" "$WORK/cal/report.md" || fail "report.md shows no coverage target"
+grep -q "Uncertainty as planned: uncertainty calibrated from 2 error-model fields" "$WORK/cal/report.md" ||
+  fail "report.md does not say how the bounds were calibrated"
+python3 - "$WORK/cal" <<'PY' || fail "the calibrated study's target is not in its outputs"
+import csv, json, sys
+d = sys.argv[1]
+r = json.load(open(d + "/results.json"))
+assert r["interval_coverage_target"] == 0.95, r["interval_coverage_target"]
+assert "averaged along tracks of 10 km in 10 h" in r["uncertainty"], r["uncertainty"]
+rows = list(csv.DictReader(open(d + "/summary.csv")))
+assert [x["interval_coverage_target"] for x in rows] == ["0.9500"], rows
+assert len([x for x in r["runs"] if x["strategy"] == "robust_static"]) == 2
+PY
+# The tiny jet study has no target (relative bounds): the column is empty, the section absent.
+grep -q "Interval coverage against the target" "$WORK/w1/report.md" && fail "a study without calibration shows a target"
+python3 -c "import csv,sys; rows=list(csv.DictReader(open(sys.argv[1]))); assert all(x['interval_coverage_target']=='' for x in rows)" \
+  "$WORK/w1/summary.csv" || fail "a study without calibration has a coverage target in summary.csv"
+
 # Bad input: exit 2, a message naming the file and the key.
 bad() {  # name, expected message regex, then the YAML on stdin
   local name=$1 regex=$2 f="$WORK/$1.yaml"
@@ -121,6 +143,8 @@ mission: nowhere.yaml
 truth: { rms: [0.1], length_scale: 1, time_scale: 1 }
 $SIM
 EOF
+sed -e 's/length_km: 10, time_h: 10/length_km: 500, time_h: 10/' -e "s#[.][.]/[.][.]/[.][.]/config#$SRC/config#" "$CAL" |
+  bad calibration_window "calibration_window.yaml: .*uncertainty.calibration.window: the window spans [0-9]+ points eastward, the grid has"
 "$MEANDER" evaluate "$WORK/does_not_exist.yaml" >/dev/null 2>"$WORK/nofile.err"
 [ $? -eq 2 ] && grep -q "does_not_exist.yaml" "$WORK/nofile.err" || fail "a missing study is not exit 2 naming it"
 "$MEANDER" evaluate "$STUDY" --workers -1 >/dev/null 2>&1
