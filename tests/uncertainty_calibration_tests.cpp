@@ -379,9 +379,10 @@ TEST_CASE("window errors of a random error model have the variance of the track 
       theory += std::exp(-d * d / (2 * 4000.0 * 4000.0) - tau * tau / (2 * 14400.0 * 14400.0));
     }
   theory /= k * k;
-  INFO("windowed variance " << sum2 / count << ", theory " << theory << ", at a point " << point2 / points);
-  CHECK(point2 / points == Approx(1.0).epsilon(0.1));
-  CHECK(sum2 / count == Approx(theory).epsilon(0.2));
+  const double windowed = sum2 / static_cast<double>(count), at_point = point2 / static_cast<double>(points);
+  INFO("windowed variance " << windowed << ", theory " << theory << ", at a point " << at_point);
+  CHECK(at_point == Approx(1.0).epsilon(0.1));
+  CHECK(windowed == Approx(theory).epsilon(0.2));
   CHECK(theory < 0.5);
   // Calibration and truths never share a field: the derivation differs from derive_seed's
   // (c = 0) for the same numbers.
