@@ -7,7 +7,9 @@
 # duration), at 95 % by the conformal quantile. The study then flies every crossing through
 # truths of the same model, drawn with seeds no calibration field uses (held out), and its
 # report shows the arrivals inside the first plan's interval against the 95 % target and the
-# interval's width against the issue's 10 % of the trip.
+# interval's width against the issue's 10 % of the trip. Measured (docs/evaluation.md): 60 of
+# 60 arrivals inside, median width 8.6 % of the trip, about 2 minutes on 2 cores (30 s of it the
+# calibration).
 #
 # The speed bound is 1 % (the truth flies at exactly the nominal speed; the NJ example's 5 %
 # alone would make about 10 % of width). The forecast file is written by the build:
