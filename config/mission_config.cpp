@@ -498,8 +498,10 @@ void read_graph(const Reader& r, const YAML::Node& root, MissionConfig& m) {
 
 void read_search(const Reader& r, const YAML::Node& root, MissionConfig& m) {
   const Section s =
-      section(r, root, "search", {"algorithm", "dphi_max_deg", "zermelo_steps", "stop_at_goal"}, false);
+      section(r, root, "search",
+              {"algorithm", "dphi_max_deg", "zermelo_steps", "stop_at_goal", "refine"}, false);
   m.search = SearchSettings{};
+  m.refine = RefineSettings{};
   if (s.has("algorithm")) {
     const YAML::Node n = s.find("algorithm");
     const std::string text = r.text(n, s.key("algorithm"));
@@ -517,6 +519,7 @@ void read_search(const Reader& r, const YAML::Node& root, MissionConfig& m) {
   m.search.dphi_max_rad = dphi_deg * kPi / 180.0;
   m.search.zermelo_steps = s.integer("zermelo_steps", m.search.zermelo_steps, 1, 63);
   if (s.has("stop_at_goal")) m.search.stop_at_goal = r.boolean(s.find("stop_at_goal"), s.key("stop_at_goal"));
+  if (s.has("refine")) m.refine.enabled = r.boolean(s.find("refine"), s.key("refine"));
 }
 
 void read_cost(const Reader& r, const YAML::Node& root, MissionConfig& m) {
@@ -911,6 +914,7 @@ search:                   # optional
   dphi_max_deg: 30        # Zermelo cone half-width (degrees), 0 < d <= 180
   zermelo_steps: 2        # Heun steps of Zermelo's heading equation per edge, 1 to 63
   # stop_at_goal: true    # absent: the algorithm's own rule (TVE/RTVE search the whole graph)
+  refine: true            # polish the graph route continuously after the search (false: off)
 
 cost:                     # optional: how each edge's travel time is integrated
   max_substep_length: 0   # longest RK4 sub-step (length units), >= 0; 0: min_substeps per edge

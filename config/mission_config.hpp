@@ -171,7 +171,8 @@ struct MissionConfig {
   std::vector<KeepOutConfig> keep_out;  ///< graph.keep_out: one entry per zone
   /// The same zones validated and indexed for the searches (null when there are none).
   std::shared_ptr<const KeepOutSet> keep_out_set;
-  SearchSettings search;             ///< search.*
+  SearchSettings search;             ///< search.* (but search.refine)
+  RefineSettings refine;             ///< search.refine -> refine.enabled (the rest: defaults)
   CostSettings cost;                 ///< cost.*
   RobustSettings robust;             ///< robust.*
   Vec2 start{0.0, 0.0};              ///< mission.start

@@ -75,6 +75,7 @@ PlanningProblem mission_settings(const MissionConfig& m) {
   p.cost = m.cost;
   p.robust = m.robust;
   p.search = m.search;
+  p.refine = m.refine;
   p.start = m.start;
   p.goal = m.goal;
   p.depart_time = m.departure_time;

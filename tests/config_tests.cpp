@@ -136,7 +136,7 @@ const std::vector<std::string> kAllKeys{
     "uncertainty.current_v", "uncertainty.speed", "uncertainty.current_mode",
     "uncertainty.speed_mode", "uncertainty.interior_points", "domain.x", "domain.y",
     "graph.spacing", "graph.connectivity", "graph.forbidden", "graph.keep_out", "search.algorithm",
-    "search.dphi_max_deg", "search.zermelo_steps", "search.stop_at_goal",
+    "search.dphi_max_deg", "search.zermelo_steps", "search.stop_at_goal", "search.refine",
     "cost.max_substep_length", "cost.min_substeps", "cost.max_substep_time_fraction",
     "cost.min_ground_speed", "cost.max_hold", "cost.hold_step",
     "robust.start_time_spacing_fraction", "robust.max_extra_start_times", "mission.start",
@@ -238,6 +238,7 @@ TEST_CASE("omitted optional sections and keys take the documented defaults") {
   CHECK(m.search.dphi_max_rad == Approx(search.dphi_max_rad));
   CHECK(m.search.zermelo_steps == search.zermelo_steps);
   CHECK_FALSE(m.search.stop_at_goal.has_value());
+  CHECK(m.refine.enabled);  // search.refine defaults to true
   const meander::CostSettings cost;
   CHECK(m.cost.max_substep_length == cost.max_substep_length);
   CHECK(m.cost.min_substeps == cost.min_substeps);
@@ -301,7 +302,7 @@ graph:
   forbidden:
     - { x: [3, 4], y: [0, 1] }
     - { x: [5, 6], y: [-2, -1] }
-search: { algorithm: za*tve, dphi_max_deg: 45, zermelo_steps: 3, stop_at_goal: false }
+search: { algorithm: za*tve, dphi_max_deg: 45, zermelo_steps: 3, stop_at_goal: false, refine: false }
 cost: { max_substep_length: 0.05, min_substeps: 2, max_substep_time_fraction: 0.3, min_ground_speed: 0.001 }
 robust: { start_time_spacing_fraction: 0.5, max_extra_start_times: 3 }
 mission: { start: [0, -4], goal: [8, 4], departure_time: 2.5 }
@@ -343,6 +344,7 @@ scan: { window: [0, 10], steps: 5, refine_levels: 1, refine_steps: 3 }
   CHECK(m.search.zermelo_steps == 3);
   REQUIRE(m.search.stop_at_goal.has_value());
   CHECK_FALSE(*m.search.stop_at_goal);
+  CHECK_FALSE(m.refine.enabled);
   CHECK(m.cost.max_substep_length == 0.05);
   CHECK(m.cost.min_substeps == 2);
   CHECK(m.cost.max_substep_time_fraction == 0.3);
@@ -439,6 +441,7 @@ TEST_CASE("the example configuration shows every key's default value") {
   CHECK(example.search.dphi_max_rad == required.search.dphi_max_rad);
   CHECK(example.search.zermelo_steps == required.search.zermelo_steps);
   CHECK(example.search.stop_at_goal == required.search.stop_at_goal);
+  CHECK(example.refine.enabled == required.refine.enabled);
   CHECK(example.cost.max_substep_length == required.cost.max_substep_length);
   CHECK(example.cost.min_substeps == required.cost.min_substeps);
   CHECK(example.cost.min_ground_speed == required.cost.min_ground_speed);
@@ -563,6 +566,10 @@ TEST_CASE("a string where a number is expected is rejected") {
   require_error(mission_yaml({{"cost", "{ min_substeps: 1.5 }"}}), "cost.min_substeps",
                 "must be a whole number");
   require_error(mission_yaml({{"search", "{ stop_at_goal: 1 }"}}), "search.stop_at_goal",
+                "must be true or false");
+  require_error(mission_yaml({{"search", "{ refine: yes please }"}}), "search.refine",
+                "must be true or false");
+  require_error(mission_yaml({{"search", "{ refine: [true] }"}}), "search.refine",
                 "must be true or false");
   require_error(mission_yaml({{"search", "{ algorithm: [TVE] }"}}), "search.algorithm", "must be a name");
 }
@@ -877,6 +884,9 @@ TEST_CASE("make_problem builds the grid, settings, start, goal and departure tim
   CHECK(p.search.dphi_max_rad == Approx(20.0 * meander::kPi / 180.0));
   CHECK(p.search.zermelo_steps == 4);
   CHECK(p.search.stop_at_goal == std::optional<bool>(true));
+  CHECK(p.refine.enabled);  // search.refine absent: on
+  CHECK_FALSE(meander::make_problem(parse(mission_yaml({{"search", "{ refine: false }"}})))
+                  .refine.enabled);
   CHECK(p.cost.max_substep_length == 0.1);
   CHECK(p.cost.min_substeps == 3);
   CHECK(p.cost.min_ground_speed == 0.01);
