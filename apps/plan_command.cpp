@@ -248,7 +248,8 @@ int run_plan(const PlanOptions& o) {
 
   const auto t0 = std::chrono::steady_clock::now();
   progress.begin(std::string("searching (") + name(m.search.algorithm) + ")");
-  const SearchResult r = solve(problem, progress.ticker());
+  // The search and the refinement, with the refinement's wall time in r.refinement->wall_s.
+  const SearchResult r = solve_measured(problem, progress.ticker());
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   progress.end(with_commas(r.counters.expanded) + " vertices expanded");
 
@@ -333,6 +334,8 @@ int run_plan(const PlanOptions& o) {
       std::printf("  arrival      %s (travel time %s) over %zu waypoints\n",
                   interval_text(r.arrival).c_str(), interval_text(travel).c_str(), r.path.size());
     }
+    if (const std::string refined = refinement_text(r, geo_ptr); !refined.empty())
+      std::printf("  refined      %s\n", refined.c_str());
     if (const std::string legs = legs_by_band(problem, r); !legs.empty() && problem.dive_profiles.size() > 1)
       std::printf("  legs         %s\n", legs.c_str());
   }

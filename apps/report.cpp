@@ -196,7 +196,80 @@ Json problem_json(const PlanningProblem& problem, const GeoFrame* geo) {
   return p;
 }
 
+/// An arrival written as route.json's arrival_time: {min, max} and, geographic, min_utc/max_utc.
+Json arrival_json(const Interval& a, const GeoFrame* geo) {
+  Json j = interval_json(a.lo, a.hi);
+  if (geo) {
+    j["min_utc"] = utc_json(*geo, a.lo);
+    j["max_utc"] = utc_json(*geo, a.hi);
+  }
+  return j;
+}
+
+Json refinement_json(const RefinementReport& f, double depart, const GeoFrame* geo) {
+  Json j;
+  j["status"] = f.status;
+  j["improved"] = f.improved;
+  j["graph_arrival"] = arrival_json(f.graph_arrival, geo);
+  j["refined_arrival"] = arrival_json(f.refined_arrival, geo);
+  j["gain_percent"] = number(refinement_gain_percent(f, depart));
+  j["graph_waypoints"] = f.graph_waypoints;
+  j["refined_waypoints"] = f.refined_waypoints;
+  j["legs_costed"] = f.work.rcfc;
+  j["current_model_calls"] = f.work.cmc;
+  j["budget"] = f.budget_cmc;
+  j["sweeps"] = f.sweeps;
+  j["levels"] = f.levels;
+  j["wall_s"] = f.wall_s >= 0.0 ? number(f.wall_s) : Json(nullptr);
+  return j;
+}
+
 }  // namespace
+
+double refinement_gain_percent(const RefinementReport& f, double depart) {
+  const double graph_travel = f.graph_arrival.hi - depart;
+  const double gain = f.graph_arrival.hi - f.refined_arrival.hi;
+  if (!(std::isfinite(graph_travel) && std::isfinite(gain)) || graph_travel <= 0.0)
+    return std::numeric_limits<double>::quiet_NaN();
+  return 100.0 * gain / graph_travel;
+}
+
+std::string refinement_text(const SearchResult& r, const GeoFrame* geo_in) {
+  if (!r.refinement) return "";
+  const GeoFrame* geo = usable(geo_in);
+  const RefinementReport& f = *r.refinement;
+  char buf[256];
+  auto when = [&](double t) {
+    if (!std::isfinite(t)) return std::string("-");
+    if (geo) {
+      std::snprintf(buf, sizeof buf, "%.2f h", (t - r.depart_time) / 3600.0);
+      return std::string(buf);
+    }
+    std::snprintf(buf, sizeof buf, "%.4g", t);
+    return std::string(buf);
+  };
+  std::string wall;
+  if (f.wall_s >= 0.0) {
+    std::snprintf(buf, sizeof buf, "; %.3f s", f.wall_s);
+    wall = buf;
+  }
+  std::string out;
+  if (f.improved) {
+    out = "arrival ";
+    if (geo) out += utc_text(*geo, f.refined_arrival.hi) + ", ";
+    out += when(f.refined_arrival.hi);
+    const bool robust = f.refined_arrival.lo != f.refined_arrival.hi;
+    std::snprintf(buf, sizeof buf, " (%sgraph route %s, %.1f %% earlier; %zu waypoints", robust ? "worst case; " : "",
+                  when(f.graph_arrival.hi).c_str(), refinement_gain_percent(f, r.depart_time),
+                  f.refined_waypoints);
+    out += buf;
+  } else {
+    std::snprintf(buf, sizeof buf, "kept the graph route (%s, nothing earlier found; %zu waypoints",
+                  f.status, f.graph_waypoints);
+    out = buf;
+  }
+  return out + wall + ")";
+}
 
 // ---------------------------------------------------------------------------------------------
 
@@ -251,6 +324,7 @@ std::string route_json(const PlanningProblem& problem, const SearchResult& resul
   counters["expanded"] = result.counters.expanded;
   j["counters"] = std::move(counters);
   j["wall_time_s"] = number(wall_time_s);
+  if (result.refinement) j["refinement"] = refinement_json(*result.refinement, result.depart_time, geo);
   j["problem"] = problem_json(problem, geo);
   // Forecast missions: how far the plan leans on a slice held outside the forecast's times.
   if (const auto c = plan_coverage(problem, result, geo)) {

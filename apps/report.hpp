@@ -34,6 +34,15 @@ struct PublicationStamp {
 /// label} when the leg's field has a depth band (leg_band); problem.dive_bands lists the bands
 /// the search could fly, with their dive_profile index.
 ///
+/// When the search was refined (result.refinement, docs/algorithms.md "Continuous refinement"),
+/// a "refinement" object: status (converged, budget, cancelled, skipped), improved,
+/// graph_arrival and refined_arrival (as arrival_time: {min, max} and, geographic, min_utc and
+/// max_utc), gain_percent (of the graph route's worst-case travel time), graph_waypoints,
+/// refined_waypoints, legs_costed, current_model_calls, budget (current-model calls; 0: none),
+/// sweeps, levels and wall_s (seconds spent refining, null when the caller did not measure
+/// it). The top-level arrival, waypoints and wall_time_s are the published (refined) route's
+/// and the whole plan's.
+///
 /// With `publication` (the daemon), route.json ends with a "daemon" object: plan_number,
 /// published_utc (ISO 8601), forecast_version, forecast_label, the `forecast` object,
 /// to_fallback, pid. Without it, `forecast` (`meander plan` on forecast files) is written as a
@@ -44,6 +53,16 @@ std::string route_json(const PlanningProblem& problem, const SearchResult& resul
                        double wall_time_s, const GeoFrame* geo = nullptr,
                        const PublicationStamp* publication = nullptr,
                        const ForecastId* forecast = nullptr);
+
+/// The refinement's gain in percent of the graph route's worst-case travel time:
+/// 100 (graph.hi - refined.hi) / (graph.hi - depart); NaN when either is not finite.
+double refinement_gain_percent(const RefinementReport& f, double depart);
+
+/// One line on the refinement for summaries and logs ("" without a report): "arrival 9.69
+/// (graph route 10.23, 5.3 % earlier; 21 waypoints; 0.002 s)", the worst-case arrival in time
+/// units (geographic: its UTC and hours after the departure), or "kept the graph route (...)"
+/// when it did not improve. The wall time appears only when it was measured.
+std::string refinement_text(const SearchResult& r, const GeoFrame* geo = nullptr);
 
 /// route.csv of a planar mission: header "index,x,y,t_min,t_max" then one line per waypoint.
 std::string route_csv(const SearchResult& result);

@@ -119,6 +119,72 @@ TEST_CASE("route_json parses back with every required key and the result's value
   CHECK(c.at("expanded").get<std::uint64_t>() == 5);
 }
 
+namespace {
+
+/// found_result() as a refinement left it: the graph route arrived at [6.2, 7.0] over 5
+/// waypoints, the refined one at [6.0, 6.75] over 3.
+meander::SearchResult refined_result(double wall_s) {
+  meander::SearchResult r = found_result();
+  meander::RefinementReport f;
+  f.status = "converged";
+  f.improved = true;
+  f.graph_arrival = {6.2, 7.0};
+  f.refined_arrival = r.arrival;
+  f.graph_waypoints = 5;
+  f.refined_waypoints = 3;
+  f.work.rcfc = 40;
+  f.work.cmc = 1280;
+  f.budget_cmc = 384;
+  f.sweeps = 4;
+  f.levels = 2;
+  f.wall_s = wall_s;
+  r.refinement = f;
+  return r;
+}
+
+}  // namespace
+
+TEST_CASE("route_json reports the refinement: both arrivals, the gain, its work and time",
+          "[report]") {
+  const auto plain = nlohmann::json::parse(meander::route_json(tiny_problem(), found_result(), 0.0));
+  CHECK_FALSE(plain.contains("refinement"));  // no refinement ran: no block
+
+  const auto j = nlohmann::json::parse(meander::route_json(tiny_problem(), refined_result(0.25), 0.5));
+  REQUIRE(j.contains("refinement"));
+  const auto& f = j.at("refinement");
+  CHECK(f.at("status") == "converged");
+  CHECK(f.at("improved") == true);
+  CHECK(f.at("graph_arrival").at("min").get<double>() == 6.2);
+  CHECK(f.at("graph_arrival").at("max").get<double>() == 7.0);
+  CHECK(f.at("refined_arrival").at("max").get<double>() == 6.75);
+  // of the graph route's worst-case travel time: (7 - 6.75) / (7 - 0.5)
+  CHECK(f.at("gain_percent").get<double>() == Approx(100.0 * 0.25 / 6.5));
+  CHECK(f.at("graph_waypoints") == 5);
+  CHECK(f.at("refined_waypoints") == 3);
+  CHECK(f.at("legs_costed") == 40);
+  CHECK(f.at("current_model_calls") == 1280);
+  CHECK(f.at("budget") == 384);
+  CHECK(f.at("sweeps") == 4);
+  CHECK(f.at("levels") == 2);
+  CHECK(f.at("wall_s").get<double>() == 0.25);
+  CHECK(j.at("arrival_time").at("max").get<double>() == 6.75);  // the published route's
+  // not measured: null, not a made-up number
+  const auto u = nlohmann::json::parse(meander::route_json(tiny_problem(), refined_result(-1.0), 0.5));
+  CHECK(u.at("refinement").at("wall_s").is_null());
+}
+
+TEST_CASE("refinement_text says how much earlier the refined route is, or that it was kept",
+          "[report]") {
+  CHECK(meander::refinement_text(found_result()).empty());
+  CHECK(meander::refinement_text(refined_result(0.002)) ==
+        "arrival 6.75 (worst case; graph route 7, 3.8 % earlier; 3 waypoints; 0.002 s)");
+  meander::SearchResult kept = refined_result(-1.0);
+  kept.refinement->improved = false;
+  kept.refinement->refined_arrival = kept.refinement->graph_arrival;
+  CHECK(meander::refinement_text(kept) ==
+        "kept the graph route (converged, nothing earlier found; 5 waypoints)");
+}
+
 TEST_CASE("route_json keeps the documented key order", "[report]") {
   const auto ordered =
       nlohmann::ordered_json::parse(meander::route_json(tiny_problem(), found_result(), 0.0));
@@ -496,6 +562,24 @@ TEST_CASE("route_json with a GeoFrame writes UTC for the departure and every arr
   REQUIRE(keys.size() >= 4);
   CHECK(keys[2] == "departure_time");
   CHECK(keys[3] == "departure_utc");
+}
+
+TEST_CASE("route_json and refinement_text with a GeoFrame give the refinement's arrivals in UTC",
+          "[report][geo]") {
+  const auto frame = test_frame();
+  meander::SearchResult r = geo_result();
+  meander::RefinementReport f;
+  f.status = "budget";
+  f.improved = true;
+  f.graph_arrival = {7261.6 + 600.0, 8000.0 + 900.0};
+  f.refined_arrival = r.arrival;
+  f.refined_waypoints = r.path.size();
+  r.refinement = f;
+  const auto j = nlohmann::json::parse(meander::route_json(geo_problem(), r, 0.0, &frame));
+  CHECK(j.at("refinement").at("graph_arrival").at("max_utc") == "2024-06-01T14:28:20Z");
+  CHECK(j.at("refinement").at("refined_arrival").at("max_utc") == "2024-06-01T14:13:20Z");
+  CHECK(meander::refinement_text(r, &frame) ==
+        "arrival 2024-06-01T14:13:20Z, 2.22 h (worst case; graph route 2.47 h, 10.1 % earlier; 3 waypoints)");
 }
 
 TEST_CASE("route_json with a GeoFrame writes an unreachable arrival's UTC as null",
