@@ -130,12 +130,25 @@ struct goal_update {
 
 /// A finished plan. `forecast_version` is the version of the field the whole search ran on.
 /// A problem the search rejects as malformed is published with status `cancelled` and the
-/// reason in `result.message`; so is a search whose costing failed for good.
+/// reason in `result.message`; so is a search whose costing failed for good. When the problem
+/// refines (problem.refine.enabled) a found route is published only after its refinement:
+/// `result` is then refine_route(problem, search result), with `result.refinement` filled
+/// (its wall_s: the coordinator's time in the refinement's slices).
 struct plan_result {
   std::uint64_t forecast_version = 0;
   std::uint64_t generation = 0;  ///< which search of the coordinator produced it
   SearchResult result;
 };
+
+/// What the coordinator is doing.
+enum class coordinator_phase : unsigned char {
+  idle,       ///< nothing to do: no problem yet, or the last plan is published
+  searching,  ///< the graph search is running
+  refining,   ///< the search found a route; its continuous refinement is running
+};
+
+/// "idle", "searching", "refining".
+const char* to_string(coordinator_phase p) noexcept;
 
 /// The coordinator's counters (for tests, status and benchmarks).
 struct coordinator_status {
@@ -150,7 +163,11 @@ struct coordinator_status {
   std::uint64_t speculated = 0;       ///< look-ahead expansions costed
   std::uint64_t speculation_hits = 0; ///< expansions whose costs came from the look-ahead
   std::uint64_t speculation_misses = 0;  ///< look-ahead costs unusable (label changed) or unused
-  bool running = false;               ///< a search is in progress
+  std::uint64_t refinements_started = 0;    ///< searches whose route went on to be refined
+  std::uint64_t refinements_abandoned = 0;  ///< refinements dropped for newer data
+  std::uint64_t refine_slices = 0;          ///< refinement slices run
+  bool running = false;               ///< a search or a refinement is in progress
+  coordinator_phase phase = coordinator_phase::idle;
 };
 
 /// Sizes of the coordinator's work units.
@@ -169,6 +186,11 @@ struct CoordinatorSettings {
   /// costed for, so the search is the same as without look-ahead; it only pays when there are
   /// idle threads.
   std::size_t lookahead_expansions = 0;
+  /// Current-model calls per refinement slice (Refinement::step's max_cmc; 0: the whole
+  /// refinement in one slice). Between
+  /// slices the coordinator handles other messages, so new data preempts a refinement as it
+  /// does a search. The refined route does not depend on it.
+  std::uint64_t refine_slice_cmc = 20000;
 };
 
 }  // namespace meander::actors

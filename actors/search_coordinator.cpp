@@ -2,11 +2,14 @@
 
 #include "actors/search_coordinator.hpp"
 
+#include "domain/route_refine.hpp"
+
 #include <caf/actor_system.hpp>
 #include <caf/stateful_actor.hpp>
 #include <caf/typed_event_based_actor.hpp>
 
 #include <algorithm>
+#include <chrono>
 #include <optional>
 #include <unordered_map>
 #include <stdexcept>
@@ -32,6 +35,12 @@ struct coordinator_state {
   std::optional<Search> search;
   std::shared_ptr<const CostContext> context;
   std::uint64_t search_version = 0;  // forecast version the running search was built on
+
+  // The running refinement of the search's route (empty when none): after a search of the
+  // current generation found a route, before it is published. Its problem is `problem` (any
+  // change to it drops the refinement with the generation).
+  std::optional<Refinement> refinement;
+  double refine_wall_s = 0.0;  // steady-clock time spent in its slices so far
 
   // The expansion the search is waiting for (open between next_expansion and completion);
   // `waiting` while its costs are being made.
@@ -69,6 +78,7 @@ void drive(coordinator_pointer self);
 
 void drop_search(coordinator_state& st) {
   st.search.reset();
+  st.refinement.reset();
   st.context.reset();
   st.waiting = false;
   for (const auto& [v, e] : st.entries)
@@ -94,6 +104,9 @@ void invalidate(coordinator_pointer self) {
   auto& st = self->state;
   if (st.search) {
     ++st.counters.searches_abandoned;
+    drop_search(st);
+  } else if (st.refinement) {
+    ++st.counters.refinements_abandoned;
     drop_search(st);
   }
   ++st.generation;  // stale replies and continue messages of the old search are dropped
@@ -266,6 +279,53 @@ bool take_costs(const coordinator_state::Entry& e, const Expansion& x,
   return true;
 }
 
+// One slice of the refinement (Refinement::step with refine_slice_cmc current-model calls);
+// then either continue_atom with the generation or, when it is final, the refined plan.
+void refine_slice(coordinator_pointer self) {
+  auto& st = self->state;
+  const auto t0 = std::chrono::steady_clock::now();
+  const RefineStatus s = st.refinement->step(st.settings.refine_slice_cmc);
+  st.refine_wall_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  ++st.counters.refine_slices;
+  if (s == RefineStatus::running) {
+    self->send(self, continue_atom::value, st.generation);
+    return;
+  }
+  SearchResult r = st.refinement->result();
+  if (r.refinement) r.refinement->wall_s = st.refine_wall_s;
+  publish(self, std::move(r));
+}
+
+// The search of the current generation ended: publish it, or, when it found a route and the
+// problem refines, refine it first (its own preemptible step: a slice now, the rest through
+// continue_atom, exactly as search slices are driven).
+void search_done(coordinator_pointer self) {
+  auto& st = self->state;
+  SearchResult r = st.search->result();
+  if (r.status != SearchStatus::found || !st.problem->refine.enabled) {
+    publish(self, std::move(r));
+    return;
+  }
+  // The search is over: its costing state goes; replies still out for look-ahead rounds find
+  // no search and are dropped as stale (as after a publish).
+  drop_search(st);
+  try {
+    st.refinement.emplace(*st.problem, std::move(r));
+  } catch (const std::invalid_argument& e) {
+    // Search accepted this problem, so this is not expected; say so rather than die.
+    SearchResult bad;
+    bad.status = SearchStatus::cancelled;
+    bad.algorithm = st.problem->search.algorithm;
+    bad.depart_time = st.problem->depart_time;
+    bad.message = std::string("invalid problem for the refinement: ") + e.what();
+    publish(self, std::move(bad));
+    return;
+  }
+  st.refine_wall_s = 0.0;
+  ++st.counters.refinements_started;
+  refine_slice(self);
+}
+
 // Expands until the search waits for costs, the slice is used up, or the search ends.
 void drive(coordinator_pointer self) {
   auto& st = self->state;
@@ -277,7 +337,7 @@ void drive(coordinator_pointer self) {
         return;
       }
       if (!st.search->next_expansion(st.current)) {
-        publish(self, st.search->result());
+        search_done(self);
         return;
       }
       ++st.slice_done;
@@ -365,7 +425,12 @@ search_coordinator_actor::behavior_type coordinator(coordinator_pointer self,
       },
       [self](continue_atom, std::uint64_t gen) {
         auto& s = self->state;
-        if (gen != s.generation || !s.search || s.waiting) return;  // superseded or costing
+        if (gen != s.generation) return;  // superseded
+        if (s.refinement) {
+          refine_slice(self);
+          return;
+        }
+        if (!s.search || s.waiting) return;  // no search, or costing
         drive(self);
       },
       [self](restart_atom) { start_search(self); },
@@ -373,7 +438,10 @@ search_coordinator_actor::behavior_type coordinator(coordinator_pointer self,
         coordinator_status out = self->state.counters;
         out.generation = self->state.generation;
         out.forecast_version = self->state.forecast_version;
-        out.running = self->state.search.has_value();
+        out.running = self->state.search.has_value() || self->state.refinement.has_value();
+        out.phase = self->state.search        ? coordinator_phase::searching
+                    : self->state.refinement ? coordinator_phase::refining
+                                             : coordinator_phase::idle;
         return out;
       },
   };

@@ -23,6 +23,15 @@
 ///   expansions the coordinator sends itself `continue_atom` with the generation.
 /// - A finished search is published as `plan_result` to the subscriber. Only the search of the
 ///   current generation can publish, so no plan built on superseded data is ever sent.
+/// - Refinement (problem.refine.enabled, docs/algorithms.md "Continuous refinement"): a search
+///   that found a route is not published yet. The coordinator makes a `Refinement` of it and
+///   runs it in slices of `refine_slice_cmc` current-model calls (in the coordinator: legs are
+///   costed by the refinement itself, not the pool), sending itself `continue_atom` with the
+///   generation between slices, and publishes the refined plan when the refinement is final.
+///   New data preempts a refinement exactly as it does a search (the generation is bumped, the
+///   refinement dropped, counted in `refinements_abandoned`). The published plan is
+///   refine_route(problem, run_search(problem)) whatever the slicing; `coordinator_status.phase`
+///   says whether it is searching or refining.
 /// - A failed cost request (worker went down) is resent up to `max_costing_retries` times; after
 ///   that the search is given up and published with status `cancelled` and the reason.
 

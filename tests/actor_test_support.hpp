@@ -2,6 +2,7 @@
 /// Shared by the deterministic actor tests (CAF's test scheduler under Catch2).
 
 #include "domain/paper_problem.hpp"
+#include "domain/route_refine.hpp"
 #include "domain/search.hpp"
 
 #include <caf/all.hpp>
@@ -25,6 +26,15 @@ inline PlanningProblem small_jet_problem(Algorithm a = Algorithm::rzastar_tve, d
   o.spacing = 0.5;
   o.jet.B0 = b0;
   return paper_problem(o);
+}
+
+/// What the actor runtime publishes for `p`, computed synchronously: the graph search
+/// (run_search) and, when it found a route and p.refine.enabled, refine_route on it. (solve()
+/// gives the same for a found route; the coordinator does not try solve()'s fallbacks.)
+inline SearchResult synchronous_plan(const PlanningProblem& p) {
+  SearchResult r = run_search(p);
+  if (r.status != SearchStatus::found || !p.refine.enabled) return r;
+  return refine_route(p, std::move(r));
 }
 
 /// Sends `get_atom` to `to`, runs the test scheduler until idle and returns the reply, which

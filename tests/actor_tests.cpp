@@ -4,6 +4,7 @@
 #include "actors/costing_pool.hpp"
 #include "actors/search_coordinator.hpp"
 #include "domain/fields.hpp"
+#include "domain/planner.hpp"
 
 #include <caf/all.hpp>
 #include <caf/scheduler/test_coordinator.hpp>
@@ -53,7 +54,7 @@ plan_subscriber_actor::behavior_type collector(plan_subscriber_actor::pointer,
 /// One actor system on the test scheduler with a pool, a coordinator and a plan collector.
 struct fixture {
   explicit fixture(std::size_t workers = 2, std::size_t slice = 8, std::size_t lookahead = 0,
-                   std::size_t ranges = 0)
+                   std::size_t ranges = 0, std::uint64_t refine_slice_cmc = 20000)
       : sys(cfg),
         sched(dynamic_cast<caf::scheduler::test_coordinator&>(sys.scheduler())),
         plans(std::make_shared<std::vector<plan_result>>()) {
@@ -62,6 +63,7 @@ struct fixture {
     s.slice_expansions = slice;
     s.ranges = ranges > 0 ? ranges : workers;
     s.lookahead_expansions = lookahead;
+    s.refine_slice_cmc = refine_slice_cmc;
     coordinator = spawn_search_coordinator(sys, s, pool, sys.spawn(collector, plans));
     sched.run();
   }
@@ -94,6 +96,8 @@ void require_same(const SearchResult& a, const SearchResult& b) {
   REQUIRE(a.path.size() == b.path.size());
   for (std::size_t i = 0; i < a.path.size(); ++i) {
     CHECK(a.path[i].vertex == b.path[i].vertex);
+    CHECK(a.path[i].position.x() == b.path[i].position.x());
+    CHECK(a.path[i].position.y() == b.path[i].position.y());
     CHECK(a.path[i].arrival.lo == b.path[i].arrival.lo);
     CHECK(a.path[i].arrival.hi == b.path[i].arrival.hi);
     CHECK(a.path[i].profile == b.path[i].profile);
@@ -104,6 +108,41 @@ void require_same(const SearchResult& a, const SearchResult& b) {
   CHECK(a.counters.expanded == b.counters.expanded);
   CHECK(a.counters.past_coverage == b.counters.past_coverage);
   CHECK(a.message == b.message);
+  REQUIRE(a.refinement.has_value() == b.refinement.has_value());
+  if (a.refinement) {  // everything but the wall time, which only the coordinator measures
+    const RefinementReport &x = *a.refinement, &y = *b.refinement;
+    CHECK(std::string(x.status) == y.status);
+    CHECK(x.improved == y.improved);
+    CHECK(x.graph_arrival.hi == y.graph_arrival.hi);
+    CHECK(x.refined_arrival.lo == y.refined_arrival.lo);
+    CHECK(x.refined_arrival.hi == y.refined_arrival.hi);
+    CHECK(x.graph_waypoints == y.graph_waypoints);
+    CHECK(x.refined_waypoints == y.refined_waypoints);
+    CHECK(x.work.rcfc == y.work.rcfc);
+    CHECK(x.work.cmc == y.work.cmc);
+    CHECK(x.budget_cmc == y.budget_cmc);
+    CHECK(x.sweeps == y.sweeps);
+    CHECK(x.levels == y.levels);
+  }
+}
+
+/// The plan the coordinator must publish for `p` (the search, then its refinement).
+SearchResult want_plan(const PlanningProblem& p) { return test::synchronous_plan(p); }
+
+/// The coordinator's status, taken by running the scheduler one job at a time only until the
+/// coordinator has answered (so the work queued behind it has not run yet).
+coordinator_status status_now(caf::actor_system& sys, caf::scheduler::test_coordinator& sched,
+                              const search_coordinator_actor& c) {
+  caf::scoped_actor self{sys};
+  self->send(c, get_atom::value);
+  for (;;) {
+    coordinator_status out;
+    bool got = false;
+    self->receive([&](const coordinator_status& s) { out = s, got = true; },
+                  caf::after(std::chrono::seconds(0)) >> [] {});
+    if (got) return out;
+    REQUIRE(sched.try_run_once());
+  }
 }
 
 }  // namespace
@@ -157,10 +196,10 @@ TEST_CASE("a costing worker returns the costs of its range as cost_expansion doe
   caf::anon_send_exit(worker, caf::exit_reason::user_shutdown);
 }
 
-TEST_CASE("a plan through the coordinator and a two-worker pool equals run_search", "[actors]") {
+TEST_CASE("a plan through the coordinator and a two-worker pool equals the synchronous plan", "[actors]") {
   fixture f(2);
   const PlanningProblem p = problem_version(1);
-  const SearchResult want = run_search(p);
+  const SearchResult want = want_plan(p);
   REQUIRE(want.status == SearchStatus::found);
 
   caf::anon_send(f.coordinator, plan_request{1, p});
@@ -178,7 +217,7 @@ TEST_CASE("a plan through the coordinator and a two-worker pool equals run_searc
 
 TEST_CASE("slicing and splitting do not change the plan", "[actors]") {
   const PlanningProblem p = problem_version(1);
-  const SearchResult want = run_search(p);
+  const SearchResult want = want_plan(p);
   for (std::size_t workers : {1u, 3u}) {
     for (std::size_t slice : {1u, 1000u}) {
       fixture f(workers, slice);
@@ -190,14 +229,14 @@ TEST_CASE("slicing and splitting do not change the plan", "[actors]") {
   }
 }
 
-TEST_CASE("speculative look-ahead costing gives exactly the plan of run_search", "[actors]") {
+TEST_CASE("speculative look-ahead costing gives exactly the synchronous plan", "[actors]") {
   // Robust and nominal, with and without the Zermelo cone (whose edges depend on the parent's
   // labels), and look-ahead windows from 1 to 16: route, intervals and every counter are those
   // of the synchronous search, and most look-ahead costs are used.
   for (Algorithm a : {Algorithm::rtve, Algorithm::rzastar_tve, Algorithm::tve, Algorithm::ztve}) {
     PlanningProblem p = problem_version(1);
     p.search.algorithm = a;
-    const SearchResult want = run_search(p);
+    const SearchResult want = want_plan(p);
     REQUIRE(want.status == SearchStatus::found);
     for (std::size_t lookahead : {1u, 4u, 16u}) {
       fixture f(2, 8, lookahead);
@@ -222,7 +261,7 @@ TEST_CASE("speculative look-ahead costing gives exactly the plan of run_search",
 TEST_CASE("a killed costing worker during look-ahead rounds is replaced and the plan is exact",
           "[actors]") {
   const PlanningProblem p = problem_version(1);
-  const SearchResult want = run_search(p);
+  const SearchResult want = want_plan(p);
   for (std::size_t steps = 7; steps <= 70; steps += 9) {
     fixture f(2, 8, 8);
     const auto before = f.pool_state();
@@ -236,12 +275,13 @@ TEST_CASE("a killed costing worker during look-ahead rounds is replaced and the 
   }
 }
 
-TEST_CASE("messages in random order, killed workers and goal changes still give run_search's plan",
+TEST_CASE("messages in random order, killed workers and goal changes still give the synchronous plan",
           "[actors]") {
   // The test scheduler runs the oldest or the newest job at random, so cost replies,
   // continue_atom, restarts and exits arrive out of order; at random steps a worker is killed
   // or the goal moves. Every run must end with no search running and its last plan equal to
-  // run_search on the final problem (or cancelled, when a killed worker used up the retries).
+  // the synchronous plan (search, then refinement) on the final problem (or cancelled, when a
+  // killed worker used up the retries).
   std::mt19937 rng(123);
   std::size_t compared = 0;
   for (Algorithm a : all_algorithms()) {
@@ -276,7 +316,7 @@ TEST_CASE("messages in random order, killed workers and goal changes still give 
         REQUIRE_FALSE(f.plans->empty());
         const SearchResult& got = f.plans->back().result;
         if (got.status == SearchStatus::cancelled) continue;  // retries used up: said so
-        require_same(got, run_search(q));
+        require_same(got, want_plan(q));
         ++compared;
       }
     }
@@ -287,8 +327,8 @@ TEST_CASE("messages in random order, killed workers and goal changes still give 
 TEST_CASE("a new forecast mid-search preempts it and the one plan carries the new version",
           "[actors]") {
   fixture f(2);
-  const SearchResult old_plan = run_search(problem_version(1));
-  const SearchResult want = run_search(problem_version(2));
+  const SearchResult old_plan = want_plan(problem_version(1));
+  const SearchResult want = want_plan(problem_version(2));
   REQUIRE(want.status == SearchStatus::found);
   REQUIRE(old_plan.arrival.hi != want.arrival.hi);  // the versions are told apart
 
@@ -310,7 +350,7 @@ TEST_CASE("a new forecast mid-search preempts it and the one plan carries the ne
 
 TEST_CASE("a burst of five forecasts gives one search, on the newest", "[actors]") {
   fixture f(2);
-  const SearchResult want = run_search(problem_version(6));
+  const SearchResult want = want_plan(problem_version(6));
   REQUIRE(want.status == SearchStatus::found);
 
   caf::anon_send(f.coordinator, plan_request{1, problem_version(1)});
@@ -350,12 +390,12 @@ TEST_CASE("position and goal updates replan from the latest state", "[actors]") 
   p.depart_time = 0.5;
   p.goal = {8.0, 2.0};
   REQUIRE(f.plans->size() == 1);
-  require_same(f.plans->front().result, run_search(p));
+  require_same(f.plans->front().result, want_plan(p));
 }
 
 TEST_CASE("a killed costing worker is replaced and the plan still completes", "[actors]") {
   const PlanningProblem p = problem_version(1);
-  const SearchResult want = run_search(p);
+  const SearchResult want = want_plan(p);
   std::uint64_t retries = 0;
   // Kill at many points of the search so that some kills catch a request in the worker.
   for (std::size_t steps = 5; steps <= 60; steps += 5) {
@@ -388,4 +428,105 @@ TEST_CASE("a malformed problem is published as cancelled with the reason", "[act
   REQUIRE(f.plans->size() == 1);
   CHECK(f.plans->front().result.status == SearchStatus::cancelled);
   CHECK(f.plans->front().result.message.rfind("invalid problem: ", 0) == 0);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Continuous refinement (issue 14): its own preemptible step after the search
+
+TEST_CASE("with refinement on, the published plan is solve()'s, refined in many slices",
+          "[actors][refine]") {
+  const PlanningProblem p = problem_version(1);
+  REQUIRE(p.refine.enabled);  // the default
+  const SearchResult want = solve(p);
+  REQUIRE(want.status == SearchStatus::found);
+  REQUIRE(want.refinement.has_value());
+  REQUIRE(want.refinement->improved);  // the refinement changed the route: the test means something
+  REQUIRE(want.arrival.hi < want.refinement->graph_arrival.hi);
+  for (std::uint64_t slice_cmc : {std::uint64_t{0}, std::uint64_t{2000}, std::uint64_t{1}}) {
+    INFO("refine_slice_cmc " << slice_cmc);
+    fixture f(2, 8, 4, 0, slice_cmc);
+    caf::anon_send(f.coordinator, plan_request{1, p});
+    f.sched.run();
+    REQUIRE(f.plans->size() == 1);
+    require_same(f.plans->front().result, want);
+    CHECK(f.plans->front().result.refinement->wall_s >= 0.0);  // the coordinator measured it
+    const auto st = f.status();
+    CHECK(st.refinements_started == 1);
+    CHECK(st.refinements_abandoned == 0);
+    if (slice_cmc == 0) CHECK(st.refine_slices == 1);
+    if (slice_cmc == 1) CHECK(st.refine_slices > 10);  // one waypoint visit per slice
+    CHECK_FALSE(st.running);
+    CHECK(st.phase == coordinator_phase::idle);
+  }
+}
+
+TEST_CASE("an update during the refinement cancels it; the one plan is built on the new data",
+          "[actors][refine]") {
+  PlanningProblem moved = problem_version(1);
+  moved.start = {2.0, -3.0};
+  moved.depart_time = 0.5;
+  const SearchResult old_plan = want_plan(problem_version(1));
+  const SearchResult want_moved = want_plan(moved);
+  const SearchResult want_v2 = want_plan(problem_version(2));
+  REQUIRE(want_moved.refinement.has_value());
+  REQUIRE(want_v2.refinement.has_value());
+  REQUIRE(old_plan.arrival.hi != want_moved.arrival.hi);
+  REQUIRE(old_plan.arrival.hi != want_v2.arrival.hi);
+
+  for (int which = 0; which < 2; ++which) {
+    INFO((which == 0 ? "position_update" : "forecast_update"));
+    fixture f(2, 8, 0, 0, 1);  // one waypoint visit per refinement slice: a long refinement
+    caf::anon_send(f.coordinator, plan_request{1, problem_version(1)});
+    coordinator_status st = status_now(f.sys, f.sched, f.coordinator);
+    std::size_t polls = 0;
+    bool searched = false;
+    while (st.phase != coordinator_phase::refining) {
+      REQUIRE(f.plans->empty());       // nothing is published before the refinement is done
+      REQUIRE(++polls < 100000);
+      searched = searched || st.phase == coordinator_phase::searching;
+      st = status_now(f.sys, f.sched, f.coordinator);
+    }
+    CHECK(searched);  // searching, then refining
+    CHECK(st.running);
+    CHECK(st.refinements_started == 1);
+    // A few slices into the refinement.
+    for (int k = 0; k < 3; ++k) st = status_now(f.sys, f.sched, f.coordinator);
+    REQUIRE(st.phase == coordinator_phase::refining);
+    REQUIRE(f.plans->empty());
+    if (which == 0)
+      caf::anon_send(f.coordinator, position_update{moved.depart_time, moved.start});
+    else
+      caf::anon_send(f.coordinator, forecast_update{2, jet_version(2), {}, nullptr});
+    f.sched.run();
+
+    REQUIRE(f.plans->size() == 1);  // the refinement of the old data never published
+    require_same(f.plans->front().result, which == 0 ? want_moved : want_v2);
+    CHECK(f.plans->front().forecast_version == (which == 0 ? 1u : 2u));
+    st = f.status();
+    CHECK(st.searches_started == 2);
+    CHECK(st.searches_abandoned == 0);     // the first search had finished
+    CHECK(st.refinements_started == 2);
+    CHECK(st.refinements_abandoned == 1);  // its refinement was dropped
+    CHECK(st.plans_published == 1);
+    CHECK(st.phase == coordinator_phase::idle);
+  }
+}
+
+TEST_CASE("with search.refine false the coordinator publishes the graph route unchanged",
+          "[actors][refine]") {
+  PlanningProblem p = problem_version(1);
+  p.refine.enabled = false;
+  const SearchResult want = run_search(p);
+  REQUIRE(want.status == SearchStatus::found);
+  fixture f(2, 8, 0, 0, 1);
+  caf::anon_send(f.coordinator, plan_request{1, p});
+  f.sched.run();
+  REQUIRE(f.plans->size() == 1);
+  const SearchResult& got = f.plans->front().result;
+  CHECK_FALSE(got.refinement.has_value());
+  require_same(got, want);
+  for (std::size_t i = 1; i + 1 < got.path.size(); ++i) CHECK(got.path[i].vertex != kNoVertex);
+  const auto st = f.status();
+  CHECK(st.refinements_started == 0);
+  CHECK(st.refine_slices == 0);
 }
