@@ -2,6 +2,8 @@
 
 #include "actors/departure_scanner.hpp"
 
+#include "domain/route_refine.hpp"
+
 #include <caf/actor_system.hpp>
 #include <caf/actor_system_config.hpp>
 #include <caf/send.hpp>
@@ -27,10 +29,13 @@ namespace {
 struct worker_job {
   caf::typed_response_promise<ScanPoint> promise;
   std::unique_ptr<Search> search;
+  PlanningProblem problem;                  // for the refinement
+  std::unique_ptr<Refinement> refinement;   // after a search that found a route, if it refines
 };
 
 struct worker_state {
   std::size_t slice = 0;
+  std::uint64_t refine_slice_cmc = 0;
   // Invariant: exactly one worker_slice is in the mailbox while `jobs` is not empty.
   std::deque<worker_job> jobs;
   static inline const char* name = "meander.search_worker";
@@ -38,8 +43,10 @@ struct worker_state {
 
 using worker_pointer = search_worker_actor::stateful_pointer<worker_state>;
 
-search_worker_actor::behavior_type search_worker(worker_pointer self, std::size_t slice) {
+search_worker_actor::behavior_type search_worker(worker_pointer self, std::size_t slice,
+                                                 std::uint64_t refine_slice_cmc) {
   self->state.slice = slice;
+  self->state.refine_slice_cmc = refine_slice_cmc;
   return {
       [self](const departure_request& r) -> caf::result<ScanPoint> {
         if (!r.base)
@@ -48,14 +55,14 @@ search_worker_actor::behavior_type search_worker(worker_pointer self, std::size_
         p.depart_time = r.depart;
         std::unique_ptr<Search> s;
         try {
-          s = std::make_unique<Search>(std::move(p));
+          s = std::make_unique<Search>(p);
         } catch (const std::invalid_argument& e) {
           // The sender's mistake: say so in the reply instead of dying (a death would be resent).
           return caf::make_error(caf::sec::invalid_argument, std::string("invalid problem: ") + e.what());
         }
         auto& st = self->state;
         auto promise = self->make_response_promise<ScanPoint>();
-        st.jobs.push_back(worker_job{promise, std::move(s)});
+        st.jobs.push_back(worker_job{promise, std::move(s), std::move(p), nullptr});
         if (st.jobs.size() == 1) self->send(self, worker_slice{});
         return promise;
       },
@@ -63,11 +70,24 @@ search_worker_actor::behavior_type search_worker(worker_pointer self, std::size_
         auto& st = self->state;
         if (st.jobs.empty()) return;
         worker_job& j = st.jobs.front();
-        if (j.search->step(st.slice) == SearchStatus::running) {
+        if (j.refinement) {  // the search is done; refine its route, a slice at a time
+          if (j.refinement->step(st.refine_slice_cmc) == RefineStatus::running) {
+            self->send(self, worker_slice{});
+            return;
+          }
+          j.promise.deliver(to_scan_point(j.refinement->result()));
+        } else if (j.search->step(st.slice) == SearchStatus::running) {
           self->send(self, worker_slice{});
           return;
+        } else if (j.search->status() == SearchStatus::found && j.problem.refine.enabled) {
+          // As scan_departures: the found route is refined (here in slices) before the reply.
+          j.refinement = std::make_unique<Refinement>(j.problem, j.search->result());
+          j.search.reset();
+          self->send(self, worker_slice{});
+          return;
+        } else {
+          j.promise.deliver(to_scan_point(j.search->result()));
         }
-        j.promise.deliver(to_scan_point(j.search->result()));
         st.jobs.pop_front();
         if (!st.jobs.empty()) self->send(self, worker_slice{});
       },
@@ -131,7 +151,8 @@ struct scanner_state {
 using scanner_pointer = departure_scanner_actor::stateful_pointer<scanner_state>;
 
 search_worker_actor spawn_monitored_worker(scanner_pointer self) {
-  auto w = self->spawn(search_worker, self->state.settings.slice_expansions);
+  auto w = self->spawn(search_worker, self->state.settings.slice_expansions,
+                       self->state.settings.refine_slice_cmc);
   self->monitor(w);
   return w;
 }
@@ -294,8 +315,9 @@ departure_scanner_actor::behavior_type scanner(scanner_pointer self, ScannerSett
 
 }  // namespace
 
-search_worker_actor spawn_search_worker(caf::actor_system& sys, std::size_t slice_expansions) {
-  return sys.spawn(search_worker, slice_expansions);
+search_worker_actor spawn_search_worker(caf::actor_system& sys, std::size_t slice_expansions,
+                                        std::uint64_t refine_slice_cmc) {
+  return sys.spawn(search_worker, slice_expansions, refine_slice_cmc);
 }
 
 departure_scanner_actor spawn_departure_scanner(caf::actor_system& sys,

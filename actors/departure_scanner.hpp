@@ -10,6 +10,7 @@
 #include "actors/protocol.hpp"
 
 #include <cstddef>
+#include <cstdint>
 
 namespace meander::actors {
 
@@ -33,7 +34,11 @@ namespace meander::actors {
 departure_scanner_actor spawn_departure_scanner(caf::actor_system& sys,
                                                 const ScannerSettings& settings);
 
-/// One search worker (the scanner spawns these; exposed for tests).
-search_worker_actor spawn_search_worker(caf::actor_system& sys, std::size_t slice_expansions);
+/// One search worker (the scanner spawns these; exposed for tests). A departure whose search
+/// finds a route on a problem that refines (refine.enabled) is refined before the reply, in
+/// slices of `refine_slice_cmc` current-model calls (0: one slice), exactly as
+/// meander::scan_departures refines it.
+search_worker_actor spawn_search_worker(caf::actor_system& sys, std::size_t slice_expansions,
+                                        std::uint64_t refine_slice_cmc = 20000);
 
 }  // namespace meander::actors

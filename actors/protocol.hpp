@@ -251,6 +251,9 @@ struct ScannerSettings {
   /// Expansions per slice of a worker's search; between slices the worker handles other
   /// messages (an exit, a shutdown). 0: the whole search in one handler.
   std::size_t slice_expansions = 256;
+  /// Current-model calls per slice of a departure's refinement (when its problem refines;
+  /// 0: the whole refinement in one handler). The result does not depend on it.
+  std::uint64_t refine_slice_cmc = 20000;
 };
 
 }  // namespace meander::actors

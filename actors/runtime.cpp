@@ -580,6 +580,8 @@ RuntimeCounters PlannerRuntime::counters() const {
   }
   out.searches_started = cs.searches_started;
   out.searches_abandoned = cs.searches_abandoned;
+  out.refinements_abandoned = cs.refinements_abandoned;
+  out.phase = stopped ? "idle" : to_string(cs.phase);
   out.busy = !stopped && (cs.running || posted > out.forecasts_loaded + out.forecasts_rejected);
   return out;
 }

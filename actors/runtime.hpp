@@ -86,12 +86,17 @@ struct RuntimeCounters {
   std::uint64_t forecast_version = 0;  ///< of the current snapshot (0: none yet)
   std::uint64_t searches_started = 0;
   std::uint64_t searches_abandoned = 0;
+  /// Refinements of a found route dropped for newer data before they published (timing-
+  /// dependent like searches_abandoned).
+  std::uint64_t refinements_abandoned = 0;
   std::uint64_t plans_published = 0;
   /// Plans the coordinator made for a goal the runtime had already left (published just
   /// before it took the new goal): dropped, no event. Timing-dependent like searches_abandoned.
   std::uint64_t plans_superseded = 0;
   bool fallback_active = false;
-  bool busy = false;  ///< a forecast is loading or a search is running
+  bool busy = false;  ///< a forecast is loading or a search (or its refinement) is running
+  /// The coordinator's phase when the counters were read: "idle", "searching" or "refining".
+  const char* phase = "idle";
 };
 
 /// Spawns and owns the actor system. Throws std::invalid_argument for runtime or energy

@@ -291,6 +291,15 @@ void Runner::plan(const PublishedPlan& p) {
   if (found) {
     j["arrival"] = {r.arrival.lo, r.arrival.hi};
     j["waypoints"] = r.path.size();
+    if (r.refinement) {  // the graph route's arrival beside the refined one (route.json's block)
+      json f;
+      f["status"] = r.refinement->status;
+      f["improved"] = r.refinement->improved;
+      f["graph_arrival"] = {r.refinement->graph_arrival.lo, r.refinement->graph_arrival.hi};
+      f["graph_waypoints"] = r.refinement->graph_waypoints;
+      f["legs_costed"] = r.refinement->work.rcfc;
+      j["refinement"] = f;
+    }
   } else {
     j["message"] = r.message;
   }
@@ -316,6 +325,10 @@ void Runner::plan(const PublishedPlan& p) {
                   : fixed(r.arrival.lo) + ", " + fixed(r.arrival.hi) + "]") +
             ", " + std::to_string(r.path.size()) + " waypoints";
     if (e.has_energy) text += ", margin " + fixed(e.energy.margin_wh, 1) + " Wh";
+    if (r.refinement) {
+      const GeoFrame frame = geo_frame(m_);
+      text += "; refined: " + refinement_text(r, frame.mapping ? &frame : nullptr);
+    }
   } else if (!r.message.empty()) {
     text += " (" + r.message + ")";
   }

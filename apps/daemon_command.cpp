@@ -668,8 +668,11 @@ void Daemon::plan(const PublishedPlan& pp) {
   std::snprintf(buf, sizeof buf, "%s on forecast version %llu, %s, %zu waypoints%s%s", p.status.c_str(),
                 static_cast<unsigned long long>(p.forecast_version), when.c_str(), p.waypoints,
                 p.to_fallback ? ", to the fallback goal" : "", p.written ? "; written" : "; files kept");
+  // The refinement (issue 14): the refined arrival against the graph route's, and its time.
+  const std::string refined =
+      e.plan.refinement ? "; refined: " + refinement_text(e.plan, frame_.mapping ? &frame_ : nullptr) : "";
   if (e.plan.status == SearchStatus::found)
-    log_.info("plan", (p.written ? "plan " + std::to_string(status_.daemon_counters["plans_written"]) + ": " : std::string()) + buf);
+    log_.info("plan", (p.written ? "plan " + std::to_string(status_.daemon_counters["plans_written"]) + ": " : std::string()) + buf + refined);
   else
     log_.warn("plan", std::string(buf) + (p.message.empty() ? "" : ": " + p.message));
 }
@@ -687,7 +690,8 @@ void Daemon::refresh_counters() {
   const std::map<std::string, std::uint64_t> now{
       {"forecasts_loaded", c.forecasts_loaded},   {"forecasts_rejected", c.forecasts_rejected},
       {"forecast_version", c.forecast_version},   {"searches_started", c.searches_started},
-      {"searches_abandoned", c.searches_abandoned}, {"plans_published", c.plans_published}};
+      {"searches_abandoned", c.searches_abandoned}, {"refinements_abandoned", c.refinements_abandoned},
+      {"plans_published", c.plans_published}};
   if (now != m || c.busy != status_.busy) dirty_ = true;
   m = now;
   status_.busy = c.busy;

@@ -1,5 +1,7 @@
 #include "departure_scan.hpp"
 
+#include "route_refine.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -81,7 +83,13 @@ ScanPoint to_scan_point(const SearchResult& r) {
   p.counters = r.counters;
   if (r.status == SearchStatus::found) {
     p.arrival = r.arrival;
+    p.graph_arrival = r.arrival;
     p.travel_time = r.arrival.hi - r.depart_time;
+  }
+  if (r.refinement) {
+    p.refined = true;
+    p.graph_arrival = r.refinement->graph_arrival;
+    p.refine_work = r.refinement->work;
   }
   return p;
 }
@@ -93,8 +101,9 @@ ScanResult scan_departures(const PlanningProblem& base, const ScanSettings& s,
     const double t = scan.pending().front();
     PlanningProblem p = base;
     p.depart_time = t;
-    const SearchResult r = run_search(p, cancel);
-    if (r.status == SearchStatus::cancelled) {
+    SearchResult r = run_search(p, cancel);
+    if (r.status == SearchStatus::found && p.refine.enabled) r = refine_route(p, std::move(r), cancel);
+    if (r.status == SearchStatus::cancelled || (cancel && cancel())) {
       ScanResult out = scan.result();
       out.cancelled = true;
       return out;

@@ -19,13 +19,18 @@ struct ScanSettings {
 };
 
 /// One departure of the curve. travel_time is the worst-case travel time arrival.hi - depart
-/// (for nominal algorithms lo == hi); infinite when no route was found.
+/// (for nominal algorithms lo == hi); infinite when no route was found. With refinement
+/// (PlanningProblem::refine.enabled) `arrival` and travel_time are the refined route's and
+/// `graph_arrival` the graph search's; without, they are equal.
 struct ScanPoint {
   double depart = 0.0;
   SearchStatus status = SearchStatus::running;
   Interval arrival;
   double travel_time = kInfinity;
-  CostCounters counters;
+  CostCounters counters;      ///< the search's work
+  Interval graph_arrival;     ///< the graph route's arrival (== arrival when not refined)
+  bool refined = false;       ///< a refinement ran on this departure's route
+  CostCounters refine_work;   ///< the refinement's work (rcfc: legs costed); zero when none
 };
 
 struct ScanResult {
@@ -63,11 +68,12 @@ class DepartureScan {
 /// earlier departure.
 std::optional<std::size_t> best_departure(const std::vector<ScanPoint>& curve) noexcept;
 
-/// Runs the scan serially with searches of `base` at each departure.
+/// Runs the scan serially with searches of `base` at each departure, each found route refined
+/// (refine_route) when base.refine.enabled.
 ScanResult scan_departures(const PlanningProblem& base, const ScanSettings& s,
                            const CancelChecker& cancel = {});
 
-/// Turns a finished search into a scan point.
+/// Turns a finished search (refined or not) into a scan point.
 ScanPoint to_scan_point(const SearchResult& r);
 
 }  // namespace meander

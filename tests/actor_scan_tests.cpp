@@ -50,11 +50,12 @@ struct outcome {
 
 /// One actor system on the test scheduler with a departure scanner.
 struct fixture {
-  explicit fixture(std::size_t workers, std::size_t slice = 256)
+  explicit fixture(std::size_t workers, std::size_t slice = 256, std::uint64_t refine_slice_cmc = 20000)
       : sys(cfg), sched(dynamic_cast<caf::scheduler::test_coordinator&>(sys.scheduler())) {
     ScannerSettings s;
     s.workers = workers;
     s.slice_expansions = slice;
+    s.refine_slice_cmc = refine_slice_cmc;
     scanner = spawn_departure_scanner(sys, s);
     sched.run();
   }
@@ -100,6 +101,11 @@ void require_same(const ScanResult& a, const ScanResult& b) {
     CHECK(x.counters.cfc == y.counters.cfc);
     CHECK(x.counters.cmc == y.counters.cmc);
     CHECK(x.counters.expanded == y.counters.expanded);
+    CHECK(x.graph_arrival.lo == y.graph_arrival.lo);
+    CHECK(x.graph_arrival.hi == y.graph_arrival.hi);
+    CHECK(x.refined == y.refined);
+    CHECK(x.refine_work.rcfc == y.refine_work.rcfc);
+    CHECK(x.refine_work.cmc == y.refine_work.cmc);
   }
   CHECK(a.best == b.best);
   CHECK(a.total.rcfc == b.total.rcfc);
@@ -133,6 +139,31 @@ TEST_CASE("the actor departure scan equals scan_departures with one and three wo
         CHECK(st.searches == want.curve.size());
         CHECK(st.respawned == 0);
       }
+    }
+  }
+}
+
+TEST_CASE("the actor scan refines in slices and equals scan_departures, refinement on or off",
+          "[actors][scan][refine]") {
+  for (bool refine : {true, false}) {
+    PlanningProblem p = small_jet_problem(Algorithm::rzastar_tve);
+    p.refine.enabled = refine;
+    const ScanResult want = scan_departures(p, small_scan());
+    REQUIRE(want.best.has_value());
+    std::size_t improved = 0;
+    for (const ScanPoint& x : want.curve) {
+      CHECK(x.refined == refine);
+      if (x.arrival.hi < x.graph_arrival.hi) ++improved;
+    }
+    CHECK((improved > 0) == refine);  // refinement makes a difference here, and only when on
+    for (std::uint64_t slice_cmc : {std::uint64_t{1}, std::uint64_t{5000}}) {
+      INFO("refine " << refine << ", refine_slice_cmc " << slice_cmc);
+      fixture f(2, 16, slice_cmc);
+      auto got = f.ask(scan_request{p, small_scan()});
+      f.sched.run();
+      REQUIRE_FALSE(got->error);
+      REQUIRE(got->result);
+      require_same(*got->result, want);
     }
   }
 }

@@ -3,10 +3,14 @@
 // forecast folder watch and the telemetry transports.
 #include "apps/daemon_inputs.hpp"
 #include "apps/daemon_io.hpp"
+#include "apps/plan_outputs.hpp"
 #include "apps/report.hpp"
 #include "config/daemon_config.hpp"
 #include "config/geodesy.hpp"
 #include "config/mission_config.hpp"
+#include "domain/fields.hpp"
+#include "domain/paper_problem.hpp"
+#include "domain/planner.hpp"
 
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
@@ -853,4 +857,89 @@ TEST_CASE("status.json says when the plan on disk leans on a held forecast slice
   const auto older = nlohmann::json::parse(status_json(s, 1717221830.0, geo));
   CHECK(older["last_good_plan"]["coverage"].is_null());
   CHECK(older["coverage_warning"].is_null());
+}
+
+// ---------------------------------------------------------------------------------------------
+// meander plan's solve_measured (apps/plan_outputs.hpp): solve()'s route, the refinement timed
+
+namespace {
+
+void require_same_route(const SearchResult& a, const SearchResult& b) {
+  REQUIRE(a.status == b.status);
+  CHECK(a.arrival.lo == b.arrival.lo);
+  CHECK(a.arrival.hi == b.arrival.hi);
+  CHECK(a.message == b.message);
+  REQUIRE(a.path.size() == b.path.size());
+  for (std::size_t i = 0; i < a.path.size(); ++i) {
+    CHECK(a.path[i].position.x() == b.path[i].position.x());
+    CHECK(a.path[i].position.y() == b.path[i].position.y());
+    CHECK(a.path[i].arrival.hi == b.path[i].arrival.hi);
+    CHECK(a.path[i].hold == b.path[i].hold);
+  }
+  REQUIRE(a.refinement.has_value() == b.refinement.has_value());
+  if (a.refinement) {
+    CHECK(a.refinement->refined_arrival.hi == b.refinement->refined_arrival.hi);
+    CHECK(a.refinement->work.cmc == b.refinement->work.cmc);
+  }
+}
+
+}  // namespace
+
+TEST_CASE("solve_measured gives solve()'s refined route and measures the refinement alone",
+          "[plan][refine]") {
+  PaperProblemOptions o;
+  o.spacing = 0.5;
+  o.variance = 0.05;
+  const PlanningProblem p = paper_problem(o);
+  const SearchResult want = solve(p);
+  REQUIRE(want.refinement.has_value());
+  REQUIRE(want.refinement->improved);
+  CHECK(want.refinement->wall_s < 0.0);  // the domain has no clock
+  const SearchResult got = app::solve_measured(p);
+  require_same_route(got, want);
+  CHECK(got.refinement->wall_s >= 0.0);
+
+  PlanningProblem off = p;
+  off.refine.enabled = false;
+  const SearchResult graph = app::solve_measured(off);
+  CHECK_FALSE(graph.refinement.has_value());
+  require_same_route(graph, solve(off));
+}
+
+TEST_CASE("solve_measured refines a route found only without the Zermelo cone as solve() does",
+          "[plan][refine]") {
+  // A cone of 1 degree keeps almost no edge: only the wide search finds a route.
+  PlanningProblem z;
+  z.field = std::make_shared<UniformField>(Vec2(0.0, 0.0));
+  z.graph = std::make_shared<GridGraph>(Rect{0.0, 10.0, 0.0, 5.0}, 0.5, 16);
+  z.vehicle_speed = 1.0;
+  z.search.algorithm = Algorithm::zastar_tve;
+  z.search.dphi_max_rad = 1.0 * kPi / 180.0;
+  z.start = Vec2(1.0, 1.0);
+  z.goal = Vec2(9.0, 4.0);
+  const SearchResult want = solve(z);
+  INFO(want.message);
+  REQUIRE(want.status == SearchStatus::found);
+  REQUIRE(want.message.rfind("found only without the Zermelo cone", 0) == 0);
+  REQUIRE(want.refinement.has_value());
+  CHECK(app::solved_variant(z, want).search.dphi_max_rad == kPi);
+  require_same_route(app::solve_measured(z), want);
+}
+
+TEST_CASE("solved_variant gives the automatic holds for a route found only by holding", "[plan][refine]") {
+  PaperProblemOptions o;
+  o.spacing = 0.5;  // RZA*TVE in the jet, which changes in time: holding can help
+  const PlanningProblem p = paper_problem(o);
+  const auto holds = automatic_holds(p);
+  REQUIRE(holds.has_value());
+  SearchResult r;
+  r.status = SearchStatus::found;
+  r.message = "found only by holding at 1 waypoint (hold_time in route.json; ...)";
+  const PlanningProblem used = app::solved_variant(p, r);
+  CHECK(used.cost.max_hold == holds->max_hold);
+  CHECK(used.cost.hold_step == holds->hold_step);
+  CHECK(used.search.dphi_max_rad == kPi);  // solve() widened the cone before it held
+  r.message.clear();
+  CHECK(app::solved_variant(p, r).cost.max_hold == p.cost.max_hold);  // no fallback: p itself
+  CHECK(app::solved_variant(p, r).search.dphi_max_rad == p.search.dphi_max_rad);
 }

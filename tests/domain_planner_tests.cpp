@@ -42,7 +42,8 @@ TEST_CASE("the planner registry lists every algorithm once, in enum order", "[pl
 TEST_CASE("every planner solves through the registry as run_search does", "[planner]") {
   for (const PlannerInfo& info : planner_registry()) {
     INFO(info.name);
-    const PlanningProblem p = paper_problem(info.algorithm, paper_starts()[0].position, 0.05, 0.5);
+    PlanningProblem p = paper_problem(info.algorithm, paper_starts()[0].position, 0.05, 0.5);
+    p.refine.enabled = false;  // the registry's search itself (the refinement: route_refine tests)
     const SearchResult a = solve(p);
     const SearchResult b = run_search(p);
     REQUIRE(a.status == SearchStatus::found);

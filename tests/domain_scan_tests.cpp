@@ -1,5 +1,6 @@
 #include "domain/departure_scan.hpp"
 #include "domain/fields.hpp"
+#include "domain/route_refine.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -92,14 +93,43 @@ TEST_CASE("the scan's optimum is the least travel time of its curve in the jet",
   REQUIRE(r.best.has_value());
   CHECK(r.curve.size() > 6);
   CHECK(r.curve.size() <= 6 + 2 * 3);
+  REQUIRE(base.refine.enabled);  // the default
+  std::size_t improved = 0;
   for (const auto& p : r.curve) {
     CHECK(p.travel_time >= r.curve[*r.best].travel_time);
-    // Each point is the plain search at that departure.
+    // Each point is the search at that departure, refined: the graph route's arrival is kept
+    // beside the refined one, which is never later.
     PlanningProblem q = base;
     q.depart_time = p.depart;
-    CHECK(run_search(q).arrival.hi == Approx(p.arrival.hi).epsilon(1e-15));
+    const SearchResult graph = run_search(q);
+    CHECK(graph.arrival.hi == Approx(p.graph_arrival.hi).epsilon(1e-15));
+    const SearchResult refined = refine_route(q, graph);
+    CHECK(refined.arrival.hi == p.arrival.hi);
+    CHECK(p.travel_time == p.arrival.hi - p.depart);
+    INFO("depart " << p.depart << " status " << to_string(p.status));
+    if (p.status != SearchStatus::found) {  // no route: nothing to refine
+      CHECK_FALSE(p.refined);
+      continue;
+    }
+    CHECK(p.refined);
+    CHECK(p.arrival.hi <= p.graph_arrival.hi);
+    CHECK(p.refine_work.rcfc > 0);
+    if (p.arrival.hi < p.graph_arrival.hi) ++improved;
   }
+  CHECK(improved > 0);
   CHECK(r.total.cfc > 0);
+
+  // search.refine false: every point is the plain search.
+  PlanningProblem plain = base;
+  plain.refine.enabled = false;
+  const ScanResult g = scan_departures(plain, s);
+  for (const auto& p : g.curve) {
+    PlanningProblem q = plain;
+    q.depart_time = p.depart;
+    CHECK(run_search(q).arrival.hi == p.arrival.hi);
+    CHECK(p.graph_arrival.hi == p.arrival.hi);
+    CHECK_FALSE(p.refined);
+  }
 }
 
 TEST_CASE("a cancelled scan says so", "[scan]") {

@@ -71,9 +71,14 @@ void require_same(const SearchResult& a, const SearchResult& b) {
   REQUIRE(a.path.size() == b.path.size());
   for (std::size_t i = 0; i < a.path.size(); ++i) {
     CHECK(a.path[i].vertex == b.path[i].vertex);
+    CHECK(a.path[i].position.x() == b.path[i].position.x());
+    CHECK(a.path[i].position.y() == b.path[i].position.y());
     CHECK(a.path[i].arrival.lo == b.path[i].arrival.lo);
     CHECK(a.path[i].arrival.hi == b.path[i].arrival.hi);
   }
+  // Refined (search.refine, the default) on both sides or on neither.
+  REQUIRE(a.refinement.has_value() == b.refinement.has_value());
+  if (a.refinement) CHECK(a.refinement->graph_arrival.hi == b.refinement->graph_arrival.hi);
 }
 
 /// Every event queued so far.
@@ -421,7 +426,7 @@ TEST_CASE("a forecast ingested mid-search preempts it and the plan carries the n
   f.sched.run();
   REQUIRE(f.inbox->plans.size() == 1);  // the first search never published
   CHECK(f.inbox->plans[0].forecast_version == 2);
-  require_same(f.inbox->plans[0].result, run_search(make_problem(m, make_forecast_snapshot(m, jet_field(0.9)))));
+  require_same(f.inbox->plans[0].result, test::synchronous_plan(make_problem(m, make_forecast_snapshot(m, jet_field(0.9)))));
   const auto st = test::query_status<coordinator_status>(f.sys, f.sched, coordinator);
   CHECK(st.searches_abandoned == 1);
   CHECK(st.forecast_version == 2);
@@ -474,7 +479,7 @@ TEST_CASE("a battery reading below reserve replans to the fallback goal") {
   CHECK(diverted.path.back().vertex != p.graph->nearest_vertex(p.goal));
   PlanningProblem to_fallback = p;
   to_fallback.goal = bs.fallback_goal;
-  require_same(diverted, run_search(to_fallback));
+  require_same(diverted, test::synchronous_plan(to_fallback));
 
   // More low readings make no second decision.
   caf::anon_send(monitor, plan_published{diverted, true});
@@ -505,7 +510,7 @@ TEST_CASE("a runtime plans nothing before its first forecast") {
   CHECK_FALSE(c.busy);
 }
 
-TEST_CASE("an analytic forecast gives version 1 and the plan run_search finds on the same problem") {
+TEST_CASE("an analytic forecast gives version 1 and the synchronous plan of the same problem") {
   const MissionConfig m = jet_mission();
   PlannerRuntime rt(m);
   ForecastSource src;
@@ -523,7 +528,7 @@ TEST_CASE("an analytic forecast gives version 1 and the plan run_search finds on
   CHECK(events[1].forecast.label == "jet 1.2");  // plans name the forecast they ran on
   CHECK_FALSE(events[1].to_fallback);
   CHECK(events[1].goal == m.goal);
-  const SearchResult want = run_search(make_problem(m, make_forecast_snapshot(m, *src.analytic)));
+  const SearchResult want = test::synchronous_plan(make_problem(m, make_forecast_snapshot(m, *src.analytic)));
   REQUIRE(want.status == SearchStatus::found);
   require_same(events[1].plan, want);
   const RuntimeCounters c = rt.counters();
@@ -594,7 +599,7 @@ TEST_CASE("a second forecast and a position fix replan on the newest data") {
   REQUIRE(events[1].kind == RuntimeEvent::Kind::plan);
   CHECK(events[1].forecast.version == 2);
   PlanningProblem p = make_problem(m, make_forecast_snapshot(m, *b.analytic));
-  require_same(events[1].plan, run_search(p));
+  require_same(events[1].plan, test::synchronous_plan(p));
 
   rt.position_fix(1.5, Vec2(2, -2));
   REQUIRE(rt.wait_idle(kHangGuard));
@@ -603,7 +608,7 @@ TEST_CASE("a second forecast and a position fix replan on the newest data") {
   REQUIRE(events[0].kind == RuntimeEvent::Kind::plan);
   p.start = Vec2(2, -2);
   p.depart_time = 1.5;
-  const SearchResult want = run_search(p);
+  const SearchResult want = test::synchronous_plan(p);
   CHECK(events[0].plan.depart_time == 1.5);
   require_same(events[0].plan, want);
 }
@@ -660,7 +665,7 @@ TEST_CASE("a corrupt forecast file gives forecast_rejected naming it, and no pla
   REQUIRE(events[1].plan.status == SearchStatus::found);
   const SearchResult last_plan = events[1].plan;
   // The runtime's plan is make_problem's on the same files.
-  require_same(last_plan, run_search(make_problem(m)));
+  require_same(last_plan, test::synchronous_plan(make_problem(m)));
 
   ForecastSource broken;
   broken.files = {bad};
@@ -728,7 +733,7 @@ TEST_CASE("the runtime diverts to the fallback when a battery reading cannot cov
   PlanningProblem p = make_problem(m, make_forecast_snapshot(m, jet_field(1.2)));
   CHECK(events[1].plan.path.back().vertex == p.graph->nearest_vertex(m.energy.fallback));
   p.goal = m.energy.fallback;
-  require_same(events[1].plan, run_search(p));
+  require_same(events[1].plan, test::synchronous_plan(p));
   CHECK(rt.counters().fallback_active);
 
   // A new goal from the operator ends the fallback decision and plans there; the battery still
@@ -784,7 +789,7 @@ TEST_CASE("a burst of forecasts ends in a plan on the newest, and plans never go
     CHECK(plans[i].forecast.version > plans[i - 1].forecast.version);
   CHECK(plans.back().forecast.version == 10);
   require_same(plans.back().plan,
-               run_search(make_problem(m, make_forecast_snapshot(m, jet_field(b0s.back())))));
+               test::synchronous_plan(make_problem(m, make_forecast_snapshot(m, jet_field(b0s.back())))));
   const RuntimeCounters c = rt.counters();
   CHECK(c.forecast_version == 10);
   CHECK(c.searches_started >= plans.size());

@@ -13,6 +13,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -289,6 +290,15 @@ TEST_CASE("a geographic plan to the battery fallback sends the goto list and MOO
   char last_point[64];
   double fallback_x = 0.0, fallback_y = 0.0;  // MOOS's UTM grid (outputs.moos_grid's default)
   MoosUtmGrid(m.geo.origin_lon_deg, m.geo.origin_lat_deg).to_local(-73.7, 39.3, fallback_x, fallback_y);
-  std::snprintf(last_point, sizeof last_point, ":%.1f,%.1f", fallback_x, fallback_y);
-  CHECK(moos.find(last_point) != std::string::npos);
+  std::snprintf(last_point, sizeof last_point, "%.1f,%.1f", fallback_x, fallback_y);
+  // The points line ends with it (after ':', or right after "points=" when the refined route
+  // in this uniform current is one straight leg from the start).
+  INFO(moos << " / " << last_point);
+  const auto line = moos.find("points=");
+  REQUIRE(line != std::string::npos);
+  const std::string points = moos.substr(line, moos.find('\n', line) - line);
+  REQUIRE(points.size() >= std::strlen(last_point));
+  CHECK(points.compare(points.size() - std::strlen(last_point), std::string::npos, last_point) == 0);
+  const char before = points[points.size() - std::strlen(last_point) - 1];
+  CHECK((before == ':' || before == '='));
 }
