@@ -245,7 +245,7 @@ std::string refinement_text(const SearchResult& r, const GeoFrame* geo_in) {
       std::snprintf(buf, sizeof buf, "%.2f h", (t - r.depart_time) / 3600.0);
       return std::string(buf);
     }
-    std::snprintf(buf, sizeof buf, "%.4g", t);
+    std::snprintf(buf, sizeof buf, "%.2f", t);
     return std::string(buf);
   };
   std::string wall;

@@ -177,7 +177,7 @@ TEST_CASE("refinement_text says how much earlier the refined route is, or that i
           "[report]") {
   CHECK(meander::refinement_text(found_result()).empty());
   CHECK(meander::refinement_text(refined_result(0.002)) ==
-        "arrival 6.75 (worst case; graph route 7, 3.8 % earlier; 3 waypoints; 0.002 s)");
+        "arrival 6.75 (worst case; graph route 7.00, 3.8 % earlier; 3 waypoints; 0.002 s)");
   meander::SearchResult kept = refined_result(-1.0);
   kept.refinement->improved = false;
   kept.refinement->refined_arrival = kept.refinement->graph_arrival;

@@ -61,6 +61,7 @@ set(meander_cli_bad_fixtures
   "start_on_land" "mission\\.start: .*land"
   "start_in_keep_out" "mission\\.start: \\[1, -3\\] lies in the keep-out zone 'range' \\(graph\\.keep_out\\[0\\]\\), closed at the departure"
   "keep_out_lengths" "graph\\.keep_out\\[0\\]\\.y: must have as many points as x \\(4, got 3\\)"
+  "refine_not_boolean" "search\\.refine: must be true or false \\(got 'maybe'\\)"
 )
 list(LENGTH meander_cli_bad_fixtures n)
 math(EXPR last "${n} - 1")
@@ -122,6 +123,15 @@ meander_cli_expect(NAME cli_plan_finds_a_robust_route_in_the_jet_sp1_example
                    STDOUT "status +found"
                    CLEAN_DIR ${MEANDER_CLI_BINARY_DIR}/out_jet_sp1
                    FILES ${MEANDER_CLI_BINARY_DIR}/out_jet_sp1/route.json)
+
+# search.refine (default true): the summary gives the refined arrival beside the graph route's.
+meander_cli_expect(NAME cli_plan_reports_the_refined_arrival_in_the_jet_sp1_example
+                   ARGS plan --config ${PROJECT_SOURCE_DIR}/config/examples/jet_sp1.yaml
+                        --out ${MEANDER_CLI_BINARY_DIR}/out_jet_sp1_refined
+                   EXIT 0
+                   STDOUT "refined +arrival [0-9.]+ \\(worst case; graph route [0-9.]+, [0-9.]+ % earlier; [0-9]+ waypoints; [0-9.]+ s\\)"
+                   CLEAN_DIR ${MEANDER_CLI_BINARY_DIR}/out_jet_sp1_refined
+                   FILES ${MEANDER_CLI_BINARY_DIR}/out_jet_sp1_refined/route.json)
 
 meander_cli_expect(NAME cli_plan_exits_3_when_land_walls_off_the_goal
                    ARGS plan --config ${MEANDER_CLI_SOURCE_DIR}/no_route.yaml
