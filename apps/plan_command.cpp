@@ -463,12 +463,23 @@ int run_scan(const ScanOptions& o) {
     else
       std::printf("  optimum: depart %.4f, worst-case travel time %.4f, arrival %s\n", b.depart,
                   b.travel_time, interval_text(b.arrival).c_str());
+    if (b.refined)  // search.refine: the curve is of refined routes; the graph route's beside it
+      std::printf("  refined      the graph route of the optimum took %s worst case\n",
+                  geo_ptr ? hours_text(b.graph_arrival.hi - b.depart).c_str()
+                          : interval_text({b.graph_arrival.hi - b.depart, b.graph_arrival.hi - b.depart}).c_str());
   } else {
     std::printf("  no departure in the window has a route\n");
   }
-  std::printf("  %zu searches, CFC %llu, CMC %llu, %.3f s\n", r.curve.size(),
+  CostCounters refine_work;
+  for (const ScanPoint& p : r.curve) refine_work += p.refine_work;
+  std::printf("  %zu searches, CFC %llu, CMC %llu", r.curve.size(),
               static_cast<unsigned long long>(r.total.cfc),
-              static_cast<unsigned long long>(r.total.cmc), wall_s);
+              static_cast<unsigned long long>(r.total.cmc));
+  if (refine_work.rcfc > 0)
+    std::printf("; refinements: %llu legs costed, CMC %llu",
+                static_cast<unsigned long long>(refine_work.rcfc),
+                static_cast<unsigned long long>(refine_work.cmc));
+  std::printf(", %.3f s\n", wall_s);
   if (!o.out_dir.empty()) {
     std::error_code ec;
     std::filesystem::create_directories(o.out_dir, ec);

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Checks that two `meander plan` output folders hold the same route: route.json equal but for
-wall_time_s (the search's own clock) and the files and label of its forecast block, and route.csv, goto_l10.ma and moos_points.txt byte for
-byte (none of them names the forecast files). Used by tests/cli/split_cli_tests.cmake to show
+wall_time_s and refinement.wall_s (clocks) and the files and label of its forecast block, and
+route.csv, goto_l10.ma and moos_points.txt byte for byte (none of them names the forecast files). Used by tests/cli/split_cli_tests.cmake to show
 that a forecast split in u and v files (or written across its longitude seam) plans exactly as
 the joined (seamless) file does.
 
@@ -20,6 +20,8 @@ def main():
         ra, rb = json.load(fa), json.load(fb)
     for r in (ra, rb):
         r.pop("wall_time_s", None)
+        if isinstance(r.get("refinement"), dict):
+            r["refinement"].pop("wall_s", None)  # the refinement's own clock
         # The forecast block names the files (and so differs between a split pair and its
         # joined file); everything else in it must agree.
         f = r.get("forecast")
