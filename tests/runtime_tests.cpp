@@ -539,6 +539,40 @@ TEST_CASE("an analytic forecast gives version 1 and the synchronous plan of the 
   CHECK_FALSE(c.busy);
 }
 
+TEST_CASE("the runtime publishes the refined plan, or with search.refine false the graph route") {
+  for (bool refine : {true, false}) {
+    INFO("search.refine " << refine);
+    std::string yaml = jet_mission_yaml();
+    const std::string key = "search: { algorithm: RZA*TVE }";
+    yaml.replace(yaml.find(key), key.size(),
+                 std::string("search: { algorithm: RZA*TVE, refine: ") + (refine ? "true" : "false") + " }");
+    const MissionConfig m = parse_mission_config(yaml, "runtime_test.yaml");
+    PlannerRuntime rt(m);
+    ForecastSource src;
+    src.analytic = jet_field(1.2);
+    rt.load_forecast(src);
+    REQUIRE(rt.wait_idle(kHangGuard));
+    const auto plans = of_kind(drain(rt), RuntimeEvent::Kind::plan);
+    REQUIRE(plans.size() == 1);
+    const SearchResult& got = plans[0].plan;
+    const PlanningProblem p = make_problem(m, make_forecast_snapshot(m, *src.analytic));
+    REQUIRE(p.refine.enabled == refine);
+    require_same(got, test::synchronous_plan(p));
+    const SearchResult graph = run_search(p);
+    if (refine) {
+      REQUIRE(got.refinement.has_value());
+      CHECK(got.refinement->improved);
+      CHECK(got.arrival.hi < graph.arrival.hi);  // earlier than the graph route
+      CHECK(got.refinement->graph_arrival.hi == graph.arrival.hi);
+      CHECK(got.refinement->wall_s >= 0.0);
+    } else {
+      CHECK_FALSE(got.refinement.has_value());
+      require_same(got, graph);
+    }
+    CHECK(std::string(rt.counters().phase) == "idle");
+  }
+}
+
 TEST_CASE("a plan event carries the snapshot it ran on, even after newer forecasts of the same name") {
   const MissionConfig m = jet_mission();
   PlannerRuntime rt(m);

@@ -59,6 +59,9 @@ grep -q '"forecast_label": "jet1.field.yaml"' "$ROUTE" || fail "route.json does 
 grep -q '"field": "meandering jet (B0=1.2' "$ROUTE" || fail "route.json does not describe the forecast's field"
 [ -s "$WORK/out/plot.svg" ] || fail "plot.svg missing"
 wait_until 5 no_temp_files || fail "temporary files left in the output folder"
+# search.refine is on by default: the plan log line and route.json report the refinement.
+log_has "plan 1: found .*; refined: " || fail "the plan log line does not mention the refinement"
+grep -q '"refinement": {' "$ROUTE" || fail "route.json has no refinement block"
 pass "forecast 1 -> plan 1 (route.json, route.csv, status.json)"
 
 # --- heartbeat: status.json is rewritten while idle -----------------------------------------
