@@ -44,9 +44,13 @@ using meander::actors::scan_request;
 using meander::actors::search_coordinator_actor;
 
 /// The benchmark problem of issue 2 (domain/paper_problem.hpp): spacing 0.1, 16 neighbours,
-/// 5 % relative bounds on u, v and V, start SP1 (1, -3), goal (9, 3), departure 0.
+/// 5 % relative bounds on u, v and V, start SP1 (1, -3), goal (9, 3), departure 0. Without the
+/// continuous refinement (search.refine false): this measures the parallel graph search against
+/// run_search, as before issue 14; the refinement runs in the coordinator, not on the pool.
 PlanningProblem bench_problem(Algorithm a) {
-  return paper_problem(a, paper_starts()[0].position, 0.05);
+  PlanningProblem p = paper_problem(a, paper_starts()[0].position, 0.05);
+  p.refine.enabled = false;
+  return p;
 }
 
 ScanSettings bench_scan() {
