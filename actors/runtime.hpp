@@ -19,13 +19,16 @@
 ///   forecast that cannot be used gives a `forecast_rejected` event naming the file and why,
 ///   and changes nothing. A good one becomes an immutable snapshot with the next version
 ///   number (1, 2, ...), a `forecast_loaded` event, and a replan.
-/// - position_fix(), set_goal() and a forecast each preempt the running search and start one on
-///   the latest state (bursts coalesce into one search on the newest data); each search that
-///   finishes on current data gives one `plan` event.
+/// - position_fix(), set_goal() and a forecast each preempt the running search (or the running
+///   refinement of its route) and start one on the latest state (bursts coalesce into one
+///   search on the newest data); each search that finishes on current data gives one `plan`
+///   event, after its continuous refinement when `search.refine` is on (the default): the
+///   event's plan is then the refined route, with `plan.refinement` filled.
 /// - battery_reading() goes to the battery monitor; when the energy left minus the reserve
 ///   cannot cover the current plan, it switches the goal to `energy.fallback` and a
 ///   `fallback_triggered` event follows, then the plan to the fallback.
-/// - stop() (or the destructor) abandons any search within one slice and joins the actors.
+/// - stop() (or the destructor) abandons any search or refinement within one slice and joins
+///   the actors.
 
 #include "config/mission_config.hpp"
 #include "config/forecast_snapshot.hpp"
