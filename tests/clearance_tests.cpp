@@ -7,6 +7,7 @@
 #include "domain/edge_cost.hpp"
 #include "domain/grid_graph.hpp"
 #include "domain/gridded_field.hpp"
+#include "domain/route_refine.hpp"
 #include "domain/search.hpp"
 
 #include "tests/test_mappings.hpp"
@@ -402,6 +403,7 @@ TEST_CASE("every leg of every found route and every thinned goto leg keeps clear
           "[clearance][property]") {
   std::mt19937 rng(9);
   int routes = 0, legs = 0, thinned_legs = 0, violations_without = 0, routes_without = 0;
+  int refined_legs = 0, refined_routes = 0, refined_thinned = 0;
   for (int coast = 0; coast < 6; ++coast) {
     // About 2.2 km x 2.8 km cells (0.025 degrees) over 0.8 x 0.5 degrees at 40 N.
     const ForecastGrid shallow = random_coast(rng, 33, 21, 10.0, 10.8, 40.0, 40.5);
@@ -467,7 +469,36 @@ TEST_CASE("every leg of every found route and every thinned goto leg keeps clear
               REQUIRE(leg_clear(r.path[k - 1].position, r.path[k].position, r.path[k].profile));
               ++legs;
             }
+            // The product refines the route (search.refine, on by default; issue 14): every leg
+            // of the refined route is clear of land in the profile it is flown in, too.
+            const SearchResult refined = refine_route(p, r);
+            REQUIRE(refined.status == SearchStatus::found);
+            if (refined.refinement && refined.refinement->improved) ++refined_routes;
+            for (std::size_t k = 1; k < refined.path.size(); ++k) {
+              INFO("coast " << coast << " spacing " << spacing << " conn " << conn << " " << name(alg)
+                            << " refined leg " << k);
+              REQUIRE(leg_clear(refined.path[k - 1].position, refined.path[k].position,
+                                refined.path[k].profile));
+              ++refined_legs;
+            }
             const std::vector<const CurrentField*> pf{fs.get(), fd.get()};
+            // ... and so is every leg of the goto list thinned from it (the operator files).
+            for (const std::size_t cap : {3u, 5u}) {
+              std::vector<std::size_t> keep;
+              try {
+                keep = thin_route_clear_of_land(refined.path, pf, cap, nullptr);
+              } catch (const std::runtime_error&) {
+                continue;
+              }
+              REQUIRE(keep.size() <= cap);
+              for (std::size_t m = 1; m < keep.size(); ++m)
+                for (std::size_t k = keep[m - 1] + 1; k <= keep[m]; ++k) {
+                  INFO("refined route thinned to " << cap << ", leg " << m << " over leg " << k);
+                  REQUIRE(leg_clear(refined.path[keep[m - 1]].position, refined.path[keep[m]].position,
+                                    refined.path[k].profile));
+                  ++refined_thinned;
+                }
+            }
             for (const std::size_t cap : {3u, 5u, 9u}) {
               std::vector<std::size_t> keep;
               try {
@@ -490,8 +521,11 @@ TEST_CASE("every leg of every found route and every thinned goto leg keeps clear
   }
   std::cout << "clearance: " << routes << " routes, " << legs << " legs and " << thinned_legs
             << " thinned leg x profile checks clear; without clearance " << violations_without
-            << " legs of " << routes_without << " routes entered land\n";
+            << " legs of " << routes_without << " routes entered land; " << refined_legs
+            << " legs of refined routes clear (" << refined_routes << " routes improved), "
+            << refined_thinned << " thinned leg x profile checks of them\n";
   CHECK(routes >= 30);
+  CHECK(refined_routes > 0);  // refined routes that differ from the graph routes were checked
   CHECK(violations_without > 0);
 }
 

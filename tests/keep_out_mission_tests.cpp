@@ -7,6 +7,7 @@
 #include "domain/edge_cost.hpp"
 #include "domain/fields.hpp"
 #include "domain/keep_out.hpp"
+#include "domain/route_refine.hpp"
 #include "domain/search.hpp"
 #include "test_mappings.hpp"
 
@@ -174,6 +175,7 @@ TEST_CASE("every route leg and every thinned leg keeps out of every keep-out zon
   const Vec2 start(1, 1), goal(9, 9);
   int routes = 0, legs = 0, thinned_legs = 0, unthinnable = 0, no_route = 0;
   int legs_entering_without_zones = 0;
+  int refined_legs = 0, refined_improved = 0;
   double worst = 0.0;
   for (int mission = 0; mission < 6; ++mission) {
     // 3 to 5 random convex zones clear of start and goal; every third with a buffer, one
@@ -255,6 +257,22 @@ TEST_CASE("every route leg and every thinned leg keeps out of every keep-out zon
               }
             }
           }
+          // The product refines the route (search.refine, on by default; issue 14): the refined
+          // route keeps out of every zone just as the graph route does.
+          const SearchResult refined = refine_route(p, r);
+          REQUIRE(refined.status == SearchStatus::found);
+          REQUIRE(refined.refinement.has_value());
+          if (refined.refinement->improved) ++refined_improved;
+          for (std::size_t k = 1; k < refined.path.size(); ++k) {
+            ++refined_legs;
+            const Waypoint& a = refined.path[k - 1];
+            const Waypoint& b = refined.path[k];
+            for (const auto& z : zones) {
+              const double v = violation(z, a.position, b.position, a.arrival.lo, b.arrival.hi);
+              worst = std::max(worst, v);
+              CHECK(v <= 1e-9);
+            }
+          }
           // The same search without zones: its legs do cross them (the check above can fail).
           if (spacing == 0.5) {
             PlanningProblem q = p;
@@ -272,6 +290,7 @@ TEST_CASE("every route leg and every thinned leg keeps out of every keep-out zon
       }
     }
   }
+  INFO(refined_legs << " refined legs, " << refined_improved << " routes improved by the refinement");
   INFO(routes << " routes, " << legs << " legs, " << thinned_legs << " thinned legs, "
               << unthinnable << " caps refused, " << no_route << " without route; "
               << legs_entering_without_zones << " legs enter a zone without keep-out");
@@ -279,6 +298,7 @@ TEST_CASE("every route leg and every thinned leg keeps out of every keep-out zon
   CHECK(thinned_legs > 500);
   CHECK(worst <= 1e-9);
   CHECK(legs_entering_without_zones > 0);
+  CHECK(refined_improved > routes / 4);  // the refined routes checked are not the graph routes
 }
 
 TEST_CASE("problems without keep-out zones cost exactly as before", "[keep_out][cost]") {
