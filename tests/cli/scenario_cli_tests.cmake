@@ -153,7 +153,9 @@ meander_scenario_test(NAME cli_scenario_jet_with_enough_energy_ends_at_the_goal
   EXIT 0
   SUMMARY "outcome=^goal$" "ended_at=^goal$" "fallback_decisions=^0$" "forecasts_loaded=^2$"
           "arrival_time=^1[0-9]\\."
-  LOG "\"event\":\"plan\",\"forecast_version\":2" "\"event\":\"arrived\",\"at\":\"goal\"")
+  LOG "\"event\":\"plan\",\"forecast_version\":2" "\"event\":\"arrived\",\"at\":\"goal\""
+      # search.refine (on by default): plans are refined, the graph route's arrival beside
+      "\"event\":\"plan\",[^\n]*\"refinement\":{\"status\":\"[a-z]+\",\"improved\":true,\"graph_arrival\":\\[")
 
 meander_scenario_test(NAME cli_scenario_strong_cross_current_reports_drift_and_reaches_the_goal
   SCENARIO ${MEANDER_SCENARIOS}/cross_current_drift.yaml
