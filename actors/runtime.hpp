@@ -19,13 +19,16 @@
 ///   forecast that cannot be used gives a `forecast_rejected` event naming the file and why,
 ///   and changes nothing. A good one becomes an immutable snapshot with the next version
 ///   number (1, 2, ...), a `forecast_loaded` event, and a replan.
-/// - position_fix(), set_goal() and a forecast each preempt the running search and start one on
-///   the latest state (bursts coalesce into one search on the newest data); each search that
-///   finishes on current data gives one `plan` event.
+/// - position_fix(), set_goal() and a forecast each preempt the running search (or the running
+///   refinement of its route) and start one on the latest state (bursts coalesce into one
+///   search on the newest data); each search that finishes on current data gives one `plan`
+///   event, after its continuous refinement when `search.refine` is on (the default): the
+///   event's plan is then the refined route, with `plan.refinement` filled.
 /// - battery_reading() goes to the battery monitor; when the energy left minus the reserve
 ///   cannot cover the current plan, it switches the goal to `energy.fallback` and a
 ///   `fallback_triggered` event follows, then the plan to the fallback.
-/// - stop() (or the destructor) abandons any search within one slice and joins the actors.
+/// - stop() (or the destructor) abandons any search or refinement within one slice and joins
+///   the actors.
 
 #include "config/mission_config.hpp"
 #include "config/forecast_snapshot.hpp"
@@ -86,12 +89,17 @@ struct RuntimeCounters {
   std::uint64_t forecast_version = 0;  ///< of the current snapshot (0: none yet)
   std::uint64_t searches_started = 0;
   std::uint64_t searches_abandoned = 0;
+  /// Refinements of a found route dropped for newer data before they published (timing-
+  /// dependent like searches_abandoned).
+  std::uint64_t refinements_abandoned = 0;
   std::uint64_t plans_published = 0;
   /// Plans the coordinator made for a goal the runtime had already left (published just
   /// before it took the new goal): dropped, no event. Timing-dependent like searches_abandoned.
   std::uint64_t plans_superseded = 0;
   bool fallback_active = false;
-  bool busy = false;  ///< a forecast is loading or a search is running
+  bool busy = false;  ///< a forecast is loading or a search (or its refinement) is running
+  /// The coordinator's phase when the counters were read: "idle", "searching" or "refining".
+  const char* phase = "idle";
 };
 
 /// Spawns and owns the actor system. Throws std::invalid_argument for runtime or energy

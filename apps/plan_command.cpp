@@ -248,7 +248,8 @@ int run_plan(const PlanOptions& o) {
 
   const auto t0 = std::chrono::steady_clock::now();
   progress.begin(std::string("searching (") + name(m.search.algorithm) + ")");
-  const SearchResult r = solve(problem, progress.ticker());
+  // The search and the refinement, with the refinement's wall time in r.refinement->wall_s.
+  const SearchResult r = solve_measured(problem, progress.ticker());
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   progress.end(with_commas(r.counters.expanded) + " vertices expanded");
 
@@ -333,6 +334,8 @@ int run_plan(const PlanOptions& o) {
       std::printf("  arrival      %s (travel time %s) over %zu waypoints\n",
                   interval_text(r.arrival).c_str(), interval_text(travel).c_str(), r.path.size());
     }
+    if (const std::string refined = refinement_text(r, geo_ptr); !refined.empty())
+      std::printf("  refined      %s\n", refined.c_str());
     if (const std::string legs = legs_by_band(problem, r); !legs.empty() && problem.dive_profiles.size() > 1)
       std::printf("  legs         %s\n", legs.c_str());
   }
@@ -460,12 +463,23 @@ int run_scan(const ScanOptions& o) {
     else
       std::printf("  optimum: depart %.4f, worst-case travel time %.4f, arrival %s\n", b.depart,
                   b.travel_time, interval_text(b.arrival).c_str());
+    if (b.refined)  // search.refine: the curve is of refined routes; the graph route's beside it
+      std::printf("  refined      the graph route of the optimum took %s worst case\n",
+                  geo_ptr ? hours_text(b.graph_arrival.hi - b.depart).c_str()
+                          : interval_text({b.graph_arrival.hi - b.depart, b.graph_arrival.hi - b.depart}).c_str());
   } else {
     std::printf("  no departure in the window has a route\n");
   }
-  std::printf("  %zu searches, CFC %llu, CMC %llu, %.3f s\n", r.curve.size(),
+  CostCounters refine_work;
+  for (const ScanPoint& p : r.curve) refine_work += p.refine_work;
+  std::printf("  %zu searches, CFC %llu, CMC %llu", r.curve.size(),
               static_cast<unsigned long long>(r.total.cfc),
-              static_cast<unsigned long long>(r.total.cmc), wall_s);
+              static_cast<unsigned long long>(r.total.cmc));
+  if (refine_work.rcfc > 0)
+    std::printf("; refinements: %llu legs costed, CMC %llu",
+                static_cast<unsigned long long>(refine_work.rcfc),
+                static_cast<unsigned long long>(refine_work.cmc));
+  std::printf(", %.3f s\n", wall_s);
   if (!o.out_dir.empty()) {
     std::error_code ec;
     std::filesystem::create_directories(o.out_dir, ec);
