@@ -31,28 +31,11 @@ PlanOutputContext plan_output_context(const MissionConfig& m, const PlanningProb
   return ctx;
 }
 
-PlanningProblem solved_variant(const PlanningProblem& problem, const SearchResult& graph) {
-  // The messages solve() (domain/planner.cpp) gives a route found only by a fallback.
-  auto starts = [&](const char* prefix) { return graph.message.rfind(prefix, 0) == 0; };
-  const bool cone = traits(problem.search.algorithm).zermelo && problem.search.dphi_max_rad < kPi;
-  PlanningProblem used = problem;
-  if (starts("found only without the Zermelo cone")) {
-    used.search.dphi_max_rad = kPi;
-  } else if (starts("found only by holding")) {
-    // The holds are tried on the wide problem when the cone was widened first (and failed).
-    if (cone) used.search.dphi_max_rad = kPi;
-    if (const auto holds = automatic_holds(problem)) used.cost = *holds;
-  }
-  return used;
-}
-
 SearchResult solve_measured(const PlanningProblem& problem, const CancelChecker& cancel) {
-  PlanningProblem graph_only = problem;
-  graph_only.refine.enabled = false;
-  SearchResult r = solve(graph_only, cancel);
+  PlanningProblem used;
+  SearchResult r = solve_graph(problem, cancel, &used);
   if (r.status != SearchStatus::found || !problem.refine.enabled) return r;
   if (cancel && cancel()) return r;
-  const PlanningProblem used = solved_variant(problem, r);
   const auto t0 = std::chrono::steady_clock::now();
   SearchResult out = refine_route(used, std::move(r), cancel);
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -21,16 +21,10 @@ OutputSettings output_settings(const OutputConfig& outputs);
 PlanOutputContext plan_output_context(const MissionConfig& m, const PlanningProblem& problem,
                                       const SearchResult& result, const GeoFrame* geo);
 
-/// solve(problem, cancel) with the refinement's wall time measured: the graph search (solve()
-/// with refinement off, so with its fallbacks: the wide Zermelo cone, automatic holds), then,
-/// when problem.refine.enabled and a route was found, refine_route on the problem variant that
-/// found it, timed with a steady clock into result.refinement->wall_s (the refinement alone;
+/// solve(problem, cancel) with the refinement's wall time measured: solve_graph (the search and
+/// its fallbacks: the wide Zermelo cone, automatic holds), then, when problem.refine.enabled and
+/// a route was found, refine_route on the problem variant that found it, timed with a steady clock into result.refinement->wall_s (the refinement alone;
 /// the search's time is not in it). The route, arrival and report are solve()'s.
 SearchResult solve_measured(const PlanningProblem& problem, const CancelChecker& cancel = {});
-
-/// The problem variant solve() costed `graph` with: `problem` itself, or, when the graph search
-/// succeeded only through a fallback (result.message says which), with every edge kept (the
-/// wide Zermelo cone) and/or automatic_holds().
-PlanningProblem solved_variant(const PlanningProblem& problem, const SearchResult& graph);
 
 }  // namespace meander::app

@@ -119,12 +119,10 @@ std::optional<CostSettings> automatic_holds(const PlanningProblem& problem) {
   return c;
 }
 
-namespace {
-
-// solve() without refinement; `used` is set to the problem variant that found the route (the
-// wide cone or the holds), which the refinement must cost its legs with.
 SearchResult solve_graph(const PlanningProblem& problem, const CancelChecker& cancel,
-                         PlanningProblem& used) {
+                         PlanningProblem* used_out) {
+  PlanningProblem scratch;
+  PlanningProblem& used = used_out ? *used_out : scratch;
   used = problem;
   const MessageFormat f{&problem.geo};
   auto run = [&](const PlanningProblem& p) {
@@ -192,11 +190,9 @@ SearchResult solve_graph(const PlanningProblem& problem, const CancelChecker& ca
   return r;
 }
 
-}  // namespace
-
 SearchResult solve(const PlanningProblem& problem, const CancelChecker& cancel) {
   PlanningProblem used;
-  SearchResult r = solve_graph(problem, cancel, used);
+  SearchResult r = solve_graph(problem, cancel, &used);
   if (r.status != SearchStatus::found || !problem.refine.enabled) return r;
   if (cancel && cancel()) return r;
   return refine_route(used, std::move(r), cancel);

@@ -58,6 +58,13 @@ const PlannerInfo* find_planner(std::string_view text) noexcept;
 /// it, and the arrival and path are the refined route's when that is earlier.
 SearchResult solve(const PlanningProblem& problem, const CancelChecker& cancel = {});
 
+/// solve() without its refinement: the search and its fallbacks. When `used` is given it
+/// receives the problem variant that found the route (the problem itself, or its wide-cone or
+/// holding variant), which a refinement of the route must cost its legs with:
+/// solve(p) == refine_route(used, solve_graph(p, cancel, &used)) for a found route.
+SearchResult solve_graph(const PlanningProblem& problem, const CancelChecker& cancel = {},
+                         PlanningProblem* used = nullptr);
+
 /// The holds solve() tries when a problem without holding finds no route: steps of a quarter of
 /// the fields' time scale (the shortest), 64 of them; for steady fields with keep-out zones that
 /// have time windows, 1 h steps (in time units: seconds) over 64 h. nullopt when the problem

@@ -922,24 +922,44 @@ TEST_CASE("solve_measured refines a route found only without the Zermelo cone as
   REQUIRE(want.status == SearchStatus::found);
   REQUIRE(want.message.rfind("found only without the Zermelo cone", 0) == 0);
   REQUIRE(want.refinement.has_value());
-  CHECK(app::solved_variant(z, want).search.dphi_max_rad == kPi);
+  PlanningProblem used;
+  const SearchResult graph = solve_graph(z, {}, &used);
+  CHECK(used.search.dphi_max_rad == kPi);
+  CHECK_FALSE(graph.refinement.has_value());
   require_same_route(app::solve_measured(z), want);
 }
 
-TEST_CASE("solved_variant gives the automatic holds for a route found only by holding", "[plan][refine]") {
-  PaperProblemOptions o;
-  o.spacing = 0.5;  // RZA*TVE in the jet, which changes in time: holding can help
-  const PlanningProblem p = paper_problem(o);
+TEST_CASE("solve_graph gives the automatic holds for a route found only by holding",
+          "[plan][refine]") {
+  // A steady cross current stronger than the vehicle over the whole route, except that a
+  // keep-out zone closed for the first 2 h walls in the start: only holding finds a route.
+  PlanningProblem p;
+  p.field = std::make_shared<UniformField>(Vec2(0.0, 0.0));
+  p.graph = std::make_shared<GridGraph>(Rect{0.0, 10000.0, 0.0, 5000.0}, 500.0, 16);
+  p.vehicle_speed = 1.0;
+  p.search.algorithm = Algorithm::astar_tve;
+  p.start = Vec2(1000.0, 2500.0);
+  p.goal = Vec2(9000.0, 2500.0);
+  KeepOutZone ring;
+  ring.name = "ring";
+  ring.closed.push_back({0.0, 7200.0});
+  ring.polygons.push_back({{{400.0, 1900.0}, {1600.0, 1900.0}, {1600.0, 3100.0}, {400.0, 3100.0}},
+                           {{{700.0, 2200.0}, {1300.0, 2200.0}, {1300.0, 2800.0}, {700.0, 2800.0}}}});
+  p.keep_out = std::make_shared<KeepOutSet>(std::vector<KeepOutZone>{ring});
+  PlanningProblem used;
+  const SearchResult r = solve_graph(p, {}, &used);
+  INFO(r.message);
+  REQUIRE(r.status == SearchStatus::found);
+  REQUIRE(r.message.rfind("found only by holding", 0) == 0);
   const auto holds = automatic_holds(p);
   REQUIRE(holds.has_value());
-  SearchResult r;
-  r.status = SearchStatus::found;
-  r.message = "found only by holding at 1 waypoint (hold_time in route.json; ...)";
-  const PlanningProblem used = app::solved_variant(p, r);
   CHECK(used.cost.max_hold == holds->max_hold);
   CHECK(used.cost.hold_step == holds->hold_step);
-  CHECK(used.search.dphi_max_rad == kPi);  // solve() widened the cone before it held
-  r.message.clear();
-  CHECK(app::solved_variant(p, r).cost.max_hold == p.cost.max_hold);  // no fallback: p itself
-  CHECK(app::solved_variant(p, r).search.dphi_max_rad == p.search.dphi_max_rad);
+  require_same_route(app::solve_measured(p), solve(p));
+  // No fallback: the problem itself.
+  PlanningProblem open = p;
+  open.keep_out = nullptr;
+  PlanningProblem used_open;
+  REQUIRE(solve_graph(open, {}, &used_open).status == SearchStatus::found);
+  CHECK(used_open.cost.max_hold == 0.0);
 }
