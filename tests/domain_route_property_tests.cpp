@@ -120,6 +120,27 @@ PlanningProblem base_problem(std::shared_ptr<const CurrentField> field,
   return p;
 }
 
+/// Random land on a grid of 0.5, 0.37 or 0.29 spacing and 8, 16 or 32 neighbours (cycling with
+/// `trial`), random eddies, a start on the west side and a goal on the east side, a 10 % / 5 %
+/// box; `robust` on odd trials, A*TVE on even ones.
+PlanningProblem random_land_problem(std::mt19937& rng, const Rect& box, int trial,
+                                    Algorithm robust) {
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  const double spacing = std::array<double, 3>{0.5, 0.37, 0.29}[trial % 3];
+  const int conn = std::array<int, 3>{8, 16, 32}[(trial / 3) % 3];
+  const Algorithm alg = trial % 2 ? robust : Algorithm::astar_tve;
+  const Vec2 start(0.2 + 1.5 * u01(rng), 0.2 + 4.6 * u01(rng));
+  const Vec2 goal(6.3 + 1.5 * u01(rng), 0.2 + 4.6 * u01(rng));
+  auto graph = std::make_shared<GridGraph>(box, spacing, conn);
+  random_land(rng, *graph, start, goal);
+  PlanningProblem p = base_problem(random_eddies(rng, box, 0.5), graph, 1.0, alg);
+  p.uncertainty =
+      UncertaintyModel(ErrorBounds{0.1, 0.1, ErrorMode::relative, 0.05, ErrorMode::relative}, {});
+  p.start = start;
+  p.goal = goal;
+  return p;
+}
+
 }  // namespace
 
 TEST_CASE("a route begins at the mission's start and ends at its goal, every leg clear of land",
@@ -129,18 +150,11 @@ TEST_CASE("a route begins at the mission's start and ends at its goal, every leg
   const Rect box{0.0, 8.0, 0.0, 5.0};
   int found = 0, legs = 0, walled = 0, tried = 0;
   for (int trial = 0; trial < 120; ++trial) {
-    const double spacing = std::array<double, 3>{0.5, 0.37, 0.29}[trial % 3];
-    const int conn = std::array<int, 3>{8, 16, 32}[(trial / 3) % 3];
-    const Algorithm alg = trial % 2 ? Algorithm::rastar_tve : Algorithm::astar_tve;
-    const Vec2 start(0.2 + 1.5 * u01(rng), 0.2 + 4.6 * u01(rng));
-    const Vec2 goal(6.3 + 1.5 * u01(rng), 0.2 + 4.6 * u01(rng));
-    auto graph = std::make_shared<GridGraph>(box, spacing, conn);
-    random_land(rng, *graph, start, goal);
-    PlanningProblem p = base_problem(random_eddies(rng, box, 0.5), graph, 1.0, alg);
-    p.uncertainty = UncertaintyModel(
-        ErrorBounds{0.1, 0.1, ErrorMode::relative, 0.05, ErrorMode::relative}, {});
-    p.start = start;
-    p.goal = goal;
+    PlanningProblem p = random_land_problem(rng, box, trial, Algorithm::rastar_tve);
+    const GridGraph* graph = p.graph.get();
+    const Vec2 start = p.start, goal = p.goal;
+    const double spacing = graph->spacing();
+    const int conn = graph->connectivity();
     ++tried;
     const SearchResult r = run_search(p);
     INFO("trial " << trial << " spacing " << spacing << " conn " << conn << ": " << r.message);
@@ -176,18 +190,11 @@ TEST_CASE("a refined route is never later than the graph route and never crosses
   const Rect box{0.0, 8.0, 0.0, 5.0};
   int found = 0, improved = 0, legs = 0;
   for (int trial = 0; trial < 150; ++trial) {
-    const double spacing = std::array<double, 3>{0.5, 0.37, 0.29}[trial % 3];
-    const int conn = std::array<int, 3>{8, 16, 32}[(trial / 3) % 3];
-    const Algorithm alg = trial % 2 ? Algorithm::rzastar_tve : Algorithm::astar_tve;
-    const Vec2 start(0.2 + 1.5 * u01(rng), 0.2 + 4.6 * u01(rng));
-    const Vec2 goal(6.3 + 1.5 * u01(rng), 0.2 + 4.6 * u01(rng));
-    auto graph = std::make_shared<GridGraph>(box, spacing, conn);
-    random_land(rng, *graph, start, goal);
-    PlanningProblem p = base_problem(random_eddies(rng, box, 0.5), graph, 1.0, alg);
-    p.uncertainty = UncertaintyModel(
-        ErrorBounds{0.1, 0.1, ErrorMode::relative, 0.05, ErrorMode::relative}, {});
-    p.start = start;
-    p.goal = goal;
+    PlanningProblem p = random_land_problem(rng, box, trial, Algorithm::rzastar_tve);
+    const GridGraph* graph = p.graph.get();
+    const Vec2 start = p.start, goal = p.goal;
+    const double spacing = graph->spacing();
+    const int conn = graph->connectivity();
     // A keep-out triangle in the middle, with a buffer, clear of the start and the goal.
     const Vec2 c(2.5 + 3.0 * u01(rng), 0.5 + 4.0 * u01(rng));
     const double rad = 0.3 + 0.6 * u01(rng);
