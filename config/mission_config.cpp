@@ -569,7 +569,9 @@ void read_graph(const Reader& r, const YAML::Node& root, MissionConfig& m) {
 void read_search(const Reader& r, const YAML::Node& root, MissionConfig& m) {
   const Section s =
       section(r, root, "search",
-              {"algorithm", "dphi_max_deg", "zermelo_steps", "stop_at_goal", "refine"}, false);
+              {"algorithm", "dphi_max_deg", "zermelo_steps", "stop_at_goal", "refine",
+               "refine_leg_spacings"},
+              false);
   m.search = SearchSettings{};
   m.refine = RefineSettings{};
   if (s.has("algorithm")) {
@@ -590,6 +592,10 @@ void read_search(const Reader& r, const YAML::Node& root, MissionConfig& m) {
   m.search.zermelo_steps = s.integer("zermelo_steps", m.search.zermelo_steps, 1, 63);
   if (s.has("stop_at_goal")) m.search.stop_at_goal = r.boolean(s.find("stop_at_goal"), s.key("stop_at_goal"));
   if (s.has("refine")) m.refine.enabled = r.boolean(s.find("refine"), s.key("refine"));
+  m.refine.finest_leg_spacings = s.number("refine_leg_spacings", m.refine.finest_leg_spacings);
+  s.check(m.refine.finest_leg_spacings >= 0.5 && m.refine.finest_leg_spacings <= 1000.0,
+          "refine_leg_spacings",
+          "must be >= 0.5 and <= 1000 grid spacings" + got(m.refine.finest_leg_spacings));
 }
 
 void read_cost(const Reader& r, const YAML::Node& root, MissionConfig& m) {
@@ -985,6 +991,7 @@ search:                   # optional
   zermelo_steps: 2        # Heun steps of Zermelo's heading equation per edge, 1 to 63
   # stop_at_goal: true    # absent: the algorithm's own rule (TVE/RTVE search the whole graph)
   refine: true            # polish the graph route continuously after the search (false: off)
+  refine_leg_spacings: 2  # refined legs are split down to this many grid spacings, 0.5 to 1000
 
 cost:                     # optional: how each edge's travel time is integrated
   max_substep_length: 0   # longest RK4 sub-step (length units), >= 0; 0: min_substeps per edge

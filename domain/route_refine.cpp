@@ -367,9 +367,9 @@ namespace {
 /// The current of one parameter set q (uncertainty.hpp): c' = q.current(c), its gradient
 /// scaled as the search's Zermelo prediction scales it. Sets that use the forecast's error
 /// are not wrapped (their error has no gradient).
-class PerturbedField final : public CurrentField {
+class ParameterSetField final : public CurrentField {
  public:
-  PerturbedField(const CurrentField& f, const Perturbation& q) : f_(f), q_(q) {}
+  ParameterSetField(const CurrentField& f, const Perturbation& q) : f_(f), q_(q) {}
   FieldStatus velocity(double x, double y, double t, Vec2& out) const noexcept override {
     Vec2 c;
     const FieldStatus s = f_.velocity(x, y, t, c);
@@ -441,7 +441,7 @@ bool Refinement::try_zermelo_seed() {
   for (const Seed& sd : seeds) {
     if (work_.cmc >= budget_cmc_) break;
     const Perturbation& q = sd.q;
-    const PerturbedField pf(f, q);
+    const ParameterSetField pf(f, q);
     const double V = sd.speed_factor * q.speed(problem_.vehicle_speed);
     Vec2 c0;
     std::uint64_t cmc = 1;

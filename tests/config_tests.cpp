@@ -137,7 +137,8 @@ const std::vector<std::string> kAllKeys{
     "uncertainty.speed_mode", "uncertainty.interior_points", "domain.x", "domain.y",
     "graph.spacing", "graph.connectivity", "graph.forbidden", "graph.keep_out", "search.algorithm",
     "search.dphi_max_deg", "search.zermelo_steps", "search.stop_at_goal", "search.refine",
-    "cost.max_substep_length", "cost.min_substeps", "cost.max_substep_time_fraction",
+    "search.refine_leg_spacings", "cost.max_substep_length", "cost.min_substeps",
+    "cost.max_substep_time_fraction",
     "cost.min_ground_speed", "cost.max_hold", "cost.hold_step",
     "robust.start_time_spacing_fraction", "robust.max_extra_start_times", "mission.start",
     "mission.goal", "mission.departure_time", "scan.window", "scan.steps", "scan.refine_levels",
@@ -302,7 +303,8 @@ graph:
   forbidden:
     - { x: [3, 4], y: [0, 1] }
     - { x: [5, 6], y: [-2, -1] }
-search: { algorithm: za*tve, dphi_max_deg: 45, zermelo_steps: 3, stop_at_goal: false, refine: false }
+search: { algorithm: za*tve, dphi_max_deg: 45, zermelo_steps: 3, stop_at_goal: false, refine: false,
+          refine_leg_spacings: 6 }
 cost: { max_substep_length: 0.05, min_substeps: 2, max_substep_time_fraction: 0.3, min_ground_speed: 0.001 }
 robust: { start_time_spacing_fraction: 0.5, max_extra_start_times: 3 }
 mission: { start: [0, -4], goal: [8, 4], departure_time: 2.5 }
@@ -345,6 +347,7 @@ scan: { window: [0, 10], steps: 5, refine_levels: 1, refine_steps: 3 }
   REQUIRE(m.search.stop_at_goal.has_value());
   CHECK_FALSE(*m.search.stop_at_goal);
   CHECK_FALSE(m.refine.enabled);
+  CHECK(m.refine.finest_leg_spacings == 6.0);
   CHECK(m.cost.max_substep_length == 0.05);
   CHECK(m.cost.min_substeps == 2);
   CHECK(m.cost.max_substep_time_fraction == 0.3);
@@ -569,6 +572,10 @@ TEST_CASE("a string where a number is expected is rejected") {
                 "must be true or false");
   require_error(mission_yaml({{"search", "{ refine: yes please }"}}), "search.refine",
                 "must be true or false");
+  require_error(mission_yaml({{"search", "{ refine_leg_spacings: 0.1 }"}}),
+                "search.refine_leg_spacings", "must be >= 0.5");
+  require_error(mission_yaml({{"search", "{ refine_leg_spacings: many }"}}),
+                "search.refine_leg_spacings", "must be a number");
   require_error(mission_yaml({{"search", "{ refine: [true] }"}}), "search.refine",
                 "must be true or false");
   require_error(mission_yaml({{"search", "{ algorithm: [TVE] }"}}), "search.algorithm", "must be a name");

@@ -240,3 +240,4 @@ TEST_CASE("a Zermelo shot in a uniform current flies straight to the goal", "[re
   CHECK(hit->track.front().heading_rad == Approx(th).epsilon(1e-7));
   CHECK(cmc > 0);
 }
+
