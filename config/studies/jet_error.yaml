@@ -11,6 +11,13 @@ mission:
   file: ../examples/jet_sp1.yaml
   override:
     runtime: { threads: 1 }        # one scheduler thread per run: the study runs runs in parallel
+    # Refined legs of at least 8 grid spacings (0.8), not the default 2: the simulated glider
+    # switches to the next waypoint within arrival_tolerance (0.05), so it cuts every corner,
+    # and on 0.2-long legs that turns its line by up to ~14 degrees; where SP5 crosses the jet
+    # (cross current within ~10 % of the glider's speed) that turn carries it off the crossing.
+    # Legs many times longer than the tolerance keep the cut small. docs/evaluation.md, "The
+    # jet benchmark", has the measured comparison.
+    search: { refine_leg_spacings: 8 }
 missions:
   - { name: SP1, start: [1, -3],   goal: [9, 3] }
   - { name: SP2, start: [1, 1],    goal: [9, 3] }

@@ -8,8 +8,8 @@
 # truths of the same model, drawn with seeds no calibration field uses (held out), and its
 # report shows the arrivals inside the first plan's interval against the 95 % target and the
 # interval's width against the issue's 10 % of the trip. Measured (docs/evaluation.md): 60 of
-# 60 arrivals inside, median width 8.6 % of the trip, about 2 minutes on 2 cores (30 s of it the
-# calibration).
+# 60 arrivals inside, median width 8.1 % of the trip, 57 s on 2 cores (the 120 runs about 11 s
+# of it; the rest loading, the calibration and the outputs).
 #
 # The speed bound is 1 % (the truth flies at exactly the nominal speed; the NJ example's 5 %
 # alone would make about 10 % of width). The forecast file is written by the build:
