@@ -931,8 +931,8 @@ TEST_CASE("solve_measured refines a route found only without the Zermelo cone as
 
 TEST_CASE("solve_graph gives the automatic holds for a route found only by holding",
           "[plan][refine]") {
-  // A steady cross current stronger than the vehicle over the whole route, except that a
-  // keep-out zone closed for the first 2 h walls in the start: only holding finds a route.
+  // Still water, but a keep-out ring closed for the first 2 h walls the start in (it lies in
+  // the ring's hole): only holding finds a route.
   PlanningProblem p;
   p.field = std::make_shared<UniformField>(Vec2(0.0, 0.0));
   p.graph = std::make_shared<GridGraph>(Rect{0.0, 10000.0, 0.0, 5000.0}, 500.0, 16);
