@@ -15,6 +15,15 @@ central differences of the stream function at start-up), and the optimum is foun
     phi_t + V |grad phi| + w . grad phi = 0 (ENO2 + Heun, Godunov/upwind Hamiltonian) on a
     padded grid, arrival = first time phi(goal) <= 0, at two grid spacings.
 
+  --robust-bound R  a lower bound on the worst-case arrival d+ of ANY route in the robust
+           problem with relative bounds R on u, v and V (the paper's 5 %: R = 0.05): a route's
+           d+ is at least the arrival of every single parameter set flying it (robust edge
+           costs take the latest start and the slowest set, and a track-keeping leg is FIFO),
+           and that is at least the set's own continuous optimum. So max over the sets of
+           their Zermelo optima bounds d+ from below. Only the sets with the slowest vehicle
+           are shot (a faster vehicle is never later). Adds "robust_lower_bound" to the JSON
+           (the rest of it is kept) and cross-checks the worst set by the level set.
+
   --shear  closed-form references (uniform current, steady linear shear u = s y) solved by
            root finding of the closed forms and cross-checked by shooting.
 
@@ -131,6 +140,23 @@ class Shear:
     def all(self, x, y, t):
         z = np.zeros_like(np.asarray(x, dtype=float) + np.asarray(y, dtype=float))
         return self.s * (z + y), z, z, z + self.s, z, z
+
+
+class ParameterSet:
+    """One corner of the paper's uncertainty box: u' = u + a_u |u|, v' = v + a_v |v| (the
+    paper's relative bounds). |.| is smoothed as sqrt(w^2 + E^2) with E = 1e-4 so that the
+    extremals' adaptive integration does not stall at the kinks; the smoothed current differs
+    from the exact one by at most |a| E <= 5e-6 for a 5 % box."""
+    E = 1e-4
+
+    def __init__(self, field, a_u, a_v):
+        self.field, self.a_u, self.a_v = field, a_u, a_v
+
+    def all(self, x, y, t):
+        u, v, ux, uy, vx, vy = self.field.all(x, y, t)
+        au, av = np.sqrt(u * u + self.E ** 2), np.sqrt(v * v + self.E ** 2)
+        fu, fv = 1.0 + self.a_u * u / au, 1.0 + self.a_v * v / av
+        return u + self.a_u * au, v + self.a_v * av, fu * ux, fu * uy, fv * vx, fv * vy
 
 
 def check_jet_derivatives(jet):
@@ -508,9 +534,103 @@ def task(args):
     return (kind, name, dict(h=opts["h"], time=T, seconds=time.time() - t0))
 
 
+def robust_task(args):
+    name, start, a_u, a_v, r, nscan, horizon = args
+    jet = Jet(**JET)
+    t0 = time.time()
+    out = shoot(ParameterSet(jet, a_u, a_v), V_DEFAULT * (1.0 - r), start, GOAL, nscan, horizon,
+                verbose=False)
+    T = out["optimal_time"]
+    print("  %s a_u %+.3f a_v %+.3f V x %.3f: T* = %s [%.1f s]" % (
+        name, a_u, a_v, 1.0 - r, "%.9f" % T if T is not None else "no extremal reaches the goal",
+        time.time() - t0), flush=True)
+    return dict(name=name, a_u=a_u, a_v=a_v, speed_factor=1.0 - r,
+                optimal_time=out["optimal_time"], initial_heading_rad=out.get("initial_heading_rad"),
+                goal_miss=out.get("miss"))
+
+
+def robust_levelset_task(args):
+    name, start, a_u, a_v, r, h = args
+    t0 = time.time()
+    T, steps = levelset_arrival(ParameterSet(Jet(**JET), a_u, a_v), V_DEFAULT * (1.0 - r), start,
+                                GOAL, h)
+    print("  %s worst set, level set h=%.4f: T = %.6f [%.1f s]" % (name, h, T, time.time() - t0),
+          flush=True)
+    return dict(name=name, h=h, time=T)
+
+
+def robust_bound(a, starts):
+    r = a.robust_bound
+    # The slowest sets arrive later than the nominal vehicle: a longer horizon.
+    horizon = 1.5 * a.horizon
+    tasks = [(n, p, au, av, r, a.nscan, horizon) for n, p in starts
+             for au in (-r, r) for av in (-r, r)]
+    print("== robust lower bound, relative bounds %g: %d extremal searches ==" % (r, len(tasks)),
+          flush=True)
+    with mp.Pool(a.jobs) as pool:
+        shots = pool.map(robust_task, tasks, chunksize=1)
+    worst = {}
+    for s in shots:
+        if s["optimal_time"] is not None and (s["name"] not in worst or
+                                              s["optimal_time"] > worst[s["name"]]["optimal_time"]):
+            worst[s["name"]] = s
+    ls = []
+    if not a.no_levelset:
+        hs = [float(x) for x in a.levelset_h.split(",")][:1]
+        lt = [(n, p, worst[n]["a_u"], worst[n]["a_v"], r, h) for n, p in starts if n in worst
+              for h in hs]
+        with mp.Pool(a.jobs) as pool:
+            ls = pool.map(robust_levelset_task, lt, chunksize=1)
+    with open(a.json) as f:
+        doc = json.load(f)
+    per = []
+    print("\n| start | lower bound on d+ (worst set's optimum) | worst set (a_u, a_v) | level set T (h) |")
+    print("|---|---:|---|---|")
+    for n, p in starts:
+        w = worst.get(n)
+        if w is None:
+            continue
+        chk = [dict(h=z["h"], time=z["time"]) for z in ls if z["name"] == n]
+        print("| %s | %.6f | (%+.2f, %+.2f) | %s |" % (
+            n, w["optimal_time"], w["a_u"], w["a_v"],
+            ", ".join("%.5f (%.4g)" % (c["time"], c["h"]) for c in chk)))
+        missing = [z for z in shots if z["name"] == n and z["optimal_time"] is None]
+        if missing:
+            print("  %s: %d set(s) without an extremal to the goal; the bound is the latest of "
+                  "the others (still a bound, perhaps a weaker one)" % (n, len(missing)))
+        per.append(dict(name=n, lower_bound=w["optimal_time"], headings_scanned=a.nscan,
+                        worst_set=dict(a_u=w["a_u"], a_v=w["a_v"], speed_factor=w["speed_factor"]),
+                        sets=[dict((k, z[k]) for k in ("a_u", "a_v", "speed_factor", "optimal_time"))
+                              for z in shots if z["name"] == n],
+                        level_set_check=chk))
+    # Starts not computed in this run keep their earlier entries (same relative bound).
+    old = doc.get("robust_lower_bound")
+    if old and old.get("relative_bound") == r:
+        done = {z["name"] for z in per}
+        per = [z for z in old.get("starts", []) if z["name"] not in done] + per
+        order = [n for n, _ in STARTS]
+        per.sort(key=lambda z: order.index(z["name"]) if z["name"] in order else len(order))
+    doc["robust_lower_bound"] = dict(
+        relative_bound=r,
+        model="u' = u + a_u|u|, v' = v + a_v|v|, V' = V (1 + a_V), a in {-R, +R}; |w| smoothed "
+              "as sqrt(w^2 + 1e-8) (current within R * 1e-4 of exact)",
+        statement="no route's worst-case arrival d+ (robust edge costs over every parameter set "
+                  "and every start time) is below lower_bound: d+ >= the arrival of each single "
+                  "set flying the route >= that set's continuous (Zermelo) optimum",
+        method="Zermelo shooting per parameter set with the slowest vehicle (headings_scanned "
+               "initial headings per start); the worst set's optimum cross-checked by the level "
+               "set",
+        starts=per)
+    with open(a.json, "w") as f:
+        json.dump(doc, f, indent=1)
+    print("\nupdated %s (robust_lower_bound)" % os.path.normpath(a.json))
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--shear", action="store_true", help="only the closed-form cases")
+    ap.add_argument("--robust-bound", type=float, default=None, metavar="R",
+                    help="only the robust lower bound for relative bounds R (0.05)")
     ap.add_argument("--nscan", type=int, default=3600)
     ap.add_argument("--horizon", type=float, default=16.0)
     ap.add_argument("--levelset-h", default="0.05,0.025")
@@ -523,6 +643,10 @@ def main():
     a = ap.parse_args()
     t_all = time.time()
     print("jet derivatives vs finite differences: max error %.2e" % check_jet_derivatives(Jet(**JET)))
+    if a.robust_bound is not None:
+        names = a.starts.split(",")
+        robust_bound(a, [(n, p) for n, p in STARTS if n in names])
+        return
     print("== closed-form cases (V = 0.5) ==")
     shear = shear_cases(720)
     if a.shear:
