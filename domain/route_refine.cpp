@@ -3,6 +3,7 @@
 #include "zermelo.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <stdexcept>
 #include <utility>
@@ -31,6 +32,10 @@ constexpr int kStallSweeps = 3;
 // The fewest current-model calls a refinement may spend (a search of a few expansions would
 // otherwise leave it nothing).
 constexpr std::uint64_t kMinBudgetCmc = 4000;
+// Half-widths of the stretches the sweeps move as one, in turn (sweep by sweep).
+constexpr std::array<std::size_t, 3> kBlockHalfWidths{3, 6, 2};
+// The first sweep that moves stretches (the single moves gain most at first, and cheaper).
+constexpr int kFirstBlockSweep = 3;
 
 // a strictly earlier than b: worst case first, then best case.
 bool earlier(const Interval& a, const Interval& b) noexcept {
@@ -47,13 +52,15 @@ void Refinement::Chain::erase(std::size_t k) {
   at(hold);
   at(step);
   at(tstep);
+  at(bstep);
 }
 
 void Refinement::Chain::reset_steps() {
   step.assign(p.size(), 0.0);
   tstep.assign(p.size(), 0.0);
+  bstep.assign(p.size(), 0.0);
   for (std::size_t i = 1; i + 1 < p.size(); ++i)
-    step[i] = tstep[i] = 0.25 * (p[i + 1] - p[i - 1]).norm();
+    step[i] = tstep[i] = bstep[i] = 0.25 * (p[i + 1] - p[i - 1]).norm();
 }
 
 Refinement::Refinement(const PlanningProblem& problem, SearchResult graph)
@@ -150,6 +157,7 @@ bool Refinement::evaluate(Chain& c) {
   c.hold.assign(n, 0.0);
   c.step.resize(n, 0.0);
   c.tstep.resize(n, 0.0);
+  c.bstep.resize(n, 0.0);
   c.t[0] = {problem_.depart_time, problem_.depart_time};
   for (std::size_t i = 0; i + 1 < n; ++i) {
     const EdgeCost e = leg(c.p[i], c.p[i + 1], c.t[i]);
@@ -186,7 +194,15 @@ void Refinement::cancel_refinement() noexcept {
   if (status_ == RefineStatus::running) status_ = RefineStatus::cancelled;
 }
 
-void Refinement::finish(RefineStatus s) { status_ = s; }
+void Refinement::finish(RefineStatus s) {
+  // Out of budget mid-sweep: the moves of this sweep are kept when the chain they made,
+  // re-derived whole (one chain's legs past the budget), is earlier. A cancel returns at once.
+  if (s == RefineStatus::budget && sweeps_ > 0 && k_ > 1) {
+    Chain c = cur_;
+    if (evaluate(c) && earlier(c.t.back(), best_.t.back())) best_ = std::move(c);
+  }
+  status_ = s;
+}
 
 bool Refinement::try_drop(std::size_t k) {
   Chain& c = cur_;
@@ -277,6 +293,7 @@ void Refinement::visit(std::size_t k) {
     undo_.pop_back();
     cur_.step[j] *= 0.5;
     cur_.tstep[j] *= 0.5;
+    cur_.bstep[j] *= 0.5;
     k_ = j + 1;
     return;
   }
@@ -305,8 +322,98 @@ void Refinement::visit(std::size_t k) {
         cur_.tstep[k] = s;
       }
     }
+    // A stretch of the route moved as one: single waypoints cannot move a whole bend (each
+    // move alone makes its neighbours' legs worse), so the sweeps also bow the waypoints
+    // around k across their chord, the half-width cycling from sweep to sweep.
+    // Stretches are centred one stretch apart (an overlap would move each waypoint several
+    // times a sweep), so a sweep's block moves cost about what its single moves do.
+    const std::size_t hw = kBlockHalfWidths[static_cast<std::size_t>(sweeps_) % kBlockHalfWidths.size()];
+    if (sweeps_ >= kFirstBlockSweep && cur_.p.size() > 2 * hw + 2 && k % (2 * hw + 1) == hw % (2 * hw + 1) &&
+        cur_.bstep[k] >= min_step_) {
+      double s = cur_.bstep[k];
+      try_block(k, hw, s);
+      cur_.bstep[k] = s;
+    }
   }
   ++k_;
+}
+
+// A three-point parabolic line search of the waypoints k - hw .. k + hw (those that exist),
+// displaced across the chord from the waypoint before them to the one after them, weighted by
+// a hat (1 at k, falling to 0 one past either end). The objective is the arrival at the
+// waypoint after the stretch, the waypoints before it fixed.
+bool Refinement::try_block(std::size_t k, std::size_t hw, double& step) {
+  Chain& c = cur_;
+  const std::size_t n = c.p.size();
+  const std::size_t first = k > hw ? k - hw : 1;
+  const std::size_t last = std::min(k + hw, n - 2);
+  const std::size_t before = first - 1, after = last + 1;
+  const Vec2 chord = c.p[after] - c.p[before];
+  const double len = chord.norm();
+  if (!(len > 0.0) || !c.t[before].finite()) {
+    step *= 0.5;
+    return false;
+  }
+  const Vec2 normal{-chord.y() / len, chord.x() / len};
+  const double f0 = c.t[after].hi;
+  struct Try {
+    double x = 0.0;
+    std::vector<Vec2> p;
+    std::vector<EdgeCost> legs;  // legs[i]: into waypoint before + 1 + i
+    double f = kInfinity;
+  };
+  auto eval = [&](double x) {
+    Try t;
+    t.x = x;
+    for (std::size_t j = first; j <= last; ++j) {
+      const double d = static_cast<double>(j > k ? j - k : k - j);
+      t.p.push_back(c.p[j] + x * (1.0 - d / static_cast<double>(hw + 1)) * normal);
+    }
+    Interval at = c.t[before];
+    Vec2 from = c.p[before];
+    for (std::size_t j = first; j <= after; ++j) {
+      const Vec2 to = j <= last ? t.p[j - first] : c.p[after];
+      const EdgeCost e = leg(from, to, at);
+      if (!e.arrival.finite()) return t;
+      t.legs.push_back(e);
+      at = e.arrival;
+      from = to;
+    }
+    t.f = at.hi;
+    return t;
+  };
+  const double s = step;
+  Try plus = eval(s), minus = eval(-s);
+  Try best;
+  best.f = f0;
+  for (Try* t : {&plus, &minus})
+    if (t->f < best.f) best = std::move(*t);
+  if (std::isfinite(plus.f) && std::isfinite(minus.f)) {
+    const double denom = plus.f - 2.0 * f0 + minus.f;
+    if (denom > 0.0) {
+      double x = 0.5 * s * (minus.f - plus.f) / denom;
+      x = std::clamp(x, -2.0 * s, 2.0 * s);
+      if (std::abs(std::abs(x) - s) > 0.05 * s && std::abs(x) > min_step_) {
+        Try v = eval(x);
+        if (v.f < best.f) best = std::move(v);
+      }
+    }
+  }
+  if (!(best.f < f0 - 1e-12 * std::abs(f0)) ||
+      !next_leg_ok(after, best.legs.back().arrival)) {
+    step = 0.5 * s;
+    return false;
+  }
+  step = std::max(2.0 * std::abs(best.x), min_step_);
+  undo_.emplace_back(k, c);
+  for (std::size_t j = first; j <= last; ++j) c.p[j] = best.p[j - first];
+  for (std::size_t j = first; j <= after; ++j) {
+    const EdgeCost& e = best.legs[j - first];
+    c.t[j] = e.arrival;
+    c.profile[j] = e.profile;
+    c.hold[j - 1] = e.hold;
+  }
+  return true;
 }
 
 void Refinement::end_sweep() {
@@ -330,7 +437,8 @@ void Refinement::end_sweep() {
   }
   bool steps_left = false;
   for (std::size_t i = 1; i + 1 < cur_.p.size(); ++i)
-    steps_left |= cur_.step[i] >= min_step_ || (levels_ == 0 && cur_.tstep[i] >= min_step_);
+    steps_left |= cur_.step[i] >= min_step_ || cur_.bstep[i] >= min_step_ ||
+                  (levels_ == 0 && cur_.tstep[i] >= min_step_);
   stalled_sweeps_ = gain < 0.25 * tolerance_ ? stalled_sweeps_ + 1 : 0;
   const bool level_done = !first && (!steps_left || stalled_sweeps_ >= kStallSweeps ||
                                      level_sweeps_ >= kMaxLevelSweeps);
@@ -346,20 +454,60 @@ void Refinement::end_sweep() {
     return;
   }
   Chain next;
-  const Chain& b = best_;
-  for (std::size_t i = 0; i < b.p.size(); ++i) {
-    next.p.push_back(b.p[i]);
-    if (i + 1 == b.p.size()) break;
-    if ((b.p[i + 1] - b.p[i]).norm() > finest_leg_) next.p.push_back(0.5 * (b.p[i] + b.p[i + 1]));
-  }
-  if (next.p.size() == b.p.size() || !evaluate(next)) {
-    // Every leg is as short as it may be, or a split leg is infeasible where the whole one
-    // was not (its midpoint reached at another time): keep the best.
+  if (!split_legs(best_, next)) {
+    // Every leg is as short as it may be, or the chain cannot be flown with any of its legs
+    // split (a midpoint reached at another time): keep the best.
     finish(RefineStatus::converged);
     return;
   }
   if (earlier(next.t.back(), best_.t.back())) best_ = next;
   start_level(std::move(next));
+}
+
+bool Refinement::split_legs(const Chain& b, Chain& next) {
+  // Each leg longer than the finest leg is split at its midpoint when both halves can be
+  // flown from the arrival the chain so far gives; otherwise it stays whole. Feasibility
+  // changes in time, and in a robust problem a split gives the worst case one more choice of
+  // parameter set, so splitting every leg blindly can make the chain infeasible.
+  next = Chain{};
+  next.p.push_back(b.p.front());
+  next.t.push_back({problem_.depart_time, problem_.depart_time});
+  next.profile.push_back(-1);
+  bool any_split = false;
+  for (std::size_t i = 0; i + 1 < b.p.size(); ++i) {
+    const Vec2 a = b.p[i], c = b.p[i + 1];
+    const Interval t = next.t.back();
+    if ((c - a).norm() > finest_leg_) {
+      const Vec2 m = 0.5 * (a + c);
+      const EdgeCost e1 = leg(a, m, t);
+      if (e1.arrival.finite()) {
+        const EdgeCost e2 = leg(m, c, e1.arrival);
+        if (e2.arrival.finite()) {
+          next.hold.push_back(e1.hold);
+          next.p.push_back(m);
+          next.t.push_back(e1.arrival);
+          next.profile.push_back(e1.profile);
+          next.hold.push_back(e2.hold);
+          next.p.push_back(c);
+          next.t.push_back(e2.arrival);
+          next.profile.push_back(e2.profile);
+          any_split = true;
+          continue;
+        }
+      }
+    }
+    const EdgeCost e = leg(a, c, t);
+    if (!e.arrival.finite()) return false;
+    next.hold.push_back(e.hold);
+    next.p.push_back(c);
+    next.t.push_back(e.arrival);
+    next.profile.push_back(e.profile);
+  }
+  next.hold.push_back(0.0);
+  next.step.assign(next.p.size(), 0.0);
+  next.tstep.assign(next.p.size(), 0.0);
+  next.bstep.assign(next.p.size(), 0.0);
+  return any_split;
 }
 
 namespace {
@@ -409,64 +557,58 @@ bool Refinement::try_zermelo_seed() {
   const std::vector<const CurrentField*> fields = profile_fields(problem_);
   const int prof = b.profile.size() > 1 && b.profile[1] >= 0 ? b.profile[1] : 0;
   const CurrentField& f = *fields[static_cast<std::size_t>(prof)];
-  // The extremals tried. For a robust problem first those of the parameter set with the
-  // slowest vehicle and the strongest current (the worst case is mostly its), flown at that
-  // speed and at 6, 12 and 18 % less: an extremal rides the edge of what its own speed can
-  // cross, and a later start in the departure interval meets a current a little different,
-  // so the robust route needs a margin the nominal extremal lacks. Then the nominal one.
-  struct Seed {
-    Perturbation q;
-    double speed_factor;
-  };
-  std::vector<Seed> seeds;
-  if (!uncertainty_.is_nominal()) {
-    const double V0 = problem_.vehicle_speed;
-    const Perturbation* worst = nullptr;
-    for (const Perturbation& q : uncertainty_.sets()) {
-      if (q.uses_forecast_error()) continue;
-      if (!worst || q.speed(V0) < worst->speed(V0) ||
-          (q.speed(V0) == worst->speed(V0) && q.a_u + q.a_v + std::abs(q.b_u) + std::abs(q.b_v) >
-                                                  worst->a_u + worst->a_v + std::abs(worst->b_u) +
-                                                      std::abs(worst->b_v)))
-        worst = &q;
-    }
-    if (worst)
-      for (const double m : {1.0, 0.94, 0.88, 0.82}) seeds.push_back({*worst, m});
-  }
-  seeds.push_back({Perturbation{}, 1.0});
   const double h = problem_.graph->spacing();
   const double trip = b.t.back().hi - problem_.depart_time;
   const Vec2 e = (b.p[1] - b.p[0]).normalized();
   bool improved = false;
-  for (const Seed& sd : seeds) {
-    if (work_.cmc >= budget_cmc_) break;
-    const Perturbation& q = sd.q;
+
+  // Shoots the extremal of parameter set q and, when its track can be flown as a chain of
+  // legs, keeps that chain if it is earlier than the best so far.
+  auto shoot = [&](const Perturbation& q) {
     const ParameterSetField pf(f, q);
-    const double V = sd.speed_factor * q.speed(problem_.vehicle_speed);
+    const double V = q.speed(problem_.vehicle_speed);
     Vec2 c0;
     std::uint64_t cmc = 1;
     if (pf.velocity(b.p[0].x(), b.p[0].y(), problem_.depart_time, c0) != FieldStatus::ok) {
       work_.cmc += cmc;
-      continue;
+      return;
     }
     const auto seed = track_keeping_heading(e, c0, V);
     if (!seed) {
       work_.cmc += cmc;
-      continue;
+      return;
     }
     double dt = std::min(h / (V + pf.max_speed()), trip / 100.0);
     if (std::isfinite(f.time_scale())) dt = std::min(dt, 0.05 * f.time_scale());
     const auto shot = zermelo_extremal(pf, V, b.p[0], problem_.depart_time, b.p.back(), *seed,
                                        dt, problem_.depart_time + 1.5 * trip, 1e-3 * h, 60, cmc);
     work_.cmc += cmc;
-    if (!shot) continue;
+    if (!shot) return;
     Chain z;
-    if (!chain_along(*shot, z)) continue;
-    if (earlier(z.t.back(), best_.t.back())) {
+    if (chain_along(*shot, z) && earlier(z.t.back(), best_.t.back())) {
       best_ = std::move(z);
       improved = true;
     }
+  };
+
+  if (!uncertainty_.is_nominal()) {
+    // A robust problem: the worst case d+ is at least the earliest arrival of every single
+    // parameter set, so the route to seed from is the extremal of the set whose own optimum is
+    // latest, and which set that is depends on the route (from the benchmark's SP4 it is
+    // (a_u, a_v) = (-, +), from SP5 (+, -)). Shoot the extremal of each set with the slowest
+    // vehicle (the others' optima are earlier) and keep the earliest chain that can be flown.
+    // Where none can (an extremal rides the edge of what its own speed can cross, and a later
+    // start in the departure interval meets a current a little different), the descent starts
+    // from the graph route.
+    const double V0 = problem_.vehicle_speed;
+    const double vmin = uncertainty_.min_speed(V0);
+    for (const Perturbation& q : uncertainty_.sets()) {
+      if (q.uses_forecast_error() || q.speed(V0) > vmin) continue;
+      if (work_.cmc >= budget_cmc_) return improved;
+      shoot(q);
+    }
   }
+  if (work_.cmc < budget_cmc_) shoot(Perturbation{});
   return improved;
 }
 
@@ -499,7 +641,9 @@ bool Refinement::chain_along(const ZermeloShot& shot, Chain& z) {
       if (e.arrival.finite() || next == at + 1) break;
       next = at + (next - at) / 2;
     }
-    if (!e.arrival.finite()) return false;
+    if (!e.arrival.finite()) {
+      return false;
+    }
     z.hold.push_back(e.hold);
     z.p.push_back(track[next]);
     z.t.push_back(e.arrival);
@@ -509,6 +653,7 @@ bool Refinement::chain_along(const ZermeloShot& shot, Chain& z) {
   z.hold.push_back(0.0);
   z.step.assign(z.p.size(), 0.0);
   z.tstep.assign(z.p.size(), 0.0);
+  z.bstep.assign(z.p.size(), 0.0);
   return true;
 }
 

@@ -85,6 +85,7 @@ class Refinement {
     std::vector<double> hold;     // hold at p[i] before the leg to p[i + 1]
     std::vector<double> step;     // across p[i]'s chord (length units)
     std::vector<double> tstep;    // along it
+    std::vector<double> bstep;    // the stretch around p[i], across its chord
     void erase(std::size_t k);
     void reset_steps();
   };
@@ -97,8 +98,12 @@ class Refinement {
   void visit(std::size_t k);
   bool try_drop(std::size_t k);
   bool try_move(std::size_t k, const Vec2& dir, double& step);
+  bool try_block(std::size_t k, std::size_t hw, double& step);
   void end_sweep();
   void start_level(Chain c);
+  /// The next level's chain: `b` with its long legs split where both halves can be flown;
+  /// false when no leg was split or the chain cannot be flown.
+  bool split_legs(const Chain& b, Chain& next);
   /// Replaces best_ by the nominal Zermelo extremal nearest it when that is earlier.
   bool try_zermelo_seed();
   /// The chain of waypoints along a Zermelo shot's track up to the goal; false when a leg of

@@ -15,6 +15,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <map>
 #include <memory>
 #include <string>
 
@@ -151,6 +152,15 @@ TEST_CASE("on the benchmark the refined nominal arrival is within 1 % of the con
 
 TEST_CASE("the robust refinement lowers the worst case and its interval is re-derived",
           "[refine][robust]") {
+  // The independent lower bound on any route's d+ (scripts/zermelo_reference.py
+  // --robust-bound 0.05: the latest of the parameter sets' own continuous optima).
+  const nlohmann::json ref = reference();
+  std::map<std::string, double> bound;
+  REQUIRE(ref.contains("robust_lower_bound"));
+  REQUIRE(ref.at("robust_lower_bound").at("relative_bound").get<double>() == 0.05);
+  for (const auto& s : ref.at("robust_lower_bound").at("starts"))
+    bound[s.at("name").get<std::string>()] = s.at("lower_bound").get<double>();
+  REQUIRE(bound.size() == paper_starts().size());
   for (const auto& sp : paper_starts()) {
     const PlanningProblem p = paper_problem(Algorithm::rzastar_tve, sp.position, 0.05);
     const SearchResult graph = run_search(p);
@@ -166,6 +176,15 @@ TEST_CASE("the robust refinement lowers the worst case and its interval is re-de
       CHECK(r.path[i].arrival.lo <= r.path[i].arrival.hi);
     CHECK(r.path.front().position == p.start);
     CHECK(r.path.back().position == p.goal);
+    // No route beats the bound (the bound's smoothing and the legs' integration are far
+    // inside 1e-4). From SP1, SP3 and SP4 the refinement reaches it to 0.1 %, so there no
+    // route could do noticeably better; from SP2 and SP5 the bound is not tight (the worst
+    // case switches parameter sets along the route).
+    const double lb = bound.at(sp.name);
+    INFO("lower bound " << lb);
+    CHECK(r.arrival.hi >= lb * (1.0 - 1e-4));
+    const std::string n = sp.name;
+    if (n == "SP1" || n == "SP3" || n == "SP4") CHECK(r.arrival.hi <= lb * 1.001);
   }
 }
 
