@@ -82,20 +82,29 @@ double path_distance(const SearchResult& a, const SearchResult& b) {
   return std::max(one_way(a, b), one_way(b, a));
 }
 
-/// The benchmark's continuous optimum per start, from tests/data/zermelo_reference.json
-/// (scripts/zermelo_reference.py, independent of this code) when the source tree is at hand;
-/// empty when it is not.
-std::map<std::string, double> continuous_optima() {
-  std::map<std::string, double> out;
+/// The benchmark's references per start, from tests/data/zermelo_reference.json
+/// (scripts/zermelo_reference.py, independent of this code) when the source tree is at hand:
+/// the continuous optimum, and the lower bound on any route's worst case d+ in the 5 % robust
+/// problem (the latest of the parameter sets' own optima). Empty when not at hand.
+struct ContinuousReferences {
+  std::map<std::string, double> optimum;
+  std::map<std::string, double> robust_bound;  // relative bounds 0.05
+};
+ContinuousReferences continuous_references() {
+  ContinuousReferences out;
 #ifdef MEANDER_ZERMELO_REFERENCE
   std::ifstream in(MEANDER_ZERMELO_REFERENCE);
   if (!in) return out;
   try {
     const nlohmann::json j = nlohmann::json::parse(in);
     for (const auto& s : j.at("starts"))
-      out[s.at("name").get<std::string>()] = s.at("optimal_time").get<double>();
+      out.optimum[s.at("name").get<std::string>()] = s.at("optimal_time").get<double>();
+    if (j.contains("robust_lower_bound") &&
+        j.at("robust_lower_bound").at("relative_bound").get<double>() == 0.05)
+      for (const auto& s : j.at("robust_lower_bound").at("starts"))
+        out.robust_bound[s.at("name").get<std::string>()] = s.at("lower_bound").get<double>();
   } catch (const std::exception&) {
-    out.clear();
+    out = ContinuousReferences{};
   }
 #endif
   return out;
@@ -104,18 +113,20 @@ std::map<std::string, double> continuous_optima() {
 /// Graph against refined routes (issue 14): the nominal ZA*TVE and the robust RZA*TVE (5 %)
 /// from every start, search and refinement timed side by side in one run.
 void bench_refinement(int reps) {
-  const std::map<std::string, double> optimum = continuous_optima();
+  const ContinuousReferences refs = continuous_references();
+  const std::map<std::string, double>& optimum = refs.optimum;
   std::printf("\n## Continuous refinement: graph route against refined route\n\n");
   std::printf("Travel times (arrival - departure; robust: [d-, d+]); gain = 1 - refined / graph "
               "(worst case); optimum = the continuous time-optimal route (tests/data/"
-              "zermelo_reference.json, %s); the refinement's budget is the search's own "
-              "current-model calls (CMC).\n\n",
-              optimum.empty() ? "not found" : "read");
+              "zermelo_reference.json, %s); robust rows: `/ optimum` is at most the ratio to the lower "
+              "bound on any route's d+ (the latest of the parameter sets' own optima, %s); "
+              "the refinement's budget is the search's own current-model calls (CMC).\n\n",
+              optimum.empty() ? "not found" : "read", refs.robust_bound.empty() ? "not found" : "read");
   std::printf("| method | start | graph | refined | gain | graph / optimum | refined / optimum "
               "| waypoints | legs costed | CMC search | CMC refine | search s | refine s "
               "| refine / search | status |\n");
   std::printf("|---|---|---:|---:|---:|---:|---:|---|---:|---:|---:|---:|---:|---:|---|\n");
-  std::map<std::string, double> gain_nominal, gain_robust;
+  std::map<std::string, double> gain_nominal, gain_robust, robust_graph;
   for (const Algorithm a : {Algorithm::zastar_tve, Algorithm::rzastar_tve}) {
     const bool robust = traits(a).robust;
     for (const auto& sp : kStarts) {
@@ -137,6 +148,12 @@ void bench_refinement(int reps) {
       if (robust) {
         std::snprintf(graph, sizeof graph, "[%.4f, %.4f]", t.r.arrival.lo - t.r.depart_time, g);
         std::snprintf(ref, sizeof ref, "[%.4f, %.4f]", refined.arrival.lo - refined.depart_time, f);
+        const auto o = refs.robust_bound.find(sp.name);
+        if (o != refs.robust_bound.end()) {
+          std::snprintf(vs_graph, sizeof vs_graph, "<= %.4f", g / o->second);
+          std::snprintf(vs_ref, sizeof vs_ref, "<= %.4f", f / o->second);
+        }
+        robust_graph[sp.name] = g;
       } else {
         std::snprintf(graph, sizeof graph, "%.4f", g);
         std::snprintf(ref, sizeof ref, "%.4f", f);
@@ -157,13 +174,40 @@ void bench_refinement(int reps) {
       std::fflush(stdout);
     }
   }
-  std::printf("\n| start | nominal gain | robust d+ gain | robust gain >= nominal gain |\n");
-  std::printf("|---|---:|---:|---|\n");
+  // The largest gain any route could give the robust worst case: down to the lower bound.
+  std::printf("\n| start | nominal gain | robust d+ gain | robust gain >= nominal gain "
+              "| largest robust gain possible (to the lower bound) |\n");
+  std::printf("|---|---:|---:|---|---:|\n");
   for (const auto& sp : kStarts) {
     const auto n = gain_nominal.find(sp.name), r = gain_robust.find(sp.name);
     if (n == gain_nominal.end() || r == gain_robust.end()) continue;
-    std::printf("| %s | %.2f %% | %.2f %% | %s |\n", sp.name, 100.0 * n->second,
-                100.0 * r->second, r->second >= n->second ? "yes" : "no");
+    char possible[32] = "-";
+    const auto b = refs.robust_bound.find(sp.name);
+    const auto g = robust_graph.find(sp.name);
+    if (b != refs.robust_bound.end() && g != robust_graph.end())
+      std::snprintf(possible, sizeof possible, "%.2f %%", 100.0 * (1.0 - b->second / g->second));
+    std::printf("| %s | %.2f %% | %.2f %% | %s | %s |\n", sp.name, 100.0 * n->second,
+                100.0 * r->second, r->second >= n->second ? "yes" : "no", possible);
+  }
+  // What more work buys where the budget binds: robust SP5 at several multiples of the
+  // search's current-model calls.
+  std::printf("\n| RZA*TVE SP5: budget / search CMC | refined d+ | gain | sweeps | levels | CMC "
+              "refine | refine s | status |\n");
+  std::printf("|---:|---:|---:|---:|---:|---:|---:|---|\n");
+  PlanningProblem p = paper_problem(Algorithm::rzastar_tve, kStarts[4].position, 0.05);
+  const SearchResult graph = run_search(p);
+  for (const double fraction : {1.0, 2.0, 3.0, 10.0}) {
+    p.refine.work_fraction = fraction;
+    SearchResult refined;
+    const double s = best_of(1, [&] { refined = refine_route(p, graph); });
+    if (!refined.refinement) continue;
+    const RefinementReport& rep = *refined.refinement;
+    std::printf("| %g | %.4f | %.2f %% | %d | %d | %llu | %.3f | %s |\n", fraction,
+                refined.arrival.hi - refined.depart_time,
+                100.0 * (1.0 - (refined.arrival.hi - p.depart_time) / (graph.arrival.hi - p.depart_time)),
+                rep.sweeps, rep.levels, static_cast<unsigned long long>(rep.work.cmc), s,
+                rep.status);
+    std::fflush(stdout);
   }
 }
 

@@ -570,7 +570,7 @@ void read_search(const Reader& r, const YAML::Node& root, MissionConfig& m) {
   const Section s =
       section(r, root, "search",
               {"algorithm", "dphi_max_deg", "zermelo_steps", "stop_at_goal", "refine",
-               "refine_leg_spacings"},
+               "refine_leg_spacings", "refine_work"},
               false);
   m.search = SearchSettings{};
   m.refine = RefineSettings{};
@@ -596,6 +596,10 @@ void read_search(const Reader& r, const YAML::Node& root, MissionConfig& m) {
   s.check(m.refine.finest_leg_spacings >= 0.5 && m.refine.finest_leg_spacings <= 1000.0,
           "refine_leg_spacings",
           "must be >= 0.5 and <= 1000 grid spacings" + got(m.refine.finest_leg_spacings));
+  m.refine.work_fraction = s.number("refine_work", m.refine.work_fraction);
+  s.check(m.refine.work_fraction > 0.0 && m.refine.work_fraction <= 1000.0, "refine_work",
+          "must be > 0 and <= 1000 (times the search's current-model calls)" +
+              got(m.refine.work_fraction));
 }
 
 void read_cost(const Reader& r, const YAML::Node& root, MissionConfig& m) {
@@ -992,6 +996,7 @@ search:                   # optional
   # stop_at_goal: true    # absent: the algorithm's own rule (TVE/RTVE search the whole graph)
   refine: true            # polish the graph route continuously after the search (false: off)
   refine_leg_spacings: 2  # refined legs are split down to this many grid spacings, 0.5 to 1000
+  refine_work: 1          # refinement budget, x the search's current-model calls, (0, 1000]
 
 cost:                     # optional: how each edge's travel time is integrated
   max_substep_length: 0   # longest RK4 sub-step (length units), >= 0; 0: min_substeps per edge

@@ -137,7 +137,7 @@ const std::vector<std::string> kAllKeys{
     "uncertainty.speed_mode", "uncertainty.interior_points", "domain.x", "domain.y",
     "graph.spacing", "graph.connectivity", "graph.forbidden", "graph.keep_out", "search.algorithm",
     "search.dphi_max_deg", "search.zermelo_steps", "search.stop_at_goal", "search.refine",
-    "search.refine_leg_spacings", "cost.max_substep_length", "cost.min_substeps",
+    "search.refine_leg_spacings", "search.refine_work", "cost.max_substep_length", "cost.min_substeps",
     "cost.max_substep_time_fraction",
     "cost.min_ground_speed", "cost.max_hold", "cost.hold_step",
     "robust.start_time_spacing_fraction", "robust.max_extra_start_times", "mission.start",
@@ -304,7 +304,7 @@ graph:
     - { x: [3, 4], y: [0, 1] }
     - { x: [5, 6], y: [-2, -1] }
 search: { algorithm: za*tve, dphi_max_deg: 45, zermelo_steps: 3, stop_at_goal: false, refine: false,
-          refine_leg_spacings: 6 }
+          refine_leg_spacings: 6, refine_work: 2.5 }
 cost: { max_substep_length: 0.05, min_substeps: 2, max_substep_time_fraction: 0.3, min_ground_speed: 0.001 }
 robust: { start_time_spacing_fraction: 0.5, max_extra_start_times: 3 }
 mission: { start: [0, -4], goal: [8, 4], departure_time: 2.5 }
@@ -348,6 +348,7 @@ scan: { window: [0, 10], steps: 5, refine_levels: 1, refine_steps: 3 }
   CHECK_FALSE(*m.search.stop_at_goal);
   CHECK_FALSE(m.refine.enabled);
   CHECK(m.refine.finest_leg_spacings == 6.0);
+  CHECK(m.refine.work_fraction == 2.5);
   CHECK(m.cost.max_substep_length == 0.05);
   CHECK(m.cost.min_substeps == 2);
   CHECK(m.cost.max_substep_time_fraction == 0.3);
@@ -576,6 +577,14 @@ TEST_CASE("a string where a number is expected is rejected") {
                 "search.refine_leg_spacings", "must be >= 0.5");
   require_error(mission_yaml({{"search", "{ refine_leg_spacings: many }"}}),
                 "search.refine_leg_spacings", "must be a number");
+  require_error(mission_yaml({{"search", "{ refine_work: 0 }"}}), "search.refine_work",
+                "must be > 0 and <= 1000");
+  require_error(mission_yaml({{"search", "{ refine_work: 1e6 }"}}), "search.refine_work",
+                "must be > 0 and <= 1000");
+  require_error(mission_yaml({{"search", "{ refine_work: .nan }"}}), "search.refine_work",
+                "must be");
+  require_error(mission_yaml({{"search", "{ refine_work: lots }"}}), "search.refine_work",
+                "must be a number");
   require_error(mission_yaml({{"search", "{ refine: [true] }"}}), "search.refine",
                 "must be true or false");
   require_error(mission_yaml({{"search", "{ algorithm: [TVE] }"}}), "search.algorithm", "must be a name");
