@@ -249,9 +249,18 @@ int run_plan(const PlanOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
   progress.begin(std::string("searching (") + name(m.search.algorithm) + ")");
   // The search and the refinement, with the refinement's wall time in r.refinement->wall_s.
-  const SearchResult r = solve_measured(problem, progress.ticker());
+  // The refinement is its own progress stage: a long one (search.refine_work) is not silent.
+  bool refining = false;
+  const SearchResult r = solve_measured(problem, progress.ticker(), [&](const SearchResult& graph) {
+    progress.end(with_commas(graph.counters.expanded) + " vertices expanded");
+    progress.begin("refining the route", "waypoint visits");
+    refining = true;
+  });
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  progress.end(with_commas(r.counters.expanded) + " vertices expanded");
+  if (refining && r.refinement)
+    progress.end(with_commas(r.refinement->work.rcfc) + " legs costed, " + r.refinement->status);
+  else
+    progress.end(with_commas(r.counters.expanded) + " vertices expanded");
 
   if (r.status == SearchStatus::invalid_start || r.status == SearchStatus::invalid_goal) {
     std::cerr << "meander: " << m.source << ": "

@@ -31,11 +31,13 @@ PlanOutputContext plan_output_context(const MissionConfig& m, const PlanningProb
   return ctx;
 }
 
-SearchResult solve_measured(const PlanningProblem& problem, const CancelChecker& cancel) {
+SearchResult solve_measured(const PlanningProblem& problem, const CancelChecker& cancel,
+                            const std::function<void(const SearchResult&)>& before_refining) {
   PlanningProblem used;
   SearchResult r = solve_graph(problem, cancel, &used);
   if (r.status != SearchStatus::found || !problem.refine.enabled) return r;
   if (cancel && cancel()) return r;
+  if (before_refining) before_refining(r);
   const auto t0 = std::chrono::steady_clock::now();
   SearchResult out = refine_route(used, std::move(r), cancel);
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -7,6 +7,8 @@
 #include "domain/geo_mapping.hpp"
 #include "domain/search.hpp"
 
+#include <functional>
+
 
 namespace meander::app {
 
@@ -25,6 +27,10 @@ PlanOutputContext plan_output_context(const MissionConfig& m, const PlanningProb
 /// its fallbacks: the wide Zermelo cone, automatic holds), then, when problem.refine.enabled and
 /// a route was found, refine_route on the problem variant that found it, timed with a steady clock into result.refinement->wall_s (the refinement alone;
 /// the search's time is not in it). The route, arrival and report are solve()'s.
-SearchResult solve_measured(const PlanningProblem& problem, const CancelChecker& cancel = {});
+/// `before_refining`, when given, is called with the graph search's result just before the
+/// refinement starts (not when there is none): `meander plan` ends its "searching" progress
+/// stage there and begins "refining the route".
+SearchResult solve_measured(const PlanningProblem& problem, const CancelChecker& cancel = {},
+                            const std::function<void(const SearchResult&)>& before_refining = {});
 
 }  // namespace meander::app

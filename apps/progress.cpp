@@ -15,9 +15,10 @@ std::string with_commas(unsigned long long n) {
 
 Progress Progress::for_stderr(Level level) noexcept { return Progress(level, stderr, ::isatty(STDERR_FILENO) == 1); }
 
-void Progress::begin(const std::string& stage) {
+void Progress::begin(const std::string& stage, const std::string& unit) {
   if (running_) end();
   stage_ = stage;
+  unit_ = unit;
   running_ = true;
   shown_ = false;
   ticks_ = 0;
@@ -34,7 +35,7 @@ void Progress::begin(const std::string& stage) {
 void Progress::tick() {
   ++ticks_;
   if (level_ == Level::quiet || !running_ || (ticks_ & 255u) != 0) return;
-  note(with_commas(ticks_) + " vertices expanded");
+  note(with_commas(ticks_) + " " + unit_);
 }
 
 void Progress::note(const std::string& detail, bool force) {

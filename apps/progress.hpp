@@ -28,7 +28,8 @@ class Progress {
   Progress& operator=(const Progress&) = delete;
 
   /// A stage begins ("reading the forecast", "searching (RZA*TVE)"); ends the previous one.
-  void begin(const std::string& stage);
+  /// `unit` names what tick() counts ("vertices expanded"; the refinement's "waypoint visits").
+  void begin(const std::string& stage, const std::string& unit = "vertices expanded");
   /// Counts one expansion of the running stage and, rate limited, shows the count. Cheap:
   /// the clock is read once every 256 calls.
   void tick();
@@ -59,6 +60,7 @@ class Progress {
   std::FILE* out_;
   bool live_;
   std::string stage_;
+  std::string unit_ = "vertices expanded";
   bool running_ = false;
   bool shown_ = false;        ///< the stage has written something
   bool line_open_ = false;    ///< a live line is on the terminal without its newline

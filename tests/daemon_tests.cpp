@@ -895,15 +895,25 @@ TEST_CASE("solve_measured gives solve()'s refined route and measures the refinem
   REQUIRE(want.refinement.has_value());
   REQUIRE(want.refinement->improved);
   CHECK(want.refinement->wall_s < 0.0);  // the domain has no clock
-  const SearchResult got = app::solve_measured(p);
+  // The hook meander plan's progress uses: once, with the graph route, before refining.
+  int calls = 0;
+  double graph_hi = 0.0;
+  const SearchResult got = app::solve_measured(p, {}, [&](const SearchResult& g) {
+    ++calls;
+    graph_hi = g.arrival.hi;
+    CHECK_FALSE(g.refinement.has_value());
+  });
   require_same_route(got, want);
   CHECK(got.refinement->wall_s >= 0.0);
+  CHECK(calls == 1);
+  CHECK(graph_hi == got.refinement->graph_arrival.hi);
 
   PlanningProblem off = p;
   off.refine.enabled = false;
-  const SearchResult graph = app::solve_measured(off);
+  const SearchResult graph = app::solve_measured(off, {}, [&](const SearchResult&) { ++calls; });
   CHECK_FALSE(graph.refinement.has_value());
   require_same_route(graph, solve(off));
+  CHECK(calls == 1);  // no refinement, no refining stage
 }
 
 TEST_CASE("solve_measured refines a route found only without the Zermelo cone as solve() does",

@@ -8,10 +8,12 @@
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 
+#include <chrono>
 #include <cstdio>
 #include <memory>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 using namespace meander;
@@ -203,6 +205,26 @@ TEST_CASE("--verbose progress writes each stage as it begins and ends", "[progre
   CHECK(l[2] == "meander: searching (RZA*TVE) ...");
   CHECK(l.back().rfind("meander: searching (RZA*TVE): done in ", 0) == 0);
   CHECK(l.back().find(" s (1,000 vertices expanded)") != std::string::npos);
+}
+
+TEST_CASE("a stage counts its ticks in its own unit", "[progress]") {
+  Captured c;
+  REQUIRE(c.f);
+  {
+    app::Progress p(app::Progress::Level::verbose, c.f, true);
+    p.begin("searching (RZA*TVE)");
+    p.begin("refining the route", "waypoint visits");
+    // Past the live line's update interval, so the 256th tick writes its count.
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    const CancelChecker tick = p.ticker();
+    for (int i = 0; i < 256; ++i) tick();
+    p.end("12 legs costed, converged");
+  }
+  const std::string t = c.text();
+  CHECK(t.find("meander: refining the route: 256 waypoint visits, ") != std::string::npos);
+  CHECK(t.find("vertices expanded") == std::string::npos);
+  CHECK(t.find("meander: refining the route: done in ") != std::string::npos);
+  CHECK(t.find(" s (12 legs costed, converged)") != std::string::npos);
 }
 
 TEST_CASE("a live progress line is rewritten in place and cleared at the end", "[progress]") {
