@@ -42,6 +42,32 @@ bool earlier(const Interval& a, const Interval& b) noexcept {
   return a.hi < b.hi || (a.hi == b.hi && a.lo < b.lo);
 }
 
+// A three-point parabolic line search from the objective f0 at 0 with step s: tries +s and
+// -s, then the vertex of the parabola through the three (within +-2s, when it is a minimum and
+// not one of the two already tried). Returns the best try, or a Try with f = f0 (no move) when
+// none is lower. `eval(x)` returns a Try with its objective in `.f` (infinite: infeasible).
+template <class Try, class Eval>
+Try parabolic_search(double f0, double s, double min_step, Eval&& eval) {
+  Try plus = eval(s), minus = eval(-s);
+  const double f_plus = plus.f, f_minus = minus.f;
+  Try best;
+  best.f = f0;
+  if (plus.f < best.f) best = std::move(plus);
+  if (minus.f < best.f) best = std::move(minus);
+  if (std::isfinite(f_plus) && std::isfinite(f_minus)) {
+    const double denom = f_plus - 2.0 * f0 + f_minus;
+    if (denom > 0.0) {
+      double x = 0.5 * s * (f_minus - f_plus) / denom;
+      x = std::clamp(x, -2.0 * s, 2.0 * s);
+      if (std::abs(std::abs(x) - s) > 0.05 * s && std::abs(x) > min_step) {
+        Try v = eval(x);
+        if (v.f < best.f) best = std::move(v);
+      }
+    }
+  }
+  return best;
+}
+
 }  // namespace
 
 void Refinement::Chain::erase(std::size_t k) {
@@ -242,22 +268,7 @@ bool Refinement::try_move(std::size_t k, const Vec2& dir, double& step) {
     return t;
   };
   const double s = step;
-  const Try plus = eval(s), minus = eval(-s);
-  Try best;
-  best.f = f0;
-  for (const Try* t : {&plus, &minus})
-    if (t->f < best.f) best = *t;
-  if (std::isfinite(plus.f) && std::isfinite(minus.f)) {
-    const double denom = plus.f - 2.0 * f0 + minus.f;
-    if (denom > 0.0) {
-      double x = 0.5 * s * (minus.f - plus.f) / denom;
-      x = std::clamp(x, -2.0 * s, 2.0 * s);
-      if (std::abs(std::abs(x) - s) > 0.05 * s && std::abs(x) > min_step_) {
-        const Try v = eval(x);
-        if (v.f < best.f) best = v;
-      }
-    }
-  }
+  const Try best = parabolic_search<Try>(f0, s, min_step_, eval);
   if (!(best.f < f0 - 1e-12 * std::abs(f0)) || !next_leg_ok(k + 1, best.out.arrival)) {
     step = 0.5 * s;
     return false;
@@ -383,22 +394,7 @@ bool Refinement::try_block(std::size_t k, std::size_t hw, double& step) {
     return t;
   };
   const double s = step;
-  Try plus = eval(s), minus = eval(-s);
-  Try best;
-  best.f = f0;
-  for (Try* t : {&plus, &minus})
-    if (t->f < best.f) best = std::move(*t);
-  if (std::isfinite(plus.f) && std::isfinite(minus.f)) {
-    const double denom = plus.f - 2.0 * f0 + minus.f;
-    if (denom > 0.0) {
-      double x = 0.5 * s * (minus.f - plus.f) / denom;
-      x = std::clamp(x, -2.0 * s, 2.0 * s);
-      if (std::abs(std::abs(x) - s) > 0.05 * s && std::abs(x) > min_step_) {
-        Try v = eval(x);
-        if (v.f < best.f) best = std::move(v);
-      }
-    }
-  }
+  const Try best = parabolic_search<Try>(f0, s, min_step_, eval);
   if (!(best.f < f0 - 1e-12 * std::abs(f0)) ||
       !next_leg_ok(after, best.legs.back().arrival)) {
     step = 0.5 * s;
