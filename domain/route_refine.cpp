@@ -366,6 +366,14 @@ bool Refinement::try_block(std::size_t k, std::size_t hw, double& step) {
     return false;
   }
   const Vec2 normal{-chord.y() / len, chord.x() / len};
+  // The move is judged against the arrival at `after` as this sweep found it, not as the
+  // sweep's earlier moves upstream have made it (the sweep re-derives arrivals only up to
+  // k + 1; the one at `after` is still the sweep start's). So a stretch move may give back some
+  // of what those moves gained, where that lets a whole bend move: a non-monotone step. It is
+  // what takes robust SP5 out of the basin where monotone moves stall (11.135 at 3 and 10
+  // times the budget with the current arrival as the reference, 11.038 and 10.942 with this
+  // one). The result is the best chain at the end of any sweep, so a step back that does not
+  // pay never reaches it.
   const double f0 = c.t[after].hi;
   struct Try {
     double x = 0.0;
