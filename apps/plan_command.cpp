@@ -425,8 +425,10 @@ int run_scan(const ScanOptions& o) {
   progress.end(std::to_string(r.curve.size()) + " departures");
 
   std::ostringstream csv;
-  csv << (geo_ptr ? "depart_utc,status,arrival_min_utc,arrival_max_utc,travel_time_h,depart,arrival_min,arrival_max,travel_time\n"
-                  : "depart,status,arrival_min,arrival_max,travel_time\n");
+  // graph_travel_time: the graph route's worst case before refinement (== travel_time when not
+  // refined), in travel_time's unit; refined: whether a refined route replaced it.
+  csv << (geo_ptr ? "depart_utc,status,arrival_min_utc,arrival_max_utc,travel_time_h,depart,arrival_min,arrival_max,travel_time,graph_travel_time,refined\n"
+                  : "depart,status,arrival_min,arrival_max,travel_time,graph_travel_time,refined\n");
   if (single)
     std::printf("meander scan: %s, %s, one departure at %s (no window: give --window T0 T1 or scan.window)\n",
                 m.source.c_str(), name(m.search.algorithm), when(s.window_begin).c_str());
@@ -452,15 +454,18 @@ int run_scan(const ScanOptions& o) {
                   interval_text(p.arrival).c_str(),
                   p.travel_time < kInfinity ? interval_text({p.travel_time, p.travel_time}).c_str() : "-", mark);
     }
-    char line[320];
+    char line[384];
+    const double graph_travel = p.graph_arrival.finite() ? p.graph_arrival.hi - p.depart : kInfinity;
+    const bool replaced = p.improved;
     if (geo_ptr) {
       const bool f = p.arrival.finite();
-      std::snprintf(line, sizeof line, "%s,%s,%s,%s,%.6g,%.10g,%.10g,%.10g,%.10g\n", when(p.depart).c_str(),
+      std::snprintf(line, sizeof line, "%s,%s,%s,%s,%.6g,%.10g,%.10g,%.10g,%.10g,%.10g,%s\n", when(p.depart).c_str(),
                     to_string(p.status), f ? when(p.arrival.lo).c_str() : "", f ? when(p.arrival.hi).c_str() : "",
-                    p.travel_time / 3600.0, p.depart, p.arrival.lo, p.arrival.hi, p.travel_time);
+                    p.travel_time / 3600.0, p.depart, p.arrival.lo, p.arrival.hi, p.travel_time, graph_travel,
+                    replaced ? "true" : "false");
     } else {
-      std::snprintf(line, sizeof line, "%.10g,%s,%.10g,%.10g,%.10g\n", p.depart, to_string(p.status),
-                    p.arrival.lo, p.arrival.hi, p.travel_time);
+      std::snprintf(line, sizeof line, "%.10g,%s,%.10g,%.10g,%.10g,%.10g,%s\n", p.depart, to_string(p.status),
+                    p.arrival.lo, p.arrival.hi, p.travel_time, graph_travel, replaced ? "true" : "false");
     }
     csv << line;
   }

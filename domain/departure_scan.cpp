@@ -88,6 +88,7 @@ ScanPoint to_scan_point(const SearchResult& r) {
   }
   if (r.refinement) {
     p.refined = true;
+    p.improved = r.refinement->improved;
     p.graph_arrival = r.refinement->graph_arrival;
     p.refine_work = r.refinement->work;
   }

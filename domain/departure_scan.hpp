@@ -30,6 +30,7 @@ struct ScanPoint {
   CostCounters counters;      ///< the search's work
   Interval graph_arrival;     ///< the graph route's arrival (== arrival when not refined)
   bool refined = false;       ///< a refinement ran on this departure's route
+  bool improved = false;      ///< ... and its refined route replaced the graph route
   CostCounters refine_work;   ///< the refinement's work (rcfc: legs costed); zero when none
 };
 

@@ -55,6 +55,28 @@ meander_cli_expect(NAME cli_scan_geographic_window_and_table_in_utc
                    STDOUT "window 2024-06-01T06:00:00Z \\.\\. 2024-06-01T12:00:00Z, 2 steps.*departure \\(UTC\\).*2024-06-01T06:00:00Z +found +2024-06-0[0-9]T[0-9:]+Z \\.\\. .*<- optimum.*optimum: depart 2024-06-01T[0-9:]+Z, worst-case travel time [0-9.]+ h"
                    CLEAN_DIR ${out}
                    FILES ${out}/scan.csv ${out}/scan.svg)
+# scan.csv carries, per departure, the graph route's worst case beside the refined one (issue 14).
+set(out ${MEANDER_CLI_BINARY_DIR}/out_scan_graph_columns)
+meander_cli_expect(NAME cli_scan_csv_has_the_graph_columns
+                   ARGS scan --window 0 2 --steps 3 --quiet --out ${out}
+                   EXIT 0
+                   STDOUT "refined +the graph route of the optimum took [0-9.]+ worst case"
+                   CLEAN_DIR ${out}
+                   FILES ${out}/scan.csv)
+set_tests_properties(cli_scan_csv_has_the_graph_columns PROPERTIES FIXTURES_SETUP scan_graph_columns)
+find_program(meander_operator_python NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(NOT meander_operator_python)
+  find_program(meander_operator_python NAMES python3)
+endif()
+if(meander_operator_python)
+  add_test(NAME cli_scan_csv_graph_columns_are_consistent
+           COMMAND ${meander_operator_python} ${MEANDER_CLI_SOURCE_DIR}/check_scan_csv.py
+                   ${out}/scan.csv 3)
+  set_tests_properties(cli_scan_csv_graph_columns_are_consistent PROPERTIES
+                       FIXTURES_REQUIRED scan_graph_columns LABELS cli)
+else()
+  message(STATUS "tests/cli: no python3; the scan.csv column check is not registered")
+endif()
 meander_cli_expect(NAME cli_scan_window_that_is_no_time
                    ARGS scan --config ${nj} --window 2024-06-01T06:00:00Z tomorrow
                    EXIT 2
