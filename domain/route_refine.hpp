@@ -10,12 +10,18 @@
 /// descent on the waypoints:
 ///  1. drop: every interior waypoint whose removal does not delay the arrival at its successor
 ///     goes (any-angle shortcutting of the grid's zig-zags);
-///  2. sweeps: each interior waypoint in turn is moved across its chord by a three-point
+///  2. seed: Zermelo extremals (the nominal one; for a robust problem first those of every
+///     parameter set with the slowest vehicle) replace the route when they can be flown as
+///     legs and arrive earlier;
+///  3. sweeps: each interior waypoint in turn is moved across its chord by a three-point
 ///     parabolic line search, then along it, keeping a move only when the arrival at the next
 ///     waypoint gets earlier (its predecessors' arrivals fixed); each waypoint keeps its own
-///     step, grown after a success and halved after a failure;
-///  3. subdivide: when a level has converged, every leg longer than the finest leg length is
-///     split at its midpoint and the sweeps go on, until a level gains less than the tolerance.
+///     step, grown after a success and halved after a failure. From the fourth sweep,
+///     stretches of waypoints are also moved as one, judged against the sweep start's arrival
+///     after them (a non-monotone step);
+///  4. subdivide: when a level has converged, every leg longer than the finest leg length is
+///     split at its midpoint where both halves can be flown, and the sweeps go on, until a
+///     level gains less than the tolerance.
 /// The whole chain is re-derived after every sweep; the refined route replaces the graph route
 /// only when its arrival (d+, then d-) is strictly earlier than the graph route's, so the result
 /// is never worse than the search's and never crosses land or a keep-out zone.
